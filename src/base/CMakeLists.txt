@@ -1,0 +1,1 @@
+lfgen_folder()

@@ -1,0 +1,69 @@
+// The env registry: envs register by name ("crafter_grid", "crafter_turtlebot", ...) and are
+// built from (task, options). A spec's `envs:` names which env serves each fidelity. Adding a
+// domain means writing an env class and a spec, and one register call in
+// src/domains/register.cc; nothing else changes.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "base/json.h"
+#include "env/env.h"
+#include "oomdp/task.h"
+
+namespace lfgen::env {
+
+// Options for building an env: numeric options by name (the spec's `env: {lf: {...}}` section,
+// e.g. max_steps), and an optional fixed layout (JSON, the form of Env::layout_json()) that
+// replaces random placement in every episode.
+struct EnvOptions {
+  std::map<std::string, double> values;
+  Json layout;  // null: random placement
+};
+
+struct OptionInfo {
+  std::string name;
+  double default_value;
+  std::string doc;
+};
+
+struct EnvInfo {
+  std::string name;
+  std::string doc;
+  std::vector<OptionInfo> options;  // every option the env accepts, with its default
+  // Builds an env for `task`; throws lfgen::Error when the task cannot be built (unknown goal,
+  // value out of range, items that cannot be placed) or an option is unknown.
+  std::function<std::unique_ptr<Env>(const oomdp::Task&, const EnvOptions&)> make;
+  // Whether `task` can be built with these options; on false, `why` says why.
+  std::function<bool(const oomdp::Task&, const EnvOptions&, std::string* why)> can_build;
+};
+
+class Registry {
+ public:
+  // The process-wide registry, holding every built-in env.
+  static Registry& global();
+
+  // Throws lfgen::Error when the name is taken.
+  void add(EnvInfo info);
+  // Throws lfgen::Error naming the registered envs when `name` is unknown.
+  const EnvInfo& get(const std::string& name) const;
+  bool contains(const std::string& name) const;
+  std::vector<std::string> names() const;
+
+ private:
+  std::map<std::string, EnvInfo> envs_;
+};
+
+// Builds env `name` for `task`. Throws lfgen::Error (unknown env, unknown option, bad task).
+std::unique_ptr<Env> make_env(const std::string& name, const oomdp::Task& task,
+                              const EnvOptions& options = {});
+bool can_build(const std::string& name, const oomdp::Task& task, const EnvOptions& options = {},
+               std::string* why = nullptr);
+// Checks option names against an env's declared options; throws lfgen::Error listing the valid
+// ones. Fills in defaults: the result has a value for every declared option.
+std::map<std::string, double> resolve_options(const EnvInfo& info, const EnvOptions& options);
+
+}  // namespace lfgen::env

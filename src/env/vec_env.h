@@ -1,0 +1,72 @@
+// VecEnv: N envs of one task stepped as a batch into one contiguous observation buffer
+// (N x obs_dim floats, row i = env i). Envs that end an episode are reset at once (auto-reset);
+// the observation that ended the episode is kept in final_observations() so that an agent can
+// bootstrap a truncated episode. Episode statistics are reported as episodes end. step()
+// allocates nothing.
+//
+// Seeding: env i's k-th episode is seeded with derive_seed(derive_seed(seed, i), k), so a batch
+// is reproducible from its seed alone.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "env/env.h"
+
+namespace lfgen::env {
+
+struct EpisodeStats {
+  int env_index = 0;
+  double episode_return = 0.0;
+  int length = 0;
+  bool success = false;
+};
+
+class VecEnv {
+ public:
+  // All envs must have equal spaces (else lfgen::Error). Resets every env.
+  VecEnv(std::vector<std::unique_ptr<Env>> envs, std::uint64_t seed);
+
+  int num_envs() const { return static_cast<int>(envs_.size()); }
+  const Space& observation_space() const { return envs_.front()->observation_space(); }
+  const Space& action_space() const { return envs_.front()->action_space(); }
+  int obs_dim() const { return obs_dim_; }
+  int action_dim() const { return act_dim_; }
+
+  // Steps every env with its row of `actions` (num_envs x action_dim floats).
+  void step(std::span<const float> actions);
+
+  // After construction or step(): current observations (num_envs x obs_dim).
+  std::span<const float> observations() const { return obs_; }
+  // Results of the last step, per env.
+  std::span<const float> rewards() const { return rewards_; }
+  std::span<const std::uint8_t> terminated() const { return terminated_; }
+  std::span<const std::uint8_t> truncated() const { return truncated_; }
+  // Row i holds env i's last observation of the episode that ended in the last step (only
+  // meaningful where terminated or truncated is set).
+  std::span<const float> final_observations() const { return final_obs_; }
+  // Episodes that ended during the last step.
+  std::span<const EpisodeStats> finished() const { return finished_; }
+
+  Env& env(int i) { return *envs_[i]; }
+  long long total_steps() const { return total_steps_; }
+
+ private:
+  void reset_env(int i);
+
+  std::vector<std::unique_ptr<Env>> envs_;
+  std::uint64_t seed_;
+  int obs_dim_ = 0;
+  int act_dim_ = 0;
+  std::vector<float> obs_, final_obs_, rewards_;
+  std::vector<std::uint8_t> terminated_, truncated_;
+  std::vector<std::uint64_t> episode_index_;
+  std::vector<double> ep_return_;
+  std::vector<int> ep_length_;
+  std::vector<EpisodeStats> finished_;
+  long long total_steps_ = 0;
+};
+
+}  // namespace lfgen::env

@@ -1,0 +1,48 @@
+// AffineMap: the LF <-> HF mapping F of the paper (Section II-D), one affine function per
+// (object, parameter): HF = k * LF + l. LF_Gen produces it; schema transfer applies it.
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "base/json.h"
+#include "oomdp/domain.h"
+#include "oomdp/task.h"
+
+namespace lfgen {
+
+struct Affine {
+  double k = 1.0;
+  double l = 0.0;
+  bool operator==(const Affine&) const = default;
+};
+
+class AffineMap {
+ public:
+  AffineMap() = default;
+
+  // Sets the map of `object.param`.
+  void set(const std::string& object, const std::string& param, Affine a);
+  // Throws lfgen::Error when the map has no entry for `object.param`.
+  const Affine& get(const std::string& object, const std::string& param) const;
+  // object -> param -> (k, l), objects and parameters in the order they were set.
+  const std::map<std::string, std::map<std::string, Affine>>& entries() const { return entries_; }
+
+  // HF task of an LF task: every value v becomes k * v + l (the goal is unchanged). Integral
+  // results (counts) are exact. Throws lfgen::Error for an object or parameter with no entry.
+  oomdp::Task to_hf(const oomdp::Task& lf_task) const;
+  // LF task of an HF task: (v - l) / k rounded to the nearest value of the LF range and
+  // clamped into it, the ranges read from `lf_domain`.
+  oomdp::Task to_lf(const oomdp::Task& hf_task, const oomdp::Domain& lf_domain) const;
+
+  bool operator==(const AffineMap&) const = default;
+
+ private:
+  std::map<std::string, std::map<std::string, Affine>> entries_;
+};
+
+// JSON: {OBJECT: {PARAM: {"k": K, "l": L}}}
+void to_json(Json& j, const AffineMap& m);
+AffineMap affine_map_from_json(const Json& j);
+
+}  // namespace lfgen

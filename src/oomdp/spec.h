@@ -1,0 +1,78 @@
+// A spec file: the user's one input. It describes the HF domain as an OOMDP (classes,
+// parameters with ranges and units, goals), the HF target task, LF_Gen's inputs (X, n), the
+// curriculum's constraints and search settings, and options for each fidelity's env.
+// See README.md ("The spec file") for the format; every key is checked and every mistake is
+// refused with the file, line, key and what would be valid.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "oomdp/domain.h"
+#include "oomdp/task.h"
+
+namespace lfgen::oomdp {
+
+// "class.param", e.g. {"wall", "width"}.
+struct ParamRef {
+  std::string cls;
+  std::string param;
+  std::string str() const { return cls + "." + param; }
+  bool operator==(const ParamRef&) const = default;
+  auto operator<=>(const ParamRef&) const = default;
+};
+
+// LF_Gen's inputs (paper, Algorithm 1): n, the largest cardinality kept as is, and X[c, p], the
+// HF units per LF unit for each parameter that needs discretization.
+struct LfGenConfig {
+  int max_cardinality = 0;
+  std::map<ParamRef, double> discretization;
+};
+
+// One minimum requirement of a goal: the sum of `ref` over the task's objects of that class is
+// at least `min` (in HF units).
+struct Requirement {
+  ParamRef ref;
+  double min = 0.0;
+  bool operator==(const Requirement&) const = default;
+};
+
+// A goal's requirements: met when all requirements of at least one alternative hold (an empty
+// list of alternatives is always met).
+struct GoalRequirements {
+  std::vector<std::vector<Requirement>> any_of;
+  bool operator==(const GoalRequirements&) const = default;
+};
+
+// The spec's `curriculum:` section (defaults from the ACuTE reference implementation).
+struct CurriculumSpec {
+  std::map<std::string, GoalRequirements> requires;  // by goal
+  std::vector<ParamRef> non_decreasing;  // parameters that must not decrease along a curriculum
+  bool unique_goals = false;             // each goal at most once among the source tasks
+  int candidates = 15;                   // random candidate tasks per beam node
+  int beam_width = 4;
+  int depth = 3;                         // source tasks before the target
+  long long source_steps = 200'000;      // LF step budget of one source task
+  long long target_steps = 1'000'000;    // LF step budget of the target task
+  // Whether `task` (HF values) meets its goal's requirements.
+  bool meets_requirements(const Task& task) const;
+  bool operator==(const CurriculumSpec&) const = default;
+};
+
+struct Spec {
+  std::string path;   // the file it was read from ("<string>" when parsed from text)
+  Domain domain;      // the HF domain
+  Task target;        // the HF target task
+  LfGenConfig lf_gen;
+  CurriculumSpec curriculum;
+  // Env options per fidelity ("lf", "hf"): name -> value. The env checks the names.
+  std::map<std::string, std::map<std::string, double>> env_options;
+};
+
+// Reads and validates a spec file. Throws lfgen::Error (file:line: key: problem; what is valid).
+Spec load_spec(const std::string& path);
+// The same, from YAML text; `name` stands for the file in messages.
+Spec parse_spec(const std::string& yaml_text, const std::string& name = "<string>");
+
+}  // namespace lfgen::oomdp
