@@ -1,0 +1,32 @@
+// Subcommands register themselves: each src/cli/<name>.cc defines a function that adds its
+// subcommand to the app, and registers it with LFGEN_COMMAND. The CLI stays thin: parse the
+// options, call the library, print.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace CLI {
+class App;
+}
+
+namespace lfgen::cli {
+
+using CommandSetup = std::function<void(CLI::App& app)>;
+
+struct CommandEntry {
+  std::string name;
+  CommandSetup setup;
+};
+
+std::vector<CommandEntry>& commands();
+bool add_command(std::string name, CommandSetup setup);
+
+// Writes `text` to `path` atomically (temp file + rename); throws lfgen::Error on failure.
+void write_file_atomic(const std::string& path, const std::string& text);
+
+}  // namespace lfgen::cli
+
+#define LFGEN_COMMAND(name, fn) \
+  static const bool lfgen_command_registered_##fn = ::lfgen::cli::add_command(name, fn)

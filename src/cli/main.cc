@@ -1,0 +1,72 @@
+// lfgen: the command-line tool. Each subcommand lives in its own file (see command.h).
+// Any lfgen::Error (bad spec, bad option, missing file) prints one message and exits 2.
+#include <algorithm>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "base/error.h"
+#include "cli/command.h"
+
+namespace lfgen::cli {
+
+std::vector<CommandEntry>& commands() {
+  static std::vector<CommandEntry> list;
+  return list;
+}
+
+bool add_command(std::string name, CommandSetup setup) {
+  commands().push_back({std::move(name), std::move(setup)});
+  return true;
+}
+
+void write_file_atomic(const std::string& path, const std::string& text) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  if (target.has_parent_path()) {
+    std::error_code ec;
+    fs::create_directories(target.parent_path(), ec);
+  }
+  const fs::path tmp = target.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) throw Error("cannot write '" + path + "': check that the folder exists and is writable");
+    out << text;
+    if (!out.flush()) throw Error("cannot write '" + path + "': is the disk full?");
+  }
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (ec) throw Error("cannot write '" + path + "': " + ec.message());
+}
+
+}  // namespace lfgen::cli
+
+int main(int argc, char** argv) {
+  CLI::App app{"lfgen: low-fidelity environments and curriculum schema transfer for RL"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "lfgen 0.1.0");
+  auto& cmds = lfgen::cli::commands();
+  std::sort(cmds.begin(), cmds.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+  for (auto& c : cmds) c.setup(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  } catch (const lfgen::Error& e) {
+    std::fflush(stdout);
+    std::cerr << "lfgen: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::fflush(stdout);
+    std::cerr << "lfgen: internal error: " << e.what() << "\n";
+    return 3;
+  }
+  return 0;
+}
