@@ -34,7 +34,8 @@ void write_file_atomic(const std::string& path, const std::string& text) {
   const fs::path tmp = target.string() + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw Error("cannot write '" + path + "': check that the folder exists and is writable");
+    if (!out)
+      throw Error("cannot write '" + path + "': check that the folder exists and is writable");
     out << text;
     if (!out.flush()) throw Error("cannot write '" + path + "': is the disk full?");
   }

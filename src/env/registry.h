@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>  // EnvOptions holds a Json by value
+
 #include "base/json.h"
 #include "env/env.h"
 #include "oomdp/task.h"
@@ -65,5 +67,14 @@ bool can_build(const std::string& name, const oomdp::Task& task, const EnvOption
 // Checks option names against an env's declared options; throws lfgen::Error listing the valid
 // ones. Fills in defaults: the result has a value for every declared option.
 std::map<std::string, double> resolve_options(const EnvInfo& info, const EnvOptions& options);
+
+// Source tasks and the target. Some envs shape rewards only in a curriculum's source tasks (the
+// crafter envs give a break bonus there, none in the target task). By convention such an env
+// declares a 0/1 option named "source_task" (default 0: the task is treated as the target, so an
+// env built for one task alone has the paper's target rewards). Code that builds envs for a
+// curriculum calls with_source_task, which sets the option for every env that declares it and
+// leaves the others alone; a value already in `options` (e.g. from the spec) is kept.
+inline constexpr const char* kSourceTaskOption = "source_task";
+EnvOptions with_source_task(const EnvInfo& info, EnvOptions options, bool source);
 
 }  // namespace lfgen::env

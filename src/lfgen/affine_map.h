@@ -25,7 +25,7 @@ class AffineMap {
   void set(const std::string& object, const std::string& param, Affine a);
   // Throws lfgen::Error when the map has no entry for `object.param`.
   const Affine& get(const std::string& object, const std::string& param) const;
-  // object -> param -> (k, l), objects and parameters in the order they were set.
+  // object -> param -> (k, l), sorted by name.
   const std::map<std::string, std::map<std::string, Affine>>& entries() const { return entries_; }
 
   // HF task of an LF task: every value v becomes k * v + l (the goal is unchanged). Integral

@@ -47,23 +47,23 @@ struct GoalRequirements {
 
 // The spec's `curriculum:` section (defaults from the ACuTE reference implementation).
 struct CurriculumSpec {
-  std::map<std::string, GoalRequirements> requires;  // by goal
+  std::map<std::string, GoalRequirements> requirements;  // by goal
   std::vector<ParamRef> non_decreasing;  // parameters that must not decrease along a curriculum
   bool unique_goals = false;             // each goal at most once among the source tasks
   int candidates = 15;                   // random candidate tasks per beam node
   int beam_width = 4;
-  int depth = 3;                         // source tasks before the target
-  long long source_steps = 200'000;      // LF step budget of one source task
-  long long target_steps = 1'000'000;    // LF step budget of the target task
+  int depth = 3;                       // source tasks before the target
+  long long source_steps = 200'000;    // LF step budget of one source task
+  long long target_steps = 1'000'000;  // LF step budget of the target task
   // Whether `task` (HF values) meets its goal's requirements.
   bool meets_requirements(const Task& task) const;
   bool operator==(const CurriculumSpec&) const = default;
 };
 
 struct Spec {
-  std::string path;   // the file it was read from ("<string>" when parsed from text)
-  Domain domain;      // the HF domain
-  Task target;        // the HF target task
+  std::string path;  // the file it was read from ("<string>" when parsed from text)
+  Domain domain;     // the HF domain
+  Task target;       // the HF target task
   LfGenConfig lf_gen;
   CurriculumSpec curriculum;
   // Env options per fidelity ("lf", "hf"): name -> value. The env checks the names.

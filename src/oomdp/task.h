@@ -8,8 +8,8 @@
 #include <utility>
 #include <vector>
 
-#include "oomdp/domain.h"
 #include "base/json.h"
+#include "oomdp/domain.h"
 
 namespace lfgen::oomdp {
 

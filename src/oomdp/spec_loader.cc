@@ -1,0 +1,500 @@
+// Spec loading: YAML -> Spec, with every key checked. Each refusal names the file, the line, the
+// key and what would be valid, so that a user can mend the spec without reading lfgen's code.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include "base/error.h"
+#include "oomdp/spec.h"
+
+namespace lfgen::oomdp {
+
+namespace {
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& key,
+                         const std::string& msg) const {
+    const int line = node.IsDefined() && node.Mark().line >= 0 ? node.Mark().line + 1 : 0;
+    if (line > 0) throw Error(fmt::format("{}:{}: {}: {}", file_, line, key, msg));
+    throw Error(fmt::format("{}: {}: {}", file_, key, msg));
+  }
+
+  // Refuses any key of `map` not in `allowed`, and keys given twice.
+  void check_keys(const YAML::Node& map, const std::string& where,
+                  const std::vector<std::string>& allowed) const {
+    std::set<std::string> seen;
+    for (const auto& kv : map) {
+      const auto k = kv.first.as<std::string>();
+      const std::string key = where.empty() ? k : where + "." + k;
+      if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
+        fail(kv.first, key, fmt::format("unknown key; valid keys here: {}", join(allowed)));
+      }
+      if (!seen.insert(k).second) fail(kv.first, key, "given twice; give it once");
+    }
+  }
+
+  YAML::Node require(const YAML::Node& map, const std::string& name, const std::string& where,
+                     const std::string& hint) const {
+    YAML::Node n = map[name];
+    if (!n.IsDefined() || n.IsNull()) {
+      fail(map, where.empty() ? name : where + "." + name, "missing; " + hint);
+    }
+    return n;
+  }
+
+  YAML::Node require_map(const YAML::Node& node, const std::string& key,
+                         const std::string& hint) const {
+    if (!node.IsMap()) fail(node, key, "must be a mapping; " + hint);
+    return node;
+  }
+
+  std::string string(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar()) fail(node, key, "must be a string");
+    return node.as<std::string>();
+  }
+
+  double number(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar()) fail(node, key, "must be a number");
+    double v = 0.0;
+    if (!YAML::convert<double>::decode(node, v)) {
+      fail(node, key, fmt::format("'{}' is not a number", node.Scalar()));
+    }
+    if (!std::isfinite(v)) fail(node, key, fmt::format("{} is not a finite number", node.Scalar()));
+    return v;
+  }
+
+  long long integer(const YAML::Node& node, const std::string& key) const {
+    const double v = number(node, key);
+    if (v != std::floor(v) || std::fabs(v) > 9e15) {
+      fail(node, key, fmt::format("{} is not an integer", node.Scalar()));
+    }
+    return static_cast<long long>(v);
+  }
+
+  bool boolean(const YAML::Node& node, const std::string& key) const {
+    bool b = false;
+    if (!node.IsScalar() || !YAML::convert<bool>::decode(node, b)) {
+      fail(node, key, "must be true or false");
+    }
+    return b;
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+Range read_range(const Reader& r, const YAML::Node& node, const std::string& key) {
+  const bool has_values = node["values"].IsDefined();
+  const bool has_range = node["range"].IsDefined();
+  if (has_values == has_range) {
+    r.fail(node, key,
+           "give exactly one of range: [lo, hi] (continuous, or integer: true) and "
+           "values: [v1, v2, ...] (a discrete set)");
+  }
+  try {
+    if (has_values) {
+      const YAML::Node vals = node["values"];
+      if (!vals.IsSequence()) r.fail(vals, key + ".values", "must be a list, e.g. [0, 1, 2]");
+      if (vals.size() == 0) {
+        r.fail(vals, key + ".values", "the discrete set is empty; list at least one value");
+      }
+      if (node["integer"].IsDefined()) {
+        r.fail(node["integer"], key + ".integer", "applies to range: [lo, hi] only");
+      }
+      std::vector<double> v;
+      std::set<double> seen;
+      for (const auto& x : vals) {
+        const double d = r.number(x, key + ".values");
+        if (!seen.insert(d).second)
+          r.fail(x, key + ".values", fmt::format("{} is listed twice", d));
+        v.push_back(d);
+      }
+      return Range::discrete(std::move(v));
+    }
+    const YAML::Node rg = node["range"];
+    if (!rg.IsSequence() || rg.size() != 2) {
+      r.fail(rg, key + ".range", "must be [lo, hi]");
+    }
+    const bool integer =
+        node["integer"].IsDefined() && r.boolean(node["integer"], key + ".integer");
+    if (integer) {
+      const long long lo = r.integer(rg[0], key + ".range");
+      const long long hi = r.integer(rg[1], key + ".range");
+      if (lo > hi) r.fail(rg, key + ".range", fmt::format("lo {} > hi {}; write [lo, hi]", lo, hi));
+      return Range::integer(lo, hi);
+    }
+    const double lo = r.number(rg[0], key + ".range");
+    const double hi = r.number(rg[1], key + ".range");
+    if (lo > hi) r.fail(rg, key + ".range", fmt::format("lo {} > hi {}; write [lo, hi]", lo, hi));
+    return Range::continuous(lo, hi);
+  } catch (const Error&) {
+    throw;
+  }
+}
+
+std::vector<ObjectClass> read_classes(const Reader& r, const YAML::Node& node) {
+  r.require_map(node, "classes", "e.g. classes: {wall: {width: {range: [1.0, 3.0], unit: m}}}");
+  std::vector<ObjectClass> classes;
+  std::set<std::string> names;
+  for (const auto& ckv : node) {
+    const auto cname = ckv.first.as<std::string>();
+    const std::string ckey = "classes." + cname;
+    if (!names.insert(cname).second) r.fail(ckv.first, ckey, "class defined twice; define it once");
+    const YAML::Node params = ckv.second;
+    if (!params.IsMap()) r.fail(params, ckey, "must map parameter names to ranges");
+    ObjectClass c{cname, {}};
+    std::set<std::string> pnames;
+    for (const auto& pkv : params) {
+      const auto pname = pkv.first.as<std::string>();
+      const std::string pkey = ckey + "." + pname;
+      if (!pnames.insert(pname).second) {
+        r.fail(pkv.first, pkey, "parameter defined twice; define it once");
+      }
+      if (pname == "class")
+        r.fail(pkv.first, pkey, "'class' is reserved; name the parameter otherwise");
+      const YAML::Node pn = pkv.second;
+      if (!pn.IsMap()) r.fail(pn, pkey, "must be {range: [lo, hi], unit: ..} or {values: [..]}");
+      r.check_keys(pn, pkey, {"range", "values", "integer", "unit"});
+      Range range = read_range(r, pn, pkey);
+      std::string unit = pn["unit"].IsDefined() ? r.string(pn["unit"], pkey + ".unit") : "";
+      c.parameters.push_back({pname, std::move(range), std::move(unit)});
+    }
+    classes.push_back(std::move(c));
+  }
+  return classes;
+}
+
+ParamRef read_ref(const Reader& r, const YAML::Node& node, const std::string& key,
+                  const Domain& domain) {
+  const std::string s = node.as<std::string>();
+  const auto dot = s.find('.');
+  if (dot == std::string::npos || dot == 0 || dot + 1 == s.size()) {
+    r.fail(node, key,
+           fmt::format("'{}' must name a parameter as class.parameter, e.g. wall.width", s));
+  }
+  ParamRef ref{s.substr(0, dot), s.substr(dot + 1)};
+  const ObjectClass* c = domain.find_class(ref.cls);
+  if (c == nullptr) {
+    std::vector<std::string> names;
+    for (const auto& k : domain.classes()) names.push_back(k.name);
+    r.fail(node, key,
+           fmt::format("'{}' names no class; the classes are: {}", ref.cls, join(names)));
+  }
+  if (c->find(ref.param) == nullptr) {
+    std::vector<std::string> names;
+    for (const auto& p : c->parameters) names.push_back(ref.cls + "." + p.name);
+    r.fail(node, key,
+           fmt::format("'{}' names no parameter; the parameters of {} are: {}", s, ref.cls,
+                       join(names)));
+  }
+  return ref;
+}
+
+Task read_target(const Reader& r, const YAML::Node& node, const Domain& domain) {
+  r.require_map(node, "target", "e.g. target: {goal: craft, objects: {...}}");
+  r.check_keys(node, "target", {"goal", "objects"});
+  const YAML::Node g = r.require(node, "goal", "target", "give the target task's goal");
+  const std::string goal = r.string(g, "target.goal");
+  if (!domain.has_goal(goal)) {
+    r.fail(g, "target.goal",
+           fmt::format("'{}' is not in goals; valid: {}", goal, join(domain.goals())));
+  }
+  const YAML::Node objs = r.require(node, "objects", "target", "list the target's objects");
+  r.require_map(objs, "target.objects", "e.g. objects: {arena: {class: wall, width: 3.0}}");
+  std::vector<Object> objects;
+  std::set<std::string> names;
+  for (const auto& okv : objs) {
+    const auto oname = okv.first.as<std::string>();
+    const std::string okey = "target.objects." + oname;
+    if (!names.insert(oname).second) r.fail(okv.first, okey, "object defined twice");
+    const YAML::Node on = okv.second;
+    if (!on.IsMap()) r.fail(on, okey, "must be {class: CLASS, PARAM: VALUE, ...}");
+    const YAML::Node cn = r.require(on, "class", okey, "name the object's class");
+    const std::string cname = r.string(cn, okey + ".class");
+    const ObjectClass* c = domain.find_class(cname);
+    if (c == nullptr) {
+      std::vector<std::string> cs;
+      for (const auto& k : domain.classes()) cs.push_back(k.name);
+      r.fail(cn, okey + ".class",
+             fmt::format("unknown class '{}'; the classes are: {}", cname, join(cs)));
+    }
+    std::vector<std::string> allowed{"class"};
+    for (const auto& p : c->parameters) allowed.push_back(p.name);
+    r.check_keys(on, okey, allowed);
+    Object o{oname, cname, {}};
+    for (const auto& p : c->parameters) {
+      const YAML::Node vn = on[p.name];
+      const std::string vkey = okey + "." + p.name;
+      if (!vn.IsDefined() || vn.IsNull()) {
+        r.fail(on, vkey,
+               fmt::format("missing; class {} needs a value for {} in {}", cname, p.name,
+                           p.range.describe()));
+      }
+      const double v = r.number(vn, vkey);
+      if (p.range.is_integral() && v != std::floor(v)) {
+        r.fail(vn, vkey,
+               fmt::format("{} is not an integer; valid: {}", vn.Scalar(), p.range.describe()));
+      }
+      if (!p.range.contains(v)) {
+        r.fail(vn, vkey,
+               fmt::format("{} is outside its range; valid: {}", vn.Scalar(), p.range.describe()));
+      }
+      o.values.emplace_back(p.name, v);
+    }
+    objects.push_back(std::move(o));
+  }
+  return {goal, std::move(objects)};
+}
+
+LfGenConfig read_lf_gen(const Reader& r, const YAML::Node& node, const Domain& domain) {
+  r.require_map(node, "lf_gen",
+                "e.g. lf_gen: {max_cardinality: 10, discretization: {wall.width: 0.25}}");
+  r.check_keys(node, "lf_gen", {"max_cardinality", "discretization"});
+  LfGenConfig cfg;
+  const YAML::Node n = r.require(node, "max_cardinality", "lf_gen",
+                                 "give n, the largest parameter cardinality kept as is (e.g. 10)");
+  const double nv = r.number(n, "lf_gen.max_cardinality");
+  if (nv != std::floor(nv) || nv < 1 || nv > 1e9) {
+    r.fail(n, "lf_gen.max_cardinality", fmt::format("{} must be a positive integer", n.Scalar()));
+  }
+  cfg.max_cardinality = static_cast<int>(nv);
+  const YAML::Node disc = node["discretization"];
+  if (disc.IsDefined() && !disc.IsNull()) {
+    r.require_map(disc, "lf_gen.discretization",
+                  "map class.parameter to X, e.g. {wall.width: 0.25}");
+    std::set<std::string> seen;
+    for (const auto& kv : disc) {
+      const std::string k = kv.first.as<std::string>();
+      const std::string key = "lf_gen.discretization." + k;
+      if (!seen.insert(k).second) r.fail(kv.first, key, "given twice");
+      ParamRef ref = read_ref(r, kv.first, key, domain);
+      const double x = r.number(kv.second, key);
+      if (x <= 0)
+        r.fail(kv.second, key, fmt::format("X = {} must be > 0 (HF units per LF unit)", x));
+      cfg.discretization[ref] = x;
+    }
+  }
+  // Every parameter whose range is too large for n needs an X.
+  for (const auto& c : domain.classes()) {
+    for (const auto& p : c.parameters) {
+      if (p.range.cardinality() > cfg.max_cardinality &&
+          cfg.discretization.count({c.name, p.name}) == 0) {
+        const std::string card = std::isinf(p.range.cardinality())
+                                     ? std::string("infinite (continuous)")
+                                     : fmt::format("{}", p.range.cardinality());
+        r.fail(disc.IsDefined() ? disc : node, "lf_gen.discretization",
+               fmt::format("{}.{} has cardinality {} > max_cardinality {} and so needs a "
+                           "discretization constant X: add {}.{}: X (HF units per LF unit)",
+                           c.name, p.name, card, cfg.max_cardinality, c.name, p.name));
+      }
+    }
+  }
+  return cfg;
+}
+
+std::vector<Requirement> read_requirement_set(const Reader& r, const YAML::Node& node,
+                                              const std::string& key, const Domain& domain) {
+  if (!node.IsMap())
+    r.fail(node, key, "must map class.parameter to a minimum, e.g. {tree.count: 2}");
+  std::vector<Requirement> reqs;
+  for (const auto& kv : node) {
+    const std::string k = kv.first.as<std::string>();
+    reqs.push_back(
+        {read_ref(r, kv.first, key + "." + k, domain), r.number(kv.second, key + "." + k)});
+  }
+  return reqs;
+}
+
+CurriculumSpec read_curriculum(const Reader& r, const YAML::Node& node, const Domain& domain) {
+  CurriculumSpec cs;
+  if (!node.IsDefined() || node.IsNull()) return cs;
+  r.require_map(node, "curriculum", "see README, 'The spec file'");
+  r.check_keys(node, "curriculum",
+               {"requires", "non_decreasing", "unique_goals", "beam", "budget"});
+  if (const YAML::Node req = node["requires"]; req.IsDefined()) {
+    r.require_map(req, "curriculum.requires", "map each goal to its minimum requirements");
+    for (const auto& gkv : req) {
+      const std::string goal = gkv.first.as<std::string>();
+      const std::string gkey = "curriculum.requires." + goal;
+      if (!domain.has_goal(goal)) {
+        r.fail(gkv.first, gkey,
+               fmt::format("'{}' is not in goals; valid: {}", goal, join(domain.goals())));
+      }
+      GoalRequirements gr;
+      const YAML::Node any = gkv.second["any"];
+      if (gkv.second.IsMap() && any.IsDefined()) {
+        r.check_keys(gkv.second, gkey, {"any"});
+        if (!any.IsSequence()) r.fail(any, gkey + ".any", "must be a list of requirement sets");
+        for (const auto& alt : any)
+          gr.any_of.push_back(read_requirement_set(r, alt, gkey + ".any", domain));
+      } else {
+        gr.any_of.push_back(read_requirement_set(r, gkv.second, gkey, domain));
+      }
+      cs.requirements[goal] = std::move(gr);
+    }
+  }
+  if (const YAML::Node nd = node["non_decreasing"]; nd.IsDefined()) {
+    if (!nd.IsSequence())
+      r.fail(nd, "curriculum.non_decreasing", "must be a list of class.parameter");
+    for (const auto& x : nd)
+      cs.non_decreasing.push_back(read_ref(r, x, "curriculum.non_decreasing", domain));
+  }
+  if (const YAML::Node u = node["unique_goals"]; u.IsDefined()) {
+    cs.unique_goals = r.boolean(u, "curriculum.unique_goals");
+  }
+  auto positive = [&](const YAML::Node& parent, const std::string& name, const std::string& where,
+                      long long min) {
+    const YAML::Node n = parent[name];
+    const long long v = r.integer(n, where + "." + name);
+    if (v < min) r.fail(n, where + "." + name, fmt::format("{} must be an integer >= {}", v, min));
+    return v;
+  };
+  if (const YAML::Node b = node["beam"]; b.IsDefined()) {
+    r.require_map(b, "curriculum.beam", "e.g. beam: {candidates: 15, width: 4, depth: 3}");
+    r.check_keys(b, "curriculum.beam", {"candidates", "width", "depth"});
+    if (b["candidates"].IsDefined())
+      cs.candidates = static_cast<int>(positive(b, "candidates", "curriculum.beam", 1));
+    if (b["width"].IsDefined())
+      cs.beam_width = static_cast<int>(positive(b, "width", "curriculum.beam", 1));
+    if (b["depth"].IsDefined())
+      cs.depth = static_cast<int>(positive(b, "depth", "curriculum.beam", 0));
+  }
+  if (const YAML::Node b = node["budget"]; b.IsDefined()) {
+    r.require_map(b, "curriculum.budget",
+                  "e.g. budget: {source_steps: 200000, target_steps: 1000000}");
+    r.check_keys(b, "curriculum.budget", {"source_steps", "target_steps"});
+    if (b["source_steps"].IsDefined())
+      cs.source_steps = positive(b, "source_steps", "curriculum.budget", 1);
+    if (b["target_steps"].IsDefined())
+      cs.target_steps = positive(b, "target_steps", "curriculum.budget", 1);
+  }
+  return cs;
+}
+
+Spec read_spec(const Reader& r, const YAML::Node& root) {
+  if (!root.IsMap())
+    r.fail(root, "(top level)",
+           "a spec must be a YAML mapping with domain:, goals:, classes:, target:, lf_gen:");
+  r.check_keys(root, "",
+               {"domain", "envs", "goals", "classes", "target", "lf_gen", "curriculum", "env"});
+  Spec spec;
+  spec.path = r.file();
+  const std::string name =
+      r.string(r.require(root, "domain", "", "name the domain, e.g. domain: crafter"), "domain");
+
+  std::map<std::string, std::string> envs;
+  if (const YAML::Node e = root["envs"]; e.IsDefined()) {
+    r.require_map(e, "envs", "e.g. envs: {hf: crafter_turtlebot, lf: crafter_grid}");
+    r.check_keys(e, "envs", {"hf", "lf"});
+    for (const auto& kv : e)
+      envs[kv.first.as<std::string>()] = r.string(kv.second, "envs." + kv.first.as<std::string>());
+  }
+
+  const YAML::Node gn =
+      r.require(root, "goals", "", "list the goals, e.g. goals: [navigate, craft]");
+  if (!gn.IsSequence() || gn.size() == 0) r.fail(gn, "goals", "must be a non-empty list of names");
+  std::vector<std::string> goals;
+  for (const auto& g : gn) {
+    std::string s = r.string(g, "goals");
+    if (std::find(goals.begin(), goals.end(), s) != goals.end())
+      r.fail(g, "goals", "'" + s + "' is listed twice");
+    goals.push_back(std::move(s));
+  }
+
+  auto classes = read_classes(r, r.require(root, "classes", "", "define the domain's classes"));
+  spec.domain = Domain(name, std::move(envs), std::move(goals), std::move(classes));
+  spec.target =
+      read_target(r, r.require(root, "target", "", "give the HF target task"), spec.domain);
+  spec.lf_gen = read_lf_gen(
+      r,
+      r.require(root, "lf_gen", "",
+                "give LF_Gen's inputs: lf_gen: {max_cardinality: n, discretization: {..}}"),
+      spec.domain);
+  spec.curriculum = read_curriculum(r, root["curriculum"], spec.domain);
+  if (!spec.curriculum.meets_requirements(spec.target)) {
+    r.fail(root["target"], "target",
+           "the target task does not meet its goal's requirements under curriculum.requires");
+  }
+
+  if (const YAML::Node e = root["env"]; e.IsDefined()) {
+    r.require_map(e, "env", "e.g. env: {lf: {max_steps: 100}, hf: {max_steps: 600}}");
+    r.check_keys(e, "env", {"hf", "lf"});
+    for (const auto& fkv : e) {
+      const std::string fid = fkv.first.as<std::string>();
+      const YAML::Node opts = fkv.second;
+      if (!opts.IsMap()) r.fail(opts, "env." + fid, "must map option names to numbers");
+      auto& out = spec.env_options[fid];
+      std::set<std::string> seen;
+      for (const auto& okv : opts) {
+        const std::string k = okv.first.as<std::string>();
+        if (!seen.insert(k).second) r.fail(okv.first, "env." + fid + "." + k, "given twice");
+        out[k] = r.number(okv.second, "env." + fid + "." + k);
+      }
+    }
+  }
+  return spec;
+}
+
+}  // namespace
+
+bool CurriculumSpec::meets_requirements(const Task& task) const {
+  auto it = requirements.find(task.goal());
+  if (it == requirements.end() || it->second.any_of.empty()) return true;
+  for (const auto& alt : it->second.any_of) {
+    bool ok = true;
+    for (const auto& req : alt) {
+      // A small tolerance so that values mapped from LF (k * v) meet bounds they sit on.
+      if (task.class_total(req.ref.cls, req.ref.param) < req.min - 1e-9) ok = false;
+    }
+    if (ok) return true;
+  }
+  return false;
+}
+
+Spec parse_spec(const std::string& yaml_text, const std::string& name) {
+  Reader r(name);
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw Error(fmt::format("{}:{}: not valid YAML: {}", name, e.mark.line + 1, e.msg));
+  }
+  try {
+    return read_spec(r, root);
+  } catch (const YAML::Exception& e) {
+    throw Error(fmt::format("{}:{}: {}", name, e.mark.line + 1, e.msg));
+  }
+}
+
+Spec load_spec(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw Error(
+        fmt::format("spec file '{}' does not exist: check the path (shipped specs are in "
+                    "src/domains/*/*.yaml)",
+                    path));
+  }
+  std::ifstream in(path);
+  if (!in) throw Error(fmt::format("cannot read spec file '{}'", path));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_spec(ss.str(), path);
+}
+
+}  // namespace lfgen::oomdp

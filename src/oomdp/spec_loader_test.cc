@@ -1,0 +1,249 @@
+// Every refusal of the spec loader, one test each: the message must name the file, the line,
+// the key, and what would be valid.
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "base/error.h"
+#include "oomdp/spec.h"
+
+namespace lfgen::oomdp {
+namespace {
+
+// Line numbers below refer to this text (line 1 is "domain: crafter").
+const char* kSpec = R"(domain: crafter
+envs: {hf: crafter_turtlebot, lf: crafter_grid}
+goals: [navigate, break, craft]
+classes:
+  wall:
+    width: {range: [1.0, 3.0], unit: m}
+    height: {range: [1.0, 3.0], unit: m}
+  tree: {count: {values: [0, 1, 2, 3, 4, 5]}}
+  rock: {count: {range: [0, 3], integer: true}}
+target:
+  goal: craft
+  objects:
+    arena: {class: wall, width: 3.0, height: 3.0}
+    trees: {class: tree, count: 4}
+    rocks: {class: rock, count: 2}
+lf_gen:
+  max_cardinality: 10
+  discretization: {wall.width: 0.25, wall.height: 0.25}
+curriculum:
+  requires:
+    craft: {tree.count: 2, rock.count: 1}
+    break: {any: [{tree.count: 1}, {rock.count: 1}]}
+  non_decreasing: [wall.width]
+  beam: {candidates: 5, width: 2, depth: 1}
+env:
+  lf: {max_steps: 50}
+)";
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto pos = s.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  if (pos != std::string::npos) s.replace(pos, from.size(), to);
+  return s;
+}
+
+// Parses `text` expecting a refusal whose message contains every one of `parts`.
+void expect_refused(const std::string& text, const std::vector<std::string>& parts) {
+  try {
+    parse_spec(text, "spec.yaml");
+    FAIL() << "accepted a bad spec; expected: " << parts.front();
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    for (const auto& p : parts)
+      EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
+  }
+}
+
+TEST(SpecLoaderTest, ParsesAValidSpec) {
+  const Spec s = parse_spec(kSpec, "spec.yaml");
+  EXPECT_EQ(s.domain.name(), "crafter");
+  EXPECT_EQ(s.domain.env_name(Fidelity::kLow), "crafter_grid");
+  EXPECT_EQ(s.domain.goals().size(), 3U);
+  ASSERT_EQ(s.domain.classes().size(), 3U);
+  EXPECT_EQ(s.domain.get_parameter("wall", "width").range, Range::continuous(1, 3));
+  EXPECT_EQ(s.domain.get_parameter("wall", "width").unit, "m");
+  EXPECT_EQ(s.domain.get_parameter("rock", "count").range, Range::integer(0, 3));
+  EXPECT_EQ(s.target.goal(), "craft");
+  EXPECT_EQ(s.target.value("trees", "count"), 4.0);
+  EXPECT_EQ(s.lf_gen.max_cardinality, 10);
+  EXPECT_EQ(s.lf_gen.discretization.at({"wall", "width"}), 0.25);
+  EXPECT_EQ(s.curriculum.candidates, 5);
+  EXPECT_EQ(s.curriculum.beam_width, 2);
+  EXPECT_EQ(s.curriculum.depth, 1);
+  EXPECT_EQ(s.curriculum.non_decreasing, (std::vector<ParamRef>{{"wall", "width"}}));
+  EXPECT_EQ(s.curriculum.requirements.at("break").any_of.size(), 2U);
+  EXPECT_EQ(s.env_options.at("lf").at("max_steps"), 50.0);
+}
+
+TEST(SpecLoaderTest, GoalRequirementsAreChecked) {
+  const Spec s = parse_spec(kSpec, "spec.yaml");
+  EXPECT_TRUE(s.curriculum.meets_requirements(s.target));
+  EXPECT_FALSE(s.curriculum.meets_requirements(s.target.with_value("trees", "count", 1)));
+  const Task brk = s.target.with_goal("break").with_value("trees", "count", 0);
+  EXPECT_TRUE(s.curriculum.meets_requirements(brk));
+  EXPECT_FALSE(s.curriculum.meets_requirements(brk.with_value("rocks", "count", 0)));
+  EXPECT_TRUE(s.curriculum.meets_requirements(s.target.with_goal("navigate")));  // none given
+}
+
+TEST(SpecLoaderTest, RefusesUnknownTopLevelKey) {
+  expect_refused(std::string(kSpec) + "colour: red\n",
+                 {"spec.yaml:27", "colour", "unknown key", "lf_gen"});
+}
+
+TEST(SpecLoaderTest, RefusesUnknownNestedKeys) {
+  expect_refused(replace(kSpec, "unit: m}\n    height", "unti: m}\n    height"),
+                 {"spec.yaml:6", "classes.wall.width.unti", "unknown key", "unit"});
+  expect_refused(replace(kSpec, "count: 4}", "count: 4, colour: 2}"),
+                 {"spec.yaml:14", "target.objects.trees.colour", "unknown key", "count"});
+  expect_refused(replace(kSpec, "max_cardinality: 10", "max_cardinality: 10\n  maxcard: 3"),
+                 {"spec.yaml:18", "lf_gen.maxcard", "max_cardinality"});
+  expect_refused(replace(kSpec, "beam: {", "beam: {wdth: 3, "),
+                 {"spec.yaml:24", "curriculum.beam.wdth", "width"});
+  expect_refused(replace(kSpec, "envs: {hf:", "envs: {mf: x, hf:"), {"spec.yaml:2", "envs.mf"});
+}
+
+TEST(SpecLoaderTest, RefusesClassDefinedTwice) {
+  expect_refused(
+      replace(kSpec, "  rock: {count:", "  tree: {count: {values: [0]}}\n  rock: {count:"),
+      {"spec.yaml:9", "classes.tree", "defined twice"});
+}
+
+TEST(SpecLoaderTest, RefusesParameterDefinedTwice) {
+  expect_refused(
+      replace(kSpec, "    height: {range: [1.0, 3.0], unit: m}",
+              "    height: {range: [1.0, 3.0], unit: m}\n    width: {range: [1.0, 2.0]}"),
+      {"spec.yaml:8", "classes.wall.width", "defined twice"});
+}
+
+TEST(SpecLoaderTest, RefusesLoAboveHi) {
+  expect_refused(replace(kSpec, "width: {range: [1.0, 3.0]", "width: {range: [3.0, 1.0]"),
+                 {"spec.yaml:6", "classes.wall.width.range", "lo 3 > hi 1"});
+  expect_refused(replace(kSpec, "range: [0, 3], integer", "range: [3, 0], integer"),
+                 {"spec.yaml:9", "classes.rock.count.range", "lo 3 > hi 0"});
+}
+
+TEST(SpecLoaderTest, RefusesNaNAndInfinity) {
+  expect_refused(replace(kSpec, "width: {range: [1.0, 3.0]", "width: {range: [.nan, 3.0]"),
+                 {"spec.yaml:6", "classes.wall.width.range", "not a finite number"});
+  expect_refused(replace(kSpec, "width: 3.0, height", "width: .inf, height"),
+                 {"spec.yaml:13", "target.objects.arena.width", "not a finite number"});
+  expect_refused(replace(kSpec, "wall.width: 0.25,", "wall.width: .nan,"),
+                 {"spec.yaml:18", "lf_gen.discretization.wall.width", "not a finite number"});
+}
+
+TEST(SpecLoaderTest, RefusesEmptyDiscreteSet) {
+  expect_refused(replace(kSpec, "values: [0, 1, 2, 3, 4, 5]", "values: []"),
+                 {"spec.yaml:8", "classes.tree.count.values", "empty"});
+}
+
+TEST(SpecLoaderTest, RefusesTargetObjectOfUnknownClass) {
+  expect_refused(
+      replace(kSpec, "{class: rock, count: 2}", "{class: stone, count: 2}"),
+      {"spec.yaml:15", "target.objects.rocks.class", "unknown class 'stone'", "wall, tree, rock"});
+}
+
+TEST(SpecLoaderTest, RefusesTargetValueOutsideItsRange) {
+  expect_refused(replace(kSpec, "width: 3.0, height", "width: 3.5, height"),
+                 {"spec.yaml:13", "target.objects.arena.width", "outside its range", "[1, 3]"});
+  expect_refused(replace(kSpec, "count: 4}", "count: 9}"),
+                 {"spec.yaml:14", "target.objects.trees.count", "outside", "{0, 1, 2, 3, 4, 5}"});
+}
+
+TEST(SpecLoaderTest, RefusesTargetValueOfTheWrongType) {
+  expect_refused(replace(kSpec, "{class: rock, count: 2}", "{class: rock, count: 2.5}"),
+                 {"spec.yaml:15", "target.objects.rocks.count", "not an integer", "integers 0..3"});
+  expect_refused(replace(kSpec, "count: 4}", "count: many}"),
+                 {"spec.yaml:14", "target.objects.trees.count", "not a number"});
+}
+
+TEST(SpecLoaderTest, RefusesParameterMissingFromTargetObject) {
+  expect_refused(
+      replace(kSpec, "{class: wall, width: 3.0, height: 3.0}", "{class: wall, width: 3.0}"),
+      {"spec.yaml:13", "target.objects.arena.height", "missing", "[1, 3]"});
+}
+
+TEST(SpecLoaderTest, RefusesGoalNotInGoals) {
+  expect_refused(
+      replace(kSpec, "goal: craft", "goal: fly"),
+      {"spec.yaml:11", "target.goal", "'fly' is not in goals", "navigate, break, craft"});
+  expect_refused(replace(kSpec, "    craft: {tree.count: 2", "    fly: {tree.count: 2"),
+                 {"spec.yaml:21", "curriculum.requires.fly", "not in goals"});
+}
+
+TEST(SpecLoaderTest, RefusesMissingMaxCardinality) {
+  expect_refused(replace(kSpec, "  max_cardinality: 10\n", ""),
+                 {"spec.yaml:17", "lf_gen.max_cardinality", "missing"});
+}
+
+TEST(SpecLoaderTest, RefusesMaxCardinalityNotAPositiveInteger) {
+  for (const char* bad : {"0", "-3", "2.5", "ten"}) {
+    expect_refused(replace(kSpec, "max_cardinality: 10", std::string("max_cardinality: ") + bad),
+                   {"spec.yaml:17", "lf_gen.max_cardinality"});
+  }
+}
+
+TEST(SpecLoaderTest, RefusesDiscretizationKeyNamingNoParameter) {
+  expect_refused(replace(kSpec, "wall.height: 0.25}", "wall.height: 0.25, wall.depth: 0.1}"),
+                 {"spec.yaml:18", "lf_gen.discretization.wall.depth", "names no parameter",
+                  "wall.width, wall.height"});
+  expect_refused(replace(kSpec, "wall.height: 0.25}", "wall.height: 0.25, door.width: 0.1}"),
+                 {"spec.yaml:18", "lf_gen.discretization.door.width", "names no class"});
+}
+
+TEST(SpecLoaderTest, RefusesParameterThatNeedsDiscretizationWithoutX) {
+  expect_refused(replace(kSpec, "{wall.width: 0.25, wall.height: 0.25}", "{wall.width: 0.25}"),
+                 {"spec.yaml:18", "lf_gen.discretization", "wall.height", "infinite",
+                  "needs a discretization constant"});
+  // A discrete parameter larger than n needs X too.
+  expect_refused(replace(kSpec, "max_cardinality: 10", "max_cardinality: 5"),
+                 {"lf_gen.discretization", "tree.count has cardinality 6 > max_cardinality 5"});
+}
+
+TEST(SpecLoaderTest, RefusesNonPositiveX) {
+  expect_refused(replace(kSpec, "wall.width: 0.25,", "wall.width: 0,"),
+                 {"spec.yaml:18", "lf_gen.discretization.wall.width", "must be > 0"});
+  expect_refused(replace(kSpec, "wall.width: 0.25,", "wall.width: -0.25,"),
+                 {"spec.yaml:18", "lf_gen.discretization.wall.width", "must be > 0"});
+}
+
+TEST(SpecLoaderTest, RefusesAMissingFile) {
+  try {
+    load_spec("/nonexistent/spec.yaml");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/spec.yaml"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos);
+  }
+}
+
+TEST(SpecLoaderTest, RefusesAFileThatIsNotYaml) {
+  const std::string path = testing::TempDir() + "/not_yaml.yaml";
+  std::ofstream(path) << "domain: [crafter\n  goals: {\n";
+  try {
+    load_spec(path);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("not valid YAML"), std::string::npos);
+  }
+  expect_refused("just a sentence", {"spec.yaml", "must be a YAML mapping"});
+}
+
+TEST(SpecLoaderTest, RefusesTargetThatBreaksItsGoalsRequirements) {
+  expect_refused(replace(kSpec, "count: 2}\nlf_gen", "count: 0}\nlf_gen"),
+                 {"spec.yaml:11", "target", "requirements"});
+}
+
+TEST(SpecLoaderTest, ShippedSpecsLoad) {
+  const std::string dir = LFGEN_SOURCE_DIR;
+  EXPECT_NO_THROW(load_spec(dir + "/src/domains/crafter/crafter.yaml"));
+  EXPECT_NO_THROW(load_spec(dir + "/src/domains/pick_place/pick_place.yaml"));
+}
+
+}  // namespace
+}  // namespace lfgen::oomdp

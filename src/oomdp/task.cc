@@ -1,0 +1,192 @@
+#include "oomdp/task.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "base/error.h"
+
+namespace lfgen::oomdp {
+
+double Object::get(const std::string& param) const {
+  for (const auto& [k, v] : values) {
+    if (k == param) return v;
+  }
+  throw Error(fmt::format("object '{}' (class {}) has no parameter '{}'", name, cls, param));
+}
+
+bool Object::has(const std::string& param) const {
+  for (const auto& kv : values) {
+    if (kv.first == param) return true;
+  }
+  return false;
+}
+
+Task::Task(std::string goal, std::vector<Object> objects)
+    : goal_(std::move(goal)), objects_(std::move(objects)) {}
+
+const Object* Task::find(const std::string& object) const {
+  for (const auto& o : objects_) {
+    if (o.name == object) return &o;
+  }
+  return nullptr;
+}
+
+const Object& Task::get(const std::string& object) const {
+  if (const auto* o = find(object)) return *o;
+  std::string names;
+  for (const auto& o : objects_) names += (names.empty() ? "" : ", ") + o.name;
+  throw Error(fmt::format("the task has no object '{}'; its objects are: {}", object, names));
+}
+
+double Task::value(const std::string& object, const std::string& param) const {
+  return get(object).get(param);
+}
+
+double Task::class_total(const std::string& cls, const std::string& param) const {
+  double total = 0.0;
+  for (const auto& o : objects_) {
+    if (o.cls == cls && o.has(param)) total += o.get(param);
+  }
+  return total;
+}
+
+const Object* Task::first_of_class(const std::string& cls) const {
+  for (const auto& o : objects_) {
+    if (o.cls == cls) return &o;
+  }
+  return nullptr;
+}
+
+Task Task::with_value(const std::string& object, const std::string& param, double v) const {
+  Task t = *this;
+  for (auto& o : t.objects_) {
+    if (o.name != object) continue;
+    for (auto& kv : o.values) {
+      if (kv.first == param) {
+        kv.second = v;
+        return t;
+      }
+    }
+  }
+  throw Error(fmt::format("the task has no parameter '{}.{}'", object, param));
+}
+
+Task Task::with_goal(std::string goal) const {
+  Task t = *this;
+  t.goal_ = std::move(goal);
+  return t;
+}
+
+void Task::validate(const Domain& domain, const std::string& what) const {
+  if (!domain.has_goal(goal_)) {
+    std::string goals;
+    for (const auto& g : domain.goals()) goals += (goals.empty() ? "" : ", ") + g;
+    throw Error(
+        fmt::format("{}: goal '{}' is not one of the domain's goals: {}", what, goal_, goals));
+  }
+  for (const auto& o : objects_) {
+    const ObjectClass* c = domain.find_class(o.cls);
+    if (c == nullptr) {
+      std::string names;
+      for (const auto& k : domain.classes()) names += (names.empty() ? "" : ", ") + k.name;
+      throw Error(fmt::format("{}: object '{}' has unknown class '{}'; the classes are: {}", what,
+                              o.name, o.cls, names));
+    }
+    for (const auto& [k, v] : o.values) {
+      if (c->find(k) == nullptr) {
+        throw Error(
+            fmt::format("{}: object '{}' has parameter '{}', which class '{}' does not have", what,
+                        o.name, k, o.cls));
+      }
+    }
+    for (const auto& p : c->parameters) {
+      if (!o.has(p.name)) {
+        throw Error(
+            fmt::format("{}: object '{}' (class {}) lacks parameter '{}'; give it a value in {}",
+                        what, o.name, o.cls, p.name, p.range.describe()));
+      }
+      const double v = o.get(p.name);
+      if (!p.range.contains(v)) {
+        const bool wrong_type = p.range.is_integral() && std::isfinite(v) && v != std::floor(v);
+        throw Error(fmt::format("{}: {}.{} = {} is {}; valid: {}", what, o.name, p.name, v,
+                                wrong_type ? "not an integer" : "outside its range",
+                                p.range.describe()));
+      }
+    }
+  }
+}
+
+std::string Task::describe() const {
+  std::string s = goal_;
+  for (const auto& o : objects_) {
+    s += " " + o.name + "(";
+    for (std::size_t i = 0; i < o.values.size(); ++i) {
+      if (i > 0) s += ",";
+      s += fmt::format("{}={}", o.values[i].first, o.values[i].second);
+    }
+    s += ")";
+  }
+  return s;
+}
+
+void to_json(Json& j, const Task& t) {
+  j = Json::object();
+  j["goal"] = t.goal();
+  Json objs = Json::object();
+  for (const auto& o : t.objects()) {
+    Json oj = Json::object();
+    oj["class"] = o.cls;
+    for (const auto& [k, v] : o.values) oj[k] = number_json(v);
+    objs[o.name] = oj;
+  }
+  j["objects"] = objs;
+}
+
+Task task_from_json(const Json& j) {
+  if (!j.is_object() || !j.contains("goal") || !j.contains("objects")) {
+    throw Error(
+        "a task must be {\"goal\": \"...\", \"objects\": {NAME: {\"class\": \"...\", PARAM: "
+        "VALUE}}}");
+  }
+  if (!j.at("goal").is_string()) throw Error("a task's \"goal\" must be a string");
+  std::vector<Object> objects;
+  for (const auto& [name, oj] : j.at("objects").items()) {
+    if (!oj.is_object() || !oj.contains("class") || !oj.at("class").is_string()) {
+      throw Error(fmt::format("task object '{}' needs \"class\": \"...\"", name));
+    }
+    Object o{name, oj.at("class").get<std::string>(), {}};
+    for (const auto& [k, v] : oj.items()) {
+      if (k == "class") continue;
+      if (!v.is_number()) {
+        throw Error(fmt::format("task object '{}': parameter '{}' must be a number", name, k));
+      }
+      o.values.emplace_back(k, v.get<double>());
+    }
+    objects.push_back(std::move(o));
+  }
+  return {j.at("goal").get<std::string>(), std::move(objects)};
+}
+
+Task load_task(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(fmt::format("cannot read task file '{}': check the path", path));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  Json j;
+  try {
+    j = Json::parse(ss.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw Error(fmt::format("task file '{}' is not valid JSON: {}", path, e.what()));
+  }
+  try {
+    return task_from_json(j);
+  } catch (const Error& e) {
+    throw Error(fmt::format("task file '{}': {}", path, e.what()));
+  }
+}
+
+}  // namespace lfgen::oomdp
