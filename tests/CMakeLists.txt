@@ -1,0 +1,14 @@
+# Tests that exercise the installed artefacts: the CLI as a user runs it, and the CMake package.
+lfgen_test(cli_test cli/cli_test.cc cli/run_cli.cc)
+if(TARGET cli_test)
+  target_compile_definitions(cli_test PRIVATE LFGEN_CLI="$<TARGET_FILE:lfgen_cli>")
+  add_dependencies(cli_test lfgen_cli)
+endif()
+
+# cmake --install into a temporary prefix, then build a consumer with find_package(lfgen).
+add_test(NAME install_and_find_package
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install_consumer
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_check
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
+set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
