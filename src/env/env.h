@@ -17,6 +17,11 @@ namespace lfgen::env {
 
 class Canvas;
 
+// The part of the world a picture of the env shows, in the env's own units.
+struct WorldBox {
+  double x0 = 0.0, y0 = 0.0, x1 = 1.0, y1 = 1.0;
+};
+
 // What one step returns. `terminated`: the episode reached a terminal state (goal reached);
 // `truncated`: it was cut at the episode limit. `success`: the task's goal holds.
 struct StepResult {
@@ -50,8 +55,11 @@ class Env {
   // The current layout (item positions and the agent's pose) in the form that the env's
   // "layout" option accepts, so that an exact scenario can be replayed.
   virtual Json layout_json() const = 0;
-  // Draws the current state (arena, items, agent, optionally beams) onto a canvas.
+  // Draws the current state (arena, items, agent, optionally beams) onto a canvas that shows
+  // world_box().
   virtual void draw(Canvas& canvas, bool beams) const = 0;
+  // The box a picture should show (the arena and its walls).
+  virtual WorldBox world_box() const { return {}; }
 };
 
 }  // namespace lfgen::env

@@ -1,0 +1,52 @@
+#include "cli/env_setup.h"
+
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "base/error.h"
+#include "env/registry.h"
+#include "lfgen/lf_gen.h"
+#include "oomdp/spec.h"
+
+namespace lfgen::cli {
+
+BuiltEnv build_env(const EnvRequest& request) {
+  const oomdp::Spec spec = oomdp::load_spec(request.spec_path);
+  BuiltEnv out;
+  out.fidelity = oomdp::parse_fidelity(request.fidelity);
+  const bool lf = out.fidelity == oomdp::Fidelity::kLow;
+  out.env_name = spec.domain.env_name(out.fidelity);
+  const LfGenResult gen = lf_gen(spec);
+  const oomdp::Task& target = lf ? gen.lf_target : spec.target;
+  if (request.task_path.empty()) {
+    out.task = target;
+  } else {
+    out.task = oomdp::load_task(request.task_path);
+    out.task.validate(lf ? gen.lf_domain : spec.domain, request.task_path);
+  }
+  out.source_task = !(out.task == target);
+
+  const env::EnvInfo& info = env::Registry::global().get(out.env_name);
+  env::EnvOptions options;
+  if (auto it = spec.env_options.find(request.fidelity); it != spec.env_options.end()) {
+    options.values = it->second;
+  }
+  options = env::with_source_task(info, options, out.source_task);
+  if (!request.layout_path.empty()) {
+    std::ifstream in(request.layout_path);
+    if (!in) throw Error("cannot read layout file '" + request.layout_path + "'");
+    std::stringstream text;
+    text << in.rdbuf();
+    try {
+      options.layout = Json::parse(text.str());
+    } catch (const Json::parse_error& e) {
+      throw Error("layout file '" + request.layout_path + "' is not valid JSON: " + e.what());
+    }
+  }
+  out.env = info.make(out.task, options);
+  return out;
+}
+
+}  // namespace lfgen::cli

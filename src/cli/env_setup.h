@@ -1,0 +1,32 @@
+// What `lfgen rollout` and `lfgen render` share: the env of a spec at one fidelity, for the
+// task a user names (or the fidelity's target task), with the spec's env options.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "env/env.h"
+#include "oomdp/domain.h"
+#include "oomdp/task.h"
+
+namespace lfgen::cli {
+
+struct EnvRequest {
+  std::string spec_path;
+  std::string fidelity;     // "lf" | "hf"
+  std::string task_path;    // empty: the fidelity's target task
+  std::string layout_path;  // empty: random placement
+};
+
+struct BuiltEnv {
+  std::string env_name;
+  oomdp::Fidelity fidelity = oomdp::Fidelity::kLow;
+  oomdp::Task task;
+  bool source_task = false;  // the task differs from the fidelity's target
+  std::unique_ptr<env::Env> env;
+};
+
+// Throws lfgen::Error (bad spec, task, layout, options; a task the env cannot build).
+BuiltEnv build_env(const EnvRequest& request);
+
+}  // namespace lfgen::cli

@@ -1,0 +1,87 @@
+#include "env/canvas.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <cairo.h>
+
+#include "base/error.h"
+
+namespace lfgen::env {
+
+struct Canvas::Impl {
+  cairo_surface_t* surface = nullptr;
+  cairo_t* cr = nullptr;
+  double x0 = 0, y1 = 0, scale = 1;
+  // World -> pixel (y upwards in the world, downwards in the picture).
+  double px(double x) const { return (x - x0) * scale; }
+  double py(double y) const { return (y1 - y) * scale; }
+  void set(Color c) const { cairo_set_source_rgba(cr, c.r, c.g, c.b, c.a); }
+};
+
+Canvas::Canvas(int width_px, double x0, double y0, double x1, double y1)
+    : impl_(std::make_unique<Impl>()) {
+  LFGEN_CHECK(width_px > 0 && x1 > x0 && y1 > y0);
+  impl_->x0 = x0;
+  impl_->y1 = y1;
+  impl_->scale = width_px / (x1 - x0);
+  const int height_px = std::max(1, static_cast<int>(std::lround((y1 - y0) * impl_->scale)));
+  impl_->surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width_px, height_px);
+  impl_->cr = cairo_create(impl_->surface);
+  cairo_set_source_rgb(impl_->cr, 1, 1, 1);
+  cairo_paint(impl_->cr);
+}
+
+Canvas::~Canvas() {
+  cairo_destroy(impl_->cr);
+  cairo_surface_destroy(impl_->surface);
+}
+
+void Canvas::fill_rect(double x, double y, double w, double h, Color c) {
+  impl_->set(c);
+  cairo_rectangle(impl_->cr, impl_->px(x), impl_->py(y + h), w * impl_->scale, h * impl_->scale);
+  cairo_fill(impl_->cr);
+}
+
+void Canvas::stroke_rect(double x, double y, double w, double h, Color c, double line_px) {
+  impl_->set(c);
+  cairo_set_line_width(impl_->cr, line_px);
+  cairo_rectangle(impl_->cr, impl_->px(x), impl_->py(y + h), w * impl_->scale, h * impl_->scale);
+  cairo_stroke(impl_->cr);
+}
+
+void Canvas::fill_circle(double cx, double cy, double radius, Color c) {
+  impl_->set(c);
+  cairo_new_path(impl_->cr);
+  cairo_arc(impl_->cr, impl_->px(cx), impl_->py(cy), radius * impl_->scale, 0, 2 * M_PI);
+  cairo_fill(impl_->cr);
+}
+
+void Canvas::line(double x0, double y0, double x1, double y1, Color c, double line_px) {
+  impl_->set(c);
+  cairo_set_line_width(impl_->cr, line_px);
+  cairo_set_line_cap(impl_->cr, CAIRO_LINE_CAP_ROUND);
+  cairo_move_to(impl_->cr, impl_->px(x0), impl_->py(y0));
+  cairo_line_to(impl_->cr, impl_->px(x1), impl_->py(y1));
+  cairo_stroke(impl_->cr);
+}
+
+void Canvas::text(double x, double y, const std::string& s, Color c, double size_px) {
+  impl_->set(c);
+  cairo_select_font_face(impl_->cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
+                         CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(impl_->cr, size_px);
+  cairo_move_to(impl_->cr, impl_->px(x), impl_->py(y));
+  cairo_show_text(impl_->cr, s.c_str());
+}
+
+void Canvas::write_png(const std::string& path) const {
+  cairo_surface_flush(impl_->surface);
+  const cairo_status_t status = cairo_surface_write_to_png(impl_->surface, path.c_str());
+  if (status != CAIRO_STATUS_SUCCESS) {
+    throw Error("cannot write picture '" + path + "': " + cairo_status_to_string(status) +
+                " (check that the folder exists and is writable)");
+  }
+}
+
+}  // namespace lfgen::env

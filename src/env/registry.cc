@@ -1,0 +1,89 @@
+#include "env/registry.h"
+
+#include <utility>
+
+#include "base/error.h"
+#include "domains/register.h"
+
+namespace lfgen::env {
+namespace {
+
+std::string join(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out.empty() ? "(none)" : out;
+}
+
+}  // namespace
+
+Registry& Registry::global() {
+  // Built on first use (thread-safe static initialisation), never torn down before its users.
+  static Registry* registry = [] {
+    auto* r = new Registry;
+    domains::register_builtin_envs(*r);
+    return r;
+  }();
+  return *registry;
+}
+
+void Registry::add(EnvInfo info) {
+  LFGEN_CHECK(info.make && info.can_build);
+  if (envs_.count(info.name)) throw Error("an env named '" + info.name + "' is already registered");
+  std::string name = info.name;
+  envs_.emplace(std::move(name), std::move(info));
+}
+
+const EnvInfo& Registry::get(const std::string& name) const {
+  auto it = envs_.find(name);
+  if (it == envs_.end()) {
+    throw Error("unknown env '" + name + "'; registered envs: " + join(names()));
+  }
+  return it->second;
+}
+
+bool Registry::contains(const std::string& name) const {
+  return envs_.count(name) > 0;
+}
+
+std::vector<std::string> Registry::names() const {
+  std::vector<std::string> out;
+  for (const auto& kv : envs_) out.push_back(kv.first);
+  return out;
+}
+
+std::unique_ptr<Env> make_env(const std::string& name, const oomdp::Task& task,
+                              const EnvOptions& options) {
+  return Registry::global().get(name).make(task, options);
+}
+
+bool can_build(const std::string& name, const oomdp::Task& task, const EnvOptions& options,
+               std::string* why) {
+  return Registry::global().get(name).can_build(task, options, why);
+}
+
+std::map<std::string, double> resolve_options(const EnvInfo& info, const EnvOptions& options) {
+  std::map<std::string, double> out;
+  for (const auto& o : info.options) out[o.name] = o.default_value;
+  for (const auto& [name, value] : options.values) {
+    if (!out.count(name)) {
+      std::vector<std::string> valid;
+      for (const auto& o : info.options) valid.push_back(o.name);
+      throw Error("env '" + info.name + "' has no option '" + name +
+                  "'; valid options: " + join(valid));
+    }
+    out[name] = value;
+  }
+  return out;
+}
+
+EnvOptions with_source_task(const EnvInfo& info, EnvOptions options, bool source) {
+  for (const auto& o : info.options) {
+    if (o.name == kSourceTaskOption) {
+      options.values.emplace(kSourceTaskOption, source ? 1.0 : 0.0);
+      break;
+    }
+  }
+  return options;
+}
+
+}  // namespace lfgen::env

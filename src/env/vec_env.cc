@@ -1,0 +1,74 @@
+#include "env/vec_env.h"
+
+#include <algorithm>
+#include <string>
+#include <utility>
+
+#include "base/error.h"
+#include "base/random.h"
+
+namespace lfgen::env {
+
+VecEnv::VecEnv(std::vector<std::unique_ptr<Env>> envs, std::uint64_t seed)
+    : envs_(std::move(envs)), seed_(seed) {
+  if (envs_.empty()) throw Error("a VecEnv needs at least one env");
+  for (std::size_t i = 0; i < envs_.size(); ++i) {
+    LFGEN_CHECK(envs_[i] != nullptr);
+    if (!(envs_[i]->observation_space() == envs_[0]->observation_space()) ||
+        !(envs_[i]->action_space() == envs_[0]->action_space())) {
+      throw Error("VecEnv: env " + std::to_string(i) + " has spaces " +
+                  envs_[i]->observation_space().describe() + " / " +
+                  envs_[i]->action_space().describe() + ", env 0 has " +
+                  envs_[0]->observation_space().describe() + " / " +
+                  envs_[0]->action_space().describe() + "; all envs of a batch must agree");
+    }
+  }
+  const std::size_t n = envs_.size();
+  obs_dim_ = envs_[0]->observation_space().flat_size();
+  act_dim_ = envs_[0]->action_space().flat_size();
+  obs_.assign(n * obs_dim_, 0.0F);
+  final_obs_.assign(n * obs_dim_, 0.0F);
+  rewards_.assign(n, 0.0F);
+  terminated_.assign(n, 0);
+  truncated_.assign(n, 0);
+  episode_index_.assign(n, 0);
+  ep_return_.assign(n, 0.0);
+  ep_length_.assign(n, 0);
+  finished_.reserve(n);  // at most one episode per env ends in a step: no reallocation
+  for (int i = 0; i < num_envs(); ++i) reset_env(i);
+}
+
+void VecEnv::reset_env(int i) {
+  const std::uint64_t s = derive_seed(derive_seed(seed_, i), episode_index_[i]);
+  envs_[i]->reset(s, std::span<float>(obs_).subspan(std::size_t(i) * obs_dim_, obs_dim_));
+  ep_return_[i] = 0.0;
+  ep_length_[i] = 0;
+}
+
+void VecEnv::step(std::span<const float> actions) {
+  if (actions.size() != std::size_t(num_envs()) * act_dim_) {
+    throw Error("VecEnv::step: expected " + std::to_string(num_envs() * act_dim_) +
+                " action floats (" + std::to_string(num_envs()) + " envs x " +
+                std::to_string(act_dim_) + "), got " + std::to_string(actions.size()));
+  }
+  finished_.clear();
+  for (int i = 0; i < num_envs(); ++i) {
+    const std::size_t row = std::size_t(i) * obs_dim_;
+    std::span<float> obs = std::span<float>(obs_).subspan(row, obs_dim_);
+    const StepResult r = envs_[i]->step(actions.subspan(std::size_t(i) * act_dim_, act_dim_), obs);
+    rewards_[i] = r.reward;
+    terminated_[i] = r.terminated;
+    truncated_[i] = r.truncated;
+    ep_return_[i] += r.reward;
+    ++ep_length_[i];
+    if (r.done()) {
+      std::copy(obs.begin(), obs.end(), final_obs_.begin() + row);
+      finished_.push_back({i, ep_return_[i], ep_length_[i], r.success});
+      ++episode_index_[i];
+      reset_env(i);
+    }
+  }
+  total_steps_ += num_envs();
+}
+
+}  // namespace lfgen::env
