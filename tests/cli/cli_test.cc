@@ -24,7 +24,8 @@ TEST(CliGenerateTest, PrintsTheLfTaskOfTheCrafterSpec) {
 TEST(CliGenerateTest, WritesTheSameDocumentWithDashO) {
   const std::string dir = temp_dir("generate_o");
   const auto printed = run_cli("generate src/domains/pick_place/pick_place.yaml");
-  const auto written = run_cli("generate src/domains/pick_place/pick_place.yaml -o " + dir + "/lf.json");
+  const auto written =
+      run_cli("generate src/domains/pick_place/pick_place.yaml -o " + dir + "/lf.json");
   ASSERT_EQ(written.status, 0) << written.err;
   std::ifstream in(dir + "/lf.json");
   std::stringstream ss;

@@ -20,7 +20,9 @@ std::string slurp(const std::string& path) {
 }
 }  // namespace
 
-std::string source_dir() { return LFGEN_SOURCE_DIR; }
+std::string source_dir() {
+  return LFGEN_SOURCE_DIR;
+}
 
 std::string temp_dir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() /
@@ -33,7 +35,8 @@ std::string temp_dir(const std::string& name) {
 CliResult run_cli(const std::string& args) {
   // One folder per call and process: ctest runs test cases in parallel processes.
   static int calls = 0;
-  const std::string dir = temp_dir("io_" + std::to_string(::getpid()) + "_" + std::to_string(calls++));
+  const std::string dir =
+      temp_dir("io_" + std::to_string(::getpid()) + "_" + std::to_string(calls++));
   const std::string out = dir + "/out", err = dir + "/err";
   const std::string cmd = "cd '" + source_dir() + "' && '" + LFGEN_CLI + "' " + args + " >'" + out +
                           "' 2>'" + err + "'";

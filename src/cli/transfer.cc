@@ -1,0 +1,62 @@
+// lfgen transfer --spec SPEC --curriculum C.json [--noise] [--noise-scale S] [--seed S] -o HF.json
+// Maps an LF curriculum to HF through the spec's LF_Gen mapping, exactly or with the paper's noise.
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "cli/command.h"
+#include "curriculum/schema_transfer.h"
+#include "env/registry.h"
+
+namespace lfgen::cli {
+namespace {
+
+struct TransferArgs {
+  std::string spec, curriculum, out;
+  bool noise = false;
+  double noise_scale = 1.0;
+  std::uint64_t seed = 0;
+};
+
+void setup_transfer(CLI::App& app) {
+  auto* cmd = app.add_subcommand("transfer", "map an LF curriculum to HF (schema transfer)");
+  auto a = std::make_shared<TransferArgs>();
+  cmd->add_option("--spec", a->spec, "spec file (YAML)")->required();
+  cmd->add_option("--curriculum", a->curriculum, "LF curriculum (JSON, from lfgen optimize)")
+      ->required();
+  cmd->add_flag("--noise", a->noise, "apply the paper's noisy mapping (sigma = range / 6)");
+  cmd->add_option("--noise-scale", a->noise_scale, "multiplies sigma")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seed", a->seed, "seed of the noise");
+  cmd->add_option("-o,--out", a->out, "write the HF curriculum here (default: print it)");
+  cmd->callback([a] {
+    const auto spec = oomdp::load_spec(a->spec);
+    const auto lf = lf_gen(spec);
+    const auto lf_c = curriculum::load_curriculum(a->curriculum);
+    const std::string hf_env = spec.domain.env_name(oomdp::Fidelity::kHigh);
+    env::EnvOptions opts;
+    if (auto it = spec.env_options.find("hf"); it != spec.env_options.end())
+      opts.values = it->second;
+    curriculum::HfBuildable buildable;
+    if (env::Registry::global().contains(hf_env)) {
+      buildable = [hf_env, opts](const oomdp::Task& t) { return env::can_build(hf_env, t, opts); };
+    }
+    const auto hf =
+        curriculum::transfer(lf_c, spec, lf, {a->noise, a->noise_scale, a->seed}, buildable);
+    Json doc = curriculum::curriculum_json(hf);
+    doc["noise"] = a->noise ? Json{{"scale", a->noise_scale}, {"seed", a->seed}} : Json(nullptr);
+    const std::string text = doc.dump(2) + "\n";
+    if (a->out.empty()) {
+      std::cout << text;
+    } else {
+      write_file_atomic(a->out, text);
+    }
+  });
+}
+
+}  // namespace
+
+LFGEN_COMMAND("transfer", setup_transfer);
+
+}  // namespace lfgen::cli

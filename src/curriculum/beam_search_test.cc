@@ -1,0 +1,229 @@
+// Beam search on a synthetic problem: a fake trainer whose costs are a known function of the
+// task sequence (no RL), so that the best curriculum can be found by brute force.
+#include "curriculum/beam_search.h"
+
+#include <map>
+#include <mutex>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace lfgen::curriculum {
+namespace {
+
+// Two goals (a, b) and a size in {1, 2, 3}: 6 possible source tasks.
+const char* kSpec = R"(domain: synthetic
+goals: [a, b]
+classes:
+  box: {size: {values: [1, 2, 3]}}
+target:
+  goal: b
+  objects: {thing: {class: box, size: 3}}
+lf_gen: {max_cardinality: 10}
+)";
+
+// The fake policy is the list of tasks trained on so far, one per line.
+std::string key(const oomdp::Task& t) {
+  return t.goal() + std::to_string(static_cast<int>(t.value("thing", "size")));
+}
+
+// Target cost: 5000, less 1500 if any "a" task came first, less 1000 more if an "a" task of size
+// 2 was directly followed by a "b" task of size 3, less 200 per source task of size 1. Each
+// source task costs 100 * size steps.
+long long target_cost(const std::vector<std::string>& history) {
+  long long cost = 5000;
+  bool any_a = false;
+  for (std::size_t i = 0; i < history.size(); ++i) {
+    if (history[i][0] == 'a') any_a = true;
+    if (i + 1 < history.size() && history[i] == "a2" && history[i + 1] == "b3") cost -= 1000;
+    if (history[i][1] == '1') cost -= 200;
+  }
+  if (any_a) cost -= 1500;
+  return cost;
+}
+
+std::vector<std::string> split(const std::string& blob) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : blob) {
+    if (c == '\n') {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  return out;
+}
+
+// The fake tells target training from source training by its budget (a source task may equal
+// the target task).
+struct Fake {
+  oomdp::Task target;
+  long long source_budget = 1000;
+  std::mutex mu;
+  int calls = 0;
+  Trainer trainer() {
+    return
+        [this](const PolicyBlob& start, const oomdp::Task& task, long long budget, std::uint64_t) {
+          {
+            std::lock_guard<std::mutex> lock(mu);
+            ++calls;
+          }
+          TrainOutcome o;
+          if (budget != source_budget) {
+            o.steps = std::min(budget, target_cost(split(start)));
+            o.reached = o.steps < budget;
+            o.policy = start;
+          } else {
+            o.steps = 100 * static_cast<long long>(task.value("thing", "size"));
+            o.reached = true;
+            o.policy = start + key(task) + "\n";
+          }
+          return o;
+        };
+  }
+};
+
+BeamSearchConfig config(int candidates, int width, int depth) {
+  BeamSearchConfig c;
+  c.candidates = candidates;
+  c.beam_width = width;
+  c.depth = depth;
+  c.source_budget = 1000;
+  c.target_budget = 100000;
+  c.seed = 11;
+  return c;
+}
+
+long long cost_of(const std::vector<std::string>& seq) {
+  long long s = target_cost(seq);
+  for (const auto& k : seq) s += 100 * (k[1] - '0');
+  return s;
+}
+
+// All sequences of up to `depth` source tasks (non_decreasing etc. do not apply here).
+long long brute_force_best(int depth) {
+  const std::vector<std::string> tasks = {"a1", "a2", "a3", "b1", "b2", "b3"};
+  long long best = cost_of({});
+  std::vector<std::vector<std::string>> frontier{{}};
+  for (int d = 1; d <= depth; ++d) {
+    std::vector<std::vector<std::string>> next;
+    for (const auto& f : frontier) {
+      for (const auto& t : tasks) {
+        auto s = f;
+        s.push_back(t);
+        best = std::min(best, cost_of(s));
+        next.push_back(s);
+      }
+    }
+    frontier = next;
+  }
+  return best;
+}
+
+TEST(BeamSearchTest, WideSearchFindsTheKnownBestCurriculum) {
+  const auto spec = oomdp::parse_spec(kSpec);
+  const TaskSpace space(spec, lf_gen(spec));
+  Fake fake{space.lf_target()};
+  // 60 candidates per node draw all 6 tasks; width 36 keeps every depth-2 prefix.
+  const auto r = beam_search(space, fake.trainer(), config(60, 36, 2));
+  EXPECT_EQ(r.best.score, brute_force_best(2));
+  // The best: a2 then b3 (-1000 - 1500, cost 200 + 300) beats a1 b1 etc.
+  ASSERT_EQ(r.best.sources.size(), 2U);
+  EXPECT_EQ(key(r.best.sources[0]), "a2");
+  EXPECT_EQ(key(r.best.sources[1]), "b3");
+  EXPECT_EQ(r.best.score, 5000 - 2500 + 500);
+  EXPECT_TRUE(r.best.reached);
+}
+
+TEST(BeamSearchTest, DepthZeroIsTheTargetAlone) {
+  const auto spec = oomdp::parse_spec(kSpec);
+  const TaskSpace space(spec, lf_gen(spec));
+  Fake fake{space.lf_target()};
+  const auto r = beam_search(space, fake.trainer(), config(15, 4, 0));
+  EXPECT_TRUE(r.best.sources.empty());
+  EXPECT_EQ(r.best.score, 5000);
+  EXPECT_EQ(r.history.size(), 1U);
+  EXPECT_EQ(fake.calls, 1);
+}
+
+TEST(BeamSearchTest, WidthOneIsGreedy) {
+  const auto spec = oomdp::parse_spec(kSpec);
+  const TaskSpace space(spec, lf_gen(spec));
+  Fake fake{space.lf_target()};
+  const auto r = beam_search(space, fake.trainer(), config(60, 1, 2));
+  // Depth 1's best single task is a1 (5000 - 1500 - 200 + 100 = 3400); greedy keeps only it,
+  // so a2 -> b3 is never reached. Its best extension: a1 then a1 / b1 (3400 - 200 + 100 = 3300).
+  int beam_at_depth1 = 0;
+  for (const auto& n : r.history) {
+    if (n.depth == 1 && n.in_beam) {
+      ++beam_at_depth1;
+      EXPECT_EQ(key(n.sources[0]), "a1");
+    }
+    if (n.depth == 2) EXPECT_EQ(key(n.sources[0]), "a1");
+  }
+  EXPECT_EQ(beam_at_depth1, 1);
+  EXPECT_EQ(r.best.score, 3300);
+  EXPECT_GT(r.best.score, brute_force_best(2));
+}
+
+TEST(BeamSearchTest, ChildrenStartFromTheirParentsPolicy) {
+  const auto spec = oomdp::parse_spec(kSpec);
+  const TaskSpace space(spec, lf_gen(spec));
+  Fake fake{space.lf_target()};
+  Trainer inner = fake.trainer();
+  const auto r = beam_search(
+      space,
+      [&](const PolicyBlob& start, const oomdp::Task& task, long long budget, std::uint64_t seed) {
+        return inner(start, task, budget, seed);
+      },
+      config(10, 3, 3));
+  // Every node's score is consistent with training its whole prefix in order: this only holds
+  // if each child started from exactly the policy its parent ended with.
+  for (const auto& n : r.history) {
+    std::vector<std::string> seq;
+    for (const auto& t : n.sources) seq.push_back(key(t));
+    EXPECT_EQ(n.score, cost_of(seq)) << n.id;
+    if (n.parent > 0) {
+      const auto& p = r.history[n.parent];
+      EXPECT_TRUE(p.in_beam);
+      ASSERT_EQ(p.sources.size() + 1, n.sources.size());
+      for (std::size_t i = 0; i < p.sources.size(); ++i) EXPECT_EQ(p.sources[i], n.sources[i]);
+    }
+  }
+}
+
+TEST(BeamSearchTest, SameResultWithOneOrTwoJobs) {
+  const auto spec = oomdp::parse_spec(kSpec);
+  const TaskSpace space(spec, lf_gen(spec));
+  Fake f1{space.lf_target()}, f2{space.lf_target()};
+  auto c = config(8, 3, 3);
+  const auto r1 = beam_search(space, f1.trainer(), c);
+  c.jobs = 2;
+  const auto r2 = beam_search(space, f2.trainer(), c);
+  EXPECT_EQ(search_json(r1, space.lf_target()).dump(), search_json(r2, space.lf_target()).dump());
+}
+
+TEST(BeamSearchTest, UnreachedTargetScoresBudgetPlusPenaltyAndRanksLast) {
+  const auto spec = oomdp::parse_spec(kSpec);
+  const TaskSpace space(spec, lf_gen(spec));
+  Fake fake{space.lf_target()};
+  auto c = config(30, 2, 1);
+  c.target_budget = 3400;  // only a1 (target 3300 steps) reaches the threshold at depth 1
+  c.failure_penalty = 777;
+  const auto r = beam_search(space, fake.trainer(), c);
+  EXPECT_FALSE(r.history.front().reached);
+  EXPECT_EQ(r.history.front().score, 3400 + 777);
+  for (const auto& n : r.history) {
+    if (!n.reached) {
+      EXPECT_EQ(n.score, (n.source_steps.empty() ? 0 : n.source_steps.back()) + 3400 + 777);
+      EXPECT_FALSE(n.in_beam);
+    }
+  }
+  EXPECT_TRUE(r.best.reached);
+  EXPECT_EQ(key(r.best.sources.at(0)), "a1");
+}
+
+}  // namespace
+}  // namespace lfgen::curriculum

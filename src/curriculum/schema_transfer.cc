@@ -1,0 +1,50 @@
+#include "curriculum/schema_transfer.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "base/error.h"
+
+namespace lfgen::curriculum {
+
+oomdp::Task noisy_task(const oomdp::Task& exact_hf, const oomdp::Spec& spec, double scale, Rng& rng,
+                       const HfBuildable& buildable, int max_tries) {
+  for (int attempt = 0; attempt < max_tries; ++attempt) {
+    std::vector<oomdp::Object> objects = exact_hf.objects();
+    for (auto& o : objects) {
+      const auto& cls = spec.domain.get_class(o.cls);
+      for (auto& [param, v] : o.values) {
+        const auto& range = cls.find(param)->range;
+        const double sigma = scale * (range.hi() - range.lo()) / 6.0;
+        // clamp() clips into the range and, for integer and discrete ranges, rounds to a member.
+        v = range.clamp(v + sigma * rng.normal());
+      }
+    }
+    oomdp::Task t(exact_hf.goal(), std::move(objects));
+    if (spec.curriculum.meets_requirements(t) && (!buildable || buildable(t))) return t;
+  }
+  throw Error(
+      fmt::format("no noisy version of task '{}' meets its goal's requirements in {} draws; "
+                  "lower --noise-scale",
+                  exact_hf.describe(), max_tries));
+}
+
+Curriculum transfer(const Curriculum& lf, const oomdp::Spec& spec, const LfGenResult& lf_gen,
+                    const NoiseConfig& noise, const HfBuildable& buildable) {
+  if (lf.tasks.empty()) throw Error("the curriculum is empty: it needs at least the target task");
+  Curriculum hf;
+  hf.fidelity = "hf";
+  Rng rng(noise.seed);
+  for (std::size_t i = 0; i + 1 < lf.tasks.size(); ++i) {
+    lf.tasks[i].validate(lf_gen.lf_domain, fmt::format("LF curriculum task {}", i + 1));
+    const oomdp::Task exact = lf_gen.to_hf(lf.tasks[i]);
+    hf.tasks.push_back(noise.enabled
+                           ? noisy_task(exact, spec, noise.scale, rng, buildable, noise.max_tries)
+                           : exact);
+  }
+  hf.tasks.push_back(spec.target);
+  return hf;
+}
+
+}  // namespace lfgen::curriculum
