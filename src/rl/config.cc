@@ -1,0 +1,387 @@
+// Agent configs: one field table per struct serves YAML reading, JSON writing and JSON reading,
+// so a key cannot be known to one and not to the others.
+#include "rl/config.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
+
+#include "base/error.h"
+
+namespace lfgen::rl {
+
+const char* algo_name(Algo a) {
+  return a == Algo::kPpo ? "ppo" : "reinforce";
+}
+
+Algo parse_algo(const std::string& s) {
+  if (s == "ppo") return Algo::kPpo;
+  if (s == "reinforce") return Algo::kReinforce;
+  throw Error("unknown algorithm '" + s + "': valid ones are ppo, reinforce");
+}
+
+const char* activation_name(Activation a) {
+  return a == Activation::kRelu ? "relu" : "tanh";
+}
+
+Activation parse_activation(const std::string& s) {
+  if (s == "relu") return Activation::kRelu;
+  if (s == "tanh") return Activation::kTanh;
+  throw Error("unknown activation '" + s + "': valid ones are relu, tanh");
+}
+
+AgentConfig AgentConfig::defaults(Algo algo, oomdp::Fidelity fidelity) {
+  AgentConfig c;
+  c.algo = algo;
+  if (fidelity == oomdp::Fidelity::kHigh) {
+    c.ppo.gamma = 0.995;
+    c.reinforce.hidden = {16};
+    c.reinforce.gamma = 0.995;
+  }
+  return c;
+}
+
+StopCriterion StopCriterion::defaults(oomdp::Fidelity fidelity) {
+  StopCriterion s;
+  if (fidelity == oomdp::Fidelity::kHigh) s.min_episodes = 40;
+  return s;
+}
+
+int StopCriterion::history() const {
+  int h = 0;
+  for (int w : windows) h = std::max(h, w);
+  return h;
+}
+
+bool StopCriterion::holds(long long episodes, const std::vector<unsigned char>& successes,
+                          const std::vector<double>& returns) const {
+  if (episodes < min_episodes || successes.empty()) return false;
+  const auto n = static_cast<long long>(successes.size());
+  for (int w : windows) {
+    const long long m = std::min<long long>(w, n);
+    long long wins = 0;
+    for (long long i = n - m; i < n; ++i) wins += successes[i];
+    if (!(static_cast<double>(wins) / static_cast<double>(m) > threshold)) return false;
+  }
+  if (min_mean_return) {
+    const auto r = static_cast<long long>(returns.size());
+    const long long m = std::min<long long>(history(), r);
+    if (m == 0) return false;
+    double sum = 0.0;
+    for (long long i = r - m; i < r; ++i) sum += returns[i];
+    if (sum / static_cast<double>(m) < *min_mean_return) return false;
+  }
+  return true;
+}
+
+namespace {
+
+// ---- the field tables -----------------------------------------------------------------------
+
+template <class F>
+void ppo_fields(PpoConfig& c, F&& f) {
+  f("num_envs", c.num_envs);
+  f("rollout_steps", c.rollout_steps);
+  f("epochs", c.epochs);
+  f("minibatches", c.minibatches);
+  f("learning_rate", c.learning_rate);
+  f("linear_lr_decay", c.linear_lr_decay);
+  f("adam_epsilon", c.adam_epsilon);
+  f("gamma", c.gamma);
+  f("gae_lambda", c.gae_lambda);
+  f("clip_range", c.clip_range);
+  f("value_clip", c.value_clip);
+  f("value_coef", c.value_coef);
+  f("entropy_coef", c.entropy_coef);
+  f("max_grad_norm", c.max_grad_norm);
+  f("normalize_advantages", c.normalize_advantages);
+  f("reward_scale", c.reward_scale);
+  f("normalize_rewards", c.normalize_rewards);
+  f("reward_clip", c.reward_clip);
+  f("hidden", c.hidden);
+  f("activation", c.activation);
+  f("shared_network", c.shared_network);
+  f("init_log_std", c.init_log_std);
+}
+
+template <class F>
+void reinforce_fields(ReinforceConfig& c, F&& f) {
+  f("num_envs", c.num_envs);
+  f("batch_episodes", c.batch_episodes);
+  f("hidden", c.hidden);
+  f("activation", c.activation);
+  f("learning_rate", c.learning_rate);
+  f("rmsprop_alpha", c.rmsprop_alpha);
+  f("rmsprop_epsilon", c.rmsprop_epsilon);
+  f("epsilon", c.epsilon);
+  f("gamma", c.gamma);
+  f("normalize_returns", c.normalize_returns);
+}
+
+template <class F>
+void stop_fields(StopCriterion& c, F&& f) {
+  f("min_episodes", c.min_episodes);
+  f("windows", c.windows);
+  f("threshold", c.threshold);
+  f("min_mean_return", c.min_mean_return);
+}
+
+template <class Fields, class C>
+std::string valid_keys(Fields fields, C& c) {
+  std::string keys;
+  fields(c,
+         [&](const char* name, auto&) { keys += (keys.empty() ? "" : ", ") + std::string(name); });
+  return keys;
+}
+
+// ---- JSON ------------------------------------------------------------------------------------
+
+void put(Json& j, const char* k, const Activation& a) {
+  j[k] = activation_name(a);
+}
+void put(Json& j, const char* k, const std::optional<double>& v) {
+  if (v) {
+    j[k] = *v;
+  } else {
+    j[k] = nullptr;
+  }
+}
+template <class T>
+void put(Json& j, const char* k, const T& v) {
+  j[k] = v;
+}
+
+void get(const Json& j, Activation& a) {
+  a = parse_activation(j.get<std::string>());
+}
+void get(const Json& j, std::optional<double>& v) {
+  if (j.is_null()) {
+    v.reset();
+  } else {
+    v = j.get<double>();
+  }
+}
+template <class T>
+void get(const Json& j, T& v) {
+  v = j.get<T>();
+}
+
+template <class Fields, class C>
+Json fields_to_json(Fields fields, C c) {
+  Json j = Json::object();
+  fields(c, [&](const char* name, auto& v) { put(j, name, v); });
+  return j;
+}
+
+template <class Fields, class C>
+void fields_from_json(Fields fields, C& c, const Json& j, const std::string& what) {
+  if (!j.is_object()) throw Error(what + ": expected an object");
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    bool found = false;
+    fields(c, [&](const char* name, auto& v) {
+      if (it.key() != name) return;
+      found = true;
+      try {
+        get(it.value(), v);
+      } catch (const nlohmann::json::exception& e) {
+        throw Error(what + "." + it.key() + ": " + e.what());
+      }
+    });
+    if (!found) {
+      throw Error(what + ": unknown key '" + it.key() + "'; valid keys: " + valid_keys(fields, c));
+    }
+  }
+}
+
+// ---- YAML ------------------------------------------------------------------------------------
+
+std::string at(const std::string& name, const YAML::Node& n) {
+  return fmt::format("{}:{}", name, n.Mark().line + 1);
+}
+
+template <class T>
+T scalar(const YAML::Node& n, const std::string& where, const char* expected) {
+  if (!n.IsScalar()) throw Error(where + ": expected " + expected);
+  try {
+    return n.as<T>();
+  } catch (const YAML::Exception&) {
+    throw Error(where + ": expected " + expected + ", got '" + n.Scalar() + "'");
+  }
+}
+
+void yget(const YAML::Node& n, int& v, const std::string& w) {
+  v = scalar<int>(n, w, "an integer");
+}
+void yget(const YAML::Node& n, long long& v, const std::string& w) {
+  v = scalar<long long>(n, w, "an integer");
+}
+void yget(const YAML::Node& n, double& v, const std::string& w) {
+  v = scalar<double>(n, w, "a number");
+  if (!std::isfinite(v)) throw Error(w + ": expected a finite number");
+}
+void yget(const YAML::Node& n, bool& v, const std::string& w) {
+  v = scalar<bool>(n, w, "true or false");
+}
+void yget(const YAML::Node& n, Activation& v, const std::string& w) {
+  try {
+    v = parse_activation(scalar<std::string>(n, w, "relu or tanh"));
+  } catch (const Error& e) {
+    throw Error(w + ": " + e.what());
+  }
+}
+void yget(const YAML::Node& n, std::optional<double>& v, const std::string& w) {
+  if (n.IsNull()) {
+    v.reset();
+    return;
+  }
+  double d = 0;
+  yget(n, d, w);
+  v = d;
+}
+void yget(const YAML::Node& n, std::vector<int>& v, const std::string& w) {
+  if (!n.IsSequence()) throw Error(w + ": expected a list of integers, e.g. [64, 64]");
+  v.clear();
+  for (const auto& e : n) v.push_back(scalar<int>(e, w, "a list of integers"));
+}
+
+template <class Fields, class C>
+void fields_from_yaml(Fields fields, C& c, const YAML::Node& node, const std::string& name,
+                      const std::string& section) {
+  if (!node.IsMap()) throw Error(at(name, node) + ": " + section + ": expected a mapping");
+  for (const auto& kv : node) {
+    const auto key = kv.first.as<std::string>();
+    bool found = false;
+    fields(c, [&](const char* field, auto& v) {
+      if (key != field) return;
+      found = true;
+      yget(kv.second, v, at(name, kv.second) + ": " + section + "." + key);
+    });
+    if (!found) {
+      throw Error(at(name, kv.first) + ": " + section + ": unknown key '" + key +
+                  "'; valid keys: " + valid_keys(fields, c));
+    }
+  }
+}
+
+auto ppo_table = [](PpoConfig& c, auto&& f) { ppo_fields(c, f); };
+auto reinforce_table = [](ReinforceConfig& c, auto&& f) { reinforce_fields(c, f); };
+auto stop_table = [](StopCriterion& c, auto&& f) { stop_fields(c, f); };
+
+void check_positive(long long v, const std::string& what) {
+  if (v <= 0) throw Error(what + " must be positive, got " + std::to_string(v));
+}
+
+void validate(const AgentFile& f, const std::string& name) {
+  const auto& p = f.agent.ppo;
+  check_positive(p.num_envs, name + ": ppo.num_envs");
+  check_positive(p.rollout_steps, name + ": ppo.rollout_steps");
+  check_positive(p.epochs, name + ": ppo.epochs");
+  check_positive(p.minibatches, name + ": ppo.minibatches");
+  if (p.num_envs * p.rollout_steps < p.minibatches) {
+    throw Error(name + ": ppo.minibatches must be at most num_envs * rollout_steps");
+  }
+  for (int h : p.hidden) check_positive(h, name + ": ppo.hidden");
+  const auto& r = f.agent.reinforce;
+  check_positive(r.num_envs, name + ": reinforce.num_envs");
+  check_positive(r.batch_episodes, name + ": reinforce.batch_episodes");
+  for (int h : r.hidden) check_positive(h, name + ": reinforce.hidden");
+  if (r.epsilon < 0 || r.epsilon > 1) throw Error(name + ": reinforce.epsilon must be in [0, 1]");
+  check_positive(f.agent.threads, name + ": threads");
+  if (f.stop.windows.empty()) throw Error(name + ": stop.windows must not be empty");
+  for (int w : f.stop.windows) check_positive(w, name + ": stop.windows");
+  if (f.checkpoint_every) check_positive(*f.checkpoint_every, name + ": checkpoint_every");
+}
+
+}  // namespace
+
+AgentFile parse_agent_file(const std::string& yaml_text, AgentFile base, const std::string& name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw Error(fmt::format("{}:{}: bad YAML: {}", name, e.mark.line + 1, e.msg));
+  }
+  if (root.IsNull()) return base;
+  if (!root.IsMap()) throw Error(name + ": expected a mapping of agent settings");
+  for (const auto& kv : root) {
+    const auto key = kv.first.as<std::string>();
+    const auto where = at(name, kv.second) + ": " + key;
+    if (key == "ppo") {
+      fields_from_yaml(ppo_table, base.agent.ppo, kv.second, name, "ppo");
+    } else if (key == "reinforce") {
+      fields_from_yaml(reinforce_table, base.agent.reinforce, kv.second, name, "reinforce");
+    } else if (key == "stop") {
+      fields_from_yaml(stop_table, base.stop, kv.second, name, "stop");
+    } else if (key == "threads") {
+      yget(kv.second, base.agent.threads, where);
+    } else if (key == "checkpoint_every") {
+      long long v = 0;
+      yget(kv.second, v, where);
+      base.checkpoint_every = v;
+    } else {
+      throw Error(at(name, kv.first) + ": unknown key '" + key +
+                  "'; valid keys: threads, ppo, reinforce, stop, checkpoint_every");
+    }
+  }
+  validate(base, name);
+  return base;
+}
+
+AgentFile load_agent_file(const std::string& path, AgentFile base) {
+  std::ifstream in(path);
+  if (!in) throw Error("cannot read agent config '" + path + "': check the path");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_agent_file(ss.str(), std::move(base), path);
+}
+
+void to_json(Json& j, const PpoConfig& c) {
+  j = fields_to_json(ppo_table, c);
+}
+void to_json(Json& j, const ReinforceConfig& c) {
+  j = fields_to_json(reinforce_table, c);
+}
+void to_json(Json& j, const StopCriterion& c) {
+  j = fields_to_json(stop_table, c);
+}
+
+void to_json(Json& j, const AgentConfig& c) {
+  j = Json::object();
+  j["algo"] = algo_name(c.algo);
+  j["threads"] = c.threads;
+  j["ppo"] = c.ppo;
+  j["reinforce"] = c.reinforce;
+}
+
+AgentConfig agent_config_from_json(const Json& j) {
+  AgentConfig c;
+  if (!j.is_object()) throw Error("agent config: expected an object");
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (it.key() == "algo") {
+      c.algo = parse_algo(it.value().get<std::string>());
+    } else if (it.key() == "threads") {
+      c.threads = it.value().get<int>();
+    } else if (it.key() == "ppo") {
+      fields_from_json(ppo_table, c.ppo, it.value(), "agent config: ppo");
+    } else if (it.key() == "reinforce") {
+      fields_from_json(reinforce_table, c.reinforce, it.value(), "agent config: reinforce");
+    } else {
+      throw Error("agent config: unknown key '" + it.key() +
+                  "'; valid keys: algo, threads, ppo, reinforce");
+    }
+  }
+  return c;
+}
+
+StopCriterion stop_criterion_from_json(const Json& j) {
+  StopCriterion s;
+  fields_from_json(stop_table, s, j, "stop criterion");
+  return s;
+}
+
+}  // namespace lfgen::rl

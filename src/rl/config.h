@@ -1,0 +1,138 @@
+// Configuration of the RL agents and of the stop criterion: plain structs with documented
+// defaults, readable from YAML (every key checked, an unknown key refused with the valid ones)
+// and written as JSON next to every run (config.json), so that a run says how it was made.
+//
+// Two algorithms:
+//   PPO        clipped surrogate, GAE(lambda), optional value clipping, entropy bonus,
+//              advantage normalisation, minibatch epochs, gradient-norm clipping, optional
+//              linear learning-rate decay; Categorical policy for Discrete actions, diagonal
+//              Gaussian for Box actions; separate or shared actor/critic MLPs.
+//   REINFORCE  as the paper's reference implementation had it (DOMAINS.md): one hidden layer
+//              (10 units LF, 16 HF), RMSProp lr 1e-3 decay 0.99, epsilon-greedy 0.1,
+//              gamma 0.95 LF / 0.995 HF; Monte-Carlo returns, standardised per batch.
+//
+// No libtorch here: non-RL code may include this header.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "base/json.h"
+#include "oomdp/domain.h"
+
+namespace lfgen::rl {
+
+enum class Algo { kPpo, kReinforce };
+// "ppo" / "reinforce"; parse_algo throws lfgen::Error naming the valid ones.
+const char* algo_name(Algo a);
+Algo parse_algo(const std::string& s);
+
+// Hidden-layer nonlinearity. ReLU is the default: libtorch's CPU tanh is not vectorised in the
+// Debian build and costs 30x a ReLU (it would halve PPO's throughput).
+enum class Activation { kRelu, kTanh };
+const char* activation_name(Activation a);
+Activation parse_activation(const std::string& s);
+
+struct PpoConfig {
+  int num_envs = 64;             // envs stepped as one batch
+  int rollout_steps = 128;       // steps per env between updates (batch = num_envs * rollout_steps)
+  int epochs = 4;                // passes over each batch
+  int minibatches = 4;           // minibatches per epoch (minibatch = batch / minibatches)
+  double learning_rate = 3e-4;   // Adam
+  bool linear_lr_decay = false;  // decay the learning rate linearly to 0 over a task's budget
+  double adam_epsilon = 1e-5;
+  double gamma = 0.99;         // discount
+  double gae_lambda = 0.95;    // GAE(lambda)
+  double clip_range = 0.2;     // PPO ratio clip epsilon
+  double value_clip = 0.0;     // > 0: clip the value change to +-value_clip (in normalised units)
+  double value_coef = 0.5;     // weight of the value loss
+  double entropy_coef = 0.01;  // weight of the entropy bonus
+  double max_grad_norm = 0.5;  // global gradient-norm clip; 0: none
+  bool normalize_advantages = true;  // per minibatch
+  // Rewards are multiplied by reward_scale, then (normalize_rewards) divided by the running
+  // standard deviation of the discounted return and clipped to +-reward_clip (0: no clip).
+  double reward_scale = 1.0;
+  bool normalize_rewards = true;
+  double reward_clip = 10.0;
+  std::vector<int> hidden = {64, 64};  // hidden layer widths
+  Activation activation = Activation::kRelu;
+  bool shared_network = false;  // one trunk with policy and value heads, else two MLPs
+  double init_log_std = 0.0;    // Box actions: initial log standard deviation
+
+  bool operator==(const PpoConfig&) const = default;
+};
+
+struct ReinforceConfig {
+  int num_envs = 8;                // envs stepped as one batch
+  int batch_episodes = 10;         // complete episodes per gradient step
+  std::vector<int> hidden = {10};  // paper: 10 (LF), 16 (HF)
+  Activation activation = Activation::kRelu;
+  double learning_rate = 1e-3;  // RMSProp
+  double rmsprop_alpha = 0.99;  // RMSProp decay
+  double rmsprop_epsilon = 1e-5;
+  double epsilon = 0.1;           // epsilon-greedy: a uniform random action with this probability
+  double gamma = 0.95;            // paper: 0.95 (LF), 0.995 (HF)
+  bool normalize_returns = true;  // standardise the returns of each batch
+
+  bool operator==(const ReinforceConfig&) const = default;
+};
+
+struct AgentConfig {
+  Algo algo = Algo::kPpo;
+  PpoConfig ppo;
+  ReinforceConfig reinforce;
+  int threads = 1;  // libtorch's (and OpenBLAS's) threads; runs are parallel at a higher level
+
+  // The defaults for an algorithm at a fidelity: REINFORCE gets the paper's per-fidelity
+  // hidden width and gamma; PPO gets gamma 0.995 in HF (600-step episodes).
+  static AgentConfig defaults(Algo algo, oomdp::Fidelity fidelity);
+  bool operator==(const AgentConfig&) const = default;
+};
+
+// When a task counts as learnt (the reference's criterion by default): at least min_episodes
+// episodes on the task, and over each window of the last w episodes (fewer while there are
+// fewer), a success rate strictly above threshold; optionally also a mean return over the
+// largest window of at least min_mean_return.
+struct StopCriterion {
+  int min_episodes = 30;  // paper: 30 (LF), 40 (HF)
+  std::vector<int> windows = {10, 40};
+  double threshold = 0.85;
+  std::optional<double> min_mean_return;
+
+  // The reference's criterion at a fidelity.
+  static StopCriterion defaults(oomdp::Fidelity fidelity);
+  // Largest window (the history the criterion needs).
+  int history() const;
+  // successes/returns: the task's episodes so far, oldest first (at least the last history()).
+  // `episodes`: how many the task has had in all.
+  bool holds(long long episodes, const std::vector<unsigned char>& successes,
+             const std::vector<double>& returns) const;
+  bool operator==(const StopCriterion&) const = default;
+};
+
+// Everything an agent file (YAML) may set. Keys (all optional):
+//   threads: 1
+//   ppo: {num_envs: 64, rollout_steps: 128, ..., hidden: [64, 64], activation: relu}
+//   reinforce: {num_envs: 8, ..., hidden: [10]}
+//   stop: {min_episodes: 30, windows: [10, 40], threshold: 0.85, min_mean_return: 0}
+//   checkpoint_every: 1000000   (steps; see RunOptions)
+struct AgentFile {
+  AgentConfig agent;
+  StopCriterion stop;
+  std::optional<long long> checkpoint_every;
+};
+// Applies the keys of the YAML file at `path` on top of `base` (so that per-fidelity defaults
+// stay where the file says nothing). Throws lfgen::Error (file, key, what is valid).
+AgentFile load_agent_file(const std::string& path, AgentFile base);
+AgentFile parse_agent_file(const std::string& yaml_text, AgentFile base,
+                           const std::string& name = "<string>");
+
+void to_json(Json& j, const PpoConfig& c);
+void to_json(Json& j, const ReinforceConfig& c);
+void to_json(Json& j, const AgentConfig& c);
+void to_json(Json& j, const StopCriterion& c);
+AgentConfig agent_config_from_json(const Json& j);
+StopCriterion stop_criterion_from_json(const Json& j);
+
+}  // namespace lfgen::rl

@@ -1,0 +1,76 @@
+// Networks of the agents (libtorch). Internal to src/rl: only src/rl .cc files include this
+// header, so that no other part of lfgen compiles torch.
+//
+// Mlp: Linear layers with a nonlinearity between them, initialised orthogonally (hidden gain
+// sqrt(2), the output layer's gain given) from an lfgen::Rng, biases 0 — the usual PPO
+// initialisation, drawn from lfgen's own generator so that a seed fixes it on every platform.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "base/random.h"
+#include "rl/agent.h"
+#include "rl/config.h"
+
+namespace lfgen::rl {
+
+// A (rows x cols) orthogonal matrix times gain, from a Gaussian matrix drawn with `rng`.
+torch::Tensor orthogonal(int rows, int cols, double gain, Rng& rng);
+
+class MlpImpl : public torch::nn::Module {
+ public:
+  // in -> hidden[0] -> ... -> hidden[k-1] -> out. out = 0: no output layer (a trunk, ending
+  // with the nonlinearity).
+  MlpImpl(int in, const std::vector<int>& hidden, int out, Activation activation, double out_gain,
+          Rng& rng);
+  torch::Tensor forward(torch::Tensor x);
+  int out_features() const { return out_features_; }
+
+ private:
+  std::vector<torch::nn::Linear> layers_;
+  Activation activation_;
+  bool has_output_;
+  int out_features_;
+};
+TORCH_MODULE(Mlp);
+
+// Policy and value function. Discrete: the head gives logits (n); Box: the mean (dim), with a
+// state-independent log standard deviation parameter. Separate MLPs, or one shared trunk.
+class ActorCriticImpl : public torch::nn::Module {
+ public:
+  ActorCriticImpl(int obs_dim, int head_dim, bool gaussian, const PpoConfig& config, Rng& rng);
+  // (head, value[batch]).
+  std::pair<torch::Tensor, torch::Tensor> forward(torch::Tensor obs);
+  torch::Tensor value(torch::Tensor obs);
+  bool gaussian() const { return gaussian_; }
+  torch::Tensor log_std;  // [head_dim]; Box only (undefined for Discrete)
+
+ private:
+  bool gaussian_;
+  bool shared_;
+  Mlp actor_{nullptr}, critic_{nullptr}, trunk_{nullptr};
+  torch::nn::Linear pi_head_{nullptr}, v_head_{nullptr};
+};
+TORCH_MODULE(ActorCritic);
+
+// Whether every parameter of `m` is finite.
+bool parameters_finite(torch::nn::Module& m);
+std::vector<float> flatten_parameters(const torch::nn::Module& m);
+
+// lfgen::Rng's state as a tensor (4 x int64) and back, for checkpoints.
+torch::Tensor rng_to_tensor(const Rng& rng);
+void rng_from_tensor(Rng& rng, const torch::Tensor& t);
+
+// UpdateStats as a tensor (float64) and back, for checkpoints.
+torch::Tensor stats_to_tensor(const UpdateStats& s);
+UpdateStats stats_from_tensor(const torch::Tensor& t);
+
+// Archive <-> bytes.
+std::string archive_bytes(torch::serialize::OutputArchive& archive);
+void archive_from_bytes(torch::serialize::InputArchive& archive, const std::string& bytes);
+
+}  // namespace lfgen::rl

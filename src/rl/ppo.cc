@@ -1,0 +1,457 @@
+// PPO (Schulman et al. 2017) over a VecEnv: clipped surrogate, GAE(lambda), optional value
+// clipping, entropy bonus, per-minibatch advantage normalisation, gradient-norm clipping,
+// optional linear learning-rate decay, running return-std reward normalisation.
+//
+// Acting is batched over the envs with no autograd; the rollout lives in tensors allocated
+// once. A truncated episode is bootstrapped: its last reward gets gamma * V(final observation).
+#include <cmath>
+#include <cstring>
+#include <numeric>
+
+#include <nlohmann/json.hpp>
+
+#include "base/error.h"
+#include "env/vec_env.h"
+#include "rl/algorithms.h"
+#include "rl/nets.h"
+
+namespace lfgen::rl {
+namespace {
+
+constexpr double kLog2Pi = 1.8378770664093453;
+
+// Running mean and variance of a stream of batches (Chan et al.), as in SB3's VecNormalize.
+struct RunningStat {
+  double mean = 0.0, var = 1.0, count = 1e-4;
+  void update(const float* x, int n) {
+    double m = 0.0;
+    for (int i = 0; i < n; ++i) m += x[i];
+    m /= n;
+    double v = 0.0;
+    for (int i = 0; i < n; ++i) v += (x[i] - m) * (x[i] - m);
+    v /= n;
+    const double delta = m - mean;
+    const double total = count + n;
+    mean += delta * n / total;
+    var = (var * count + v * n + delta * delta * count * n / total) / total;
+    count = total;
+  }
+};
+
+class PpoAgent final : public Agent {
+ public:
+  PpoAgent(const AgentConfig& config, const env::Space& obs_space, const env::Space& act_space,
+           std::uint64_t seed)
+      : config_(config),
+        c_(config_.ppo),
+        obs_space_(obs_space),
+        act_space_(act_space),
+        n_(c_.num_envs),
+        t_max_(c_.rollout_steps),
+        obs_dim_(obs_space.flat_size()),
+        act_dim_(act_space.flat_size()),
+        gaussian_(!act_space.is_discrete()),
+        head_dim_(gaussian_ ? act_dim_ : act_space.n()),
+        rng_(seed) {
+    if (gaussian_ && act_space.shape().size() != 1) {
+      throw Error("PPO needs a one-dimensional Box action space, got " + act_space.describe());
+    }
+    net_ = ActorCritic(obs_dim_, head_dim_, gaussian_, c_, rng_);
+    params_ = net_->parameters();
+    obs_buf_ = torch::zeros({t_max_, n_, obs_dim_});
+    act_buf_ = gaussian_ ? torch::zeros({t_max_, n_, act_dim_})
+                         : torch::zeros({t_max_, n_}, torch::kInt64);
+    logp_buf_ = torch::zeros({t_max_, n_});
+    value_buf_ = torch::zeros({t_max_, n_});
+    reward_buf_ = torch::zeros({t_max_, n_});
+    done_buf_ = torch::zeros({t_max_, n_});
+    adv_buf_ = torch::zeros({t_max_, n_});
+    ret_buf_ = torch::zeros({t_max_, n_});
+    final_obs_ = torch::zeros({n_, obs_dim_});
+    env_actions_.assign(static_cast<std::size_t>(n_) * act_dim_, 0.0F);
+    running_return_.assign(n_, 0.0F);
+    truncated_rows_.reserve(n_);
+    perm_.resize(static_cast<std::size_t>(t_max_) * n_);
+    begin_task(0);
+  }
+
+  const AgentConfig& config() const override { return config_; }
+  const env::Space& observation_space() const override { return obs_space_; }
+  const env::Space& action_space() const override { return act_space_; }
+  int num_envs() const override { return n_; }
+  const UpdateStats& last_update() const override { return last_; }
+  long long updates() const override { return updates_; }
+
+  std::unique_ptr<Agent> clone() const override {
+    auto copy = std::make_unique<PpoAgent>(config_, obs_space_, act_space_, 0);
+    copy->load_state(save_state());
+    return copy;
+  }
+
+  void begin_task(long long budget) override {
+    budget_ = budget;
+    task_steps_ = 0;
+    opt_ = std::make_unique<torch::optim::Adam>(
+        params_, torch::optim::AdamOptions(c_.learning_rate).eps(c_.adam_epsilon));
+    end_segment();
+  }
+
+  void end_segment() override {
+    t_ = 0;
+    std::fill(running_return_.begin(), running_return_.end(), 0.0F);
+  }
+
+  bool step(env::VecEnv& envs) override {
+    LFGEN_CHECK(envs.num_envs() == n_ && envs.obs_dim() == obs_dim_ &&
+                envs.action_dim() == act_dim_);
+    auto obs_t = obs_buf_[t_];
+    std::memcpy(obs_t.data_ptr<float>(), envs.observations().data(), sizeof(float) * n_ * obs_dim_);
+    float* logp = logp_buf_.data_ptr<float>() + static_cast<std::ptrdiff_t>(t_) * n_;
+    float* value = value_buf_.data_ptr<float>() + static_cast<std::ptrdiff_t>(t_) * n_;
+    {
+      torch::NoGradGuard no_grad;
+      auto [head, v] = net_->forward(obs_t);
+      std::memcpy(value, v.contiguous().data_ptr<float>(), sizeof(float) * n_);
+      sample(head, /*deterministic=*/false, env_actions_.data(), logp, t_);
+    }
+    envs.step(env_actions_);
+    process_rewards(envs);
+    ++t_;
+    task_steps_ += n_;
+    if (t_ < t_max_) return false;
+    {
+      torch::NoGradGuard no_grad;
+      std::memcpy(final_obs_.data_ptr<float>(), envs.observations().data(),
+                  sizeof(float) * n_ * obs_dim_);
+      auto last = net_->value(final_obs_).contiguous();
+      compute_gae(last.data_ptr<float>());
+    }
+    update();
+    t_ = 0;
+    return true;
+  }
+
+  void act(std::span<const float> obs, std::span<float> actions, bool deterministic) override {
+    const auto rows = static_cast<int>(obs.size() / obs_dim_);
+    LFGEN_CHECK(obs.size() == static_cast<std::size_t>(rows) * obs_dim_ &&
+                actions.size() == static_cast<std::size_t>(rows) * act_dim_);
+    torch::NoGradGuard no_grad;
+    auto x = torch::from_blob(const_cast<float*>(obs.data()), {rows, obs_dim_}).clone();
+    auto [head, v] = net_->forward(x);
+    std::vector<float> logp(rows);
+    sample(head, deterministic, actions.data(), logp.data(), -1);
+  }
+
+  std::string save_state() const override {
+    torch::serialize::OutputArchive ar;
+    ar.write("identity", c10::IValue(identity()));
+    net_->save(ar);
+    torch::serialize::OutputArchive opt_ar;
+    opt_->save(opt_ar);
+    ar.write("optimizer", opt_ar);
+    ar.write("rng", rng_to_tensor(rng_));
+    ar.write("last_update", stats_to_tensor(last_));
+    ar.write("reward_stat", torch::tensor({reward_stat_.mean, reward_stat_.var, reward_stat_.count},
+                                          torch::kFloat64));
+    ar.write("counters", torch::tensor({static_cast<std::int64_t>(budget_),
+                                        static_cast<std::int64_t>(task_steps_),
+                                        static_cast<std::int64_t>(updates_)},
+                                       torch::kInt64));
+    return archive_bytes(ar);
+  }
+
+  void load_state(const std::string& bytes) override {
+    torch::serialize::InputArchive ar;
+    archive_from_bytes(ar, bytes);
+    try {
+      c10::IValue id;
+      ar.read("identity", id);
+      if (!id.isString() || id.toStringRef() != identity()) {
+        throw Error("agent state is of another agent (config or spaces differ): " +
+                    (id.isString() ? id.toStringRef() : std::string("?")));
+      }
+      net_->load(ar);
+      params_ = net_->parameters();
+      opt_ = std::make_unique<torch::optim::Adam>(
+          params_, torch::optim::AdamOptions(c_.learning_rate).eps(c_.adam_epsilon));
+      torch::serialize::InputArchive opt_ar;
+      ar.read("optimizer", opt_ar);
+      opt_->load(opt_ar);
+      torch::Tensor t;
+      ar.read("rng", t);
+      rng_from_tensor(rng_, t);
+      ar.read("last_update", t);
+      last_ = stats_from_tensor(t);
+      ar.read("reward_stat", t);
+      reward_stat_.mean = t[0].item<double>();
+      reward_stat_.var = t[1].item<double>();
+      reward_stat_.count = t[2].item<double>();
+      ar.read("counters", t);
+      budget_ = t[0].item<std::int64_t>();
+      task_steps_ = t[1].item<std::int64_t>();
+      updates_ = t[2].item<std::int64_t>();
+    } catch (const c10::Error& e) {
+      throw Error(std::string("cannot read agent state: ") + e.what_without_backtrace());
+    }
+    end_segment();
+  }
+
+  std::vector<float> flat_parameters() const override { return flatten_parameters(*net_); }
+
+ private:
+  std::string identity() const {
+    Json j;
+    j["algo"] = "ppo";
+    j["ppo"] = c_;
+    j["observation_space"] = obs_space_;
+    j["action_space"] = act_space_;
+    return j.dump();
+  }
+
+  // Chooses actions from the head's output (logits or means) for every row. t >= 0: also
+  // stores them in the rollout at step t.
+  void sample(const torch::Tensor& head, bool deterministic, float* out, float* logp_out, int t) {
+    const int rows = static_cast<int>(head.size(0));
+    if (!gaussian_) {
+      auto lp = torch::log_softmax(head, 1).contiguous();
+      const float* p = lp.data_ptr<float>();
+      std::int64_t* stored =
+          t >= 0 ? act_buf_.data_ptr<std::int64_t>() + static_cast<std::ptrdiff_t>(t) * n_
+                 : nullptr;
+      for (int i = 0; i < rows; ++i) {
+        const float* row = p + static_cast<std::ptrdiff_t>(i) * head_dim_;
+        int a = 0;
+        if (deterministic) {
+          for (int k = 1; k < head_dim_; ++k) a = row[k] > row[a] ? k : a;
+        } else {
+          const double u = rng_.uniform();
+          double cum = 0.0;
+          a = head_dim_ - 1;
+          for (int k = 0; k < head_dim_; ++k) {
+            cum += std::exp(static_cast<double>(row[k]));
+            if (u < cum) {
+              a = k;
+              break;
+            }
+          }
+        }
+        out[i] = static_cast<float>(a);
+        logp_out[i] = row[a];
+        if (stored != nullptr) stored[i] = a;
+      }
+      return;
+    }
+    auto mean = head.contiguous();
+    const float* m = mean.data_ptr<float>();
+    const float* ls = net_->log_std.data_ptr<float>();
+    float* stored =
+        t >= 0 ? act_buf_.data_ptr<float>() + static_cast<std::ptrdiff_t>(t) * n_ * act_dim_
+               : nullptr;
+    const auto& low = act_space_.low();
+    const auto& high = act_space_.high();
+    for (int i = 0; i < rows; ++i) {
+      double lp = 0.0;
+      for (int k = 0; k < act_dim_; ++k) {
+        const std::ptrdiff_t j = static_cast<std::ptrdiff_t>(i) * act_dim_ + k;
+        const double z = deterministic ? 0.0 : rng_.normal();
+        const double a = m[j] + std::exp(static_cast<double>(ls[k])) * z;
+        lp += -0.5 * z * z - ls[k] - 0.5 * kLog2Pi;
+        if (stored != nullptr) stored[j] = static_cast<float>(a);
+        out[j] = static_cast<float>(
+            std::clamp(a, static_cast<double>(low[k]), static_cast<double>(high[k])));
+      }
+      logp_out[i] = static_cast<float>(lp);
+    }
+  }
+
+  void process_rewards(const env::VecEnv& envs) {
+    const auto rewards = envs.rewards();
+    const auto term = envs.terminated();
+    const auto trunc = envs.truncated();
+    float* r = reward_buf_.data_ptr<float>() + static_cast<std::ptrdiff_t>(t_) * n_;
+    float* done = done_buf_.data_ptr<float>() + static_cast<std::ptrdiff_t>(t_) * n_;
+    for (int i = 0; i < n_; ++i) r[i] = static_cast<float>(rewards[i] * c_.reward_scale);
+    if (c_.normalize_rewards) {
+      for (int i = 0; i < n_; ++i) {
+        running_return_[i] = static_cast<float>(running_return_[i] * c_.gamma + r[i]);
+      }
+      reward_stat_.update(running_return_.data(), n_);
+      const double scale = 1.0 / std::sqrt(reward_stat_.var + 1e-8);
+      for (int i = 0; i < n_; ++i) {
+        double x = r[i] * scale;
+        if (c_.reward_clip > 0) x = std::clamp(x, -c_.reward_clip, c_.reward_clip);
+        r[i] = static_cast<float>(x);
+      }
+    }
+    truncated_rows_.clear();
+    for (int i = 0; i < n_; ++i) {
+      done[i] = (term[i] || trunc[i]) ? 1.0F : 0.0F;
+      if (term[i] || trunc[i]) running_return_[i] = 0.0F;
+      if (trunc[i] && !term[i]) truncated_rows_.push_back(i);
+    }
+    if (truncated_rows_.empty()) return;
+    // Bootstrap truncated episodes from the value of the observation that ended them.
+    const auto k = static_cast<int>(truncated_rows_.size());
+    const float* fin = envs.final_observations().data();
+    float* dst = final_obs_.data_ptr<float>();
+    for (int j = 0; j < k; ++j) {
+      std::memcpy(dst + static_cast<std::ptrdiff_t>(j) * obs_dim_,
+                  fin + static_cast<std::ptrdiff_t>(truncated_rows_[j]) * obs_dim_,
+                  sizeof(float) * obs_dim_);
+    }
+    torch::NoGradGuard no_grad;
+    auto v = net_->value(final_obs_.narrow(0, 0, k)).contiguous();
+    const float* pv = v.data_ptr<float>();
+    for (int j = 0; j < k; ++j) {
+      r[truncated_rows_[j]] += static_cast<float>(c_.gamma * pv[j]);
+    }
+  }
+
+  void compute_gae(const float* last_value) {
+    const float* v = value_buf_.data_ptr<float>();
+    const float* r = reward_buf_.data_ptr<float>();
+    const float* d = done_buf_.data_ptr<float>();
+    float* adv = adv_buf_.data_ptr<float>();
+    float* ret = ret_buf_.data_ptr<float>();
+    const auto gamma = static_cast<float>(c_.gamma);
+    const auto gl = static_cast<float>(c_.gamma * c_.gae_lambda);
+    for (int i = 0; i < n_; ++i) {
+      float gae = 0.0F;
+      for (int t = t_max_ - 1; t >= 0; --t) {
+        const std::ptrdiff_t j = static_cast<std::ptrdiff_t>(t) * n_ + i;
+        const float next = t == t_max_ - 1 ? last_value[i] : v[j + n_];
+        const float live = 1.0F - d[j];
+        const float delta = r[j] + gamma * next * live - v[j];
+        gae = delta + gl * live * gae;
+        adv[j] = gae;
+        ret[j] = gae + v[j];
+      }
+    }
+  }
+
+  void update() {
+    const int batch = t_max_ * n_;
+    const int mb = batch / c_.minibatches;
+    double lr = c_.learning_rate;
+    if (c_.linear_lr_decay && budget_ > 0) {
+      lr *= std::max(0.0, 1.0 - static_cast<double>(task_steps_ - batch) / budget_);
+    }
+    for (auto& group : opt_->param_groups()) {
+      static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+    }
+    auto obs = obs_buf_.view({batch, obs_dim_});
+    auto act = gaussian_ ? act_buf_.view({batch, act_dim_}) : act_buf_.view({batch});
+    auto old_logp = logp_buf_.view({batch});
+    auto old_v = value_buf_.view({batch});
+    auto adv_all = adv_buf_.view({batch});
+    auto ret_all = ret_buf_.view({batch});
+    std::iota(perm_.begin(), perm_.end(), 0);
+    double s_pg = 0, s_v = 0, s_ent = 0, s_kl = 0, s_clip = 0, s_gn = 0;
+    int count = 0;
+    bool finite = true;
+    for (int epoch = 0; epoch < c_.epochs; ++epoch) {
+      for (int i = batch - 1; i > 0; --i) {
+        std::swap(perm_[i], perm_[rng_.below(static_cast<std::uint64_t>(i) + 1)]);
+      }
+      for (int k = 0; k < c_.minibatches; ++k) {
+        auto idx = torch::from_blob(perm_.data() + static_cast<std::ptrdiff_t>(k) * mb, {mb},
+                                    torch::kInt64);
+        auto o = obs.index_select(0, idx);
+        auto a = act.index_select(0, idx);
+        auto lp_old = old_logp.index_select(0, idx);
+        auto v_old = old_v.index_select(0, idx);
+        auto adv = adv_all.index_select(0, idx);
+        auto ret = ret_all.index_select(0, idx);
+        auto [head, v] = net_->forward(o);
+        torch::Tensor logp, entropy;
+        if (!gaussian_) {
+          auto lp_all = torch::log_softmax(head, 1);
+          logp = lp_all.gather(1, a.unsqueeze(1)).squeeze(1);
+          entropy = -(lp_all.exp() * lp_all).sum(1).mean();
+        } else {
+          const auto& ls = net_->log_std;
+          auto z = (a - head) * torch::exp(-ls);
+          logp = (-0.5 * z * z - ls - 0.5 * kLog2Pi).sum(1);
+          entropy = (ls + 0.5 + 0.5 * kLog2Pi).sum();
+        }
+        if (c_.normalize_advantages && mb > 1) adv = (adv - adv.mean()) / (adv.std() + 1e-8);
+        auto log_ratio = logp - lp_old;
+        auto ratio = log_ratio.exp();
+        auto pg = -torch::min(ratio * adv,
+                              torch::clamp(ratio, 1.0 - c_.clip_range, 1.0 + c_.clip_range) * adv)
+                       .mean();
+        torch::Tensor vloss;
+        if (c_.value_clip > 0) {
+          auto v_clipped = v_old + torch::clamp(v - v_old, -c_.value_clip, c_.value_clip);
+          vloss = torch::max((v - ret).pow(2), (v_clipped - ret).pow(2)).mean();
+        } else {
+          vloss = (v - ret).pow(2).mean();
+        }
+        auto loss = pg + c_.value_coef * vloss - c_.entropy_coef * entropy;
+        opt_->zero_grad();
+        loss.backward();
+        double gn = 0.0;
+        if (c_.max_grad_norm > 0) {
+          gn = torch::nn::utils::clip_grad_norm_(params_, c_.max_grad_norm);
+        } else {
+          gn = torch::nn::utils::clip_grad_norm_(params_, std::numeric_limits<double>::infinity());
+        }
+        opt_->step();
+        torch::NoGradGuard no_grad;
+        const double l = loss.item<double>();
+        finite = finite && std::isfinite(l) && std::isfinite(gn);
+        s_pg += pg.item<double>();
+        s_v += vloss.item<double>();
+        s_ent += entropy.item<double>();
+        s_kl += ((ratio - 1.0) - log_ratio).mean().item<double>();
+        s_clip += ((ratio - 1.0).abs() > c_.clip_range).to(torch::kFloat32).mean().item<double>();
+        s_gn += gn;
+        ++count;
+      }
+    }
+    ++updates_;
+    last_ = UpdateStats{};
+    last_.update = updates_;
+    last_.policy_loss = s_pg / count;
+    last_.value_loss = s_v / count;
+    last_.entropy = s_ent / count;
+    last_.approx_kl = s_kl / count;
+    last_.clip_fraction = s_clip / count;
+    last_.grad_norm = s_gn / count;
+    last_.learning_rate = lr;
+    last_.finite = finite && parameters_finite(*net_);
+  }
+
+  AgentConfig config_;
+  const PpoConfig& c_;
+  env::Space obs_space_, act_space_;
+  int n_, t_max_, obs_dim_, act_dim_;
+  bool gaussian_;
+  int head_dim_;
+  Rng rng_;
+  ActorCritic net_{nullptr};
+  std::vector<torch::Tensor> params_;
+  std::unique_ptr<torch::optim::Adam> opt_;
+  // The rollout ([rollout_steps, num_envs, ...]); actions as sampled (Box: before clipping).
+  torch::Tensor obs_buf_, act_buf_, logp_buf_, value_buf_, reward_buf_, done_buf_, adv_buf_,
+      ret_buf_;
+  torch::Tensor final_obs_;  // [num_envs, obs_dim] scratch for bootstrapping
+  std::vector<float> env_actions_;
+  std::vector<float> running_return_;  // per env, for reward normalisation
+  RunningStat reward_stat_;
+  std::vector<int> truncated_rows_;
+  std::vector<std::int64_t> perm_;
+  int t_ = 0;
+  long long budget_ = 0, task_steps_ = 0, updates_ = 0;
+  UpdateStats last_;
+};
+
+}  // namespace
+
+std::unique_ptr<Agent> make_ppo_agent(const AgentConfig& config,
+                                      const env::Space& observation_space,
+                                      const env::Space& action_space, std::uint64_t seed) {
+  return std::make_unique<PpoAgent>(config, observation_space, action_space, seed);
+}
+
+}  // namespace lfgen::rl

@@ -1,0 +1,118 @@
+// train(): an agent trained along a sequence of tasks (a curriculum; one task = learning from
+// scratch). The same networks carry on from task to task (a fidelity's observation layout does
+// not change with its task); the optimiser is reset at each task. A task ends when the stop
+// criterion holds (its steps-to-threshold is recorded) or its step budget is spent; then the
+// next task begins. No libtorch here.
+//
+// Segments: the envs of a task are built afresh every `checkpoint_every` steps (rounded up to
+// whole updates) with seed derive_seed(derive_seed(seed, task), segment), dropping the
+// episodes in flight. That is what makes a run resumable bit for bit: a checkpoint is taken at
+// a segment's end, where nothing but the agent and the counters needs saving. A run with a
+// directory and one without make the same learning.
+//
+// A run directory holds:
+//   config.json   what the run was made with (agent config, stop criterion, budget, seed,
+//                 tasks, and the caller's extra fields); a different config in a used
+//                 directory is refused
+//   curve.csv     one row per finished episode: global_step, task, episode, return, length,
+//                 success, wall_seconds, steps_per_second, policy_loss, value_loss, entropy,
+//                 approx_kl (the losses of the agent's latest update); wall_seconds and
+//                 steps_per_second are wall-clock columns, every other one is a function of
+//                 the seeds
+//   checkpoint.bin  the agent and the trainer's counters, written atomically (temp + rename)
+//                 at each segment's end and each task's end
+//   result.json   written last, when the run has finished (TrainResult::to_json)
+// train() on a finished directory trains nothing: it loads the final agent and returns the
+// stored result. On a cut-off directory it resumes from the checkpoint (curve.csv is cut back
+// to the checkpoint's rows) and ends as the uninterrupted run would have.
+//
+// A NaN or infinity in a loss, a gradient norm or a parameter stops the run with lfgen::Error;
+// the last checkpoint (all finite) stays.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "base/json.h"
+#include "env/registry.h"
+#include "oomdp/task.h"
+#include "rl/agent.h"
+#include "rl/config.h"
+
+namespace lfgen::rl {
+
+// One task of a sequence: the registered env that serves it, the task and the env's options.
+struct TrainTask {
+  std::string env_name;
+  oomdp::Task task;
+  env::EnvOptions options;
+  long long budget = 0;  // steps on this task; 0: train()'s budget
+};
+
+// One finished episode, as a curve.csv row.
+struct EpisodeRecord {
+  long long global_step = 0;  // env steps since the run began, when the episode ended
+  int task = 0;               // index in the task sequence
+  long long episode = 0;      // 1-based, within the task
+  double episode_return = 0.0;
+  int length = 0;
+  bool success = false;
+  double wall_seconds = 0.0;
+  double steps_per_second = 0.0;
+  UpdateStats update;  // the agent's latest update
+};
+
+enum class Progress {
+  kNone,   // silent
+  kAuto,   // kTty when stderr is a terminal, else kPlain
+  kTty,    // one live line on stderr (task, steps, steps/s, success rate, ETA)
+  kPlain,  // a plain line on stderr every log_every_seconds and at each task's end
+};
+
+struct RunOptions {
+  std::uint64_t seed = 0;                  // seeds the envs (the agent has its own seed)
+  std::string dir;                         // run directory; empty: nothing is written
+  long long checkpoint_every = 1'000'000;  // steps per segment (see above)
+  Progress progress = Progress::kNone;
+  double log_every_seconds = 10.0;
+  Json extra = Json::object();  // more fields for config.json (e.g. the CLI's spec path)
+  // Called for each finished episode (after it is written to curve.csv).
+  std::function<void(const EpisodeRecord&)> on_episode;
+  // Test hook: stop (as if killed, writing nothing more) after this many updates in this call;
+  // 0: never. The returned result has finished = false.
+  long long stop_after_updates = 0;
+};
+
+struct TaskResult {
+  std::string task;  // oomdp::Task::describe()
+  long long steps = 0;
+  long long episodes = 0;
+  // Steps on this task when the stop criterion first held; nullopt when it never did.
+  std::optional<long long> steps_to_threshold;
+  double final_success_rate = 0.0;  // over the criterion's largest window (last episodes)
+};
+
+struct TrainResult {
+  std::vector<TaskResult> tasks;
+  long long total_steps = 0;
+  // Steps of every task before the last plus the last one's steps to threshold: the
+  // curriculum's cost of reaching the target (nullopt when the last task never reached it).
+  std::optional<long long> total_steps_to_threshold;
+  double final_success_rate = 0.0;  // the last task's
+  double wall_seconds = 0.0;        // summed over the sessions of a resumed run
+  bool finished = false;            // false only when stop_after_updates cut the run
+
+  Json to_json() const;
+  static TrainResult from_json(const Json& j);
+};
+
+// Trains `agent` along `tasks` (at least one). `budget`: steps per task unless the task names
+// its own. Throws lfgen::Error for an env that cannot be built, spaces that differ from the
+// agent's, a run directory made with another config, or a NaN/inf during training.
+TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopCriterion& stop,
+                  long long budget, const RunOptions& run = {});
+
+}  // namespace lfgen::rl
