@@ -1,48 +1,18 @@
 #include "curriculum/beam_search.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <exception>
-#include <mutex>
-#include <thread>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/parallel.h"
 #include "base/random.h"
 
 namespace lfgen::curriculum {
 
 namespace {
-
-// Runs fn(i) for i in [0, n) on `jobs` threads; rethrows the first exception.
-void parallel_for(int n, int jobs, const std::function<void(int)>& fn) {
-  jobs = std::max(1, std::min(jobs, n));
-  if (jobs == 1) {
-    for (int i = 0; i < n; ++i) fn(i);
-    return;
-  }
-  std::atomic<int> next{0};
-  std::exception_ptr error;
-  std::mutex mu;
-  std::vector<std::thread> threads;
-  for (int t = 0; t < jobs; ++t) {
-    threads.emplace_back([&] {
-      for (int i = next++; i < n; i = next++) {
-        try {
-          fn(i);
-        } catch (...) {
-          std::lock_guard<std::mutex> lock(mu);
-          if (!error) error = std::current_exception();
-        }
-      }
-    });
-  }
-  for (auto& t : threads) t.join();
-  if (error) std::rethrow_exception(error);
-}
 
 struct Evaluated {
   SearchNode node;

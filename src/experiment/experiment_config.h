@@ -1,0 +1,60 @@
+// The experiment config (YAML), `lfgen experiment CONFIG.yaml`. Every key is checked. Paths are
+// relative to the config file.
+//
+//   spec: ../src/domains/crafter/crafter.yaml
+//   seeds: 3                      # a count (seeds 0..N-1) or a list [0, 5, 9]
+//   conditions: [scratch, lf_curriculum, lf_curriculum_noisy, handcrafted, random]
+//   lf_optimization: per_seed     # or once (one search, seed = the first seed, for all)
+//   handcrafted: ../src/domains/crafter/handcrafted.json   # LF curriculum file
+//   noise_scale: 1.0              # multiplies the noisy mapping's sigma
+//   lf:                           # the curriculum search in LF
+//     algo: ppo                   # ppo | reinforce
+//     agent: lf_agent.yaml        # optional agent file (rl/config.h); else the defaults
+//     beam: {candidates: 15, width: 4, depth: 3}   # default: the spec's curriculum.beam
+//     source_steps: 200000        # budget per source task; default: the spec's
+//     target_steps: 1000000
+//   hf:                           # the HF runs, one per (condition, seed)
+//     algo: ppo
+//     agent: hf_agent.yaml
+//     source_steps: 2000000       # budget per HF source task
+//     target_steps: 5000000       # budget of the HF target task
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "base/json.h"
+
+namespace lfgen::experiment {
+
+enum class Condition { kScratch, kLfCurriculum, kLfCurriculumNoisy, kHandcrafted, kRandom };
+const char* condition_name(Condition c);
+// Throws lfgen::Error naming the valid conditions.
+Condition parse_condition(const std::string& s);
+
+struct StageConfig {
+  std::string algo = "ppo";
+  std::string agent_file;  // empty: the defaults for the algorithm and fidelity
+  std::optional<int> candidates, beam_width, depth;  // LF only
+  std::optional<long long> source_steps, target_steps;
+};
+
+struct ExperimentConfig {
+  std::string path;  // the config file
+  std::string spec;  // resolved against the config's folder
+  std::vector<std::uint64_t> seeds;
+  std::vector<Condition> conditions;
+  bool optimize_once = false;
+  std::string handcrafted;
+  double noise_scale = 1.0;
+  StageConfig lf;
+  StageConfig hf;
+
+  Json to_json() const;
+};
+
+ExperimentConfig load_experiment_config(const std::string& path);
+
+}  // namespace lfgen::experiment
