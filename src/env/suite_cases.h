@@ -1,0 +1,83 @@
+// Test helper: the cases the shared env suite runs. Every spec shipped under src/domains/ names
+// an env per fidelity; each such env is run on its fidelity's target task (LF: LF_Gen's) and on
+// a few random tasks drawn from that fidelity's ranges which meet their goal's requirements
+// and which the env can build. A registered env
+// that no shipped spec names has no case (the suite fails on it).
+#pragma once
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "base/random.h"
+#include "env/registry.h"
+#include "lfgen/lf_gen.h"
+#include "oomdp/spec.h"
+
+namespace lfgen::env::testing {
+
+struct SuiteCase {
+  std::string spec;  // file name, for messages
+  std::string env;
+  std::string fidelity;
+  oomdp::Task task;
+  EnvOptions options;  // the spec's env options for that fidelity
+  std::string label() const { return env + " (" + spec + ") on " + task.describe(); }
+};
+
+inline oomdp::Task random_task(const oomdp::Domain& domain, const oomdp::Task& like, Rng& rng) {
+  std::vector<oomdp::Object> objects = like.objects();
+  for (auto& o : objects) {
+    const oomdp::ObjectClass& cls = domain.get_class(o.cls);
+    for (auto& [name, value] : o.values) {
+      const oomdp::Range& r = cls.find(name)->range;
+      value = r.kind() == oomdp::Range::Kind::kContinuous
+                  ? rng.uniform(r.lo(), r.hi())
+                  : r.at(rng.below(static_cast<std::uint64_t>(r.cardinality())));
+    }
+  }
+  const auto& goals = domain.goals();
+  return oomdp::Task(goals[rng.below(goals.size())], std::move(objects));
+}
+
+inline std::vector<SuiteCase> suite_cases(int random_tasks = 3) {
+  namespace fs = std::filesystem;
+  std::vector<SuiteCase> cases;
+  std::vector<fs::path> specs;
+  for (const auto& dir : fs::directory_iterator(fs::path(LFGEN_SOURCE_DIR) / "src/domains")) {
+    if (!dir.is_directory()) continue;
+    for (const auto& f : fs::directory_iterator(dir.path())) {
+      if (f.path().extension() == ".yaml") specs.push_back(f.path());
+    }
+  }
+  std::sort(specs.begin(), specs.end());
+  for (const auto& path : specs) {
+    const oomdp::Spec spec = oomdp::load_spec(path.string());
+    const LfGenResult gen = lf_gen(spec);
+    for (const char* fid : {"lf", "hf"}) {
+      auto it = spec.domain.envs().find(fid);
+      if (it == spec.domain.envs().end() || !Registry::global().contains(it->second)) continue;
+      const bool lf = std::string(fid) == "lf";
+      const oomdp::Domain& domain = lf ? gen.lf_domain : spec.domain;
+      const oomdp::Task& target = lf ? gen.lf_target : spec.target;
+      EnvOptions options;
+      if (auto o = spec.env_options.find(fid); o != spec.env_options.end()) {
+        options.values = o->second;
+      }
+      cases.push_back({path.filename().string(), it->second, fid, target, options});
+      Rng rng(derive_seed(42, cases.size()));
+      for (int i = 0, tries = 0; i < random_tasks && tries < 200; ++tries) {
+        oomdp::Task t = random_task(domain, target, rng);
+        // Only tasks a curriculum could draw: the goal's requirements hold (in HF units).
+        if (!spec.curriculum.meets_requirements(lf ? gen.to_hf(t) : t)) continue;
+        if (!can_build(it->second, t, options)) continue;
+        cases.push_back({path.filename().string(), it->second, fid, std::move(t), options});
+        ++i;
+      }
+    }
+  }
+  return cases;
+}
+
+}  // namespace lfgen::env::testing
