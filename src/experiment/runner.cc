@@ -1,0 +1,436 @@
+#include "experiment/runner.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "base/error.h"
+#include "base/parallel.h"
+#include "base/random.h"
+#include "curriculum/baselines.h"
+#include "curriculum/beam_search.h"
+#include "curriculum/schema_transfer.h"
+#include "lfgen/lf_gen.h"
+#include "rl/agent.h"
+#include "rl/config.h"
+#include "rl/curriculum_trainer.h"
+#include "rl/train.h"
+
+namespace lfgen::experiment {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void write_atomic(const fs::path& p, const std::string& text) {
+  fs::create_directories(p.parent_path());
+  const fs::path tmp = p.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    if (!out.flush()) throw Error(fmt::format("cannot write '{}': is the disk full?", p.string()));
+  }
+  fs::rename(tmp, p);
+}
+
+rl::AgentFile agent_file(const StageConfig& s, oomdp::Fidelity f) {
+  const rl::Algo algo = rl::parse_algo(s.algo);
+  rl::AgentFile base{rl::AgentConfig::defaults(algo, f), rl::StopCriterion::defaults(f),
+                     std::nullopt};
+  if (s.agent_file.empty()) return base;
+  rl::AgentFile file = rl::load_agent_file(s.agent_file, base);
+  file.agent.algo = algo;
+  return file;
+}
+
+env::EnvOptions env_options(const oomdp::Spec& spec, oomdp::Fidelity f) {
+  env::EnvOptions o;
+  if (auto it = spec.env_options.find(oomdp::fidelity_name(f)); it != spec.env_options.end())
+    o.values = it->second;
+  return o;
+}
+
+// One HF run's target-task data, as it crosses between ranks.
+struct RunData {
+  std::string condition;
+  std::uint64_t seed = 0;
+  long long offset = 0;
+  long long budget = 0;
+  std::vector<CurvePoint> curve;
+  Json hf_curriculum;
+};
+
+Json run_data_json(const RunData& d) {
+  Json curve = Json::array();
+  for (const auto& p : d.curve)
+    curve.push_back(Json::array({p.step, p.success ? 1 : 0, p.episode_return}));
+  return Json{{"condition", d.condition}, {"seed", d.seed}, {"offset", d.offset},
+              {"budget", d.budget},       {"curve", curve}, {"hf_curriculum", d.hf_curriculum}};
+}
+
+RunData run_data_from_json(const Json& j) {
+  RunData d;
+  d.condition = j.at("condition").get<std::string>();
+  d.seed = j.at("seed").get<std::uint64_t>();
+  d.offset = j.at("offset").get<long long>();
+  d.budget = j.at("budget").get<long long>();
+  for (const auto& p : j.at("curve"))
+    d.curve.push_back({p[0].get<long long>(), p[1].get<int>() != 0, p[2].get<double>()});
+  d.hf_curriculum = j.at("hf_curriculum");
+  return d;
+}
+
+// The target task's episodes from a run's curve.csv: (global step - offset, success, return).
+std::vector<CurvePoint> target_curve(const fs::path& csv, int target_index, long long offset) {
+  std::ifstream in(csv);
+  if (!in) throw Error(fmt::format("run file '{}' is missing", csv.string()));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  {
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) header.push_back(cell);
+  }
+  auto col = [&](const std::string& name) {
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == name) return static_cast<int>(i);
+    }
+    throw Error(fmt::format("'{}' has no column '{}'", csv.string(), name));
+  };
+  const int c_step = col("global_step"), c_task = col("task"), c_ret = col("return"),
+            c_succ = col("success");
+  std::vector<CurvePoint> out;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (static_cast<int>(cells.size()) < static_cast<int>(header.size())) continue;
+    if (std::stoi(cells[c_task]) != target_index) continue;
+    out.push_back({std::stoll(cells[c_step]) - offset, std::stod(cells[c_succ]) != 0.0,
+                   std::stod(cells[c_ret])});
+  }
+  return out;
+}
+
+// curves.csv: for each condition, the mean and 95% band over seeds of the rolling success rate
+// and return against HF steps (offset included), on a common grid.
+std::string curves_csv(const std::vector<std::string>& names,
+                       const std::vector<std::vector<RunMetrics>>& runs, const MetricsConfig& cfg) {
+  long long horizon = 1;
+  for (const auto& rs : runs) {
+    for (const auto& r : rs) horizon = std::max(horizon, r.offset + r.budget);
+  }
+  const int points = 200;
+  std::string out =
+      "condition,step,success_mean,success_low,success_high,return_mean,return_low,return_high\n";
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    // Rolling success and return after each episode of each run.
+    std::vector<std::vector<std::pair<double, double>>> rolled;
+    for (const auto& r : runs[c]) {
+      std::vector<std::pair<double, double>> v;
+      double s = 0, ret = 0;
+      for (std::size_t i = 0; i < r.curve.size(); ++i) {
+        s += r.curve[i].success, ret += r.curve[i].episode_return;
+        if (i >= static_cast<std::size_t>(cfg.window)) {
+          s -= r.curve[i - cfg.window].success, ret -= r.curve[i - cfg.window].episode_return;
+        }
+        const double n = static_cast<double>(std::min<std::size_t>(i + 1, cfg.window));
+        v.emplace_back(s / n, ret / n);
+      }
+      rolled.push_back(std::move(v));
+    }
+    std::vector<std::size_t> cursor(runs[c].size(), 0);
+    for (int k = 0; k <= points; ++k) {
+      const long long x = horizon * k / points;
+      std::vector<double> succ, ret;
+      for (std::size_t r = 0; r < runs[c].size(); ++r) {
+        const auto& run = runs[c][r];
+        auto& i = cursor[r];
+        while (i < run.curve.size() && run.offset + run.curve[i].step <= x) ++i;
+        if (i == 0) {
+          succ.push_back(0.0);  // before its first target episode a run has not succeeded
+          continue;
+        }
+        succ.push_back(rolled[r][i - 1].first);
+        ret.push_back(rolled[r][i - 1].second);
+      }
+      const Stat s = describe(succ);
+      const Stat rt = describe(ret);
+      auto num = [](double v) {
+        return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string("nan");
+      };
+      out += fmt::format("{},{},{},{},{},{},{},{}\n", names[c], x, num(s.mean),
+                         num(std::max(0.0, s.ci_low)), num(std::min(1.0, s.ci_high)),
+                         ret.empty() ? "nan" : num(rt.mean), ret.empty() ? "nan" : num(rt.ci_low),
+                         ret.empty() ? "nan" : num(rt.ci_high));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+ExperimentResult run_experiment(const ExperimentConfig& cfg, const RunnerOptions& opts,
+                                Comm& comm) {
+  const auto spec = oomdp::load_spec(cfg.spec);
+  const auto lf = lf_gen(spec);
+  const fs::path out(opts.out_dir);
+  fs::create_directories(out);
+  auto say = [&](const std::string& s) {
+    if (!opts.quiet) std::cerr << fmt::format("[rank {}] {}\n", comm.rank(), s);
+  };
+
+  // The config a folder was made with; another config in the same folder is refused.
+  const std::string config_text = cfg.to_json().dump(2) + "\n";
+  if (fs::exists(out / "config.json") && slurp(out / "config.json") != config_text) {
+    throw Error(
+        fmt::format("'{}' holds an experiment made with another config: use a new --out folder, or "
+                    "delete it to start again",
+                    out.string()));
+  }
+  if (comm.rank() == 0) write_atomic(out / "config.json", config_text);
+
+  const auto lf_agent = agent_file(cfg.lf, oomdp::Fidelity::kLow);
+  const auto hf_agent = agent_file(cfg.hf, oomdp::Fidelity::kHigh);
+  const std::string lf_env = spec.domain.env_name(oomdp::Fidelity::kLow);
+  const std::string hf_env = spec.domain.env_name(oomdp::Fidelity::kHigh);
+  const env::EnvOptions lf_opts = env_options(spec, oomdp::Fidelity::kLow);
+  const env::EnvOptions hf_opts = env_options(spec, oomdp::Fidelity::kHigh);
+  const curriculum::TaskSpace space(spec, lf, [&](const oomdp::Task& t) {
+    return env::can_build(lf_env, t, lf_opts) && env::can_build(hf_env, lf.to_hf(t), hf_opts);
+  });
+
+  // 1. LF curriculum searches, spread over ranks.
+  curriculum::BeamSearchConfig bcfg;
+  bcfg.candidates = cfg.lf.candidates.value_or(spec.curriculum.candidates);
+  bcfg.beam_width = cfg.lf.beam_width.value_or(spec.curriculum.beam_width);
+  bcfg.depth = cfg.lf.depth.value_or(spec.curriculum.depth);
+  bcfg.source_budget = cfg.lf.source_steps.value_or(spec.curriculum.source_steps);
+  bcfg.target_budget = cfg.lf.target_steps.value_or(spec.curriculum.target_steps);
+  bcfg.jobs = opts.jobs;
+  const bool needs_search =
+      std::any_of(cfg.conditions.begin(), cfg.conditions.end(), [](Condition c) {
+        return c == Condition::kLfCurriculum || c == Condition::kLfCurriculumNoisy ||
+               c == Condition::kRandom;
+      });
+  std::vector<std::uint64_t> search_seeds;
+  if (needs_search) {
+    if (cfg.optimize_once) {
+      search_seeds = {cfg.seeds.front()};
+    } else {
+      search_seeds = cfg.seeds;
+    }
+  }
+  std::vector<std::string> mine;
+  for (std::size_t i = 0; i < search_seeds.size(); ++i) {
+    if (static_cast<int>(i % comm.size()) != comm.rank()) continue;
+    const std::uint64_t seed = search_seeds[i];
+    const fs::path dir = out / "lf" / fmt::format("seed_{}", seed);
+    Json cost;
+    if (!fs::exists(dir / "curriculum.json")) {
+      say(fmt::format("LF curriculum search, seed {} ({} candidates, width {}, depth {})", seed,
+                      bcfg.candidates, bcfg.beam_width, bcfg.depth));
+      auto trainer = rl::make_curriculum_trainer(rl::curriculum_trainer_config(
+          spec, oomdp::Fidelity::kLow, lf_agent.agent, lf_agent.stop));
+      std::string log;
+      std::mutex log_mu;
+      auto b = bcfg;
+      b.seed = seed;
+      b.log = [&](const std::string& line) {
+        std::lock_guard<std::mutex> lock(log_mu);
+        log += line + "\n";
+        say(line);
+      };
+      const auto result = curriculum::beam_search(space, trainer, b);
+      cost = Json{{"lf_steps", result.total_steps}, {"wall_seconds", result.wall_seconds}};
+      write_atomic(dir / "search.log", log);
+      write_atomic(dir / "cost.json", cost.dump(2) + "\n");
+      write_atomic(dir / "curriculum.json",
+                   curriculum::search_json(result, lf.lf_target).dump(2) + "\n");
+    }
+    Json item = Json::parse(slurp(dir / "curriculum.json"));
+    item["seed"] = seed;
+    item["cost"] =
+        fs::exists(dir / "cost.json") ? Json::parse(slurp(dir / "cost.json")) : Json(nullptr);
+    mine.push_back(item.dump());
+  }
+  std::map<std::uint64_t, Json> searches;
+  for (const auto& s : comm.all_gather(mine)) {
+    Json j = Json::parse(s);
+    searches[j.at("seed").get<std::uint64_t>()] = j;
+  }
+  auto lf_curriculum_of = [&](std::uint64_t seed) {
+    const Json& j = searches.at(cfg.optimize_once ? cfg.seeds.front() : seed);
+    return curriculum::curriculum_from_json(j);
+  };
+
+  // 2. HF runs, one per (condition, seed), spread over ranks and threads.
+  struct RunSpec {
+    Condition condition;
+    std::uint64_t seed;
+  };
+  std::vector<RunSpec> all_runs;
+  for (Condition c : cfg.conditions) {
+    for (std::uint64_t s : cfg.seeds) all_runs.push_back({c, s});
+  }
+  std::vector<int> my_runs;
+  for (std::size_t i = 0; i < all_runs.size(); ++i) {
+    if (static_cast<int>(i % comm.size()) == comm.rank()) my_runs.push_back(static_cast<int>(i));
+  }
+  const long long hf_source = cfg.hf.source_steps.value_or(2'000'000);
+  const long long hf_target = cfg.hf.target_steps.value_or(5'000'000);
+  const auto probe = env::make_env(hf_env, spec.target, hf_opts);
+  const env::Space obs_space = probe->observation_space();
+  const env::Space act_space = probe->action_space();
+  std::vector<std::string> run_items(my_runs.size());
+  std::mutex say_mu;
+  int finished = 0;
+  parallel_for(static_cast<int>(my_runs.size()), opts.jobs, [&](int k) {
+    const RunSpec& rs = all_runs[my_runs[k]];
+    const std::string cname = condition_name(rs.condition);
+    curriculum::Curriculum lf_c;
+    curriculum::NoiseConfig noise;
+    switch (rs.condition) {
+      case Condition::kScratch:
+        lf_c = curriculum::none_curriculum(space);
+        break;
+      case Condition::kLfCurriculum:
+        lf_c = lf_curriculum_of(rs.seed);
+        break;
+      case Condition::kLfCurriculumNoisy:
+        lf_c = lf_curriculum_of(rs.seed);
+        noise = {true, cfg.noise_scale, derive_seed(rs.seed, 77)};
+        break;
+      case Condition::kHandcrafted:
+        lf_c = curriculum::handcrafted_curriculum(space, cfg.handcrafted);
+        break;
+      case Condition::kRandom:
+        lf_c = curriculum::random_curriculum(
+            space, static_cast<int>(lf_curriculum_of(rs.seed).tasks.size()) - 1,
+            derive_seed(rs.seed, 55));
+        break;
+    }
+    const auto hf_c = curriculum::transfer(lf_c, spec, lf, noise, [&](const oomdp::Task& t) {
+      return env::can_build(hf_env, t, hf_opts);
+    });
+    const fs::path dir = out / "runs" / cname / fmt::format("seed_{}", rs.seed);
+    write_atomic(dir / "hf_curriculum.json", curriculum::curriculum_json(hf_c).dump(2) + "\n");
+    std::vector<rl::TrainTask> tasks;
+    for (std::size_t i = 0; i < hf_c.tasks.size(); ++i) {
+      const bool source = i + 1 < hf_c.tasks.size();
+      tasks.push_back({hf_env, hf_c.tasks[i],
+                       env::with_source_task(env::Registry::global().get(hf_env), hf_opts, source),
+                       source ? hf_source : hf_target});
+    }
+    auto agent = rl::make_agent(hf_agent.agent, obs_space, act_space, derive_seed(rs.seed, 1));
+    rl::RunOptions run;
+    run.seed = derive_seed(rs.seed, 2);
+    run.dir = dir.string();
+    if (hf_agent.checkpoint_every) run.checkpoint_every = *hf_agent.checkpoint_every;
+    run.extra = Json{{"condition", cname}, {"experiment_seed", rs.seed}};
+    const auto t0 = std::chrono::steady_clock::now();
+    const rl::TrainResult r = rl::train(*agent, tasks, hf_agent.stop, hf_target, run);
+    long long offset = 0;
+    for (std::size_t i = 0; i + 1 < r.tasks.size(); ++i) offset += r.tasks[i].steps;
+    RunData d;
+    d.condition = cname;
+    d.seed = rs.seed;
+    d.offset = offset;
+    d.budget = hf_target;
+    d.curve = target_curve(dir / "curve.csv", static_cast<int>(tasks.size()) - 1, offset);
+    d.hf_curriculum = curriculum::curriculum_json(hf_c);
+    run_items[k] = run_data_json(d).dump();
+    std::lock_guard<std::mutex> lock(say_mu);
+    ++finished;
+    const auto& last = r.tasks.back();
+    say(fmt::format("[{}/{}] {} seed {}: source steps {}, target {} ({:.0f} s)", finished,
+                    my_runs.size(), cname, rs.seed, offset,
+                    last.steps_to_threshold
+                        ? fmt::format("reached in {} steps", *last.steps_to_threshold)
+                        : fmt::format("not reached in {} steps", last.steps),
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()));
+  });
+  const auto gathered = comm.all_gather(run_items);
+
+  ExperimentResult result;
+  if (comm.rank() != 0) return result;
+
+  // 3. Metrics over seeds, in the config's order of conditions and seeds.
+  MetricsConfig mcfg;
+  mcfg.threshold = hf_agent.stop.threshold;
+  mcfg.window = hf_agent.stop.history();
+  mcfg.min_episodes = hf_agent.stop.min_episodes;
+  std::map<std::pair<std::string, std::uint64_t>, RunData> by_key;
+  for (const auto& s : gathered) {
+    RunData d = run_data_from_json(Json::parse(s));
+    by_key[{d.condition, d.seed}] = std::move(d);
+  }
+  std::vector<std::string> names;
+  std::vector<std::vector<RunMetrics>> metrics;
+  for (Condition c : cfg.conditions) {
+    names.emplace_back(condition_name(c));
+    std::vector<RunMetrics> rs;
+    for (std::uint64_t s : cfg.seeds) {
+      const RunData& d = by_key.at({names.back(), s});
+      rs.push_back(run_metrics(d.curve, d.offset, d.budget, mcfg));
+    }
+    metrics.push_back(std::move(rs));
+  }
+  const auto summaries = summarize(names, metrics, "scratch", mcfg);
+  Json summary = summary_json(summaries, mcfg);
+  Json lf_cost = Json::object();
+  for (const auto& [seed, j] : searches) {
+    lf_cost[fmt::format("seed_{}", seed)] = Json{{"score", j.value("score", 0LL)},
+                                                 {"cost", j.value("cost", Json(nullptr))},
+                                                 {"tasks", j.at("tasks")}};
+  }
+  summary["lf_optimization"] = lf_cost;
+  Json runs_json = Json::object();
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    Json per_seed = Json::array();
+    for (std::size_t s = 0; s < cfg.seeds.size(); ++s) {
+      const auto& m = metrics[c][s];
+      per_seed.push_back(Json{{"seed", cfg.seeds[s]},
+                              {"source_steps", m.offset},
+                              {"time_to_threshold", m.time_to_threshold},
+                              {"time_to_threshold_with_offset", m.time_to_threshold_with_offset()},
+                              {"censored", m.censored},
+                              {"jumpstart_success", m.jumpstart_success},
+                              {"final_success_rate", m.final_success_rate}});
+    }
+    runs_json[names[c]] = per_seed;
+  }
+  summary["runs"] = runs_json;
+  std::string md =
+      "# lfgen experiment: " + spec.domain.name() + "\n\n" + summary_markdown(summaries, mcfg);
+  md += fmt::format(
+      "\nLF curriculum search: {} search(es); seeds {}; HF budgets: {} steps per source task, {} "
+      "on the target.\n",
+      searches.size(), cfg.seeds.size(), hf_source, hf_target);
+  write_atomic(out / "summary.json", summary.dump(2) + "\n");
+  write_atomic(out / "summary.md", md);
+  write_atomic(out / "curves.csv", curves_csv(names, metrics, mcfg));
+  result.summary = summary;
+  result.markdown = md;
+  result.summary_path = (out / "summary.md").string();
+  return result;
+}
+
+}  // namespace lfgen::experiment

@@ -1,0 +1,50 @@
+// The paper's experiment end to end (`lfgen experiment`):
+//   1. LF_Gen on the spec;
+//   2. the LF curriculum search (ACuTE beam search), once per seed or once for all, with its
+//      cost (LF steps, wall time);
+//   3. for each (condition, seed) an HF run along that condition's HF curriculum: scratch (the
+//      target alone), lf_curriculum (mapped exactly), lf_curriculum_noisy (mapped with the
+//      paper's noise, one draw per seed), handcrafted, random (random valid LF tasks, as many
+//      as the optimised curriculum has, mapped exactly);
+//   4. metrics on the HF target task per run and over seeds; summary.json, summary.md and
+//      curves.csv (for tools/plot.py).
+// Every run is a directory; a finished one is never run again and a cut-off one resumes, so the
+// same command after a kill finishes the experiment. Runs go to a thread pool (`jobs`), and
+// over the ranks of a Comm (MPI); rank 0 writes the summary.
+//
+// Output folder:
+//   config.json                 the experiment config as resolved
+//   lf/seed_S/curriculum.json   the LF curriculum search (as `lfgen optimize` writes it)
+//   lf/seed_S/search.log
+//   runs/CONDITION/seed_S/      an HF run directory (rl/train.h): config.json, curve.csv, ...
+//   runs/CONDITION/seed_S/hf_curriculum.json
+//   summary.json  summary.md  curves.csv
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>  // ExperimentResult holds a Json
+
+#include "base/json.h"
+#include "experiment/comm.h"
+#include "experiment/experiment_config.h"
+#include "experiment/metrics.h"
+
+namespace lfgen::experiment {
+
+struct RunnerOptions {
+  std::string out_dir;
+  int jobs = 1;
+  bool quiet = false;  // no progress lines on stderr
+};
+
+struct ExperimentResult {
+  Json summary;              // summary.json's content (rank 0; empty elsewhere)
+  std::string markdown;      // summary.md's content
+  std::string summary_path;  // where summary.md was written
+};
+
+ExperimentResult run_experiment(const ExperimentConfig& config, const RunnerOptions& options,
+                                Comm& comm);
+
+}  // namespace lfgen::experiment

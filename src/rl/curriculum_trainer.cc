@@ -1,0 +1,51 @@
+#include "rl/curriculum_trainer.h"
+
+#include "base/random.h"
+#include "lfgen/lf_gen.h"
+#include "rl/agent.h"
+#include "rl/train.h"
+
+namespace lfgen::rl {
+
+curriculum::Trainer make_curriculum_trainer(const CurriculumTrainerConfig& config) {
+  // Read the spaces once; every env of a fidelity has the same ones.
+  const auto probe = env::make_env(config.env_name, config.reference_task, config.options);
+  const env::Space obs = probe->observation_space();
+  const env::Space act = probe->action_space();
+  return [config, obs, act](const curriculum::PolicyBlob& start, const oomdp::Task& task,
+                            long long budget, std::uint64_t seed) {
+    auto agent = make_agent(config.agent, obs, act, derive_seed(seed, 1));
+    if (!start.empty()) agent->load_state(start);
+    RunOptions run;
+    run.seed = derive_seed(seed, 2);
+    // Source tasks get the env's source-task rewards (crafter: the break bonus); the target not.
+    const env::EnvOptions options =
+        env::with_source_task(env::Registry::global().get(config.env_name), config.options,
+                              !(task == config.reference_task));
+    const TrainResult r =
+        train(*agent, {{config.env_name, task, options, budget}}, config.stop, budget, run);
+    curriculum::TrainOutcome out;
+    const TaskResult& t = r.tasks.front();
+    out.reached = t.steps_to_threshold.has_value();
+    out.steps = out.reached ? *t.steps_to_threshold : t.steps;
+    out.policy = agent->save_state();
+    return out;
+  };
+}
+
+CurriculumTrainerConfig curriculum_trainer_config(const oomdp::Spec& spec, oomdp::Fidelity fidelity,
+                                                  const AgentConfig& agent,
+                                                  const StopCriterion& stop) {
+  CurriculumTrainerConfig c;
+  c.agent = agent;
+  c.stop = stop;
+  c.env_name = spec.domain.env_name(fidelity);
+  if (auto it = spec.env_options.find(oomdp::fidelity_name(fidelity));
+      it != spec.env_options.end()) {
+    c.options.values = it->second;
+  }
+  c.reference_task = fidelity == oomdp::Fidelity::kLow ? lf_gen(spec).lf_target : spec.target;
+  return c;
+}
+
+}  // namespace lfgen::rl
