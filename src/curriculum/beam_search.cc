@@ -36,12 +36,16 @@ Evaluated evaluate(const TaskSpace& space, const Trainer& train, const BeamSearc
   if (!node.source_steps.empty()) total += node.source_steps.back();
   node.target_steps = tgt.steps;
   node.reached = tgt.reached;
+  node.target_success = tgt.success_rate;
   node.score = tgt.reached ? total : total + (cfg.target_budget - tgt.steps) + cfg.failure_penalty;
   e.node = std::move(node);
   return e;
 }
 
 bool better(const SearchNode& a, const SearchNode& b) {
+  if (a.reached != b.reached) return a.reached;
+  if (!a.reached && a.target_success != b.target_success)
+    return a.target_success > b.target_success;
   if (a.score != b.score) return a.score < b.score;
   return a.id < b.id;  // deterministic ties: the earlier node
 }
@@ -163,6 +167,7 @@ SearchNode score_curriculum(const TaskSpace& space, const Trainer& train,
       train(policy, space.lf_target(), cfg.target_budget, derive_seed(seed, 1));
   node.target_steps = tgt.steps;
   node.reached = tgt.reached;
+  node.target_success = tgt.success_rate;
   node.score = prefix + tgt.steps +
                (tgt.reached ? 0 : (cfg.target_budget - tgt.steps) + cfg.failure_penalty);
   return node;
@@ -175,6 +180,7 @@ Json node_json(const SearchNode& n) {
   j["depth"] = n.depth;
   j["score"] = n.score;
   j["reached"] = n.reached;
+  j["target_success"] = n.target_success;
   j["in_beam"] = n.in_beam;
   j["target_steps"] = n.target_steps;
   j["source_steps"] = n.source_steps;

@@ -5,9 +5,11 @@
 // until its stop criterion or its budget, and from there the target task is trained on until
 // the stop criterion. A candidate's score is the total LF steps: the prefix's source steps, its
 // own, and the target's (fewest wins); a candidate whose target training never reaches the
-// threshold scores the whole budget plus a penalty and ranks last. The best `beam_width`
-// children form the next beam and keep their policies (after the source task, before the
-// target), which their own children start from. Depth 0 — the target alone — is scored too; the
+// threshold scores the whole budget plus a penalty and ranks last; among such candidates, the
+// one whose target success rate got highest ranks first (it guides the search when the target
+// is out of reach from most prefixes, as crafter's LF target is from scratch). The best
+// `beam_width` children form the next beam and keep their policies (after the source task, before
+// the target), which their own children start from. Depth 0 — the target alone — is scored too; the
 // result is the best node found at any depth.
 //
 // The search is independent of RL: it calls a Trainer, which a test can fake. Candidates are
@@ -31,9 +33,10 @@ namespace lfgen::curriculum {
 using PolicyBlob = std::string;
 
 struct TrainOutcome {
-  PolicyBlob policy;     // the policy after training
-  long long steps = 0;   // env steps used
-  bool reached = false;  // the stop criterion held before the budget ran out
+  PolicyBlob policy;          // the policy after training
+  long long steps = 0;        // env steps used
+  bool reached = false;       // the stop criterion held before the budget ran out
+  double success_rate = 0.0;  // success rate over the last episodes when training stopped
 };
 
 // Trains `start` (empty: a fresh network) on `task` for at most `budget` env steps. Must be
@@ -63,9 +66,10 @@ struct SearchNode {
   std::vector<oomdp::Task> sources;     // the curriculum's source tasks, in order
   std::vector<long long> source_steps;  // steps spent on each source task
   long long target_steps = 0;
-  bool reached = false;  // the target reached the threshold
-  long long score = 0;   // total LF steps (+ penalty when not reached)
-  bool in_beam = false;  // kept in the beam for the next depth
+  bool reached = false;         // the target reached the threshold
+  double target_success = 0.0;  // the target's final success rate (ranks unreached nodes)
+  long long score = 0;          // total LF steps (+ penalty when not reached)
+  bool in_beam = false;         // kept in the beam for the next depth
 };
 
 struct SearchResult {

@@ -74,6 +74,8 @@ struct Fake {
           if (budget != source_budget) {
             o.steps = std::min(budget, target_cost(split(start)));
             o.reached = o.steps < budget;
+            // Partial progress when the budget is too small: an a3 task in the history helps.
+            o.success_rate = start.find("a3") != std::string::npos ? 0.5 : 0.1;
             o.policy = start;
           } else {
             o.steps = 100 * static_cast<long long>(task.value("thing", "size"));
@@ -223,6 +225,19 @@ TEST(BeamSearchTest, UnreachedTargetScoresBudgetPlusPenaltyAndRanksLast) {
   }
   EXPECT_TRUE(r.best.reached);
   EXPECT_EQ(key(r.best.sources.at(0)), "a1");
+}
+
+TEST(BeamSearchTest, UnreachedNodesRankByTheTargetsSuccessRate) {
+  const auto spec = oomdp::parse_spec(kSpec);
+  const TaskSpace space(spec, lf_gen(spec));
+  Fake fake{space.lf_target()};
+  auto c = config(30, 1, 1);
+  c.target_budget = 100;  // nothing reaches the threshold
+  const auto r = beam_search(space, fake.trainer(), c);
+  EXPECT_FALSE(r.best.reached);
+  ASSERT_EQ(r.best.sources.size(), 1U);
+  EXPECT_EQ(key(r.best.sources[0]), "a3");
+  EXPECT_DOUBLE_EQ(r.best.target_success, 0.5);
 }
 
 }  // namespace

@@ -28,6 +28,7 @@ curriculum::Trainer make_curriculum_trainer(const CurriculumTrainerConfig& confi
     const TaskResult& t = r.tasks.front();
     out.reached = t.steps_to_threshold.has_value();
     out.steps = out.reached ? *t.steps_to_threshold : t.steps;
+    out.success_rate = t.final_success_rate;
     out.policy = agent->save_state();
     return out;
   };

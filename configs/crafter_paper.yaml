@@ -1,0 +1,18 @@
+# The paper's protocol on crafter: 10 seeds, the reference's beam search (15 candidates per
+# node, width 4, depth 3), one LF search per seed, full HF budgets. Hours on 2 cores; spread it
+# with --jobs and over machines with mpirun -np K.
+spec: ../src/domains/crafter/crafter.yaml
+seeds: 10
+conditions: [scratch, lf_curriculum, lf_curriculum_noisy, handcrafted, random]
+lf_optimization: per_seed
+handcrafted: ../src/domains/crafter/handcrafted.json
+noise_scale: 1.0
+lf:
+  algo: ppo
+  beam: {candidates: 15, width: 4, depth: 3}
+  source_steps: 200000
+  target_steps: 1000000
+hf:
+  algo: ppo
+  source_steps: 2000000
+  target_steps: 10000000
