@@ -395,11 +395,22 @@ ExperimentResult run_experiment(const ExperimentConfig& cfg, const RunnerOptions
   }
   const auto summaries = summarize(names, metrics, "scratch", mcfg);
   Json summary = summary_json(summaries, mcfg);
+  // The LF search's cost: its LF steps in summary.json (a function of the seeds), its wall time
+  // in timing.json and summary.md (not reproducible).
   Json lf_cost = Json::object();
+  Json timing = Json::object();
+  double lf_wall = 0.0;
+  long long lf_steps = 0;
   for (const auto& [seed, j] : searches) {
-    lf_cost[fmt::format("seed_{}", seed)] = Json{{"score", j.value("score", 0LL)},
-                                                 {"cost", j.value("cost", Json(nullptr))},
-                                                 {"tasks", j.at("tasks")}};
+    const Json cost = j.value("cost", Json(nullptr));
+    const long long steps = j.at("search").value("total_steps", 0LL);
+    lf_steps += steps;
+    lf_cost[fmt::format("seed_{}", seed)] =
+        Json{{"score", j.value("score", 0LL)}, {"lf_steps", steps}, {"tasks", j.at("tasks")}};
+    if (cost.is_object()) {
+      lf_wall += cost.value("wall_seconds", 0.0);
+      timing[fmt::format("lf_search_seed_{}", seed)] = cost;
+    }
   }
   summary["lf_optimization"] = lf_cost;
   Json runs_json = Json::object();
@@ -421,10 +432,12 @@ ExperimentResult run_experiment(const ExperimentConfig& cfg, const RunnerOptions
   std::string md =
       "# lfgen experiment: " + spec.domain.name() + "\n\n" + summary_markdown(summaries, mcfg);
   md += fmt::format(
-      "\nLF curriculum search: {} search(es); seeds {}; HF budgets: {} steps per source task, {} "
-      "on the target.\n",
-      searches.size(), cfg.seeds.size(), hf_source, hf_target);
+      "\nLF curriculum search: {} search(es), {} LF steps in all, {:.0f} s wall ({}). HF budgets: {} "
+      "steps per source task, {} on the target; {} seeds.\n",
+      searches.size(), lf_steps, lf_wall, cfg.optimize_once ? "once for all seeds" : "one per seed",
+      hf_source, hf_target, cfg.seeds.size());
   write_atomic(out / "summary.json", summary.dump(2) + "\n");
+  write_atomic(out / "timing.json", timing.dump(2) + "\n");
   write_atomic(out / "summary.md", md);
   write_atomic(out / "curves.csv", curves_csv(names, metrics, mcfg));
   result.summary = summary;

@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# End-to-end checks of the training pipeline through the CLI, as a user runs it:
+#   pipeline_check.sh LFGEN SOURCE_DIR WORK_DIR CHECK
+# CHECK is one of:
+#   optimize_jobs     lfgen optimize gives the same curriculum.json with 1 and 2 jobs
+#   experiment_mpi    a tiny experiment under mpirun -np 2 writes the summary of one process
+#   experiment_resume a tiny experiment killed mid-way and run again ends with the same summary
+set -euo pipefail
+lfgen=$1 src=$2 work=$3 check=$4
+rm -rf "$work" && mkdir -p "$work"
+cat > "$work/tiny.yaml" <<YAML
+spec: $src/src/domains/crafter/crafter.yaml
+seeds: 2
+conditions: [scratch, lf_curriculum, lf_curriculum_noisy, handcrafted, random]
+handcrafted: $src/src/domains/crafter/handcrafted.json
+lf:
+  beam: {candidates: 2, width: 1, depth: 1}
+  source_steps: 30000
+  target_steps: 60000
+hf:
+  source_steps: 60000
+  target_steps: 150000
+YAML
+fail() { echo "FAILED: $*" >&2; exit 1; }
+
+case "$check" in
+  optimize_jobs)
+    args=(--spec "$src/src/domains/crafter/crafter.yaml" --candidates 3 --width 2 --depth 2
+          --source-steps 20000 --target-steps 40000)
+    "$lfgen" optimize "${args[@]}" --seed 3 --jobs 1 --out "$work/j1" > /dev/null 2>&1
+    "$lfgen" optimize "${args[@]}" --seed 3 --jobs 2 --out "$work/j2" > /dev/null 2>&1
+    cmp "$work/j1/curriculum.json" "$work/j2/curriculum.json" || fail "curriculum.json differs between 1 and 2 jobs"
+    nodes=$(/usr/bin/python3 -c "import json,sys; print(len(json.load(open(sys.argv[1]))['search']['nodes']))" "$work/j1/curriculum.json")
+    [ "$nodes" -eq 10 ] || fail "expected 1 + 3 + 2 * 3 = 10 nodes in the search history, got $nodes"
+    "$lfgen" optimize "${args[@]}" --seed 4 --out "$work/s4" > /dev/null 2>&1
+    if cmp -s "$work/j1/curriculum.json" "$work/s4/curriculum.json"; then fail "another seed gave the same search"; fi
+    ;;
+  experiment_mpi)
+    "$lfgen" experiment "$work/tiny.yaml" --out "$work/one" --quiet --no-plot > /dev/null
+    mpirun --allow-run-as-root --oversubscribe -np 2 \
+      "$lfgen" experiment "$work/tiny.yaml" --out "$work/two" --quiet --no-plot > "$work/mpi.out"
+    cmp "$work/one/summary.json" "$work/two/summary.json" || fail "2-rank summary differs from the 1-process one"
+    grep -q "| scratch | 2 |" "$work/mpi.out" || fail "rank 0 did not print the table"
+    ;;
+  experiment_resume)
+    "$lfgen" experiment "$work/tiny.yaml" --out "$work/full" --quiet --no-plot > /dev/null
+    # Kill a second run part-way (SIGKILL: nothing is cleaned up), then run the same command.
+    timeout -s KILL 6 "$lfgen" experiment "$work/tiny.yaml" --out "$work/cut" --quiet --no-plot > /dev/null 2>&1 || true
+    [ -f "$work/cut/summary.json" ] && fail "the run was not cut (make the kill earlier)"
+    "$lfgen" experiment "$work/tiny.yaml" --out "$work/cut" --quiet --no-plot > /dev/null
+    cmp "$work/full/summary.json" "$work/cut/summary.json" || fail "resumed experiment differs"
+    # A finished experiment is not run again: the same command is quick and changes nothing.
+    before=$(stat -c %Y "$work/cut/runs/scratch/seed_0/result.json")
+    "$lfgen" experiment "$work/tiny.yaml" --out "$work/cut" --quiet --no-plot > /dev/null
+    [ "$(stat -c %Y "$work/cut/runs/scratch/seed_0/result.json")" = "$before" ] || fail "a finished run ran again"
+    cmp "$work/full/summary.json" "$work/cut/summary.json" || fail "re-run changed the summary"
+    ;;
+  *) fail "unknown check $check" ;;
+esac
+echo "PASSED: $check"
