@@ -177,16 +177,19 @@ class PpoAgent final : public Agent {
       torch::serialize::InputArchive opt_ar;
       ar.read("optimizer", opt_ar);
       opt_->load(opt_ar);
-      torch::Tensor t;
-      ar.read("rng", t);
-      rng_from_tensor(rng_, t);
-      ar.read("last_update", t);
-      last_ = stats_from_tensor(t);
-      ar.read("reward_stat", t);
+      // A fresh tensor for each read: read() into a defined tensor keeps its dtype.
+      auto read = [&ar](const char* key) {
+        torch::Tensor t;
+        ar.read(key, t);
+        return t;
+      };
+      rng_from_tensor(rng_, read("rng"));
+      last_ = stats_from_tensor(read("last_update"));
+      auto t = read("reward_stat");
       reward_stat_.mean = t[0].item<double>();
       reward_stat_.var = t[1].item<double>();
       reward_stat_.count = t[2].item<double>();
-      ar.read("counters", t);
+      t = read("counters");
       budget_ = t[0].item<std::int64_t>();
       task_steps_ = t[1].item<std::int64_t>();
       updates_ = t[2].item<std::int64_t>();

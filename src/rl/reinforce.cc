@@ -137,12 +137,15 @@ class ReinforceAgent final : public Agent {
       torch::serialize::InputArchive opt_ar;
       ar.read("optimizer", opt_ar);
       opt_->load(opt_ar);
-      torch::Tensor t;
-      ar.read("rng", t);
-      rng_from_tensor(rng_, t);
-      ar.read("last_update", t);
-      last_ = stats_from_tensor(t);
-      ar.read("counters", t);
+      // A fresh tensor for each read: read() into a defined tensor keeps its dtype.
+      auto read = [&ar](const char* key) {
+        torch::Tensor t;
+        ar.read(key, t);
+        return t;
+      };
+      rng_from_tensor(rng_, read("rng"));
+      last_ = stats_from_tensor(read("last_update"));
+      auto t = read("counters");
       updates_ = t[0].item<std::int64_t>();
     } catch (const c10::Error& e) {
       throw Error(std::string("cannot read agent state: ") + e.what_without_backtrace());

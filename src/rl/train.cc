@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -125,7 +126,8 @@ struct State {
   bool started = false;  // begin_task() was called for `task`
   long long task_steps = 0;
   long long task_episodes = 0;
-  long long segment = 0;  // segments of `task` completed
+  long long released = 0;  // episodes the stop criterion has seen (see the loop)
+  long long segment = 0;   // segments of `task` completed
   long long total_steps = 0;
   double wall_before = 0.0;              // wall seconds of earlier sessions
   std::vector<unsigned char> successes;  // the task's recent episodes
@@ -139,6 +141,7 @@ struct State {
     j["started"] = started;
     j["task_steps"] = task_steps;
     j["task_episodes"] = task_episodes;
+    j["released"] = released;
     j["segment"] = segment;
     j["total_steps"] = total_steps;
     j["wall_before"] = wall_before;
@@ -159,6 +162,7 @@ struct State {
     s.started = j.at("started").get<bool>();
     s.task_steps = j.at("task_steps").get<long long>();
     s.task_episodes = j.at("task_episodes").get<long long>();
+    s.released = j.at("released").get<long long>();
     s.segment = j.at("segment").get<long long>();
     s.total_steps = j.at("total_steps").get<long long>();
     s.wall_before = j.at("wall_before").get<double>();
@@ -398,6 +402,7 @@ TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopC
       st.started = true;
       st.task_steps = 0;
       st.task_episodes = 0;
+      st.released = 0;
       st.segment = 0;
       st.successes.clear();
       st.returns.clear();
@@ -410,8 +415,15 @@ TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopC
       auto envs = make_batch(tt, agent, seed);
       const int n = envs->num_envs();
       long long segment_steps = 0;
+      // The criterion sees episodes in the order they started, and an episode only once every
+      // episode that started before it has ended: in order of ending, a batch's first episodes
+      // are its short ones (successes, in a goal task), which would fake an early threshold.
+      long long batch_step = 0;
+      std::vector<long long> started(n, 0);  // batch step at which env i's episode began
+      std::map<std::pair<long long, int>, std::pair<bool, double>> pending;
       while (true) {
         const bool updated = agent.step(*envs);
+        ++batch_step;
         st.task_steps += n;
         st.total_steps += n;
         segment_steps += n;
@@ -425,12 +437,8 @@ TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopC
         const double sps = session_sps();
         for (const auto& ep : envs->finished()) {
           ++st.task_episodes;
-          st.successes.push_back(ep.success ? 1 : 0);
-          st.returns.push_back(ep.episode_return);
-          if (static_cast<int>(st.successes.size()) > 4 * history) {
-            st.successes.erase(st.successes.begin(), st.successes.end() - history);
-            st.returns.erase(st.returns.begin(), st.returns.end() - history);
-          }
+          pending[{started[ep.env_index], ep.env_index}] = {ep.success, ep.episode_return};
+          started[ep.env_index] = batch_step;
           EpisodeRecord rec;
           rec.global_step = st.total_steps;
           rec.task = st.task;
@@ -450,7 +458,21 @@ TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopC
             curve << row;
           }
           if (run.on_episode) run.on_episode(rec);
-          if (!reached && stop.holds(st.task_episodes, st.successes, st.returns)) {
+        }
+        std::pair<long long, int> oldest{started[0], 0};
+        for (int i = 1; i < n; ++i)
+          oldest = std::min(oldest, std::pair<long long, int>{started[i], i});
+        while (!pending.empty() && pending.begin()->first < oldest) {
+          const auto [success, ret] = pending.begin()->second;
+          pending.erase(pending.begin());
+          ++st.released;
+          st.successes.push_back(success ? 1 : 0);
+          st.returns.push_back(ret);
+          if (static_cast<int>(st.successes.size()) > 4 * history) {
+            st.successes.erase(st.successes.begin(), st.successes.end() - history);
+            st.returns.erase(st.returns.begin(), st.returns.end() - history);
+          }
+          if (!reached && stop.holds(st.released, st.successes, st.returns)) {
             reached = st.task_steps;
           }
         }
@@ -488,6 +510,7 @@ TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopC
     st.started = false;
     st.task_steps = 0;
     st.task_episodes = 0;
+    st.released = 0;
     st.segment = 0;
     st.successes.clear();
     st.returns.clear();

@@ -4,6 +4,13 @@
 // criterion holds (its steps-to-threshold is recorded) or its step budget is spent; then the
 // next task begins. No libtorch here.
 //
+// Episode order: the stop criterion sees a task's episodes in the order they started, each once
+// every episode that started before it has ended (a batch's first episodes to end are its short
+// ones, in a goal task its successes: counted as they end, 64 envs would "reach" 0.85 before
+// learning anything). Steps to threshold is the task's step count when the criterion first
+// holds on that history; it includes the wait for the earlier-started episodes to end (at most
+// num_envs x the episode limit). Episodes in flight when a segment ends are dropped.
+//
 // Segments: the envs of a task are built afresh every `checkpoint_every` steps (rounded up to
 // whole updates) with seed derive_seed(derive_seed(seed, task), segment), dropping the
 // episodes in flight. That is what makes a run resumable bit for bit: a checkpoint is taken at

@@ -1,0 +1,67 @@
+// Training throughput (env steps per second, learning included) of the agents with their
+// default configs on the crafter target tasks (DOMAINS.md: craft, 4 trees, 2 rocks, 1 table;
+// LF 12 x 12 cells, HF 3 x 3 m), one thread. One iteration = one PPO update (rollout of
+// num_envs x rollout_steps steps, then the epochs of minibatch updates), or for REINFORCE
+// 8192 batch steps with the updates they trigger.
+#include <benchmark/benchmark.h>
+
+#include "env/registry.h"
+#include "env/vec_env.h"
+#include "oomdp/task.h"
+#include "rl/agent.h"
+
+namespace {
+
+using namespace lfgen;
+
+oomdp::Task target(double size) {
+  return oomdp::Task("craft", {{"arena", "wall", {{"width", size}, {"height", size}}},
+                               {"trees", "tree", {{"count", 4.0}}},
+                               {"rocks", "rock", {{"count", 2.0}}},
+                               {"table", "crafting_table", {{"count", 1.0}}},
+                               {"robot", "agent", {{"wood", 0.0}, {"stone", 0.0}}}});
+}
+
+void train_throughput(benchmark::State& state, rl::Algo algo, oomdp::Fidelity fidelity) {
+  const bool lf = fidelity == oomdp::Fidelity::kLow;
+  const char* name = lf ? "crafter_grid" : "crafter_turtlebot";
+  const oomdp::Task task = target(lf ? 12.0 : 3.0);
+  const auto config = rl::AgentConfig::defaults(algo, fidelity);
+  auto probe = env::make_env(name, task);
+  auto agent = rl::make_agent(config, probe->observation_space(), probe->action_space(), 1);
+  std::vector<std::unique_ptr<env::Env>> envs;
+  for (int i = 0; i < agent->num_envs(); ++i) envs.push_back(env::make_env(name, task));
+  env::VecEnv vec(std::move(envs), 1);
+  agent->begin_task(1'000'000'000);
+  long long steps = 0;
+  const int batch_steps =
+      algo == rl::Algo::kPpo ? config.ppo.rollout_steps : 8192 / config.reinforce.num_envs;
+  for (auto _ : state) {
+    for (int t = 0; t < batch_steps; ++t) agent->step(vec);
+    steps += static_cast<long long>(batch_steps) * agent->num_envs();
+  }
+  state.counters["steps_per_second"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+  state.counters["updates"] = static_cast<double>(agent->updates());
+}
+
+void BM_PpoTrainLF(benchmark::State& s) {
+  train_throughput(s, rl::Algo::kPpo, oomdp::Fidelity::kLow);
+}
+void BM_PpoTrainHF(benchmark::State& s) {
+  train_throughput(s, rl::Algo::kPpo, oomdp::Fidelity::kHigh);
+}
+void BM_ReinforceTrainLF(benchmark::State& s) {
+  train_throughput(s, rl::Algo::kReinforce, oomdp::Fidelity::kLow);
+}
+void BM_ReinforceTrainHF(benchmark::State& s) {
+  train_throughput(s, rl::Algo::kReinforce, oomdp::Fidelity::kHigh);
+}
+
+}  // namespace
+
+BENCHMARK(BM_PpoTrainLF)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+BENCHMARK(BM_PpoTrainHF)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+BENCHMARK(BM_ReinforceTrainLF)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+BENCHMARK(BM_ReinforceTrainHF)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+BENCHMARK_MAIN();

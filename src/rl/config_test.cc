@@ -1,0 +1,100 @@
+#include "rl/config.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "base/error.h"
+
+namespace lfgen::rl {
+namespace {
+
+TEST(AgentConfig, DefaultsPerFidelity) {
+  const auto lf = AgentConfig::defaults(Algo::kReinforce, oomdp::Fidelity::kLow);
+  const auto hf = AgentConfig::defaults(Algo::kReinforce, oomdp::Fidelity::kHigh);
+  EXPECT_EQ(lf.reinforce.hidden, std::vector<int>{10});
+  EXPECT_EQ(hf.reinforce.hidden, std::vector<int>{16});
+  EXPECT_DOUBLE_EQ(lf.reinforce.gamma, 0.95);
+  EXPECT_DOUBLE_EQ(hf.reinforce.gamma, 0.995);
+  EXPECT_DOUBLE_EQ(lf.reinforce.learning_rate, 1e-3);
+  EXPECT_DOUBLE_EQ(lf.reinforce.rmsprop_alpha, 0.99);
+  EXPECT_DOUBLE_EQ(lf.reinforce.epsilon, 0.1);
+  EXPECT_EQ(StopCriterion::defaults(oomdp::Fidelity::kLow).min_episodes, 30);
+  EXPECT_EQ(StopCriterion::defaults(oomdp::Fidelity::kHigh).min_episodes, 40);
+}
+
+TEST(AgentConfig, YamlOverridesOnlyWhatItSays) {
+  AgentFile base;
+  base.agent = AgentConfig::defaults(Algo::kPpo, oomdp::Fidelity::kHigh);
+  const auto f = parse_agent_file(
+      "threads: 2\nppo: {epochs: 3, hidden: [32, 16], activation: tanh}\n"
+      "stop: {threshold: 0.9, windows: [20], min_mean_return: 5}\ncheckpoint_every: 5000\n",
+      base);
+  EXPECT_EQ(f.agent.threads, 2);
+  EXPECT_EQ(f.agent.ppo.epochs, 3);
+  EXPECT_EQ(f.agent.ppo.hidden, (std::vector<int>{32, 16}));
+  EXPECT_EQ(f.agent.ppo.activation, Activation::kTanh);
+  EXPECT_DOUBLE_EQ(f.agent.ppo.gamma, 0.995);  // the HF default stays
+  EXPECT_DOUBLE_EQ(f.stop.threshold, 0.9);
+  EXPECT_EQ(f.stop.windows, std::vector<int>{20});
+  EXPECT_EQ(f.stop.min_mean_return, 5.0);
+  EXPECT_EQ(f.checkpoint_every, 5000);
+}
+
+TEST(AgentConfig, YamlRefusesUnknownKeysAndBadValues) {
+  try {
+    parse_agent_file("ppo:\n  epocs: 3\n", AgentFile{}, "agent.yaml");
+    FAIL();
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("agent.yaml:2"), std::string::npos) << m;
+    EXPECT_NE(m.find("epocs"), std::string::npos) << m;
+    EXPECT_NE(m.find("epochs"), std::string::npos) << m;  // lists the valid keys
+  }
+  EXPECT_THROW(parse_agent_file("ppo: {epochs: many}\n", AgentFile{}), Error);
+  EXPECT_THROW(parse_agent_file("ppo: {epochs: 0}\n", AgentFile{}), Error);
+  EXPECT_THROW(parse_agent_file("reinforce: {epsilon: 2}\n", AgentFile{}), Error);
+  EXPECT_THROW(parse_agent_file("ppo: {activation: sigmoid}\n", AgentFile{}), Error);
+  EXPECT_THROW(parse_agent_file("speed: 3\n", AgentFile{}), Error);
+  EXPECT_THROW(parse_agent_file("ppo: [1, 2\n", AgentFile{}), Error);
+}
+
+TEST(AgentConfig, JsonRoundTrip) {
+  AgentConfig c = AgentConfig::defaults(Algo::kReinforce, oomdp::Fidelity::kHigh);
+  c.ppo.hidden = {7};
+  c.ppo.linear_lr_decay = true;
+  c.threads = 3;
+  const Json j = c;
+  EXPECT_EQ(agent_config_from_json(j), c);
+  StopCriterion s;
+  s.min_mean_return = -3.5;
+  EXPECT_EQ(stop_criterion_from_json(Json(s)), s);
+  EXPECT_THROW(agent_config_from_json(Json::parse(R"({"ppo": {"nope": 1}})")), Error);
+}
+
+TEST(StopCriterion, ReferenceRule) {
+  StopCriterion s;  // >= 30 episodes, > 0.85 over the last 10 and the last 40
+  std::vector<unsigned char> wins(29, 1);
+  std::vector<double> ret(29, 0.0);
+  EXPECT_FALSE(s.holds(29, wins, ret));
+  wins.push_back(1);
+  ret.push_back(0.0);
+  EXPECT_TRUE(s.holds(30, wins, ret));
+  // 40 episodes, 6 failures early: 34/40 = 0.85 is not above 0.85.
+  std::vector<unsigned char> w40(40, 1);
+  for (int i = 0; i < 6; ++i) w40[i] = 0;
+  std::vector<double> r40(40, 0.0);
+  EXPECT_FALSE(s.holds(40, w40, r40));
+  w40[0] = 1;  // 35/40
+  EXPECT_TRUE(s.holds(40, w40, r40));
+  w40[39] = 0;
+  w40[38] = 0;  // last 10: 8/10
+  EXPECT_FALSE(s.holds(40, w40, r40));
+  s = StopCriterion{};
+  s.min_mean_return = 1.0;
+  std::vector<unsigned char> all(40, 1);
+  EXPECT_FALSE(s.holds(40, all, r40));
+  EXPECT_TRUE(s.holds(40, all, std::vector<double>(40, 2.0)));
+}
+
+}  // namespace
+}  // namespace lfgen::rl

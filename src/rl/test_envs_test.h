@@ -1,0 +1,102 @@
+// Tiny envs for the rl tests, registered on first use (a header of the rl tests only).
+//
+// rl_point: a point in [-1, 1]^2 must reach a goal (both drawn per episode). Action: Box [-1,
+// 1]^2, the move is 0.15 * action. Observation: position, goal - position. Reward: 10 times the
+// decrease of the distance to the goal, -0.01 a step, +1 on success (within 0.15: terminated).
+// Limit 40 steps. Option nan_after (default 0 = never): from that step of an episode on, the
+// reward is NaN (to test divergence detection).
+#pragma once
+
+#include <cmath>
+#include <memory>
+#include <mutex>
+
+#include "base/random.h"
+#include "env/env.h"
+#include "env/registry.h"
+#include "oomdp/task.h"
+
+namespace lfgen::rl::testing {
+
+class PointEnv final : public env::Env {
+ public:
+  explicit PointEnv(int nan_after)
+      : obs_(env::Space::box({4}, -3.0F, 3.0F)),
+        act_(env::Space::box({2}, -1.0F, 1.0F)),
+        nan_after_(nan_after) {}
+
+  const env::Space& observation_space() const override { return obs_; }
+  const env::Space& action_space() const override { return act_; }
+  void reset(std::uint64_t seed, std::span<float> obs) override {
+    Rng rng(seed);
+    x_ = rng.uniform(-1, 1);
+    y_ = rng.uniform(-1, 1);
+    gx_ = rng.uniform(-1, 1);
+    gy_ = rng.uniform(-1, 1);
+    steps_ = 0;
+    write(obs);
+  }
+  env::StepResult step(std::span<const float> a, std::span<float> obs) override {
+    const double d0 = dist();
+    x_ = std::clamp(x_ + 0.15 * std::clamp(a[0], -1.0F, 1.0F), -1.0, 1.0);
+    y_ = std::clamp(y_ + 0.15 * std::clamp(a[1], -1.0F, 1.0F), -1.0, 1.0);
+    ++steps_;
+    const double d1 = dist();
+    env::StepResult r;
+    r.success = d1 < 0.15;
+    r.terminated = r.success;
+    r.truncated = !r.terminated && steps_ >= kLimit;
+    r.reward = static_cast<float>(10.0 * (d0 - d1) - 0.01 + (r.success ? 1.0 : 0.0));
+    if (nan_after_ > 0 && steps_ >= nan_after_) r.reward = std::nanf("");
+    write(obs);
+    return r;
+  }
+  int episode_steps() const override { return steps_; }
+  int max_episode_steps() const override { return kLimit; }
+  Json state_json() const override { return Json::object(); }
+  Json layout_json() const override { return Json::object(); }
+  void draw(env::Canvas&, bool) const override {}
+
+ private:
+  static constexpr int kLimit = 40;
+  double dist() const { return std::hypot(gx_ - x_, gy_ - y_); }
+  void write(std::span<float> o) const {
+    o[0] = static_cast<float>(x_);
+    o[1] = static_cast<float>(y_);
+    o[2] = static_cast<float>(gx_ - x_);
+    o[3] = static_cast<float>(gy_ - y_);
+  }
+  env::Space obs_, act_;
+  int nan_after_;
+  double x_ = 0, y_ = 0, gx_ = 0, gy_ = 0;
+  int steps_ = 0;
+};
+
+inline void register_test_envs() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    env::EnvInfo info;
+    info.name = "rl_point";
+    info.doc = "a point that must reach a goal (rl tests)";
+    info.options = {{"nan_after", 0.0, "reward NaN from this step on (0: never)"}};
+    info.make = [](const oomdp::Task&, const env::EnvOptions& o) -> std::unique_ptr<env::Env> {
+      auto it = o.values.find("nan_after");
+      return std::make_unique<PointEnv>(it == o.values.end() ? 0 : static_cast<int>(it->second));
+    };
+    info.can_build = [](const oomdp::Task&, const env::EnvOptions&, std::string*) { return true; };
+    env::Registry::global().add(std::move(info));
+  });
+}
+
+// The small crafter LF task of the tests: 6 x 6 arena, 1 tree, goal navigate.
+inline oomdp::Task small_navigate_task() {
+  return oomdp::Task("navigate", {
+                                     {"arena", "wall", {{"width", 6}, {"height", 6}}},
+                                     {"trees", "tree", {{"count", 1}}},
+                                     {"rocks", "rock", {{"count", 0}}},
+                                     {"table", "crafting_table", {{"count", 0}}},
+                                     {"robot", "agent", {{"wood", 0}, {"stone", 0}}},
+                                 });
+}
+
+}  // namespace lfgen::rl::testing
