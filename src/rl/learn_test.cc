@@ -79,6 +79,22 @@ TEST(Learn, PpoLearnsSmallCrafterNavigate) {
   EXPECT_GT(r.final_success_rate, 0.9);
 }
 
+TEST(Learn, PpoSharedTrunkTanhValueClipLearnsSmallCrafterNavigate) {
+  const auto task = testing::small_navigate_task();
+  AgentConfig c;
+  c.ppo.shared_network = true;
+  c.ppo.activation = Activation::kTanh;
+  c.ppo.value_clip = 0.2;
+  c.ppo.linear_lr_decay = true;
+  auto agent = agent_for(c, "crafter_grid", task, 8);
+  StopCriterion stop;
+  stop.threshold = 0.9;
+  const auto r = train(*agent, {{"crafter_grid", task, {}}}, stop, 300'000, {.seed = 4});
+  std::printf("ppo (shared, tanh, value clip) navigate 6x6: steps to threshold %lld\n",
+              r.tasks[0].steps_to_threshold.value_or(-1));
+  ASSERT_TRUE(r.tasks[0].steps_to_threshold.has_value());
+}
+
 TEST(Learn, ReinforceLearnsSmallCrafterNavigate) {
   const auto task = testing::small_navigate_task();
   auto c = AgentConfig::defaults(Algo::kReinforce, oomdp::Fidelity::kLow);

@@ -459,10 +459,10 @@ TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopC
           }
           if (run.on_episode) run.on_episode(rec);
         }
-        std::pair<long long, int> oldest{started[0], 0};
-        for (int i = 1; i < n; ++i)
-          oldest = std::min(oldest, std::pair<long long, int>{started[i], i});
-        while (!pending.empty() && pending.begin()->first < oldest) {
+        // Released: every episode that started before the earliest start still in flight
+        // (episodes that started together go together, in env order).
+        const long long oldest = *std::min_element(started.begin(), started.end());
+        while (!reached && !pending.empty() && pending.begin()->first.first < oldest) {
           const auto [success, ret] = pending.begin()->second;
           pending.erase(pending.begin());
           ++st.released;
