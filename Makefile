@@ -18,8 +18,11 @@ build: configure
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
+# The main job: the paper's crafter experiment end to end on its default budget. Run again, it
+# resumes a cut-off experiment or, when finished, prints its table again.
+RUN_OUT ?= runs/crafter
 run: build
-	$(BUILD)/lfgen generate src/domains/crafter/crafter.yaml
+	$(BUILD)/lfgen experiment configs/crafter.yaml --out $(RUN_OUT) --jobs $(JOBS)
 
 bench: build
 	@for b in $(BUILD)/bench/*_bench; do echo "== $$b"; $$b --benchmark_repetitions=5 --benchmark_report_aggregates_only=true || exit 1; done

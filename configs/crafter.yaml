@@ -1,8 +1,8 @@
 # The default crafter experiment, sized for `make run` on a 2-core machine (about 15 minutes):
-# 3 seeds, a reduced beam search, and HF budgets that scratch can meet. The paper's protocol is
+# 5 seeds, a reduced beam search, and HF budgets that scratch can meet. The paper's protocol is
 # configs/crafter_paper.yaml.
 spec: ../src/domains/crafter/crafter.yaml
-seeds: 3
+seeds: 5
 conditions: [scratch, lf_curriculum, lf_curriculum_noisy, handcrafted, random]
 lf_optimization: per_seed
 handcrafted: ../src/domains/crafter/handcrafted.json

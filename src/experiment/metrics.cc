@@ -68,16 +68,34 @@ RunMetrics run_metrics(const std::vector<CurvePoint>& curve, long long offset, l
   }
   const std::size_t k = std::min<std::size_t>(cfg.edge_episodes, curve.size());
   double js = 0, jr = 0, as = 0, ar = 0;
+  int first = 0;
+  for (std::size_t i = 0; i < curve.size(); ++i) {
+    // An env's first episode started with the task: it ended after `length` batch steps.
+    const bool first_wave =
+        cfg.num_envs > 0
+            ? curve[i].step <= static_cast<long long>(curve[i].length + 1) * cfg.num_envs
+            : i < k;
+    if (first_wave) js += curve[i].success, jr += curve[i].episode_return, ++first;
+  }
   for (std::size_t i = 0; i < k; ++i) {
-    js += curve[i].success, jr += curve[i].episode_return;
     as += curve[curve.size() - 1 - i].success, ar += curve[curve.size() - 1 - i].episode_return;
   }
+  if (first > 0) m.jumpstart_success = js / first, m.jumpstart_return = jr / first;
   if (k > 0) {
-    m.jumpstart_success = js / k, m.jumpstart_return = jr / k;
     m.asymptote_success = as / k, m.asymptote_return = ar / k;
     m.final_success_rate = rate.back();
   }
   return m;
+}
+
+long long curve_horizon(const std::vector<std::vector<RunMetrics>>& runs) {
+  long long horizon = 1;
+  for (const auto& rs : runs) {
+    for (const auto& r : rs) {
+      horizon = std::max(horizon, r.offset + (r.curve.empty() ? r.budget : r.curve.back().step));
+    }
+  }
+  return horizon;
 }
 
 double success_area(const RunMetrics& run, long long horizon, const MetricsConfig& cfg) {
@@ -136,10 +154,7 @@ Ratio mean_ratio(const std::vector<double>& num, const std::vector<double>& den,
 std::vector<ConditionSummary> summarize(const std::vector<std::string>& names,
                                         std::vector<std::vector<RunMetrics>>& runs,
                                         const std::string& scratch, const MetricsConfig& cfg) {
-  long long horizon = 1;
-  for (const auto& rs : runs) {
-    for (const auto& r : rs) horizon = std::max(horizon, r.offset + r.budget);
-  }
+  const long long horizon = curve_horizon(runs);
   for (auto& rs : runs) {
     for (auto& r : rs) r.area = success_area(r, horizon, cfg);
   }

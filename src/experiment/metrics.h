@@ -19,6 +19,7 @@ struct CurvePoint {
   long long step = 0;  // steps on the target task when the episode ended
   bool success = false;
   double episode_return = 0.0;
+  int length = 0;  // the episode's steps
 };
 
 struct MetricsConfig {
@@ -26,6 +27,9 @@ struct MetricsConfig {
   int window = 40;          // episodes in the rolling success rate
   int min_episodes = 30;    // no threshold before this many episodes
   int edge_episodes = 20;   // episodes averaged for jumpstart (first) and asymptote (last)
+  // Envs the agent stepped in parallel. When > 0, jumpstart averages the first episode of every
+  // env instead of the first edge_episodes to end (which would favour short, successful ones).
+  int num_envs = 0;
 };
 
 struct RunMetrics {
@@ -36,7 +40,7 @@ struct RunMetrics {
   long long time_to_threshold = 0;
   bool censored = false;
   long long time_to_threshold_with_offset() const { return offset + time_to_threshold; }
-  double jumpstart_success = 0.0;  // mean success of the first edge_episodes episodes
+  double jumpstart_success = 0.0;  // mean success of the first episodes (see num_envs)
   double jumpstart_return = 0.0;
   double asymptote_success = 0.0;  // mean success of the last edge_episodes episodes
   double asymptote_return = 0.0;
@@ -49,6 +53,8 @@ struct RunMetrics {
 
 RunMetrics run_metrics(const std::vector<CurvePoint>& curve, long long offset, long long budget,
                        const MetricsConfig& config);
+// The last step (offset included) of any run's curve.
+long long curve_horizon(const std::vector<std::vector<RunMetrics>>& runs);
 // Area under the rolling success rate over [0, horizon] steps, offset included.
 double success_area(const RunMetrics& run, long long horizon, const MetricsConfig& config);
 
@@ -88,7 +94,8 @@ struct ConditionSummary {
 };
 
 // Summaries of every condition; `scratch` names the baseline condition for ratios. Areas are
-// computed over the longest horizon of any run (offset + budget).
+// computed up to the last episode of any run (offset included); a run that stopped earlier
+// holds its last rolling success rate from there on.
 std::vector<ConditionSummary> summarize(const std::vector<std::string>& names,
                                         std::vector<std::vector<RunMetrics>>& runs,
                                         const std::string& scratch, const MetricsConfig& config);

@@ -37,6 +37,20 @@ TEST(MetricsTest, TimeToThresholdIsWhereTheRollingRateFirstReachesIt) {
   EXPECT_DOUBLE_EQ(m.final_success_rate, 1.0);
 }
 
+TEST(MetricsTest, JumpstartCountsTheFirstEpisodeOfEveryEnv) {
+  // 4 envs: two succeed fast (10 batch steps), two fail at the limit (50 batch steps); the fast
+  // ones go on succeeding. The first 4 episodes to end hold 2 successes per env before the
+  // failures show up, but the first wave is 2 of 4.
+  std::vector<CurvePoint> c = {{40, true, 900, 10},   {40, true, 900, 10},  {80, true, 900, 10},
+                               {80, true, 900, 10},   {120, true, 900, 10}, {120, true, 900, 10},
+                               {200, false, -50, 50}, {200, false, -50, 50}};
+  auto k = cfg();
+  k.edge_episodes = 4;
+  EXPECT_DOUBLE_EQ(run_metrics(c, 0, 1000, k).jumpstart_success, 1.0);  // the first 4 to end
+  k.num_envs = 4;
+  EXPECT_DOUBLE_EQ(run_metrics(c, 0, 1000, k).jumpstart_success, 0.5);  // each env's first
+}
+
 TEST(MetricsTest, NoThresholdBeforeMinEpisodes) {
   auto c = cfg();
   c.min_episodes = 30;

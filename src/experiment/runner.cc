@@ -78,7 +78,7 @@ struct RunData {
 Json run_data_json(const RunData& d) {
   Json curve = Json::array();
   for (const auto& p : d.curve)
-    curve.push_back(Json::array({p.step, p.success ? 1 : 0, p.episode_return}));
+    curve.push_back(Json::array({p.step, p.success ? 1 : 0, p.episode_return, p.length}));
   return Json{{"condition", d.condition}, {"seed", d.seed}, {"offset", d.offset},
               {"budget", d.budget},       {"curve", curve}, {"hf_curriculum", d.hf_curriculum}};
 }
@@ -90,7 +90,8 @@ RunData run_data_from_json(const Json& j) {
   d.offset = j.at("offset").get<long long>();
   d.budget = j.at("budget").get<long long>();
   for (const auto& p : j.at("curve"))
-    d.curve.push_back({p[0].get<long long>(), p[1].get<int>() != 0, p[2].get<double>()});
+    d.curve.push_back(
+        {p[0].get<long long>(), p[1].get<int>() != 0, p[2].get<double>(), p[3].get<int>()});
   d.hf_curriculum = j.at("hf_curriculum");
   return d;
 }
@@ -114,7 +115,7 @@ std::vector<CurvePoint> target_curve(const fs::path& csv, int target_index, long
     throw Error(fmt::format("'{}' has no column '{}'", csv.string(), name));
   };
   const int c_step = col("global_step"), c_task = col("task"), c_ret = col("return"),
-            c_succ = col("success");
+            c_succ = col("success"), c_len = col("length");
   std::vector<CurvePoint> out;
   while (std::getline(in, line)) {
     std::vector<std::string> cells;
@@ -124,7 +125,7 @@ std::vector<CurvePoint> target_curve(const fs::path& csv, int target_index, long
     if (static_cast<int>(cells.size()) < static_cast<int>(header.size())) continue;
     if (std::stoi(cells[c_task]) != target_index) continue;
     out.push_back({std::stoll(cells[c_step]) - offset, std::stod(cells[c_succ]) != 0.0,
-                   std::stod(cells[c_ret])});
+                   std::stod(cells[c_ret]), std::stoi(cells[c_len])});
   }
   return out;
 }
@@ -133,10 +134,7 @@ std::vector<CurvePoint> target_curve(const fs::path& csv, int target_index, long
 // and return against HF steps (offset included), on a common grid.
 std::string curves_csv(const std::vector<std::string>& names,
                        const std::vector<std::vector<RunMetrics>>& runs, const MetricsConfig& cfg) {
-  long long horizon = 1;
-  for (const auto& rs : runs) {
-    for (const auto& r : rs) horizon = std::max(horizon, r.offset + r.budget);
-  }
+  const long long horizon = curve_horizon(runs);
   const int points = 200;
   std::string out =
       "condition,step,success_mean,success_low,success_high,return_mean,return_low,return_high\n";
@@ -377,6 +375,8 @@ ExperimentResult run_experiment(const ExperimentConfig& cfg, const RunnerOptions
   mcfg.threshold = hf_agent.stop.threshold;
   mcfg.window = hf_agent.stop.history();
   mcfg.min_episodes = hf_agent.stop.min_episodes;
+  mcfg.num_envs = hf_agent.agent.algo == rl::Algo::kPpo ? hf_agent.agent.ppo.num_envs
+                                                        : hf_agent.agent.reinforce.num_envs;
   std::map<std::pair<std::string, std::uint64_t>, RunData> by_key;
   for (const auto& s : gathered) {
     RunData d = run_data_from_json(Json::parse(s));
@@ -432,7 +432,8 @@ ExperimentResult run_experiment(const ExperimentConfig& cfg, const RunnerOptions
   std::string md =
       "# lfgen experiment: " + spec.domain.name() + "\n\n" + summary_markdown(summaries, mcfg);
   md += fmt::format(
-      "\nLF curriculum search: {} search(es), {} LF steps in all, {:.0f} s wall ({}). HF budgets: {} "
+      "\nLF curriculum search: {} search(es), {} LF steps in all, {:.0f} s wall ({}). HF budgets: "
+      "{} "
       "steps per source task, {} on the target; {} seeds.\n",
       searches.size(), lf_steps, lf_wall, cfg.optimize_once ? "once for all seeds" : "one per seed",
       hf_source, hf_target, cfg.seeds.size());
