@@ -59,9 +59,32 @@ RunMetrics run_metrics(const std::vector<CurvePoint>& curve, long long offset, l
   const auto rate = rolling_success(curve, cfg.window);
   m.censored = true;
   m.time_to_threshold = budget;
-  for (std::size_t i = 0; i < curve.size(); ++i) {
-    if (static_cast<int>(i) + 1 >= cfg.min_episodes && rate[i] >= cfg.threshold) {
-      m.time_to_threshold = curve[i].step;
+  // Episodes in start order (stable: ties keep their end order).
+  std::vector<std::size_t> order(curve.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  if (cfg.num_envs > 0) {
+    auto start = [&](std::size_t i) {
+      return curve[i].step - static_cast<long long>(curve[i].length) * cfg.num_envs;
+    };
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return start(a) < start(b); });
+  }
+  std::vector<int> successes;  // prefix sums in start order
+  successes.push_back(0);
+  long long released_at = 0;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    released_at = std::max(released_at, curve[order[k]].step);
+    successes.push_back(successes.back() + (curve[order[k]].success ? 1 : 0));
+    const int n = static_cast<int>(k) + 1;
+    if (n < cfg.min_episodes) continue;
+    bool holds = !cfg.windows.empty();
+    for (int w : cfg.windows) {
+      const int len = std::min(w, n);
+      const double r = static_cast<double>(successes[n] - successes[n - len]) / len;
+      if (!(r > cfg.threshold)) holds = false;
+    }
+    if (holds) {
+      m.time_to_threshold = released_at;
       m.censored = false;
       break;
     }
@@ -208,6 +231,8 @@ Json summary_json(const std::vector<ConditionSummary>& summaries, const MetricsC
   Json j = Json::object();
   j["threshold"] = cfg.threshold;
   j["window"] = cfg.window;
+  j["criterion_windows"] = cfg.windows;
+  j["min_episodes"] = cfg.min_episodes;
   j["conditions"] = Json::object();
   for (const auto& s : summaries) {
     Json c = Json::object();

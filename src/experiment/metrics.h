@@ -22,11 +22,16 @@ struct CurvePoint {
   int length = 0;  // the episode's steps
 };
 
+// Time to threshold uses the training's stop criterion (rl::StopCriterion): at least
+// min_episodes episodes, and over each of `windows` last episodes a success rate strictly above
+// `threshold`; episodes are taken in the order they started (when num_envs > 0), each once all
+// earlier-started ones have ended, so that a batch's quick successes do not count early.
 struct MetricsConfig {
-  double threshold = 0.85;  // success rate that counts as learnt
-  int window = 40;          // episodes in the rolling success rate
-  int min_episodes = 30;    // no threshold before this many episodes
-  int edge_episodes = 20;   // episodes averaged for jumpstart (first) and asymptote (last)
+  double threshold = 0.85;              // success rate that counts as learnt
+  int window = 40;                      // episodes in the rolling success rate (curves, areas)
+  std::vector<int> windows = {10, 40};  // the criterion's windows
+  int min_episodes = 30;                // no threshold before this many episodes
+  int edge_episodes = 20;  // episodes averaged for jumpstart (first) and asymptote (last)
   // Envs the agent stepped in parallel. When > 0, jumpstart averages the first episode of every
   // env instead of the first edge_episodes to end (which would favour short, successful ones).
   int num_envs = 0;
@@ -35,8 +40,8 @@ struct MetricsConfig {
 struct RunMetrics {
   long long offset = 0;  // HF steps on source tasks
   long long budget = 0;  // steps the target was trained for
-  // Target steps until the rolling success rate first reached the threshold; when it never did
-  // the run is censored and this is the budget.
+  // Target steps until the criterion first held (see MetricsConfig); when it never did the run
+  // is censored and this is the budget.
   long long time_to_threshold = 0;
   bool censored = false;
   long long time_to_threshold_with_offset() const { return offset + time_to_threshold; }

@@ -20,6 +20,7 @@ MetricsConfig cfg() {
   MetricsConfig c;
   c.threshold = 0.85;
   c.window = 10;
+  c.windows = {10};
   c.min_episodes = 10;
   c.edge_episodes = 5;
   return c;
@@ -49,6 +50,25 @@ TEST(MetricsTest, JumpstartCountsTheFirstEpisodeOfEveryEnv) {
   EXPECT_DOUBLE_EQ(run_metrics(c, 0, 1000, k).jumpstart_success, 1.0);  // the first 4 to end
   k.num_envs = 4;
   EXPECT_DOUBLE_EQ(run_metrics(c, 0, 1000, k).jumpstart_success, 0.5);  // each env's first
+}
+
+TEST(MetricsTest, TimeToThresholdTakesEpisodesInStartOrder) {
+  // 2 envs. Env A succeeds in 10-step episodes; env B's first episode fails at the 100-step
+  // limit. In end order the first 10 episodes are all A's successes; in start order B's failure
+  // comes second and is released only at step 200, when it ends.
+  std::vector<CurvePoint> c;
+  for (int i = 1; i <= 15; ++i) c.push_back({20LL * i, true, 900, 10});
+  c.insert(c.begin() + 10, {200, false, -100, 100});
+  auto k = cfg();
+  k.windows = {10};
+  k.min_episodes = 10;
+  EXPECT_EQ(run_metrics(c, 0, 1000, k).time_to_threshold, 200);  // end order: the 10th at 200
+  k.num_envs = 2;
+  // Start order: A1 (start 0), B1 (start 0), A2, ..., A9 -> 9 of 10 = 0.9 > 0.85, released when
+  // B1 ended at 200 and A9 at 180: 200. One more window of 10 with B1 in it still holds 0.9.
+  EXPECT_EQ(run_metrics(c, 0, 1000, k).time_to_threshold, 200);
+  k.threshold = 0.9;  // strictly above: needs 10 of 10, i.e. B1 out of the window (A2..A11)
+  EXPECT_EQ(run_metrics(c, 0, 1000, k).time_to_threshold, 220);
 }
 
 TEST(MetricsTest, NoThresholdBeforeMinEpisodes) {

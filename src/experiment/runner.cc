@@ -374,6 +374,7 @@ ExperimentResult run_experiment(const ExperimentConfig& cfg, const RunnerOptions
   MetricsConfig mcfg;
   mcfg.threshold = hf_agent.stop.threshold;
   mcfg.window = hf_agent.stop.history();
+  mcfg.windows = hf_agent.stop.windows;
   mcfg.min_episodes = hf_agent.stop.min_episodes;
   mcfg.num_envs = hf_agent.agent.algo == rl::Algo::kPpo ? hf_agent.agent.ppo.num_envs
                                                         : hf_agent.agent.reinforce.num_envs;
