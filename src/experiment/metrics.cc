@@ -260,11 +260,15 @@ Json summary_json(const std::vector<ConditionSummary>& summaries, const MetricsC
 
 std::string summary_markdown(const std::vector<ConditionSummary>& summaries,
                              const MetricsConfig& cfg) {
+  std::string windows;
+  for (int w : cfg.windows) windows += (windows.empty() ? "" : " and ") + std::to_string(w);
   std::string md = fmt::format(
-      "HF target task: time to a rolling success rate of {:.2f} over {} episodes, HF source steps "
-      "included; mean over runs with its 95% confidence interval. Runs that never reached the "
-      "threshold count at their budget (censored).\n\n",
-      cfg.threshold, cfg.window);
+      "HF target task: steps until the stop criterion held (success rate above {:.2f} over the "
+      "last {} episodes, at least {} episodes, episodes in start order), HF source-task steps "
+      "included; mean over runs with its 95% confidence interval (Student's t), and the ratio of "
+      "means to scratch with a 95% bootstrap interval. Runs that never reached the threshold "
+      "count at their budget (censored).\n\n",
+      cfg.threshold, windows, cfg.min_episodes);
   md +=
       "| condition | runs | time-to-threshold (steps, 95% CI) | ratio to scratch (95% CI) | source "
       "steps | jumpstart success | final success | censored |\n";
