@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "base/files.h"
+
 namespace CLI {
 class App;
 }
@@ -23,8 +25,8 @@ struct CommandEntry {
 std::vector<CommandEntry>& commands();
 bool add_command(std::string name, CommandSetup setup);
 
-// Writes `text` to `path` atomically (temp file + rename); throws lfgen::Error on failure.
-void write_file_atomic(const std::string& path, const std::string& text);
+// Outputs go through lfgen::write_file_atomic (base/files.h).
+using lfgen::write_file_atomic;
 
 }  // namespace lfgen::cli
 

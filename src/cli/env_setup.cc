@@ -29,11 +29,8 @@ BuiltEnv build_env(const EnvRequest& request) {
   out.source_task = !(out.task == target);
 
   const env::EnvInfo& info = env::Registry::global().get(out.env_name);
-  env::EnvOptions options;
-  if (auto it = spec.env_options.find(request.fidelity); it != spec.env_options.end()) {
-    options.values = it->second;
-  }
-  options = env::with_source_task(info, options, out.source_task);
+  env::EnvOptions options = env::with_source_task(
+      info, env::spec_env_options(spec, oomdp::parse_fidelity(request.fidelity)), out.source_task);
   if (!request.layout_path.empty()) {
     std::ifstream in(request.layout_path);
     if (!in) throw Error("cannot read layout file '" + request.layout_path + "'");

@@ -24,26 +24,6 @@ bool add_command(std::string name, CommandSetup setup) {
   return true;
 }
 
-void write_file_atomic(const std::string& path, const std::string& text) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  if (target.has_parent_path()) {
-    std::error_code ec;
-    fs::create_directories(target.parent_path(), ec);
-  }
-  const fs::path tmp = target.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out)
-      throw Error("cannot write '" + path + "': check that the folder exists and is writable");
-    out << text;
-    if (!out.flush()) throw Error("cannot write '" + path + "': is the disk full?");
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) throw Error("cannot write '" + path + "': " + ec.message());
-}
-
 }  // namespace lfgen::cli
 
 int main(int argc, char** argv) {

@@ -35,14 +35,6 @@ struct OptimizeArgs {
   bool baselines = false;
 };
 
-env::EnvOptions options_of(const oomdp::Spec& spec, oomdp::Fidelity f) {
-  env::EnvOptions o;
-  if (auto it = spec.env_options.find(oomdp::fidelity_name(f)); it != spec.env_options.end()) {
-    o.values = it->second;
-  }
-  return o;
-}
-
 void run_optimize(const OptimizeArgs& a) {
   namespace fs = std::filesystem;
   const auto spec = oomdp::load_spec(a.spec);
@@ -55,8 +47,8 @@ void run_optimize(const OptimizeArgs& a) {
 
   const std::string lf_env = spec.domain.env_name(oomdp::Fidelity::kLow);
   const std::string hf_env = spec.domain.env_name(oomdp::Fidelity::kHigh);
-  const auto lf_opts = options_of(spec, oomdp::Fidelity::kLow);
-  const auto hf_opts = options_of(spec, oomdp::Fidelity::kHigh);
+  const auto lf_opts = env::spec_env_options(spec, oomdp::Fidelity::kLow);
+  const auto hf_opts = env::spec_env_options(spec, oomdp::Fidelity::kHigh);
   const bool has_hf = env::Registry::global().contains(hf_env);
   const curriculum::TaskSpace space(spec, lf, [&](const oomdp::Task& t) {
     return env::can_build(lf_env, t, lf_opts) &&

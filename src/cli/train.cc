@@ -104,10 +104,7 @@ void run_train(const TrainArgs& args) {
     source.push_back(false);
   }
 
-  env::EnvOptions base;
-  if (auto it = spec.env_options.find(args.fidelity); it != spec.env_options.end()) {
-    base.values = it->second;
-  }
+  const env::EnvOptions base = env::spec_env_options(spec, oomdp::parse_fidelity(args.fidelity));
   std::vector<rl::TrainTask> train_tasks;
   for (std::size_t i = 0; i < tasks.size(); ++i) {
     rl::TrainTask tt;

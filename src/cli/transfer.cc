@@ -35,9 +35,7 @@ void setup_transfer(CLI::App& app) {
     const auto lf = lf_gen(spec);
     const auto lf_c = curriculum::load_curriculum(a->curriculum);
     const std::string hf_env = spec.domain.env_name(oomdp::Fidelity::kHigh);
-    env::EnvOptions opts;
-    if (auto it = spec.env_options.find("hf"); it != spec.env_options.end())
-      opts.values = it->second;
+    const env::EnvOptions opts = env::spec_env_options(spec, oomdp::Fidelity::kHigh);
     curriculum::HfBuildable buildable;
     if (env::Registry::global().contains(hf_env)) {
       buildable = [hf_env, opts](const oomdp::Task& t) { return env::can_build(hf_env, t, opts); };

@@ -86,4 +86,12 @@ EnvOptions with_source_task(const EnvInfo& info, EnvOptions options, bool source
   return options;
 }
 
+EnvOptions spec_env_options(const oomdp::Spec& spec, oomdp::Fidelity f) {
+  EnvOptions o;
+  if (auto it = spec.env_options.find(oomdp::fidelity_name(f)); it != spec.env_options.end()) {
+    o.values = it->second;
+  }
+  return o;
+}
+
 }  // namespace lfgen::env

@@ -14,6 +14,7 @@
 
 #include "base/json.h"
 #include "env/env.h"
+#include "oomdp/spec.h"
 #include "oomdp/task.h"
 
 namespace lfgen::env {
@@ -75,6 +76,8 @@ std::map<std::string, double> resolve_options(const EnvInfo& info, const EnvOpti
 // curriculum calls with_source_task, which sets the option for every env that declares it and
 // leaves the others alone; a value already in `options` (e.g. from the spec) is kept.
 inline constexpr const char* kSourceTaskOption = "source_task";
+// The spec's options (its `env:` section) for the env of fidelity f.
+EnvOptions spec_env_options(const oomdp::Spec& spec, oomdp::Fidelity f);
 EnvOptions with_source_task(const EnvInfo& info, EnvOptions options, bool source);
 
 }  // namespace lfgen::env

@@ -61,10 +61,7 @@ inline std::vector<SuiteCase> suite_cases(int random_tasks = 3) {
       const bool lf = std::string(fid) == "lf";
       const oomdp::Domain& domain = lf ? gen.lf_domain : spec.domain;
       const oomdp::Task& target = lf ? gen.lf_target : spec.target;
-      EnvOptions options;
-      if (auto o = spec.env_options.find(fid); o != spec.env_options.end()) {
-        options.values = o->second;
-      }
+      const EnvOptions options = spec_env_options(spec, oomdp::parse_fidelity(fid));
       cases.push_back({path.filename().string(), it->second, fid, target, options});
       Rng rng(derive_seed(42, cases.size()));
       for (int i = 0, tries = 0; i < random_tasks && tries < 200; ++tries) {

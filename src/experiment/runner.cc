@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/files.h"
 #include "base/parallel.h"
 #include "base/random.h"
 #include "curriculum/baselines.h"
@@ -31,21 +32,10 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return read_file(p.string());
 }
-
 void write_atomic(const fs::path& p, const std::string& text) {
-  fs::create_directories(p.parent_path());
-  const fs::path tmp = p.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out.flush()) throw Error(fmt::format("cannot write '{}': is the disk full?", p.string()));
-  }
-  fs::rename(tmp, p);
+  write_file_atomic(p.string(), text);
 }
 
 rl::AgentFile agent_file(const StageConfig& s, oomdp::Fidelity f) {
@@ -56,13 +46,6 @@ rl::AgentFile agent_file(const StageConfig& s, oomdp::Fidelity f) {
   rl::AgentFile file = rl::load_agent_file(s.agent_file, base);
   file.agent.algo = algo;
   return file;
-}
-
-env::EnvOptions env_options(const oomdp::Spec& spec, oomdp::Fidelity f) {
-  env::EnvOptions o;
-  if (auto it = spec.env_options.find(oomdp::fidelity_name(f)); it != spec.env_options.end())
-    o.values = it->second;
-  return o;
 }
 
 // One HF run's target-task data, as it crosses between ranks.
@@ -209,8 +192,8 @@ ExperimentResult run_experiment(const ExperimentConfig& cfg, const RunnerOptions
   const auto hf_agent = agent_file(cfg.hf, oomdp::Fidelity::kHigh);
   const std::string lf_env = spec.domain.env_name(oomdp::Fidelity::kLow);
   const std::string hf_env = spec.domain.env_name(oomdp::Fidelity::kHigh);
-  const env::EnvOptions lf_opts = env_options(spec, oomdp::Fidelity::kLow);
-  const env::EnvOptions hf_opts = env_options(spec, oomdp::Fidelity::kHigh);
+  const env::EnvOptions lf_opts = env::spec_env_options(spec, oomdp::Fidelity::kLow);
+  const env::EnvOptions hf_opts = env::spec_env_options(spec, oomdp::Fidelity::kHigh);
   const curriculum::TaskSpace space(spec, lf, [&](const oomdp::Task& t) {
     return env::can_build(lf_env, t, lf_opts) && env::can_build(hf_env, lf.to_hf(t), hf_opts);
   });

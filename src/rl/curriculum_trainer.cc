@@ -41,10 +41,7 @@ CurriculumTrainerConfig curriculum_trainer_config(const oomdp::Spec& spec, oomdp
   c.agent = agent;
   c.stop = stop;
   c.env_name = spec.domain.env_name(fidelity);
-  if (auto it = spec.env_options.find(oomdp::fidelity_name(fidelity));
-      it != spec.env_options.end()) {
-    c.options.values = it->second;
-  }
+  c.options = env::spec_env_options(spec, fidelity);
   c.reference_task = fidelity == oomdp::Fidelity::kLow ? lf_gen(spec).lf_target : spec.target;
   return c;
 }

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/files.h"
 #include "base/random.h"
 #include "env/vec_env.h"
 
@@ -80,24 +81,11 @@ using Clock = std::chrono::steady_clock;
 constexpr char kMagic[8] = {'L', 'F', 'G', 'C', 'K', 'P', 'T', '1'};
 
 void write_atomic(const fs::path& path, const std::string& bytes) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error("cannot write '" + tmp.string() + "': is the folder writable?");
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    if (!out.flush()) throw Error("cannot write '" + tmp.string() + "': is the disk full?");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw Error("cannot write '" + path.string() + "': " + ec.message());
+  write_file_atomic(path.string(), bytes);
 }
 
 std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot read '" + path.string() + "'");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return lfgen::read_file(path.string());
 }
 
 Json parse_json_file(const fs::path& path) {
