@@ -3,6 +3,9 @@ lfgen_test(cli_test cli/cli_test.cc cli/run_cli.cc)
 if(TARGET cli_test)
   target_compile_definitions(cli_test PRIVATE LFGEN_CLI="$<TARGET_FILE:lfgen_cli>")
   add_dependencies(cli_test lfgen_cli)
+  if(LFGEN_WITH_TORCH)
+    target_compile_definitions(cli_test PRIVATE LFGEN_WITH_TORCH=1)
+  endif()
 endif()
 
 # cmake --install into a temporary prefix, then build a consumer with find_package(lfgen).

@@ -2,6 +2,7 @@
 // on, exit status 2 with a message naming the problem on bad input, nothing lost on failure.
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -80,6 +81,125 @@ TEST(CliErrorsTest, UnknownSubcommandOrOptionExitsTwo) {
   EXPECT_EQ(run_cli("generate src/domains/crafter/crafter.yaml --colour red").status, 2);
   EXPECT_EQ(run_cli("--help").status, 0);
 }
+
+TEST(CliRolloutTest, PrintsASummaryWithStepsPerSecond) {
+  const auto r = run_cli(
+      "rollout --spec src/domains/crafter/crafter.yaml --fidelity hf --steps 2000 --seed 4");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto summary = nlohmann::json::parse(r.out.substr(r.out.rfind('{')));
+  EXPECT_EQ(summary["env"], "crafter_turtlebot");
+  EXPECT_EQ(summary["steps"], 2000);
+  EXPECT_GT(summary["steps_per_second"].get<double>(), 0.0);
+  EXPECT_GE(summary["episodes_finished"].get<int>(), 3);  // 600-step limit
+}
+
+TEST(CliRolloutTest, TraceIsOneJsonLineAStepAndSeeded) {
+  const std::string args =
+      "rollout --spec src/domains/crafter/crafter.yaml --fidelity lf --actions 0,1,3,4 --trace "
+      "--seed 2";
+  const auto a = run_cli(args), b = run_cli(args);
+  ASSERT_EQ(a.status, 0) << a.err;
+  std::istringstream lines(a.out);
+  std::string line;
+  int steps = 0;
+  while (std::getline(lines, line)) {
+    const auto j = nlohmann::json::parse(line);
+    if (j.contains("observation")) {
+      EXPECT_EQ(j["observation"].size(), 35U);
+      ++steps;
+    }
+  }
+  EXPECT_EQ(steps, 4);
+  // Identical but for the wall-clock fields of the summary line.
+  EXPECT_EQ(a.out.substr(0, a.out.rfind('{')), b.out.substr(0, b.out.rfind('{')));
+}
+
+TEST(CliRolloutTest, BadInputExitsTwo) {
+  EXPECT_EQ(run_cli("rollout --spec src/domains/crafter/crafter.yaml --fidelity mf").status, 2);
+  const auto r =
+      run_cli("rollout --spec src/domains/crafter/crafter.yaml --fidelity lf --actions 0,9");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_FALSE(r.err.empty());
+  EXPECT_EQ(
+      run_cli("rollout --spec src/domains/crafter/crafter.yaml --fidelity lf --task /no/task.json")
+          .status,
+      2);
+}
+
+TEST(CliRenderTest, WritesAPng) {
+  const std::string dir = temp_dir("render");
+  for (const char* fid : {"lf", "hf"}) {
+    const std::string png = dir + "/" + fid + ".png";
+    const auto r =
+        run_cli(std::string("render --spec src/domains/crafter/crafter.yaml --beams --fidelity ") +
+                fid + " -o " + png);
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::ifstream in(png, std::ios::binary);
+    char magic[8] = {};
+    in.read(magic, 8);
+    EXPECT_EQ(std::string(magic + 1, 3), "PNG") << fid;
+  }
+}
+
+TEST(CliTransferTest, MapsTheHandcraftedCurriculumToHf) {
+  const auto r = run_cli(
+      "transfer --spec src/domains/crafter/crafter.yaml --curriculum "
+      "src/domains/crafter/handcrafted.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["fidelity"], "hf");
+  ASSERT_EQ(j["tasks"].size(), 4U);
+  EXPECT_EQ(j["tasks"][0]["objects"]["arena"]["width"], 1.5);
+  const auto n1 = run_cli(
+      "transfer --spec src/domains/crafter/crafter.yaml --curriculum "
+      "src/domains/crafter/handcrafted.json --noise --seed 3");
+  const auto n2 = run_cli(
+      "transfer --spec src/domains/crafter/crafter.yaml --curriculum "
+      "src/domains/crafter/handcrafted.json --noise --seed 3");
+  ASSERT_EQ(n1.status, 0) << n1.err;
+  EXPECT_EQ(n1.out, n2.out);
+  EXPECT_NE(n1.out, r.out);
+  EXPECT_EQ(
+      run_cli("transfer --spec src/domains/crafter/crafter.yaml --curriculum /no/c.json").status,
+      2);
+}
+
+#ifdef LFGEN_WITH_TORCH
+TEST(CliTrainTest, TrainsWritesARunAndDoesNothingTheSecondTime) {
+  const std::string dir = temp_dir("train");
+  const std::string task = dir + "/task.json";
+  std::ofstream(task) << R"({"goal": "navigate", "objects": {
+      "arena": {"class": "wall", "width": 6, "height": 6}, "trees": {"class": "tree", "count": 1},
+      "rocks": {"class": "rock", "count": 0}, "table": {"class": "crafting_table", "count": 0},
+      "robot": {"class": "agent", "wood": 0, "stone": 0}}})";
+  const std::string args =
+      "train --spec src/domains/crafter/crafter.yaml --fidelity lf --algo ppo --steps 20000 "
+      "--task " +
+      task + " --out " + dir + "/run";
+  const auto r = run_cli(args);
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* f : {"config.json", "curve.csv", "result.json"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/run/" + f)) << f;
+  }
+  const auto mtime = std::filesystem::last_write_time(dir + "/run/curve.csv");
+  const auto again = run_cli(args);
+  EXPECT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(std::filesystem::last_write_time(dir + "/run/curve.csv"), mtime);
+  // Another config in the same folder is refused, and the run stays as it was.
+  const auto other = run_cli(
+      "train --spec src/domains/crafter/crafter.yaml --fidelity lf --algo reinforce --steps 20000 "
+      "--task " +
+      task + " --out " + dir + "/run");
+  EXPECT_EQ(other.status, 2);
+  EXPECT_EQ(std::filesystem::last_write_time(dir + "/run/curve.csv"), mtime);
+}
+
+TEST(CliExperimentTest, MissingConfigExitsTwo) {
+  const auto r = run_cli("experiment /no/config.yaml --out /tmp/x");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+}
+#endif
 
 }  // namespace
 }  // namespace lfgen::testing
