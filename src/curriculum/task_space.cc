@@ -8,8 +8,8 @@
 
 namespace lfgen::curriculum {
 
-TaskSpace::TaskSpace(const oomdp::Spec& spec, LfGenResult lf, BuildablePredicate buildable)
-    : spec_(spec), lf_(std::move(lf)), buildable_(std::move(buildable)) {}
+TaskSpace::TaskSpace(oomdp::Spec spec, LfGenResult lf, BuildablePredicate buildable)
+    : spec_(std::move(spec)), lf_(std::move(lf)), buildable_(std::move(buildable)) {}
 
 std::string TaskSpace::why_invalid(const oomdp::Task& task,
                                    std::span<const oomdp::Task> prefix) const {

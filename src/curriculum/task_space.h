@@ -23,7 +23,7 @@ using BuildablePredicate = std::function<bool(const oomdp::Task& lf_task)>;
 
 class TaskSpace {
  public:
-  TaskSpace(const oomdp::Spec& spec, LfGenResult lf, BuildablePredicate buildable = {});
+  TaskSpace(oomdp::Spec spec, LfGenResult lf, BuildablePredicate buildable = {});
 
   const oomdp::Task& lf_target() const { return lf_.lf_target; }
   const LfGenResult& lf() const { return lf_; }

@@ -60,7 +60,7 @@ StageConfig read_stage(const std::string& file, const YAML::Node& n, const std::
   StageConfig s;
   if (!n.IsDefined()) return s;
   std::vector<std::string> keys = {"algo", "agent", "source_steps", "target_steps"};
-  if (lf) keys.push_back("beam");
+  if (lf) keys.emplace_back("beam");
   check_keys(file, n, where, keys);
   if (n["algo"]) {
     s.algo = n["algo"].as<std::string>();

@@ -183,6 +183,7 @@ std::vector<ConditionSummary> summarize(const std::vector<std::string>& names,
   }
   auto column = [](const std::vector<RunMetrics>& rs, auto f) {
     std::vector<double> v;
+    v.reserve(rs.size());
     for (const auto& r : rs) v.push_back(static_cast<double>(f(r)));
     return v;
   };

@@ -20,7 +20,7 @@ struct ParamRef {
   std::string param;
   std::string str() const { return cls + "." + param; }
   bool operator==(const ParamRef&) const = default;
-  auto operator<=>(const ParamRef&) const = default;
+  auto operator<=>(const ParamRef&) const = default;  // NOLINT(modernize-use-nullptr): tidy 14 bug
 };
 
 // LF_Gen's inputs (paper, Algorithm 1): n, the largest cardinality kept as is, and X[c, p], the

@@ -37,7 +37,7 @@ MlpImpl::MlpImpl(int in, const std::vector<int>& hidden, int out, Activation act
     torch::NoGradGuard no_grad;
     layer->weight.copy_(orthogonal(widths[i], prev, last ? out_gain : std::sqrt(2.0), rng));
     layer->bias.zero_();
-    layers_.push_back(register_module("fc" + std::to_string(i), layer));
+    layers_.emplace_back(register_module("fc" + std::to_string(i), layer));
     prev = widths[i];
   }
   out_features_ = prev;
@@ -76,7 +76,7 @@ ActorCriticImpl::ActorCriticImpl(int obs_dim, int head_dim, bool gaussian, const
   }
 }
 
-std::pair<torch::Tensor, torch::Tensor> ActorCriticImpl::forward(torch::Tensor obs) {
+std::pair<torch::Tensor, torch::Tensor> ActorCriticImpl::forward(const torch::Tensor& obs) {
   if (shared_) {
     auto h = trunk_->forward(obs);
     return {pi_head_->forward(h), v_head_->forward(h).squeeze(1)};
@@ -84,7 +84,7 @@ std::pair<torch::Tensor, torch::Tensor> ActorCriticImpl::forward(torch::Tensor o
   return {actor_->forward(obs), critic_->forward(obs).squeeze(1)};
 }
 
-torch::Tensor ActorCriticImpl::value(torch::Tensor obs) {
+torch::Tensor ActorCriticImpl::value(const torch::Tensor& obs) {
   if (shared_) return v_head_->forward(trunk_->forward(obs)).squeeze(1);
   return critic_->forward(obs).squeeze(1);
 }

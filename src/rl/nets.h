@@ -44,8 +44,8 @@ class ActorCriticImpl : public torch::nn::Module {
  public:
   ActorCriticImpl(int obs_dim, int head_dim, bool gaussian, const PpoConfig& config, Rng& rng);
   // (head, value[batch]).
-  std::pair<torch::Tensor, torch::Tensor> forward(torch::Tensor obs);
-  torch::Tensor value(torch::Tensor obs);
+  std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& obs);
+  torch::Tensor value(const torch::Tensor& obs);
   bool gaussian() const { return gaussian_; }
   torch::Tensor log_std;  // [head_dim]; Box only (undefined for Discrete)
 

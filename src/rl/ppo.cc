@@ -40,9 +40,9 @@ struct RunningStat {
 
 class PpoAgent final : public Agent {
  public:
-  PpoAgent(const AgentConfig& config, const env::Space& obs_space, const env::Space& act_space,
+  PpoAgent(AgentConfig config, const env::Space& obs_space, const env::Space& act_space,
            std::uint64_t seed)
-      : config_(config),
+      : config_(std::move(config)),
         c_(config_.ppo),
         obs_space_(obs_space),
         act_space_(act_space),

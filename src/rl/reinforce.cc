@@ -18,9 +18,9 @@ namespace {
 
 class ReinforceAgent final : public Agent {
  public:
-  ReinforceAgent(const AgentConfig& config, const env::Space& obs_space,
-                 const env::Space& act_space, std::uint64_t seed)
-      : config_(config),
+  ReinforceAgent(AgentConfig config, const env::Space& obs_space, const env::Space& act_space,
+                 std::uint64_t seed)
+      : config_(std::move(config)),
         c_(config_.reinforce),
         obs_space_(obs_space),
         act_space_(act_space),

@@ -187,7 +187,7 @@ std::string human_count(double v) {
 
 std::string human_time(double s) {
   if (!std::isfinite(s) || s < 0) return "?";
-  const auto t = static_cast<long long>(s + 0.5);
+  const long long t = std::llround(s);
   return fmt::format("{}:{:02}:{:02}", t / 3600, (t / 60) % 60, t % 60);
 }
 
