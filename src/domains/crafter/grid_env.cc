@@ -430,8 +430,8 @@ void GridEnv::draw(env::Canvas& canvas, bool beams) const {
     for (int i = 0; i < kBeams; ++i) {
       const int d = (2 * heading_ + i) & 7;
       const int c = copy.beam_cell_[d];
-      canvas.line(cx, cy, c % kStride + 0.5, static_cast<double>(c / kStride) + 0.5, beam,
-                  i == 0 ? 2.5 : 1.2);
+      const int column = c % kStride, row = c / kStride;
+      canvas.line(cx, cy, column + 0.5, row + 0.5, beam, i == 0 ? 2.5 : 1.2);
     }
   }
   canvas.fill_circle(cx, cy, 0.35, agent);

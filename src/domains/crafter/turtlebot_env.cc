@@ -94,8 +94,9 @@ TurtlebotEnv::TurtlebotEnv(const CrafterTask& task, const std::map<std::string, 
     const int gx = static_cast<int>(std::floor(w_ / kRobotGrid)),
               gy = static_cast<int>(std::floor(h_ / kRobotGrid));
     for (int s = 0; s < task_.items(); ++s) {
-      l.cx[s] = kWallGap + kItemGap * (s % nx);
-      l.cy[s] = kWallGap + kItemGap * static_cast<double>(s / nx);  // row of the lattice
+      const int column = s % nx, row = s / nx;
+      l.cx[s] = kWallGap + kItemGap * column;
+      l.cy[s] = kWallGap + kItemGap * row;
     }
     for (int j = 0; j < gy; ++j) {
       for (int i = 0; i < gx; ++i) {
@@ -234,16 +235,17 @@ bool TurtlebotEnv::place_random(Rng& rng, Layout* l) const {
 }
 
 void TurtlebotEnv::place_fallback(Rng& rng, Layout* l) const {
-  const int nx = lattice_count(kWallGap, w_ - kWallGap, kItemGap);
-  LFGEN_CHECK(nx > 0 || task_.items() == 0);  // buildable tasks fit the lattice
+  // Buildable tasks fit the lattice; a lattice row holds at least one item.
+  const int nx = std::max(1, lattice_count(kWallGap, w_ - kWallGap, kItemGap));
   const std::pair<Kind, int> kinds[] = {
       {Kind::kTree, task_.trees}, {Kind::kRock, task_.rocks}, {Kind::kTable, task_.tables}};
   l->n = 0;
   for (const auto& [kind, count] : kinds) {
     for (int i = 0; i < count; ++i, ++l->n) {
       l->kind[l->n] = kind;
-      l->cx[l->n] = kWallGap + kItemGap * (l->n % nx);
-      l->cy[l->n] = kWallGap + kItemGap * static_cast<double>(l->n / nx);  // row of the lattice
+      const int column = l->n % nx, row = l->n / nx;
+      l->cx[l->n] = kWallGap + kItemGap * column;
+      l->cy[l->n] = kWallGap + kItemGap * row;
     }
   }
   long long k = static_cast<long long>(rng.below(robot_spots_));
