@@ -1,5 +1,7 @@
 #include "cli/env_setup.h"
 
+#include <CLI/CLI.hpp>
+
 #include <fstream>
 #include <sstream>
 
@@ -44,6 +46,17 @@ BuiltEnv build_env(const EnvRequest& request) {
   }
   out.env = info.make(out.task, options);
   return out;
+}
+
+void add_env_request_options(CLI::App& cmd, EnvRequest& request) {
+  cmd.add_option("--spec", request.spec_path, "spec file (YAML)")->required();
+  cmd.add_option("--fidelity", request.fidelity, "lf or hf")
+      ->required()
+      ->check(CLI::IsMember({"lf", "hf"}));
+  cmd.add_option("--task", request.task_path,
+                 "task file (JSON); default: the target task of that fidelity");
+  cmd.add_option("--layout", request.layout_path,
+                 "fixed layout (JSON, the env's layout form) for every episode");
 }
 
 }  // namespace lfgen::cli

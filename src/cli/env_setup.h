@@ -9,6 +9,10 @@
 #include "oomdp/domain.h"
 #include "oomdp/task.h"
 
+namespace CLI {
+class App;
+}
+
 namespace lfgen::cli {
 
 struct EnvRequest {
@@ -28,5 +32,8 @@ struct BuiltEnv {
 
 // Throws lfgen::Error (bad spec, task, layout, options; a task the env cannot build).
 BuiltEnv build_env(const EnvRequest& request);
+
+// Adds --spec, --fidelity, --task and --layout, filling `request`.
+void add_env_request_options(CLI::App& cmd, EnvRequest& request);
 
 }  // namespace lfgen::cli

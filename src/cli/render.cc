@@ -37,13 +37,7 @@ void run_render(const RenderArgs& args) {
 void setup_render(CLI::App& app) {
   auto* cmd = app.add_subcommand("render", "draw a task's first state to a PNG picture");
   auto args = std::make_shared<RenderArgs>();
-  cmd->add_option("--spec", args->request.spec_path, "spec file (YAML)")->required();
-  cmd->add_option("--fidelity", args->request.fidelity, "lf or hf")
-      ->required()
-      ->check(CLI::IsMember({"lf", "hf"}));
-  cmd->add_option("--task", args->request.task_path,
-                  "task file (JSON); default: the target task of that fidelity");
-  cmd->add_option("--layout", args->request.layout_path, "fixed layout (JSON)");
+  add_env_request_options(*cmd, args->request);
   cmd->add_option("--seed", args->seed, "seed of the episode drawn");
   cmd->add_flag("--beams", args->beams, "draw the observation beams");
   cmd->add_option("--width", args->width_px, "picture width in pixels")

@@ -113,14 +113,7 @@ void run_rollout(const RolloutArgs& args) {
 void setup_rollout(CLI::App& app) {
   auto* cmd = app.add_subcommand("rollout", "step an env (random policy by default), print JSON");
   auto args = std::make_shared<RolloutArgs>();
-  cmd->add_option("--spec", args->request.spec_path, "spec file (YAML)")->required();
-  cmd->add_option("--fidelity", args->request.fidelity, "lf or hf")
-      ->required()
-      ->check(CLI::IsMember({"lf", "hf"}));
-  cmd->add_option("--task", args->request.task_path,
-                  "task file (JSON); default: the target task of that fidelity");
-  cmd->add_option("--layout", args->request.layout_path,
-                  "fixed layout (JSON, the env's layout form) for every episode");
+  add_env_request_options(*cmd, args->request);
   cmd->add_option("--steps", args->steps,
                   "steps to take (default 1000, or the number of --actions)")
       ->check(CLI::NonNegativeNumber);
