@@ -2,6 +2,7 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 PYTHON ?= /usr/bin/python3
+PREFIX ?= /usr/local
 CMAKE_FLAGS ?=
 
 .PHONY: deps configure build test run bench format tidy clean install
