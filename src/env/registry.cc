@@ -27,8 +27,20 @@ Registry& Registry::global() {
 }
 
 void Registry::add(EnvInfo info) {
-  LFGEN_CHECK(info.make && info.can_build);
+  LFGEN_CHECK(info.make);
   if (envs_.count(info.name)) throw Error("an env named '" + info.name + "' is already registered");
+  if (!info.can_build) {
+    info.can_build = [make = info.make](const oomdp::Task& task, const EnvOptions& options,
+                                        std::string* why) {
+      try {
+        make(task, options);
+        return true;
+      } catch (const Error& e) {
+        if (why) *why = e.what();
+        return false;
+      }
+    };
+  }
   std::string name = info.name;
   envs_.emplace(std::move(name), std::move(info));
 }

@@ -40,7 +40,8 @@ struct EnvInfo {
   // Builds an env for `task`; throws lfgen::Error when the task cannot be built (unknown goal,
   // value out of range, items that cannot be placed) or an option is unknown.
   std::function<std::unique_ptr<Env>(const oomdp::Task&, const EnvOptions&)> make;
-  // Whether `task` can be built with these options; on false, `why` says why.
+  // Whether `task` can be built with these options; on false, `why` says why. Left empty,
+  // Registry::add fills it in by trying `make` (an lfgen::Error means "cannot").
   std::function<bool(const oomdp::Task&, const EnvOptions&, std::string* why)> can_build;
 };
 

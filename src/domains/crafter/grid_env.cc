@@ -39,21 +39,10 @@ env::EnvInfo GridEnv::info() {
   i.doc = "crafter LF: gridworld, 8 beams (35 floats), 5 actions; see grid_env.h";
   i.options = shared_options(100);
   env::EnvInfo meta{i.name, i.doc, i.options, {}, {}};
-  auto build = [meta](const oomdp::Task& task, const env::EnvOptions& options) {
+  i.make = [meta](const oomdp::Task& task,
+                  const env::EnvOptions& options) -> std::unique_ptr<env::Env> {
     const auto resolved = env::resolve_options(meta, options);
     return std::make_unique<GridEnv>(read_task(task, kSizeLimits, kName), resolved, options.layout);
-  };
-  i.make = [build](const oomdp::Task& task, const env::EnvOptions& options) {
-    return std::unique_ptr<env::Env>(build(task, options));
-  };
-  i.can_build = [build](const oomdp::Task& task, const env::EnvOptions& options, std::string* why) {
-    try {
-      build(task, options);
-      return true;
-    } catch (const Error& e) {
-      if (why) *why = e.what();
-      return false;
-    }
   };
   return i;
 }

@@ -47,22 +47,11 @@ env::EnvInfo TurtlebotEnv::info() {
   i.options.push_back({"wall_penalty", -10.0, "reward of a forward move into the wall"});
   i.options.push_back({"reach", 0.45, "m: how far an item may be to be in front"});
   env::EnvInfo meta{i.name, i.doc, i.options, {}, {}};
-  auto build = [meta](const oomdp::Task& task, const env::EnvOptions& options) {
+  i.make = [meta](const oomdp::Task& task,
+                  const env::EnvOptions& options) -> std::unique_ptr<env::Env> {
     const auto resolved = env::resolve_options(meta, options);
     return std::make_unique<TurtlebotEnv>(read_task(task, kSizeLimits, kName), resolved,
                                           options.layout);
-  };
-  i.make = [build](const oomdp::Task& task, const env::EnvOptions& options) {
-    return std::unique_ptr<env::Env>(build(task, options));
-  };
-  i.can_build = [build](const oomdp::Task& task, const env::EnvOptions& options, std::string* why) {
-    try {
-      build(task, options);
-      return true;
-    } catch (const Error& e) {
-      if (why) *why = e.what();
-      return false;
-    }
   };
   return i;
 }

@@ -145,17 +145,7 @@ env::EnvInfo corridor_info(const std::string& name, bool cells, double lo, doubl
         std::make_unique<CorridorEnv>(read_length(task, meta.name, lo, hi, cells), cells,
                                       static_cast<int>(steps), options.layout));
   };
-  auto make = info.make;
-  info.can_build = [make](const oomdp::Task& task, const env::EnvOptions& options,
-                          std::string* why) {
-    try {
-      make(task, options);
-      return true;
-    } catch (const Error& e) {
-      if (why) *why = e.what();
-      return false;
-    }
-  };
+  // can_build is left empty: Registry::add derives it from make.
   return info;
 }
 
