@@ -123,6 +123,16 @@ struct State {
   std::vector<TaskResult> done;  // finished tasks
   std::uintmax_t curve_bytes = 0;
 
+  // Clears the counters of the task being trained (at its start and after it ends).
+  void reset_task() {
+    task_steps = 0;
+    task_episodes = 0;
+    released = 0;
+    segment = 0;
+    successes.clear();
+    returns.clear();
+  }
+
   Json to_json(int history) const {
     Json j = Json::object();
     j["task"] = task;
@@ -388,12 +398,7 @@ TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopC
     if (!st.started) {
       agent.begin_task(task_budget);
       st.started = true;
-      st.task_steps = 0;
-      st.task_episodes = 0;
-      st.released = 0;
-      st.segment = 0;
-      st.successes.clear();
-      st.returns.clear();
+      st.reset_task();
     }
     std::optional<long long> reached;
     while (!reached && st.task_steps < task_budget) {
@@ -496,12 +501,7 @@ TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopC
     st.done.push_back(tr);
     ++st.task;
     st.started = false;
-    st.task_steps = 0;
-    st.task_episodes = 0;
-    st.released = 0;
-    st.segment = 0;
-    st.successes.clear();
-    st.returns.clear();
+    st.reset_task();
     checkpoint();
   }
 

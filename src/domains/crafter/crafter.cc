@@ -142,6 +142,16 @@ std::vector<env::OptionInfo> shared_options(int max_steps) {
   };
 }
 
+void check_step(const char* env, bool done, const env::Space& space,
+                std::span<const float> action) {
+  if (done) throw Error(std::string(env) + ": step() after the episode ended; call reset() first");
+  if (action.size() != 1 || !space.contains(action)) {
+    throw Error(fmt::format("{}: action {} is outside the action space {}", env,
+                            action.empty() ? std::string("(none)") : fmt::format("{}", action[0]),
+                            space.describe()));
+  }
+}
+
 int read_max_steps(const std::map<std::string, double>& options, const std::string& env) {
   const double v = options.at("max_steps");
   if (!is_integer(v) || v < 1 || v > 1e9) {

@@ -54,6 +54,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <map>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -121,6 +122,9 @@ struct Rewards {
 Rewards read_rewards(const std::map<std::string, double>& options, const std::string& env);
 // max_steps, checked to be an integer >= 1.
 int read_max_steps(const std::map<std::string, double>& options, const std::string& env);
+// step()'s preconditions, shared by both envs: the episode is running and `action` is one
+// member of `space`; else lfgen::Error naming `env`. Allocates nothing when they hold.
+void check_step(const char* env, bool done, const env::Space& space, std::span<const float> action);
 // The shared option table with a fidelity's max_steps default.
 std::vector<env::OptionInfo> shared_options(int max_steps);
 

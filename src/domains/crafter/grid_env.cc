@@ -307,12 +307,7 @@ void GridEnv::write_obs(std::span<float> obs) {
 
 env::StepResult GridEnv::step(std::span<const float> action, std::span<float> obs) {
   LFGEN_CHECK(static_cast<int>(obs.size()) == kObsSize);
-  if (done_) throw Error("crafter_grid: step() after the episode ended; call reset() first");
-  if (action.size() != 1 || !act_space_.contains(action)) {
-    throw Error(fmt::format("crafter_grid: action {} is outside the action space {}",
-                            action.empty() ? std::string("(none)") : fmt::format("{}", action[0]),
-                            act_space_.describe()));
-  }
+  check_step(kName, done_, act_space_, action);
   ++steps_;
   env::StepResult r;
   r.reward = rewards_.step;
