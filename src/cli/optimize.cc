@@ -45,15 +45,7 @@ void run_optimize(const OptimizeArgs& a) {
   if (!a.config.empty()) agent = rl::load_agent_file(a.config, agent);
   agent.agent.algo = algo;
 
-  const std::string lf_env = spec.domain.env_name(oomdp::Fidelity::kLow);
-  const std::string hf_env = spec.domain.env_name(oomdp::Fidelity::kHigh);
-  const auto lf_opts = env::spec_env_options(spec, oomdp::Fidelity::kLow);
-  const auto hf_opts = env::spec_env_options(spec, oomdp::Fidelity::kHigh);
-  const bool has_hf = env::Registry::global().contains(hf_env);
-  const curriculum::TaskSpace space(spec, lf, [&](const oomdp::Task& t) {
-    return env::can_build(lf_env, t, lf_opts) &&
-           (!has_hf || env::can_build(hf_env, lf.to_hf(t), hf_opts));
-  });
+  const auto space = curriculum::TaskSpace::for_spec(spec, lf);
 
   curriculum::BeamSearchConfig cfg;
   cfg.candidates = a.candidates.value_or(spec.curriculum.candidates);
@@ -72,6 +64,8 @@ void run_optimize(const OptimizeArgs& a) {
   };
   const fs::path out(a.out);
   fs::create_directories(out);
+  cfg.dir = (out / "nodes").string();
+  cfg.fingerprint = Json{{"agent", agent.agent}, {"stop", agent.stop}, {"spec", a.spec}};
   std::cerr << fmt::format("lfgen optimize: {} candidates per node, width {}, depth {}, {} jobs\n",
                            cfg.candidates, cfg.beam_width, cfg.depth, cfg.jobs);
   const auto trainer = rl::make_curriculum_trainer(

@@ -2,11 +2,15 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
+#include <optional>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/files.h"
+#include "base/kill_point.h"
 #include "base/parallel.h"
 #include "base/random.h"
 
@@ -14,9 +18,12 @@ namespace lfgen::curriculum {
 
 namespace {
 
+namespace fs = std::filesystem;
+
 struct Evaluated {
   SearchNode node;
-  PolicyBlob policy;  // after the last source task
+  PolicyBlob policy;            // after the last source task
+  bool policy_missing = false;  // loaded from disk without its policy (deleted: not in the beam)
 };
 
 // Trains `sources.back()` from `start`, then the target; fills steps, reached and score.
@@ -54,6 +61,90 @@ std::uint64_t node_seed(std::uint64_t seed, int id) {
   return derive_seed(seed, 1000003ULL * id + 17);
 }
 
+// The folder of finished nodes (BeamSearchConfig::dir); inactive when dir is empty.
+class NodeStore {
+ public:
+  explicit NodeStore(const BeamSearchConfig& cfg) : dir_(cfg.dir) {
+    if (dir_.empty()) return;
+    std::error_code ec;
+    fs::create_directories(dir_, ec);
+    if (ec) throw Error("cannot create search folder '" + dir_.string() + "': " + ec.message());
+    Json id = Json::object();
+    id["candidates"] = cfg.candidates;
+    id["beam_width"] = cfg.beam_width;
+    id["depth"] = cfg.depth;
+    id["source_budget"] = cfg.source_budget;
+    id["target_budget"] = cfg.target_budget;
+    id["failure_penalty"] = cfg.failure_penalty;
+    id["seed"] = cfg.seed;
+    id["fingerprint"] = cfg.fingerprint;
+    const fs::path p = dir_ / "search.json";
+    if (fs::exists(p)) {
+      Json old;
+      try {
+        old = Json::parse(read_file(p.string()));
+      } catch (const nlohmann::json::exception&) {
+        old = nullptr;
+      }
+      if (old != id) {
+        throw Error("search folder '" + dir_.string() +
+                    "' holds a search made with other settings (see its search.json): use "
+                    "another folder or delete it to start again");
+      }
+    } else {
+      write_file_atomic(p.string(), id.dump(2) + "\n");
+    }
+  }
+
+  bool active() const { return !dir_.empty(); }
+
+  // The node with this id, if it was stored.
+  std::optional<Evaluated> load(int id) const {
+    if (!active()) return std::nullopt;
+    const fs::path j = json_path(id);
+    if (!fs::exists(j)) return std::nullopt;
+    Evaluated e;
+    try {
+      e.node = node_from_json(Json::parse(read_file(j.string())));
+    } catch (const nlohmann::json::exception& ex) {
+      throw Error("search node file '" + j.string() + "' is damaged (" + ex.what() +
+                  "): delete it and run again to redo that node");
+    }
+    if (e.node.id != id) {
+      throw Error("search node file '" + j.string() + "' holds node " + std::to_string(e.node.id) +
+                  ": delete it and run again to redo that node");
+    }
+    if (e.node.depth > 0) {
+      const fs::path p = policy_path(id);
+      if (fs::exists(p)) {
+        e.policy = read_file(p.string());
+      } else {
+        e.policy_missing = true;
+      }
+    }
+    return e;
+  }
+
+  // Stores a finished node: its policy first, then its JSON (which marks it finished).
+  void store(const Evaluated& e) const {
+    if (!active()) return;
+    if (e.node.depth > 0) write_file_atomic(policy_path(e.node.id).string(), e.policy);
+    write_file_atomic(json_path(e.node.id).string(), node_json(e.node).dump() + "\n");
+    kill_point("search_node");
+  }
+
+  void drop_policy(int id) const {
+    if (!active()) return;
+    std::error_code ec;
+    fs::remove(policy_path(id), ec);
+  }
+
+ private:
+  fs::path json_path(int id) const { return dir_ / fmt::format("node_{:05d}.json", id); }
+  fs::path policy_path(int id) const { return dir_ / fmt::format("node_{:05d}.policy", id); }
+  fs::path dir_;
+};
+
 }  // namespace
 
 SearchResult beam_search(const TaskSpace& space, const Trainer& train,
@@ -71,10 +162,18 @@ SearchResult beam_search(const TaskSpace& space, const Trainer& train,
                         n.parent, n.score, n.reached ? "reached" : "NOT reached", tasks));
   };
 
+  const NodeStore store(cfg);
+
   // Depth 0: the target alone, from a fresh policy.
   SearchNode root;
   root.id = 0;
-  Evaluated root_eval = evaluate(space, train, cfg, {}, 0, root, node_seed(cfg.seed, 0));
+  Evaluated root_eval;
+  if (auto loaded = store.load(0)) {
+    root_eval = std::move(*loaded);
+  } else {
+    root_eval = evaluate(space, train, cfg, {}, 0, root, node_seed(cfg.seed, 0));
+    store.store(root_eval);
+  }
   result.history.push_back(root_eval.node);
   log(root_eval.node);
 
@@ -82,8 +181,9 @@ SearchResult beam_search(const TaskSpace& space, const Trainer& train,
     SearchNode node;
     PolicyBlob policy;
     long long prefix_steps = 0;
+    bool policy_missing = false;
   };
-  std::vector<BeamEntry> beam{{root_eval.node, {}, 0}};
+  std::vector<BeamEntry> beam{{root_eval.node, {}, 0, false}};
   beam.front().node.source_steps.clear();
   int next_id = 1;
 
@@ -110,10 +210,26 @@ SearchResult beam_search(const TaskSpace& space, const Trainer& train,
     }
     if (pending.empty()) break;
     std::vector<Evaluated> done(pending.size());
-    parallel_for(static_cast<int>(pending.size()), cfg.jobs, [&](int i) {
+    std::vector<int> to_train;
+    for (std::size_t i = 0; i < pending.size(); ++i) {
+      if (auto loaded = store.load(pending[i].id)) {
+        done[i] = std::move(*loaded);
+      } else {
+        if (beam[parent_index[i]].policy_missing) {
+          throw Error(
+              fmt::format("search folder '{}': node {} must be trained but the policy of "
+                          "its parent, node {}, is gone: delete the folder to start again",
+                          cfg.dir, pending[i].id, beam[parent_index[i]].node.id));
+        }
+        to_train.push_back(static_cast<int>(i));
+      }
+    }
+    parallel_for(static_cast<int>(to_train.size()), cfg.jobs, [&](int k) {
+      const int i = to_train[k];
       const BeamEntry& parent = beam[parent_index[i]];
       done[i] = evaluate(space, train, cfg, parent.policy, parent.prefix_steps, pending[i],
                          node_seed(cfg.seed, pending[i].id));
+      store.store(done[i]);
     });
     std::vector<int> order(done.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
@@ -127,14 +243,17 @@ SearchResult beam_search(const TaskSpace& space, const Trainer& train,
       e.node.in_beam = true;
       long long prefix = 0;
       for (long long s : e.node.source_steps) prefix += s;
-      next.push_back({e.node, e.policy, prefix});
+      next.push_back({e.node, e.policy, prefix, e.policy_missing});
     }
     for (auto& e : done) {
+      if (!e.node.in_beam) store.drop_policy(e.node.id);
       result.history.push_back(e.node);
       log(e.node);
     }
+    for (const auto& parent : beam) store.drop_policy(parent.node.id);  // its children are done
     beam = std::move(next);
   }
+  for (const auto& b : beam) store.drop_policy(b.node.id);
 
   result.best = result.history.front();
   for (const auto& n : result.history) {
@@ -152,25 +271,24 @@ SearchResult beam_search(const TaskSpace& space, const Trainer& train,
 SearchNode score_curriculum(const TaskSpace& space, const Trainer& train,
                             const std::vector<oomdp::Task>& sources, const BeamSearchConfig& cfg,
                             std::uint64_t seed) {
+  // The seeds of a chain of nodes 0, 1, ..., n: source i is trained as node i + 1 trains its
+  // last source, the target as node n trains it (node 0, the root, when there are no sources).
   PolicyBlob policy;
   SearchNode node;
   long long prefix = 0;
-  for (std::size_t i = 0; i < sources.size(); ++i) {
-    TrainOutcome o = train(policy, sources[i], cfg.source_budget, derive_seed(seed, 2 * i + 10));
+  const auto n = static_cast<int>(sources.size());
+  for (int i = 0; i + 1 < n; ++i) {
+    TrainOutcome o =
+        train(policy, sources[i], cfg.source_budget, derive_seed(node_seed(seed, i + 1), 0));
     policy = std::move(o.policy);
     node.sources.push_back(sources[i]);
     node.source_steps.push_back(o.steps);
     prefix += o.steps;
   }
-  node.depth = static_cast<int>(sources.size());
-  const TrainOutcome tgt =
-      train(policy, space.lf_target(), cfg.target_budget, derive_seed(seed, 1));
-  node.target_steps = tgt.steps;
-  node.reached = tgt.reached;
-  node.target_success = tgt.success_rate;
-  node.score = prefix + tgt.steps +
-               (tgt.reached ? 0 : (cfg.target_budget - tgt.steps) + cfg.failure_penalty);
-  return node;
+  if (n > 0) node.sources.push_back(sources.back());
+  node.depth = n;
+  node.id = n;
+  return evaluate(space, train, cfg, policy, prefix, node, node_seed(seed, n)).node;
 }
 
 Json node_json(const SearchNode& n) {
@@ -187,6 +305,24 @@ Json node_json(const SearchNode& n) {
   j["sources"] = Json::array();
   for (const auto& t : n.sources) j["sources"].push_back(t);
   return j;
+}
+
+SearchNode node_from_json(const Json& j) {
+  SearchNode n;
+  n.id = j.at("id").get<int>();
+  n.parent = j.at("parent").get<int>();
+  n.depth = j.at("depth").get<int>();
+  n.score = j.at("score").get<long long>();
+  n.reached = j.at("reached").get<bool>();
+  n.target_success = j.at("target_success").get<double>();
+  n.in_beam = j.at("in_beam").get<bool>();
+  n.target_steps = j.at("target_steps").get<long long>();
+  n.source_steps = j.at("source_steps").get<std::vector<long long>>();
+  for (const auto& t : j.at("sources")) n.sources.push_back(oomdp::task_from_json(t));
+  if (n.sources.size() != n.source_steps.size() || static_cast<int>(n.sources.size()) != n.depth) {
+    throw Error("search node " + std::to_string(n.id) + ": sources, source_steps and depth differ");
+  }
+  return n;
 }
 
 Json search_json(const SearchResult& r, const oomdp::Task& lf_target) {

@@ -13,8 +13,15 @@
 // result is the best node found at any depth.
 //
 // The search is independent of RL: it calls a Trainer, which a test can fake. Candidates are
-// trained in parallel on `jobs` threads; every candidate's seed is derived from (seed, node,
-// candidate), so the result for a seed is the same whatever the number of jobs.
+// trained in parallel on `jobs` threads; every candidate's seed is derived from (seed, node id),
+// and a child trained from its parent's policy samples from its own seed (the trainer reseeds
+// the policy's random stream), so the result for a seed is the same whatever the number of jobs.
+//
+// Resume: with `dir` set, each node's result (node_ID.json, and the policy it hands to its
+// children, node_ID.policy) is written there as soon as it is trained; a search run again on the
+// same folder loads the nodes it finds instead of training them and ends as an uninterrupted
+// search would have. Policies of nodes that did not enter the beam are deleted once their depth
+// is done, and every policy once the search has finished.
 #pragma once
 
 #include <cstdint>
@@ -23,13 +30,17 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>  // BeamSearchConfig holds a Json
+
 #include "base/json.h"
 #include "curriculum/task_space.h"
 #include "oomdp/task.h"
 
 namespace lfgen::curriculum {
 
-// A policy as the trainer serialises it (weights, optimiser-free); empty means a fresh policy.
+// A policy as the trainer serialises it (the agent's whole state: weights, reward statistics
+// and the optimiser's moments, which the next task's begin_task resets); empty means a fresh
+// policy.
 using PolicyBlob = std::string;
 
 struct TrainOutcome {
@@ -54,6 +65,10 @@ struct BeamSearchConfig {
   long long failure_penalty = 1'000'000;
   int jobs = 1;
   std::uint64_t seed = 0;
+  std::string dir;  // where finished nodes are kept (see Resume above); empty: nowhere
+  // What else the nodes depend on (the trainer's agent and criterion, the spec): stored in
+  // dir/search.json with the fields above; a folder made with other values is refused.
+  Json fingerprint = Json::object();
   // Called after each evaluated node (from the searching thread), for logs.
   std::function<void(const std::string& line)> log;
 };
@@ -82,12 +97,15 @@ struct SearchResult {
 SearchResult beam_search(const TaskSpace& space, const Trainer& train,
                          const BeamSearchConfig& config);
 
-// Scores a fixed curriculum (`sources`, then the target) the way beam_search scores a node.
+// Scores a fixed curriculum (`sources`, then the target) the way beam_search scores a node: its
+// i-th source task and then the target are trained with the seeds beam_search gives a chain of
+// nodes, so the empty curriculum scores exactly as the search's root for the same seed.
 SearchNode score_curriculum(const TaskSpace& space, const Trainer& train,
                             const std::vector<oomdp::Task>& sources, const BeamSearchConfig& config,
                             std::uint64_t seed);
 
 Json node_json(const SearchNode& n);
+SearchNode node_from_json(const Json& j);  // throws lfgen::Error on a malformed node
 Json search_json(const SearchResult& r, const oomdp::Task& lf_target);
 
 }  // namespace lfgen::curriculum

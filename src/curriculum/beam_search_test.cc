@@ -2,8 +2,13 @@
 // task sequence (no RL), so that the best curriculum can be found by brute force.
 #include "curriculum/beam_search.h"
 
+#include "base/error.h"
+
+#include <unistd.h>
+#include <filesystem>
 #include <map>
 #include <mutex>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -63,27 +68,31 @@ struct Fake {
   long long source_budget = 1000;
   std::mutex mu;
   int calls = 0;
+  int fail_after = -1;  // >= 0: the call after this many throws (a run cut part-way)
+  bool seeded = false;  // the target's cost also depends on the seed
   Trainer trainer() {
-    return
-        [this](const PolicyBlob& start, const oomdp::Task& task, long long budget, std::uint64_t) {
-          {
-            std::lock_guard<std::mutex> lock(mu);
-            ++calls;
-          }
-          TrainOutcome o;
-          if (budget != source_budget) {
-            o.steps = std::min(budget, target_cost(split(start)));
-            o.reached = o.steps < budget;
-            // Partial progress when the budget is too small: an a3 task in the history helps.
-            o.success_rate = start.find("a3") != std::string::npos ? 0.5 : 0.1;
-            o.policy = start;
-          } else {
-            o.steps = 100 * static_cast<long long>(task.value("thing", "size"));
-            o.reached = true;
-            o.policy = start + key(task) + "\n";
-          }
-          return o;
-        };
+    return [this](const PolicyBlob& start, const oomdp::Task& task, long long budget,
+                  std::uint64_t seed) {
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        if (fail_after >= 0 && calls >= fail_after) throw std::runtime_error("cut");
+        ++calls;
+      }
+      TrainOutcome o;
+      if (budget != source_budget) {
+        o.steps = std::min(
+            budget, target_cost(split(start)) + (seeded ? static_cast<long long>(seed % 997) : 0));
+        o.reached = o.steps < budget;
+        // Partial progress when the budget is too small: an a3 task in the history helps.
+        o.success_rate = start.find("a3") != std::string::npos ? 0.5 : 0.1;
+        o.policy = start;
+      } else {
+        o.steps = 100 * static_cast<long long>(task.value("thing", "size"));
+        o.reached = true;
+        o.policy = start + key(task) + "\n";
+      }
+      return o;
+    };
   }
 };
 
@@ -238,6 +247,70 @@ TEST(BeamSearchTest, UnreachedNodesRankByTheTargetsSuccessRate) {
   ASSERT_EQ(r.best.sources.size(), 1U);
   EXPECT_EQ(key(r.best.sources[0]), "a3");
   EXPECT_DOUBLE_EQ(r.best.target_success, 0.5);
+}
+
+TEST(BeamSearchTest, ScoringTheEmptyCurriculumIsTheSearchsRoot) {
+  const auto spec = oomdp::parse_spec(kSpec);
+  const TaskSpace space(spec, lf_gen(spec));
+  Fake f{space.lf_target()};
+  f.seeded = true;
+  const auto c = config(3, 2, 1);
+  const auto r = beam_search(space, f.trainer(), c);
+  const SearchNode none = score_curriculum(space, f.trainer(), {}, c, c.seed);
+  EXPECT_EQ(none.score, r.history.front().score);
+  EXPECT_EQ(none.target_steps, r.history.front().target_steps);
+  // And a one-task curriculum scores as the search's first node does when it drew that task.
+  const SearchNode& first = r.history[1];
+  const SearchNode one = score_curriculum(space, f.trainer(), first.sources, c, c.seed);
+  EXPECT_EQ(one.score, first.score);
+}
+
+std::filesystem::path fresh_dir(const std::string& name) {
+  const auto p = std::filesystem::temp_directory_path() /
+                 ("lfgen_beam_" + name + "_" + std::to_string(static_cast<long>(getpid())));
+  std::filesystem::remove_all(p);
+  return p;
+}
+
+TEST(BeamSearchTest, ACutSearchResumesFromItsStoredNodes) {
+  namespace fs = std::filesystem;
+  const auto spec = oomdp::parse_spec(kSpec);
+  const TaskSpace space(spec, lf_gen(spec));
+  auto c = config(4, 2, 3);
+  Fake whole{space.lf_target()};
+  const std::string expected =
+      search_json(beam_search(space, whole.trainer(), c), space.lf_target()).dump();
+  const auto dir = fresh_dir("resume");
+  c.dir = dir.string();
+  for (int cut_at : {1, 7, 12}) {  // trainer calls (two per node) before the cut
+    fs::remove_all(dir);
+    Fake cut{space.lf_target()};
+    cut.fail_after = cut_at;
+    EXPECT_THROW(beam_search(space, cut.trainer(), c), std::runtime_error);
+    Fake rest{space.lf_target()};
+    const auto r = beam_search(space, rest.trainer(), c);
+    EXPECT_EQ(search_json(r, space.lf_target()).dump(), expected) << cut_at;
+    // Finished nodes were not trained again (the root is one call, the target; every other
+    // node two, its source and the target).
+    EXPECT_EQ(rest.calls, whole.calls - (1 + 2 * ((cut_at - 1) / 2))) << cut_at;
+  }
+  // A finished search trains nothing; its policies are gone, its nodes stay.
+  Fake again{space.lf_target()};
+  EXPECT_EQ(search_json(beam_search(space, again.trainer(), c), space.lf_target()).dump(),
+            expected);
+  EXPECT_EQ(again.calls, 0);
+  int policies = 0, nodes = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    policies += e.path().extension() == ".policy";
+    nodes += e.path().extension() == ".json" && e.path().filename() != "search.json";
+  }
+  EXPECT_EQ(policies, 0);
+  EXPECT_EQ(nodes, 1 + 4 + 2 * 4 + 2 * 4);
+  // Other settings in the same folder are refused.
+  auto other = c;
+  other.candidates = 5;
+  EXPECT_THROW(beam_search(space, again.trainer(), other), Error);
+  fs::remove_all(dir);
 }
 
 }  // namespace

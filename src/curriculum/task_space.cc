@@ -5,11 +5,26 @@
 #include <fmt/format.h>
 
 #include "base/error.h"
+#include "env/registry.h"
 
 namespace lfgen::curriculum {
 
 TaskSpace::TaskSpace(oomdp::Spec spec, LfGenResult lf, BuildablePredicate buildable)
     : spec_(std::move(spec)), lf_(std::move(lf)), buildable_(std::move(buildable)) {}
+
+TaskSpace TaskSpace::for_spec(oomdp::Spec spec, LfGenResult lf) {
+  const std::string lf_env = spec.domain.env_name(oomdp::Fidelity::kLow);
+  const std::string hf_env = spec.domain.env_name(oomdp::Fidelity::kHigh);
+  const auto lf_opts = env::spec_env_options(spec, oomdp::Fidelity::kLow);
+  const auto hf_opts = env::spec_env_options(spec, oomdp::Fidelity::kHigh);
+  const bool has_hf = env::Registry::global().contains(hf_env);
+  const AffineMap mapping = lf.mapping;
+  auto buildable = [=](const oomdp::Task& t) {
+    return env::can_build(lf_env, t, lf_opts) && !env::goal_holds_at_reset(lf_env, t, lf_opts) &&
+           (!has_hf || env::can_build(hf_env, mapping.to_hf(t), hf_opts));
+  };
+  return TaskSpace(std::move(spec), std::move(lf), buildable);
+}
 
 std::string TaskSpace::why_invalid(const oomdp::Task& task,
                                    std::span<const oomdp::Task> prefix) const {
@@ -39,7 +54,8 @@ std::string TaskSpace::why_invalid(const oomdp::Task& task,
       if (p.goal() == task.goal()) return fmt::format("goal '{}' is already used", task.goal());
     }
   }
-  if (buildable_ && !buildable_(task)) return "the envs cannot build it";
+  if (buildable_ && !buildable_(task))
+    return "the envs cannot build it, or its goal already holds at reset";
   return "";
 }
 

@@ -4,7 +4,8 @@
 //   - each goal's minimum requirements (checked on the task mapped to HF, in HF units);
 //   - parameters that must not decrease along the curriculum (nor exceed the target's value);
 //   - optionally, each goal at most once among the source tasks;
-//   - the task can be built by the envs of both fidelities (a predicate the caller gives).
+//   - the task can be built by the envs of both fidelities (a predicate the caller gives;
+//     TaskSpace::for_spec gives the usual one).
 #pragma once
 
 #include <functional>
@@ -24,6 +25,12 @@ using BuildablePredicate = std::function<bool(const oomdp::Task& lf_task)>;
 class TaskSpace {
  public:
   TaskSpace(oomdp::Spec spec, LfGenResult lf, BuildablePredicate buildable = {});
+  // The task space of a spec with its registered envs: an LF task is allowed when the LF env
+  // builds it, the HF env (when registered) builds its HF image, and its goal does not already
+  // hold at reset (env::goal_holds_at_reset: such a source task ends at the first step, costs
+  // the criterion's minimum of episodes and hands its policy on unchanged, so a search would keep
+  // it as a free, useless step that fills a beam slot and an HF curriculum with nothing).
+  static TaskSpace for_spec(oomdp::Spec spec, LfGenResult lf);
 
   const oomdp::Task& lf_target() const { return lf_.lf_target; }
   const LfGenResult& lf() const { return lf_; }

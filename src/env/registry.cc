@@ -63,6 +63,12 @@ std::vector<std::string> Registry::names() const {
   return out;
 }
 
+bool goal_holds_at_reset(const std::string& name, const oomdp::Task& task,
+                         const EnvOptions& options) {
+  const EnvInfo& info = Registry::global().get(name);
+  return info.goal_holds_at_reset && info.goal_holds_at_reset(task, options);
+}
+
 std::unique_ptr<Env> make_env(const std::string& name, const oomdp::Task& task,
                               const EnvOptions& options) {
   return Registry::global().get(name).make(task, options);

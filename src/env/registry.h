@@ -43,6 +43,11 @@ struct EnvInfo {
   // Whether `task` can be built with these options; on false, `why` says why. Left empty,
   // Registry::add fills it in by trying `make` (an lfgen::Error means "cannot").
   std::function<bool(const oomdp::Task&, const EnvOptions&, std::string* why)> can_build;
+  // Whether `task`'s goal holds before any action, whatever the layout (crafter: a break task
+  // whose starting inventory already holds what it asks). Such a task ends at the first step
+  // with success and teaches nothing, so the curriculum's task space leaves it out. Left empty:
+  // never.
+  std::function<bool(const oomdp::Task&, const EnvOptions&)> goal_holds_at_reset;
 };
 
 class Registry {
@@ -66,6 +71,8 @@ std::unique_ptr<Env> make_env(const std::string& name, const oomdp::Task& task,
                               const EnvOptions& options = {});
 bool can_build(const std::string& name, const oomdp::Task& task, const EnvOptions& options = {},
                std::string* why = nullptr);
+bool goal_holds_at_reset(const std::string& name, const oomdp::Task& task,
+                         const EnvOptions& options = {});
 // Checks option names against an env's declared options; throws lfgen::Error listing the valid
 // ones. Fills in defaults: the result has a value for every declared option.
 std::map<std::string, double> resolve_options(const EnvInfo& info, const EnvOptions& options);

@@ -1,6 +1,7 @@
-# Metrics and the experiment config are torch-free (lfgen); the runner trains agents (lfgen_rl).
-target_sources(lfgen PRIVATE metrics.cc experiment_config.cc)
-lfgen_test(experiment_test metrics_test.cc)
+# The experiment config is torch-free (lfgen); the metrics (which replay the trainer's stop
+# criterion, rl/criterion.h) and the runner are in lfgen_rl.
+target_sources(lfgen PRIVATE experiment_config.cc)
 if(TARGET lfgen_rl)
-  target_sources(lfgen_rl PRIVATE runner.cc)
+  target_sources(lfgen_rl PRIVATE metrics.cc runner.cc)
+  lfgen_test(experiment_test metrics_test.cc LIBS lfgen_rl)
 endif()

@@ -60,8 +60,28 @@ StageConfig read_stage(const std::string& file, const YAML::Node& n, const std::
   StageConfig s;
   if (!n.IsDefined()) return s;
   std::vector<std::string> keys = {"algo", "agent", "source_steps", "target_steps"};
-  if (lf) keys.emplace_back("beam");
+  if (lf) {
+    keys.emplace_back("beam");
+  } else {
+    keys.insert(keys.end(), {"eval", "stop_at_threshold"});
+  }
   check_keys(file, n, where, keys);
+  if (!lf && n["stop_at_threshold"]) {
+    const YAML::Node b = n["stop_at_threshold"];
+    if (!b.IsScalar() || (b.Scalar() != "true" && b.Scalar() != "false"))
+      fail(file, b, where + ".stop_at_threshold", "use true or false");
+    s.stop_at_threshold = b.Scalar() == "true";
+  }
+  if (!lf && n["eval"]) {
+    const YAML::Node e = n["eval"];
+    check_keys(file, e, where + ".eval", {"every", "episodes"});
+    if (e["every"]) s.eval_every = positive(file, e["every"], where + ".eval.every", 1);
+    if (e["episodes"])
+      s.eval_episodes = static_cast<int>(
+          std::min(positive(file, e["episodes"], where + ".eval.episodes", 1), 1'000'000LL));
+    if (s.eval_episodes && *s.eval_episodes > 4096)
+      fail(file, e["episodes"], where + ".eval.episodes", "must be at most 4096");
+  }
   if (n["algo"]) {
     s.algo = n["algo"].as<std::string>();
     if (s.algo != "ppo" && s.algo != "reinforce")
@@ -196,6 +216,9 @@ Json ExperimentConfig::to_json() const {
     if (s.depth) o["depth"] = *s.depth;
     if (s.source_steps) o["source_steps"] = *s.source_steps;
     if (s.target_steps) o["target_steps"] = *s.target_steps;
+    if (s.stop_at_threshold) o["stop_at_threshold"] = true;
+    if (s.eval_every) o["eval_every"] = *s.eval_every;
+    if (s.eval_episodes) o["eval_episodes"] = *s.eval_episodes;
     return o;
   };
   j["lf"] = stage(lf);

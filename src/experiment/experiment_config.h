@@ -16,8 +16,12 @@
 //   hf:                           # the HF runs, one per (condition, seed)
 //     algo: ppo
 //     agent: hf_agent.yaml
-//     source_steps: 2000000       # budget per HF source task
-//     target_steps: 5000000       # budget of the HF target task
+//     source_steps: 2000000       # budget per HF source task (each stops at the threshold)
+//     target_steps: 5000000       # HF steps every condition's run covers, source steps
+//                                 # included: the target trains for this less its offset
+//     stop_at_threshold: false    # true: the target stops when the criterion holds
+//     eval: {every: 125000, episodes: 32}   # evaluations of the target's policy (default:
+//                                 # 40 over target_steps, 32 episodes per mode)
 #pragma once
 
 #include <cstdint>
@@ -39,6 +43,9 @@ struct StageConfig {
   std::string agent_file;  // empty: the defaults for the algorithm and fidelity
   std::optional<int> candidates, beam_width, depth;  // LF only
   std::optional<long long> source_steps, target_steps;
+  bool stop_at_threshold = false;       // HF only
+  std::optional<long long> eval_every;  // HF only
+  std::optional<int> eval_episodes;     // HF only
 };
 
 struct ExperimentConfig {

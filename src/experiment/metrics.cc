@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/random.h"
+#include "rl/criterion.h"
 
 namespace lfgen::experiment {
 
@@ -28,19 +29,6 @@ double mean_of(const std::vector<double>& v) {
   return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
 
-// Rolling success rate after each episode (over the last `window` episodes, or fewer early on).
-std::vector<double> rolling_success(const std::vector<CurvePoint>& curve, int window) {
-  std::vector<double> out(curve.size());
-  int in_window = 0;
-  for (std::size_t i = 0; i < curve.size(); ++i) {
-    in_window += curve[i].success ? 1 : 0;
-    if (i >= static_cast<std::size_t>(window)) in_window -= curve[i - window].success ? 1 : 0;
-    out[i] =
-        static_cast<double>(in_window) / static_cast<double>(std::min<std::size_t>(i + 1, window));
-  }
-  return out;
-}
-
 Json stat_json(const Stat& s) {
   return Json{{"mean", s.mean},
               {"std", s.stddev},
@@ -50,63 +38,36 @@ Json stat_json(const Stat& s) {
 
 }  // namespace
 
-RunMetrics run_metrics(const std::vector<CurvePoint>& curve, long long offset, long long budget,
-                       const MetricsConfig& cfg) {
+RunMetrics run_metrics(const std::vector<CurvePoint>& curve, const std::vector<EvalPoint>& evals,
+                       long long offset, long long budget, const MetricsConfig& cfg) {
   RunMetrics m;
   m.offset = offset;
   m.budget = budget;
-  m.curve = curve;
-  const auto rate = rolling_success(curve, cfg.window);
+  m.evals = evals;
   m.censored = true;
   m.time_to_threshold = budget;
-  // Episodes in start order (stable: ties keep their end order).
-  std::vector<std::size_t> order(curve.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  if (cfg.num_envs > 0) {
-    auto start = [&](std::size_t i) {
-      return curve[i].step - static_cast<long long>(curve[i].length) * cfg.num_envs;
-    };
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return start(a) < start(b); });
-  }
-  std::vector<int> successes;  // prefix sums in start order
-  successes.push_back(0);
-  long long released_at = 0;
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    released_at = std::max(released_at, curve[order[k]].step);
-    successes.push_back(successes.back() + (curve[order[k]].success ? 1 : 0));
-    const int n = static_cast<int>(k) + 1;
-    if (n < cfg.min_episodes) continue;
-    bool holds = !cfg.windows.empty();
-    for (int w : cfg.windows) {
-      const int len = std::min(w, n);
-      const double r = static_cast<double>(successes[n] - successes[n - len]) / len;
-      if (!(r > cfg.threshold)) holds = false;
-    }
-    if (holds) {
-      m.time_to_threshold = released_at;
+  rl::CriterionTracker tracker(cfg.stop);
+  for (const auto& p : curve) {
+    if (tracker.add(p.success, p.episode_return)) {
+      m.time_to_threshold = p.step;
       m.censored = false;
       break;
     }
   }
-  const std::size_t k = std::min<std::size_t>(cfg.edge_episodes, curve.size());
-  double js = 0, jr = 0, as = 0, ar = 0;
-  int first = 0;
-  for (std::size_t i = 0; i < curve.size(); ++i) {
-    // An env's first episode started with the task: it ended after `length` batch steps.
-    const bool first_wave =
-        cfg.num_envs > 0
-            ? curve[i].step <= static_cast<long long>(curve[i].length + 1) * cfg.num_envs
-            : i < k;
-    if (first_wave) js += curve[i].success, jr += curve[i].episode_return, ++first;
-  }
-  for (std::size_t i = 0; i < k; ++i) {
-    as += curve[curve.size() - 1 - i].success, ar += curve[curve.size() - 1 - i].episode_return;
-  }
-  if (first > 0) m.jumpstart_success = js / first, m.jumpstart_return = jr / first;
-  if (k > 0) {
-    m.asymptote_success = as / k, m.asymptote_return = ar / k;
-    m.final_success_rate = rate.back();
+  if (!evals.empty()) {
+    const EvalPoint& first = evals.front();
+    if (first.step == 0) {
+      m.jumpstart_success = first.success;
+      m.jumpstart_greedy = first.greedy_success;
+      m.jumpstart_return = first.episode_return;
+    }
+    const std::size_t k = std::min<std::size_t>(std::max(cfg.edge_evals, 1), evals.size());
+    for (std::size_t i = evals.size() - k; i < evals.size(); ++i) {
+      m.asymptote_success += evals[i].success / static_cast<double>(k);
+      m.asymptote_greedy += evals[i].greedy_success / static_cast<double>(k);
+    }
+    m.final_success = evals.back().success;
+    m.final_greedy = evals.back().greedy_success;
   }
   return m;
 }
@@ -115,27 +76,44 @@ long long curve_horizon(const std::vector<std::vector<RunMetrics>>& runs) {
   long long horizon = 1;
   for (const auto& rs : runs) {
     for (const auto& r : rs) {
-      horizon = std::max(horizon, r.offset + (r.curve.empty() ? r.budget : r.curve.back().step));
+      horizon = std::max(horizon, r.offset + (r.evals.empty() ? r.budget : r.evals.back().step));
     }
   }
   return horizon;
 }
 
-double success_area(const RunMetrics& run, long long horizon, const MetricsConfig& cfg) {
-  // The rolling success rate is a step function of steps: constant between episode ends. After
-  // the last episode it holds its last value up to the horizon (the run stopped learning).
-  const auto rate = rolling_success(run.curve, cfg.window);
-  double area = 0.0;
-  for (std::size_t i = 0; i < run.curve.size(); ++i) {
-    const double x0 = static_cast<double>(run.offset + run.curve[i].step);
-    const double x1 = i + 1 < run.curve.size()
-                          ? static_cast<double>(run.offset + run.curve[i + 1].step)
-                          : static_cast<double>(horizon);
-    const double a = std::min(x0, static_cast<double>(horizon));
-    const double b = std::min(x1, static_cast<double>(horizon));
-    if (b > a) area += rate[i] * (b - a);
+double eval_curve_at(const RunMetrics& run, long long x, bool greedy) {
+  auto value = [greedy](const EvalPoint& p) { return greedy ? p.greedy_success : p.success; };
+  const auto& e = run.evals;
+  if (e.empty() || x < run.offset + e.front().step) return 0.0;
+  for (std::size_t i = 0; i + 1 < e.size(); ++i) {
+    const long long x0 = run.offset + e[i].step, x1 = run.offset + e[i + 1].step;
+    if (x <= x1) {
+      const double t = x1 > x0 ? static_cast<double>(x - x0) / static_cast<double>(x1 - x0) : 1.0;
+      return value(e[i]) + t * (value(e[i + 1]) - value(e[i]));
+    }
   }
-  return area / static_cast<double>(std::max<long long>(1, horizon));
+  return value(e.back());
+}
+
+double success_area(const RunMetrics& run, long long horizon) {
+  // Piecewise linear between evaluations: exact trapezoids, clipped to [0, horizon].
+  const auto& e = run.evals;
+  if (e.empty() || horizon <= 0) return 0.0;
+  const double h = static_cast<double>(horizon);
+  double area = 0.0;
+  for (std::size_t i = 0; i + 1 < e.size(); ++i) {
+    const double x0 = static_cast<double>(run.offset + e[i].step);
+    const double x1 = static_cast<double>(run.offset + e[i + 1].step);
+    if (x0 >= h) break;
+    const double b = std::min(x1, h);
+    if (b <= x0) continue;
+    const double yb = e[i].success + (e[i + 1].success - e[i].success) * (b - x0) / (x1 - x0);
+    area += 0.5 * (e[i].success + yb) * (b - x0);
+  }
+  const double last = static_cast<double>(run.offset + e.back().step);
+  if (last < h) area += e.back().success * (h - last);
+  return area / h;
 }
 
 Stat describe(const std::vector<double>& v) {
@@ -179,7 +157,7 @@ std::vector<ConditionSummary> summarize(const std::vector<std::string>& names,
                                         const std::string& scratch, const MetricsConfig& cfg) {
   const long long horizon = curve_horizon(runs);
   for (auto& rs : runs) {
-    for (auto& r : rs) r.area = success_area(r, horizon, cfg);
+    for (auto& r : rs) r.area = success_area(r, horizon);
   }
   auto column = [](const std::vector<RunMetrics>& rs, auto f) {
     std::vector<double> v;
@@ -206,12 +184,16 @@ std::vector<ConditionSummary> summarize(const std::vector<std::string>& names,
     s.offset = describe(column(rs, [](const RunMetrics& r) { return r.offset; }));
     s.jumpstart_success =
         describe(column(rs, [](const RunMetrics& r) { return r.jumpstart_success; }));
+    s.jumpstart_greedy =
+        describe(column(rs, [](const RunMetrics& r) { return r.jumpstart_greedy; }));
     s.jumpstart_return =
         describe(column(rs, [](const RunMetrics& r) { return r.jumpstart_return; }));
     s.asymptote_success =
         describe(column(rs, [](const RunMetrics& r) { return r.asymptote_success; }));
-    s.final_success_rate =
-        describe(column(rs, [](const RunMetrics& r) { return r.final_success_rate; }));
+    s.asymptote_greedy =
+        describe(column(rs, [](const RunMetrics& r) { return r.asymptote_greedy; }));
+    s.final_success = describe(column(rs, [](const RunMetrics& r) { return r.final_success; }));
+    s.final_greedy = describe(column(rs, [](const RunMetrics& r) { return r.final_greedy; }));
     const auto areas = column(rs, [](const RunMetrics& r) { return r.area; });
     s.area = describe(areas);
     if (base != nullptr && names[c] != scratch && !base->empty() && !rs.empty()) {
@@ -230,10 +212,8 @@ std::vector<ConditionSummary> summarize(const std::vector<std::string>& names,
 
 Json summary_json(const std::vector<ConditionSummary>& summaries, const MetricsConfig& cfg) {
   Json j = Json::object();
-  j["threshold"] = cfg.threshold;
-  j["window"] = cfg.window;
-  j["criterion_windows"] = cfg.windows;
-  j["min_episodes"] = cfg.min_episodes;
+  j["stop_criterion"] = cfg.stop;
+  j["asymptote_evaluations"] = cfg.edge_evals;
   j["conditions"] = Json::object();
   for (const auto& s : summaries) {
     Json c = Json::object();
@@ -243,9 +223,12 @@ Json summary_json(const std::vector<ConditionSummary>& summaries, const MetricsC
     c["time_to_threshold_with_offset"] = stat_json(s.time_to_threshold_with_offset);
     c["source_steps"] = stat_json(s.offset);
     c["jumpstart_success"] = stat_json(s.jumpstart_success);
+    c["jumpstart_greedy"] = stat_json(s.jumpstart_greedy);
     c["jumpstart_return"] = stat_json(s.jumpstart_return);
     c["asymptote_success"] = stat_json(s.asymptote_success);
-    c["final_success_rate"] = stat_json(s.final_success_rate);
+    c["asymptote_greedy"] = stat_json(s.asymptote_greedy);
+    c["final_success"] = stat_json(s.final_success);
+    c["final_greedy"] = stat_json(s.final_greedy);
     c["area"] = stat_json(s.area);
     auto ratio = [](const std::optional<Ratio>& r) {
       return r ? Json{{"value", r->value}, {"ci95", Json::array({r->ci_low, r->ci_high})}}
@@ -262,28 +245,33 @@ Json summary_json(const std::vector<ConditionSummary>& summaries, const MetricsC
 std::string summary_markdown(const std::vector<ConditionSummary>& summaries,
                              const MetricsConfig& cfg) {
   std::string windows;
-  for (int w : cfg.windows) windows += (windows.empty() ? "" : " and ") + std::to_string(w);
+  for (int w : cfg.stop.windows) windows += (windows.empty() ? "" : " and ") + std::to_string(w);
   std::string md = fmt::format(
-      "HF target task: steps until the stop criterion held (success rate above {:.2f} over the "
-      "last {} episodes, at least {} episodes, episodes in start order), HF source-task steps "
-      "included; mean over runs with its 95% confidence interval (Student's t), and the ratio of "
-      "means to scratch with a 95% bootstrap interval. Runs that never reached the threshold "
-      "count at their budget (censored).\n\n",
-      cfg.threshold, windows, cfg.min_episodes);
+      "Time-to-threshold: HF target steps until the training's stop criterion held (success rate "
+      "above {:.2f} over the last {} episodes, at least {} episodes, episodes in start order), HF "
+      "source-task steps included; mean over runs with its 95% confidence interval (Student's "
+      "t), and the ratio of means to scratch with a 95% bootstrap interval. Runs that never "
+      "reached the threshold count at their budget (censored). Jumpstart, final success and area "
+      "come from evaluations of the policy on fixed seeds (stochastic policy; greedy in "
+      "summary.json): jumpstart at the target's first step, final at its last, area = mean "
+      "evaluated success over the common horizon, source steps included at success 0.\n\n",
+      cfg.stop.threshold, windows, cfg.stop.min_episodes);
   md +=
       "| condition | runs | time-to-threshold (steps, 95% CI) | ratio to scratch (95% CI) | source "
-      "steps | jumpstart success | final success | censored |\n";
-  md += "|---|---|---|---|---|---|---|---|\n";
+      "steps | jumpstart success | final success (greedy) | area ratio (95% CI) | censored |\n";
+  md += "|---|---|---|---|---|---|---|---|---|\n";
+  auto ratio = [](const std::optional<Ratio>& r) {
+    return r ? fmt::format("{:.2f} [{:.2f}, {:.2f}]", r->value, r->ci_low, r->ci_high)
+             : std::string("—");
+  };
   for (const auto& s : summaries) {
     const auto& t = s.time_to_threshold_with_offset;
-    const std::string ratio = s.ttt_ratio
-                                  ? fmt::format("{:.2f} [{:.2f}, {:.2f}]", s.ttt_ratio->value,
-                                                s.ttt_ratio->ci_low, s.ttt_ratio->ci_high)
-                                  : "—";
     md += fmt::format(
-        "| {} | {} | {:.0f} [{:.0f}, {:.0f}] | {} | {:.0f} | {:.2f} | {:.2f} | {}/{} |\n", s.name,
-        s.runs, t.mean, t.ci_low, t.ci_high, ratio, s.offset.mean, s.jumpstart_success.mean,
-        s.final_success_rate.mean, s.censored, s.runs);
+        "| {} | {} | {:.0f} [{:.0f}, {:.0f}] | {} | {:.0f} | {:.2f} | {:.2f} ({:.2f}) | {} | {}/{} "
+        "|\n",
+        s.name, s.runs, t.mean, t.ci_low, t.ci_high, ratio(s.ttt_ratio), s.offset.mean,
+        s.jumpstart_success.mean, s.final_success.mean, s.final_greedy.mean, ratio(s.area_ratio),
+        s.censored, s.runs);
   }
   return md;
 }

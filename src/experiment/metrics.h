@@ -1,9 +1,15 @@
-// Transfer metrics (Taylor & Stone 2009; the paper's Fig. 3) on the HF target task's learning
-// curve, per run and aggregated over seeds.
+// Transfer metrics (Taylor & Stone 2009; the paper's Fig. 3) on the HF target task, per run and
+// aggregated over seeds. Each metric has one definition, here, and the reports read it from here.
 //
-// A curve is the target task's episodes in order, each with the target steps when it ended, its
-// success and return. A curriculum run's curve is offset by the HF steps it spent on its source
-// tasks: "with offset" metrics count them, as the paper does.
+// A run gives two series on the target task:
+//   - its training episodes in the order the stop criterion saw them (curve.csv, rl/train.h);
+//     time-to-threshold replays them through the trainer's own CriterionTracker
+//     (rl/criterion.h), so it is the trainer's steps_to_threshold, not a second opinion;
+//   - evaluations of its policy at fixed step intervals on fixed seeds (eval.csv, rl/evaluate.h),
+//     stochastic and greedy; jumpstart (at target step 0), asymptote, final success and area come
+//     from them, so that a run that stops early or ends many short episodes is not favoured.
+// A curriculum run's target steps are offset by the HF steps it spent on its source tasks:
+// "with offset" metrics count them, as the paper does.
 #pragma once
 
 #include <cstdint>
@@ -12,56 +18,58 @@
 #include <vector>
 
 #include "base/json.h"
+#include "rl/config.h"
 
 namespace lfgen::experiment {
 
+// One training episode of the target task, as the criterion saw it.
 struct CurvePoint {
-  long long step = 0;  // steps on the target task when the episode ended
+  long long step = 0;  // target steps when the criterion saw it (its release)
   bool success = false;
   double episode_return = 0.0;
   int length = 0;  // the episode's steps
 };
 
-// Time to threshold uses the training's stop criterion (rl::StopCriterion): at least
-// min_episodes episodes, and over each of `windows` last episodes a success rate strictly above
-// `threshold`; episodes are taken in the order they started (when num_envs > 0), each once all
-// earlier-started ones have ended, so that a batch's quick successes do not count early.
+// One evaluation of the target task's policy.
+struct EvalPoint {
+  long long step = 0;  // target steps when it was evaluated
+  double success = 0.0, greedy_success = 0.0;
+  double episode_return = 0.0, greedy_return = 0.0;
+};
+
 struct MetricsConfig {
-  double threshold = 0.85;              // success rate that counts as learnt
-  int window = 40;                      // episodes in the rolling success rate (curves, areas)
-  std::vector<int> windows = {10, 40};  // the criterion's windows
-  int min_episodes = 30;                // no threshold before this many episodes
-  int edge_episodes = 20;  // episodes averaged for jumpstart (first) and asymptote (last)
-  // Envs the agent stepped in parallel. When > 0, jumpstart averages the first episode of every
-  // env instead of the first edge_episodes to end (which would favour short, successful ones).
-  int num_envs = 0;
+  rl::StopCriterion stop;  // the HF training's stop criterion: defines time-to-threshold
+  int edge_evals = 3;      // evaluations averaged for the asymptote (the last ones)
 };
 
 struct RunMetrics {
   long long offset = 0;  // HF steps on source tasks
   long long budget = 0;  // steps the target was trained for
-  // Target steps until the criterion first held (see MetricsConfig); when it never did the run
-  // is censored and this is the budget.
+  // Target steps until the stop criterion first held; when it never did the run is censored and
+  // this is the budget.
   long long time_to_threshold = 0;
   bool censored = false;
   long long time_to_threshold_with_offset() const { return offset + time_to_threshold; }
-  double jumpstart_success = 0.0;  // mean success of the first episodes (see num_envs)
-  double jumpstart_return = 0.0;
-  double asymptote_success = 0.0;  // mean success of the last edge_episodes episodes
-  double asymptote_return = 0.0;
-  double final_success_rate = 0.0;  // rolling success rate at the end
-  // Area under the rolling success-rate curve against steps, offset included, over [0, horizon]
-  // (set by aggregate() to a common horizon; the curve is 0 before the offset).
+  // Evaluation at target step 0: the policy the curriculum hands to the target.
+  double jumpstart_success = 0.0, jumpstart_greedy = 0.0, jumpstart_return = 0.0;
+  // Mean of the last edge_evals evaluations, and the last one.
+  double asymptote_success = 0.0, asymptote_greedy = 0.0;
+  double final_success = 0.0, final_greedy = 0.0;
+  // Mean evaluated success over [0, horizon] HF steps, offset included (0 before the offset,
+  // linear between evaluations, the last one held after it); set by summarize() to a common
+  // horizon.
   double area = 0.0;
-  std::vector<CurvePoint> curve;
+  std::vector<EvalPoint> evals;
 };
 
-RunMetrics run_metrics(const std::vector<CurvePoint>& curve, long long offset, long long budget,
-                       const MetricsConfig& config);
-// The last step (offset included) of any run's curve.
+RunMetrics run_metrics(const std::vector<CurvePoint>& curve, const std::vector<EvalPoint>& evals,
+                       long long offset, long long budget, const MetricsConfig& config);
+// The last evaluated step (offset included) of any run.
 long long curve_horizon(const std::vector<std::vector<RunMetrics>>& runs);
-// Area under the rolling success rate over [0, horizon] steps, offset included.
-double success_area(const RunMetrics& run, long long horizon, const MetricsConfig& config);
+// A run's evaluated success (or greedy success) at HF step x, offset included (see area).
+double eval_curve_at(const RunMetrics& run, long long x, bool greedy);
+// Mean evaluated success over [0, horizon] HF steps, offset included.
+double success_area(const RunMetrics& run, long long horizon);
 
 struct Stat {
   double mean = 0.0;
@@ -89,8 +97,9 @@ struct ConditionSummary {
   Stat time_to_threshold;  // target steps only
   Stat time_to_threshold_with_offset;  // + HF source steps
   Stat offset;
-  Stat jumpstart_success, jumpstart_return;
-  Stat asymptote_success, final_success_rate;
+  Stat jumpstart_success, jumpstart_greedy, jumpstart_return;
+  Stat asymptote_success, asymptote_greedy;
+  Stat final_success, final_greedy;
   Stat area;
   // Against the scratch condition (absent for scratch itself or when there is none):
   std::optional<Ratio> ttt_ratio;   // time_to_threshold_with_offset / scratch's
@@ -99,15 +108,14 @@ struct ConditionSummary {
 };
 
 // Summaries of every condition; `scratch` names the baseline condition for ratios. Areas are
-// computed up to the last episode of any run (offset included); a run that stopped earlier
-// holds its last rolling success rate from there on.
+// computed up to the last evaluation of any run (offset included).
 std::vector<ConditionSummary> summarize(const std::vector<std::string>& names,
                                         std::vector<std::vector<RunMetrics>>& runs,
                                         const std::string& scratch, const MetricsConfig& config);
 
 Json summary_json(const std::vector<ConditionSummary>& s, const MetricsConfig& config);
 // A Markdown table: condition, time-to-threshold (with offset) and its CI, ratio to scratch,
-// jumpstart, final success, censored runs.
+// source steps, jumpstart, final success (stochastic and greedy), area ratio, censored runs.
 std::string summary_markdown(const std::vector<ConditionSummary>& s, const MetricsConfig& config);
 
 }  // namespace lfgen::experiment

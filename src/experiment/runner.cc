@@ -55,15 +55,28 @@ struct RunData {
   long long offset = 0;
   long long budget = 0;
   std::vector<CurvePoint> curve;
+  std::vector<EvalPoint> evals;
   Json hf_curriculum;
+  Json train_result;  // the trainer's result.json
 };
 
 Json run_data_json(const RunData& d) {
   Json curve = Json::array();
   for (const auto& p : d.curve)
     curve.push_back(Json::array({p.step, p.success ? 1 : 0, p.episode_return, p.length}));
-  return Json{{"condition", d.condition}, {"seed", d.seed}, {"offset", d.offset},
-              {"budget", d.budget},       {"curve", curve}, {"hf_curriculum", d.hf_curriculum}};
+  Json evals = Json::array();
+  for (const auto& e : d.evals) {
+    evals.push_back(
+        Json::array({e.step, e.success, e.greedy_success, e.episode_return, e.greedy_return}));
+  }
+  return Json{{"condition", d.condition},
+              {"seed", d.seed},
+              {"offset", d.offset},
+              {"budget", d.budget},
+              {"curve", curve},
+              {"evals", evals},
+              {"hf_curriculum", d.hf_curriculum},
+              {"train_result", d.train_result}};
 }
 
 RunData run_data_from_json(const Json& j) {
@@ -75,92 +88,109 @@ RunData run_data_from_json(const Json& j) {
   for (const auto& p : j.at("curve"))
     d.curve.push_back(
         {p[0].get<long long>(), p[1].get<int>() != 0, p[2].get<double>(), p[3].get<int>()});
+  for (const auto& e : j.at("evals")) {
+    d.evals.push_back({e[0].get<long long>(), e[1].get<double>(), e[2].get<double>(),
+                       e[3].get<double>(), e[4].get<double>()});
+  }
   d.hf_curriculum = j.at("hf_curriculum");
+  d.train_result = j.at("train_result");
   return d;
 }
 
-// The target task's episodes from a run's curve.csv: (global step - offset, success, return).
-std::vector<CurvePoint> target_curve(const fs::path& csv, int target_index, long long offset) {
-  std::ifstream in(csv);
-  if (!in) throw Error(fmt::format("run file '{}' is missing", csv.string()));
-  std::string line;
-  std::getline(in, line);
+// A run's CSV file (curve.csv, eval.csv): the header's column names and the rows of `task`.
+struct CsvRows {
   std::vector<std::string> header;
-  {
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) header.push_back(cell);
-  }
-  auto col = [&](const std::string& name) {
+  std::vector<std::vector<std::string>> rows;
+  int col(const std::string& name, const fs::path& csv) const {
     for (std::size_t i = 0; i < header.size(); ++i) {
       if (header[i] == name) return static_cast<int>(i);
     }
-    throw Error(fmt::format("'{}' has no column '{}'", csv.string(), name));
-  };
-  const int c_step = col("global_step"), c_task = col("task"), c_ret = col("return"),
-            c_succ = col("success"), c_len = col("length");
-  std::vector<CurvePoint> out;
+    throw Error(fmt::format("'{}' has no column '{}': delete the run folder to redo it",
+                            csv.string(), name));
+  }
+};
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) cells.push_back(cell);
+  return cells;
+}
+
+CsvRows task_rows(const fs::path& csv, int task) {
+  std::ifstream in(csv);
+  if (!in) throw Error(fmt::format("run file '{}' is missing", csv.string()));
+  CsvRows out;
+  std::string line;
+  std::getline(in, line);
+  out.header = split_csv_line(line);
+  const int c_task = out.col("task", csv);
   while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    if (static_cast<int>(cells.size()) < static_cast<int>(header.size())) continue;
-    if (std::stoi(cells[c_task]) != target_index) continue;
-    out.push_back({std::stoll(cells[c_step]) - offset, std::stod(cells[c_succ]) != 0.0,
-                   std::stod(cells[c_ret]), std::stoi(cells[c_len])});
+    auto cells = split_csv_line(line);
+    if (cells.size() != out.header.size()) {
+      throw Error(
+          fmt::format("'{}' has a damaged row: delete the run folder to redo it", csv.string()));
+    }
+    if (std::stoi(cells[c_task]) == task) out.rows.push_back(std::move(cells));
   }
   return out;
 }
 
-// curves.csv: for each condition, the mean and 95% band over seeds of the rolling success rate
-// and return against HF steps (offset included), on a common grid.
+// The target task's episodes from curve.csv, in the criterion's order, at their release step
+// less the offset (the target's first step).
+std::vector<CurvePoint> target_curve(const fs::path& csv, int target_index, long long offset) {
+  const CsvRows t = task_rows(csv, target_index);
+  const int c_step = t.col("release_step", csv), c_ret = t.col("return", csv),
+            c_succ = t.col("success", csv), c_len = t.col("length", csv);
+  std::vector<CurvePoint> out;
+  out.reserve(t.rows.size());
+  for (const auto& r : t.rows) {
+    out.push_back({std::stoll(r[c_step]) - offset, std::stoi(r[c_succ]) != 0, std::stod(r[c_ret]),
+                   std::stoi(r[c_len])});
+  }
+  return out;
+}
+
+// The target task's evaluations from eval.csv.
+std::vector<EvalPoint> target_evals(const fs::path& csv, int target_index) {
+  const CsvRows t = task_rows(csv, target_index);
+  const int c_step = t.col("task_step", csv), c_s = t.col("success_rate", csv),
+            c_g = t.col("greedy_success_rate", csv), c_r = t.col("mean_return", csv),
+            c_gr = t.col("greedy_mean_return", csv);
+  std::vector<EvalPoint> out;
+  out.reserve(t.rows.size());
+  for (const auto& r : t.rows) {
+    out.push_back({std::stoll(r[c_step]), std::stod(r[c_s]), std::stod(r[c_g]), std::stod(r[c_r]),
+                   std::stod(r[c_gr])});
+  }
+  return out;
+}
+
+// curves.csv: for each condition, the mean and 95% band over seeds of the target's evaluated
+// success (stochastic and greedy policy) against HF steps (offset included), on a common grid.
 std::string curves_csv(const std::vector<std::string>& names,
-                       const std::vector<std::vector<RunMetrics>>& runs, const MetricsConfig& cfg) {
+                       const std::vector<std::vector<RunMetrics>>& runs) {
   const long long horizon = curve_horizon(runs);
   const int points = 200;
   std::string out =
-      "condition,step,success_mean,success_low,success_high,return_mean,return_low,return_high\n";
+      "condition,step,success_mean,success_low,success_high,greedy_mean,greedy_low,greedy_high\n";
+  auto num = [](double v) {
+    return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string("nan");
+  };
   for (std::size_t c = 0; c < names.size(); ++c) {
-    // Rolling success and return after each episode of each run.
-    std::vector<std::vector<std::pair<double, double>>> rolled;
-    for (const auto& r : runs[c]) {
-      std::vector<std::pair<double, double>> v;
-      double s = 0, ret = 0;
-      for (std::size_t i = 0; i < r.curve.size(); ++i) {
-        s += r.curve[i].success, ret += r.curve[i].episode_return;
-        if (i >= static_cast<std::size_t>(cfg.window)) {
-          s -= r.curve[i - cfg.window].success, ret -= r.curve[i - cfg.window].episode_return;
-        }
-        const double n = static_cast<double>(std::min<std::size_t>(i + 1, cfg.window));
-        v.emplace_back(s / n, ret / n);
-      }
-      rolled.push_back(std::move(v));
-    }
-    std::vector<std::size_t> cursor(runs[c].size(), 0);
     for (int k = 0; k <= points; ++k) {
       const long long x = horizon * k / points;
-      std::vector<double> succ, ret;
-      for (std::size_t r = 0; r < runs[c].size(); ++r) {
-        const auto& run = runs[c][r];
-        auto& i = cursor[r];
-        while (i < run.curve.size() && run.offset + run.curve[i].step <= x) ++i;
-        if (i == 0) {
-          succ.push_back(0.0);  // before its first target episode a run has not succeeded
-          continue;
-        }
-        succ.push_back(rolled[r][i - 1].first);
-        ret.push_back(rolled[r][i - 1].second);
+      std::vector<double> succ, greedy;
+      for (const auto& run : runs[c]) {
+        succ.push_back(eval_curve_at(run, x, false));
+        greedy.push_back(eval_curve_at(run, x, true));
       }
       const Stat s = describe(succ);
-      const Stat rt = describe(ret);
-      auto num = [](double v) {
-        return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string("nan");
-      };
+      const Stat g = describe(greedy);
       out += fmt::format("{},{},{},{},{},{},{},{}\n", names[c], x, num(s.mean),
-                         num(std::max(0.0, s.ci_low)), num(std::min(1.0, s.ci_high)),
-                         ret.empty() ? "nan" : num(rt.mean), ret.empty() ? "nan" : num(rt.ci_low),
-                         ret.empty() ? "nan" : num(rt.ci_high));
+                         num(std::max(0.0, s.ci_low)), num(std::min(1.0, s.ci_high)), num(g.mean),
+                         num(std::max(0.0, g.ci_low)), num(std::min(1.0, g.ci_high)));
     }
   }
   return out;
@@ -190,13 +220,9 @@ ExperimentResult run_experiment(const ExperimentConfig& cfg, const RunnerOptions
 
   const auto lf_agent = agent_file(cfg.lf, oomdp::Fidelity::kLow);
   const auto hf_agent = agent_file(cfg.hf, oomdp::Fidelity::kHigh);
-  const std::string lf_env = spec.domain.env_name(oomdp::Fidelity::kLow);
   const std::string hf_env = spec.domain.env_name(oomdp::Fidelity::kHigh);
-  const env::EnvOptions lf_opts = env::spec_env_options(spec, oomdp::Fidelity::kLow);
   const env::EnvOptions hf_opts = env::spec_env_options(spec, oomdp::Fidelity::kHigh);
-  const curriculum::TaskSpace space(spec, lf, [&](const oomdp::Task& t) {
-    return env::can_build(lf_env, t, lf_opts) && env::can_build(hf_env, lf.to_hf(t), hf_opts);
-  });
+  const auto space = curriculum::TaskSpace::for_spec(spec, lf);
 
   // 1. LF curriculum searches, spread over ranks.
   curriculum::BeamSearchConfig bcfg;
@@ -234,6 +260,8 @@ ExperimentResult run_experiment(const ExperimentConfig& cfg, const RunnerOptions
       std::mutex log_mu;
       auto b = bcfg;
       b.seed = seed;
+      b.dir = (dir / "nodes").string();
+      b.fingerprint = Json{{"agent", lf_agent.agent}, {"stop", lf_agent.stop}, {"spec", cfg.spec}};
       b.log = [&](const std::string& line) {
         std::lock_guard<std::mutex> lock(log_mu);
         log += line + "\n";
@@ -316,9 +344,15 @@ ExperimentResult run_experiment(const ExperimentConfig& cfg, const RunnerOptions
     std::vector<rl::TrainTask> tasks;
     for (std::size_t i = 0; i < hf_c.tasks.size(); ++i) {
       const bool source = i + 1 < hf_c.tasks.size();
-      tasks.push_back({hf_env, hf_c.tasks[i],
-                       env::with_source_task(env::Registry::global().get(hf_env), hf_opts, source),
-                       source ? hf_source : hf_target});
+      rl::TrainTask t{hf_env, hf_c.tasks[i],
+                      env::with_source_task(env::Registry::global().get(hf_env), hf_opts, source),
+                      source ? hf_source : hf_target};
+      if (!source) {
+        // Every condition's run covers hf_target HF steps, its source steps included.
+        t.until_total_steps = hf_target;
+        t.stop_at_threshold = cfg.hf.stop_at_threshold;
+      }
+      tasks.push_back(std::move(t));
     }
     auto agent = rl::make_agent(hf_agent.agent, obs_space, act_space, derive_seed(rs.seed, 1));
     rl::RunOptions run;
@@ -326,6 +360,8 @@ ExperimentResult run_experiment(const ExperimentConfig& cfg, const RunnerOptions
     run.dir = dir.string();
     if (hf_agent.checkpoint_every) run.checkpoint_every = *hf_agent.checkpoint_every;
     run.extra = Json{{"condition", cname}, {"experiment_seed", rs.seed}};
+    run.eval.every = cfg.hf.eval_every.value_or(std::max<long long>(1, hf_target / 40));
+    run.eval.episodes = cfg.hf.eval_episodes.value_or(32);
     const auto t0 = std::chrono::steady_clock::now();
     const rl::TrainResult r = rl::train(*agent, tasks, hf_agent.stop, hf_target, run);
     long long offset = 0;
@@ -334,9 +370,11 @@ ExperimentResult run_experiment(const ExperimentConfig& cfg, const RunnerOptions
     d.condition = cname;
     d.seed = rs.seed;
     d.offset = offset;
-    d.budget = hf_target;
+    d.budget = r.tasks.back().steps;
     d.curve = target_curve(dir / "curve.csv", static_cast<int>(tasks.size()) - 1, offset);
+    d.evals = target_evals(dir / "eval.csv", static_cast<int>(tasks.size()) - 1);
     d.hf_curriculum = curriculum::curriculum_json(hf_c);
+    d.train_result = r.to_json();
     run_items[k] = run_data_json(d).dump();
     std::lock_guard<std::mutex> lock(say_mu);
     ++finished;
@@ -355,15 +393,12 @@ ExperimentResult run_experiment(const ExperimentConfig& cfg, const RunnerOptions
 
   // 3. Metrics over seeds, in the config's order of conditions and seeds.
   MetricsConfig mcfg;
-  mcfg.threshold = hf_agent.stop.threshold;
-  mcfg.window = hf_agent.stop.history();
-  mcfg.windows = hf_agent.stop.windows;
-  mcfg.min_episodes = hf_agent.stop.min_episodes;
-  mcfg.num_envs = hf_agent.agent.algo == rl::Algo::kPpo ? hf_agent.agent.ppo.num_envs
-                                                        : hf_agent.agent.reinforce.num_envs;
+  mcfg.stop = hf_agent.stop;
   std::map<std::pair<std::string, std::uint64_t>, RunData> by_key;
+  std::map<std::pair<std::string, std::uint64_t>, Json> trainer_ttt;
   for (const auto& s : gathered) {
     RunData d = run_data_from_json(Json::parse(s));
+    trainer_ttt[{d.condition, d.seed}] = d.train_result.at("total_steps_to_threshold");
     by_key[{d.condition, d.seed}] = std::move(d);
   }
   std::vector<std::string> names;
@@ -373,7 +408,7 @@ ExperimentResult run_experiment(const ExperimentConfig& cfg, const RunnerOptions
     std::vector<RunMetrics> rs;
     for (std::uint64_t s : cfg.seeds) {
       const RunData& d = by_key.at({names.back(), s});
-      rs.push_back(run_metrics(d.curve, d.offset, d.budget, mcfg));
+      rs.push_back(run_metrics(d.curve, d.evals, d.offset, d.budget, mcfg));
     }
     metrics.push_back(std::move(rs));
   }
@@ -402,13 +437,17 @@ ExperimentResult run_experiment(const ExperimentConfig& cfg, const RunnerOptions
     Json per_seed = Json::array();
     for (std::size_t s = 0; s < cfg.seeds.size(); ++s) {
       const auto& m = metrics[c][s];
-      per_seed.push_back(Json{{"seed", cfg.seeds[s]},
-                              {"source_steps", m.offset},
-                              {"time_to_threshold", m.time_to_threshold},
-                              {"time_to_threshold_with_offset", m.time_to_threshold_with_offset()},
-                              {"censored", m.censored},
-                              {"jumpstart_success", m.jumpstart_success},
-                              {"final_success_rate", m.final_success_rate}});
+      per_seed.push_back(
+          Json{{"seed", cfg.seeds[s]},
+               {"source_steps", m.offset},
+               {"time_to_threshold", m.time_to_threshold},
+               {"time_to_threshold_with_offset", m.time_to_threshold_with_offset()},
+               {"trainer_steps_to_threshold", trainer_ttt.at({names[c], cfg.seeds[s]})},
+               {"censored", m.censored},
+               {"jumpstart_success", m.jumpstart_success},
+               {"final_success", m.final_success},
+               {"final_greedy", m.final_greedy},
+               {"area", m.area}});
     }
     runs_json[names[c]] = per_seed;
   }
@@ -417,14 +456,17 @@ ExperimentResult run_experiment(const ExperimentConfig& cfg, const RunnerOptions
       "# lfgen experiment: " + spec.domain.name() + "\n\n" + summary_markdown(summaries, mcfg);
   md += fmt::format(
       "\nLF curriculum search: {} search(es), {} LF steps in all, {:.0f} s wall ({}). HF budgets: "
-      "{} "
-      "steps per source task, {} on the target; {} seeds.\n",
+      "{} steps per source task (each until the threshold); every run covers {} HF steps, its "
+      "source steps included ({}); {} seeds.\n",
       searches.size(), lf_steps, lf_wall, cfg.optimize_once ? "once for all seeds" : "one per seed",
-      hf_source, hf_target, cfg.seeds.size());
+      hf_source, hf_target,
+      cfg.hf.stop_at_threshold ? "the target stops at the threshold"
+                               : "the target trains on after the threshold",
+      cfg.seeds.size());
   write_atomic(out / "summary.json", summary.dump(2) + "\n");
   write_atomic(out / "timing.json", timing.dump(2) + "\n");
   write_atomic(out / "summary.md", md);
-  write_atomic(out / "curves.csv", curves_csv(names, metrics, mcfg));
+  write_atomic(out / "curves.csv", curves_csv(names, metrics));
   result.summary = summary;
   result.markdown = md;
   result.summary_path = (out / "summary.md").string();

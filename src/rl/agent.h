@@ -78,6 +78,9 @@ class Agent {
   // same config and spaces (else lfgen::Error).
   virtual std::string save_state() const = 0;
   virtual void load_state(const std::string& bytes) = 0;
+  // Restarts the agent's random stream from `seed` (weights and optimiser untouched): a policy
+  // handed to several children of a beam node (load_state) then samples differently in each.
+  virtual void reseed(std::uint64_t seed) = 0;
 
   // All network weights, flattened (for tests and fingerprints).
   virtual std::vector<float> flat_parameters() const = 0;

@@ -285,6 +285,12 @@ void validate(const AgentFile& f, const std::string& name) {
   if (p.num_envs * p.rollout_steps < p.minibatches) {
     throw Error(name + ": ppo.minibatches must be at most num_envs * rollout_steps");
   }
+  if ((p.num_envs * p.rollout_steps) % p.minibatches != 0) {
+    // Otherwise batch % minibatches samples would be left out of every epoch.
+    throw Error(fmt::format(
+        "{}: ppo.minibatches ({}) must divide the batch, num_envs * rollout_steps = {} * {} = {}",
+        name, p.minibatches, p.num_envs, p.rollout_steps, p.num_envs * p.rollout_steps));
+  }
   for (int h : p.hidden) check_positive(h, name + ": ppo.hidden");
   const auto& r = f.agent.reinforce;
   check_positive(r.num_envs, name + ": reinforce.num_envs");

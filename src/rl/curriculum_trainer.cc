@@ -15,7 +15,11 @@ curriculum::Trainer make_curriculum_trainer(const CurriculumTrainerConfig& confi
   return [config, obs, act](const curriculum::PolicyBlob& start, const oomdp::Task& task,
                             long long budget, std::uint64_t seed) {
     auto agent = make_agent(config.agent, obs, act, derive_seed(seed, 1));
-    if (!start.empty()) agent->load_state(start);
+    if (!start.empty()) {
+      agent->load_state(start);
+      // load_state brings the parent's random stream: each child samples from its own seed.
+      agent->reseed(derive_seed(seed, 1));
+    }
     RunOptions run;
     run.seed = derive_seed(seed, 2);
     // Source tasks get the env's source-task rewards (crafter: the break bonus); the target not.

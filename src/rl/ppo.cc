@@ -8,6 +8,7 @@
 #include <cstring>
 #include <numeric>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
@@ -53,6 +54,10 @@ class PpoAgent final : public Agent {
         gaussian_(!act_space.is_discrete()),
         head_dim_(gaussian_ ? act_dim_ : act_space.n()),
         rng_(seed) {
+    if (c_.minibatches < 1 || (n_ * t_max_) % c_.minibatches != 0) {
+      throw Error(fmt::format("PPO: minibatches ({}) must divide num_envs * rollout_steps ({})",
+                              c_.minibatches, n_ * t_max_));
+    }
     if (gaussian_ && act_space.shape().size() != 1) {
       throw Error("PPO needs a one-dimensional Box action space, got " + act_space.describe());
     }
@@ -198,6 +203,8 @@ class PpoAgent final : public Agent {
     }
     end_segment();
   }
+
+  void reseed(std::uint64_t seed) override { rng_ = Rng(seed); }
 
   std::vector<float> flat_parameters() const override { return flatten_parameters(*net_); }
 

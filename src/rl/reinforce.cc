@@ -3,6 +3,12 @@
 // batch of complete episodes, RMSProp. Batched over a VecEnv: each env's episode is kept apart
 // until it ends; every `batch_episodes` finished episodes make one gradient step. No value
 // function, no bootstrapping (a truncated episode's return is what it got).
+//
+// Off-policy by construction, kept on purpose: the actions are drawn epsilon-greedily (a
+// uniform action with probability epsilon), but the gradient is that of the softmax policy's
+// log-probability of the action taken, with no importance weight for the mixture that chose it.
+// That is the paper's reference agent as it was; this one is here to reproduce it, not to
+// improve on it (PPO is the agent to use otherwise).
 #include <cmath>
 #include <cstring>
 
@@ -152,6 +158,8 @@ class ReinforceAgent final : public Agent {
     }
     end_segment();
   }
+
+  void reseed(std::uint64_t seed) override { rng_ = Rng(seed); }
 
   std::vector<float> flat_parameters() const override { return flatten_parameters(*net_); }
 

@@ -5,8 +5,14 @@
 // decrease of the distance to the goal, -0.01 a step, +1 on success (within 0.15: terminated).
 // Limit 40 steps. Option nan_after (default 0 = never): from that step of an episode on, the
 // reward is NaN (to test divergence detection).
+//
+// rl_fixed: every episode lasts `length` steps (option, default 7), plus seed % (jitter + 1)
+// with option jitter > 0, and succeeds at its last step (terminated), whatever the actions;
+// observation 1 float, Discrete(2) actions. Its episode ends are known in advance, which the
+// ordering tests need; FixedEnv::ended() counts the episodes that ended, in all instances.
 #pragma once
 
+#include <atomic>
 #include <cmath>
 #include <memory>
 #include <mutex>
@@ -72,6 +78,46 @@ class PointEnv final : public env::Env {
   int steps_ = 0;
 };
 
+class FixedEnv final : public env::Env {
+ public:
+  FixedEnv(int length, int jitter)
+      : obs_(env::Space::box({1}, 0.0F, 1.0F)),
+        act_(env::Space::discrete(2)),
+        base_(length),
+        jitter_(jitter) {}
+  static std::atomic<long long>& ended() {
+    static std::atomic<long long> n{0};
+    return n;
+  }
+  const env::Space& observation_space() const override { return obs_; }
+  const env::Space& action_space() const override { return act_; }
+  void reset(std::uint64_t seed, std::span<float> obs) override {
+    steps_ = 0;
+    length_ = base_ + (jitter_ > 0 ? static_cast<int>(seed % (jitter_ + 1)) : 0);
+    obs[0] = 0.0F;
+  }
+  env::StepResult step(std::span<const float>, std::span<float> obs) override {
+    ++steps_;
+    obs[0] = static_cast<float>(steps_) / static_cast<float>(length_);
+    env::StepResult r;
+    r.success = r.terminated = steps_ >= length_;
+    r.reward = r.success ? 1.0F : 0.0F;
+    if (r.terminated) ++ended();
+    return r;
+  }
+  int episode_steps() const override { return steps_; }
+  int max_episode_steps() const override { return base_ + jitter_; }
+  Json state_json() const override { return Json::object(); }
+  Json layout_json() const override { return Json::object(); }
+  void draw(env::Canvas&, bool) const override {}
+
+ private:
+  env::Space obs_, act_;
+  int base_, jitter_;
+  int length_ = 1;
+  int steps_ = 0;
+};
+
 inline void register_test_envs() {
   static std::once_flag once;
   std::call_once(once, [] {
@@ -85,6 +131,19 @@ inline void register_test_envs() {
     };
     info.can_build = [](const oomdp::Task&, const env::EnvOptions&, std::string*) { return true; };
     env::Registry::global().add(std::move(info));
+    env::EnvInfo fixed;
+    fixed.name = "rl_fixed";
+    fixed.doc = "episodes of a fixed length that always succeed (rl tests)";
+    fixed.options = {{"length", 7.0, "steps per episode"},
+                     {"jitter", 0.0, "add seed % (jitter + 1) steps"}};
+    fixed.make = [](const oomdp::Task&, const env::EnvOptions& o) -> std::unique_ptr<env::Env> {
+      auto get = [&o](const char* k, int d) {
+        auto it = o.values.find(k);
+        return it == o.values.end() ? d : static_cast<int>(it->second);
+      };
+      return std::make_unique<FixedEnv>(get("length", 7), get("jitter", 0));
+    };
+    env::Registry::global().add(std::move(fixed));
   });
 }
 

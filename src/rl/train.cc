@@ -18,8 +18,10 @@
 
 #include "base/error.h"
 #include "base/files.h"
+#include "base/kill_point.h"
 #include "base/random.h"
 #include "env/vec_env.h"
+#include "rl/criterion.h"
 
 namespace lfgen::rl {
 
@@ -110,47 +112,53 @@ std::uint64_t get_u64(const std::string& s, std::size_t at) {
 
 // The trainer's counters: everything besides the agent that a resumed run needs.
 struct State {
-  int task = 0;          // the task being trained (== tasks.size() when done)
-  bool started = false;  // begin_task() was called for `task`
+  int task = 0;               // the task being trained (== tasks.size() when done)
+  bool started = false;       // begin_task() was called for `task`
+  long long task_budget = 0;  // the task's budget, fixed when it began
   long long task_steps = 0;
-  long long task_episodes = 0;
-  long long released = 0;  // episodes the stop criterion has seen (see the loop)
-  long long segment = 0;   // segments of `task` completed
+  long long task_episodes = 0;  // episodes the stop criterion has seen
+  long long segment = 0;        // segments of `task` completed
   long long total_steps = 0;
-  double wall_before = 0.0;              // wall seconds of earlier sessions
-  std::vector<unsigned char> successes;  // the task's recent episodes
-  std::vector<double> returns;
-  std::vector<TaskResult> done;  // finished tasks
+  std::optional<long long> reached;  // the task's steps to threshold, once the criterion held
+  long long next_eval = 0;           // task step of the next evaluation (evaluated task only)
+  long long last_eval = -1;          // task step of the last evaluation
+  double wall_before = 0.0;          // wall seconds of earlier sessions
+  std::vector<TaskResult> done;      // finished tasks
   std::uintmax_t curve_bytes = 0;
+  std::uintmax_t eval_bytes = 0;
+  Json criterion = Json(nullptr);  // CriterionTracker::to_json at the checkpoint
 
   // Clears the counters of the task being trained (at its start and after it ends).
   void reset_task() {
+    task_budget = 0;
     task_steps = 0;
     task_episodes = 0;
-    released = 0;
     segment = 0;
-    successes.clear();
-    returns.clear();
+    reached.reset();
+    next_eval = 0;
+    last_eval = -1;
+    criterion = Json(nullptr);
   }
 
-  Json to_json(int history) const {
+  Json to_json() const {
     Json j = Json::object();
     j["task"] = task;
     j["started"] = started;
+    j["task_budget"] = task_budget;
     j["task_steps"] = task_steps;
     j["task_episodes"] = task_episodes;
-    j["released"] = released;
     j["segment"] = segment;
     j["total_steps"] = total_steps;
+    j["reached"] = reached ? Json(*reached) : Json(nullptr);
+    j["next_eval"] = next_eval;
+    j["last_eval"] = last_eval;
     j["wall_before"] = wall_before;
-    const auto n = static_cast<long long>(successes.size());
-    const long long from = std::max<long long>(0, n - history);
-    j["successes"] = std::vector<int>(successes.begin() + from, successes.end());
-    j["returns"] = std::vector<double>(returns.begin() + from, returns.end());
     TrainResult r;
     r.tasks = done;
     j["done"] = r.to_json()["tasks"];
     j["curve_bytes"] = curve_bytes;
+    j["eval_bytes"] = eval_bytes;
+    j["criterion"] = criterion;
     return j;
   }
 
@@ -158,14 +166,15 @@ struct State {
     State s;
     s.task = j.at("task").get<int>();
     s.started = j.at("started").get<bool>();
+    s.task_budget = j.at("task_budget").get<long long>();
     s.task_steps = j.at("task_steps").get<long long>();
     s.task_episodes = j.at("task_episodes").get<long long>();
-    s.released = j.at("released").get<long long>();
     s.segment = j.at("segment").get<long long>();
     s.total_steps = j.at("total_steps").get<long long>();
+    if (!j.at("reached").is_null()) s.reached = j.at("reached").get<long long>();
+    s.next_eval = j.at("next_eval").get<long long>();
+    s.last_eval = j.at("last_eval").get<long long>();
     s.wall_before = j.at("wall_before").get<double>();
-    for (int v : j.at("successes")) s.successes.push_back(static_cast<unsigned char>(v));
-    s.returns = j.at("returns").get<std::vector<double>>();
     Json r = Json::object();
     r["tasks"] = j.at("done");
     r["total_steps"] = 0;
@@ -175,18 +184,11 @@ struct State {
     r["finished"] = false;
     s.done = TrainResult::from_json(r).tasks;
     s.curve_bytes = j.at("curve_bytes").get<std::uintmax_t>();
+    s.eval_bytes = j.at("eval_bytes").get<std::uintmax_t>();
+    s.criterion = j.at("criterion");
     return s;
   }
 };
-
-double success_rate(const std::vector<unsigned char>& s, int window) {
-  const auto n = static_cast<long long>(s.size());
-  const long long m = std::min<long long>(window, n);
-  if (m == 0) return 0.0;
-  long long wins = 0;
-  for (long long i = n - m; i < n; ++i) wins += s[i];
-  return static_cast<double>(wins) / static_cast<double>(m);
-}
 
 std::string human_count(double v) {
   if (v >= 1e9) return fmt::format("{:.2f}G", v / 1e9);
@@ -267,16 +269,23 @@ Json config_json(const Agent& agent, const std::vector<TrainTask>& tasks, const 
     e["options"] = std::move(opts);
     e["layout"] = t.options.layout;
     e["budget"] = t.budget;
+    e["until_total_steps"] = t.until_total_steps;
+    e["stop_at_threshold"] = t.stop_at_threshold;
     ts.push_back(std::move(e));
   }
   j["tasks"] = std::move(ts);
+  j["eval"] =
+      Json{{"every", run.eval.every}, {"episodes", run.eval.episodes}, {"seed", run.eval.seed}};
   j["extra"] = run.extra;
   return j;
 }
 
 const char* kCurveHeader =
-    "global_step,task,episode,return,length,success,wall_seconds,steps_per_second,policy_loss,"
-    "value_loss,entropy,approx_kl\n";
+    "global_step,task,episode,start_step,release_step,env,return,length,success,wall_seconds,"
+    "steps_per_second,policy_loss,value_loss,entropy,approx_kl\n";
+const char* kEvalHeader =
+    "task,task_step,global_step,success_rate,mean_return,mean_length,greedy_success_rate,"
+    "greedy_mean_return,greedy_mean_length\n";
 
 std::unique_ptr<env::VecEnv> make_batch(const TrainTask& t, const Agent& agent,
                                         std::uint64_t seed) {
@@ -297,6 +306,41 @@ std::unique_ptr<env::VecEnv> make_batch(const TrainTask& t, const Agent& agent,
   return batch;
 }
 
+// A text file the run appends rows to (curve.csv, eval.csv): cut back to `bytes` on resume.
+class RowFile {
+ public:
+  RowFile() = default;
+  void open(const fs::path& path, const char* header, std::uintmax_t* bytes) {
+    path_ = path;
+    if (fs::exists(path) && *bytes > 0) {
+      fs::resize_file(path, *bytes);
+      out_.open(path, std::ios::app | std::ios::binary);
+    } else {
+      out_.open(path, std::ios::trunc | std::ios::binary);
+      out_ << header;
+      out_.flush();
+      *bytes = fs::file_size(path);
+    }
+    if (!out_) throw Error("cannot write '" + path.string() + "'");
+    open_ = true;
+  }
+  void write(const std::string& row) {
+    if (open_) out_ << row;
+  }
+  // Flushes and returns the file's size (for the checkpoint).
+  std::uintmax_t flush() {
+    if (!open_) return 0;
+    out_.flush();
+    if (!out_) throw Error("cannot write '" + path_.string() + "': is the disk full?");
+    return fs::file_size(path_);
+  }
+
+ private:
+  fs::path path_;
+  std::ofstream out_;
+  bool open_ = false;
+};
+
 }  // namespace
 
 TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopCriterion& stop,
@@ -304,17 +348,18 @@ TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopC
   if (tasks.empty()) throw Error("train: no tasks to train on");
   if (budget <= 0) throw Error("train: the step budget must be positive");
   if (run.checkpoint_every <= 0) throw Error("train: checkpoint_every must be positive");
+  if (run.eval.every < 0 || (run.eval.every > 0 && run.eval.episodes < 1)) {
+    throw Error("train: evaluation needs every >= 0 steps and at least one episode");
+  }
   configure_runtime(agent.config().threads);
-  const int history = std::max(stop.history(), 1);
   const auto ntasks = static_cast<int>(tasks.size());
   const bool has_dir = !run.dir.empty();
   const fs::path dir(run.dir);
   const fs::path ckpt_path = dir / "checkpoint.bin";
-  const fs::path curve_path = dir / "curve.csv";
   const fs::path result_path = dir / "result.json";
 
   State st;
-  std::ofstream curve;
+  RowFile curve, evals;
   if (has_dir) {
     std::error_code ec;
     fs::create_directories(dir, ec);
@@ -336,9 +381,11 @@ TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopC
         throw Error("'" + ckpt_path.string() + "' is not an lfgen checkpoint");
       }
       const std::uint64_t jl = get_u64(bytes, 8);
-      if (bytes.size() < 24 + jl) throw Error("'" + ckpt_path.string() + "' is truncated");
+      if (bytes.size() < 24 || jl > bytes.size() - 24) {
+        throw Error("'" + ckpt_path.string() + "' is truncated");
+      }
       const std::uint64_t al = get_u64(bytes, 16 + jl);
-      if (bytes.size() != 24 + jl + al) throw Error("'" + ckpt_path.string() + "' is truncated");
+      if (al != bytes.size() - 24 - jl) throw Error("'" + ckpt_path.string() + "' is truncated");
       try {
         st = State::from_json(Json::parse(bytes.substr(16, jl)));
       } catch (const nlohmann::json::exception& e) {
@@ -349,16 +396,8 @@ TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopC
     if (fs::exists(result_path) && fs::exists(ckpt_path)) {
       return TrainResult::from_json(parse_json_file(result_path));  // finished: nothing to do
     }
-    if (fs::exists(curve_path) && st.curve_bytes > 0) {
-      fs::resize_file(curve_path, st.curve_bytes);
-      curve.open(curve_path, std::ios::app | std::ios::binary);
-    } else {
-      curve.open(curve_path, std::ios::trunc | std::ios::binary);
-      curve << kCurveHeader;
-      curve.flush();
-      st.curve_bytes = fs::file_size(curve_path);
-    }
-    if (!curve) throw Error("cannot write '" + curve_path.string() + "'");
+    curve.open(dir / "curve.csv", kCurveHeader, &st.curve_bytes);
+    if (run.eval.every > 0) evals.open(dir / "eval.csv", kEvalHeader, &st.eval_bytes);
   }
 
   const auto session_start = Clock::now();
@@ -371,14 +410,15 @@ TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopC
     return s > 0 ? static_cast<double>(st.total_steps - session_start_steps) / s : 0.0;
   };
 
+  CriterionTracker tracker(stop);
   auto checkpoint = [&] {
     if (!has_dir) return;
-    curve.flush();
-    if (!curve) throw Error("cannot write '" + curve_path.string() + "': is the disk full?");
-    st.curve_bytes = fs::file_size(curve_path);
+    st.curve_bytes = curve.flush();
+    if (run.eval.every > 0) st.eval_bytes = evals.flush();
     State saved = st;
     saved.wall_before = wall();
-    const std::string js = saved.to_json(history).dump();
+    saved.criterion = tracker.to_json();
+    const std::string js = saved.to_json().dump();
     const std::string agent_bytes = agent.save_state();
     std::string bytes(kMagic, 8);
     put_u64(bytes, js.size());
@@ -392,31 +432,78 @@ TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopC
   long long updates_this_call = 0;
   std::string row;
 
+  // Evaluates the policy on the evaluated task (the last one) and writes its eval.csv row.
+  auto evaluate = [&](const TrainTask& tt) {
+    const EvalResult r = evaluate_policy(
+        agent, [&tt] { return env::make_env(tt.env_name, tt.task, tt.options); }, run.eval);
+    st.last_eval = st.task_steps;
+    evals.write(fmt::format("{},{},{},{},{},{},{},{},{}\n", st.task, st.task_steps, st.total_steps,
+                            r.stochastic.success_rate, r.stochastic.mean_return,
+                            r.stochastic.mean_length, r.greedy.success_rate, r.greedy.mean_return,
+                            r.greedy.mean_length));
+  };
+
+  // The criterion sees an episode: a curve.csv row, the tracker, maybe the threshold.
+  auto release = [&](const FinishedEpisode& ep, const TrainTask& tt, double sps) {
+    ++st.task_episodes;
+    const long long task_start = st.total_steps - st.task_steps;
+    EpisodeRecord rec;
+    rec.global_step = task_start + ep.end_step;
+    rec.start_step = task_start + ep.start_step;
+    rec.release_step = st.total_steps;
+    rec.env = ep.env;
+    rec.task = st.task;
+    rec.episode = st.task_episodes;
+    rec.episode_return = ep.episode_return;
+    rec.length = ep.length;
+    rec.success = ep.success;
+    rec.wall_seconds = wall();
+    rec.steps_per_second = sps;
+    rec.update = agent.last_update();
+    if (has_dir) {
+      row = fmt::format("{},{},{},{},{},{},{},{},{},{:.3f},{:.0f},{},{},{},{}\n", rec.global_step,
+                        rec.task, rec.episode, rec.start_step, rec.release_step, rec.env,
+                        rec.episode_return, rec.length, rec.success ? 1 : 0, rec.wall_seconds,
+                        rec.steps_per_second, rec.update.policy_loss, rec.update.value_loss,
+                        rec.update.entropy, rec.update.approx_kl);
+      curve.write(row);
+    }
+    if (run.on_episode) run.on_episode(rec);
+    if (tracker.add(ep.success, ep.episode_return) && !st.reached) st.reached = st.task_steps;
+    return st.reached && tt.stop_at_threshold;  // true: the task is over
+  };
+
   while (st.task < ntasks) {
     const TrainTask& tt = tasks[st.task];
-    const long long task_budget = tt.budget > 0 ? tt.budget : budget;
+    const bool evaluated = run.eval.every > 0 && st.task + 1 == ntasks;
     if (!st.started) {
-      agent.begin_task(task_budget);
-      st.started = true;
       st.reset_task();
+      st.task_budget = tt.until_total_steps > 0
+                           ? std::max<long long>(tt.until_total_steps - st.total_steps, 1)
+                           : (tt.budget > 0 ? tt.budget : budget);
+      agent.begin_task(st.task_budget);
+      st.started = true;
     }
-    std::optional<long long> reached;
-    while (!reached && st.task_steps < task_budget) {
+    tracker = CriterionTracker(stop);
+    if (!st.criterion.is_null()) tracker.load_json(st.criterion);
+    if (evaluated && st.last_eval < 0) {
+      evaluate(tt);  // the policy the task starts from (jumpstart)
+      st.next_eval = run.eval.every;
+    }
+    bool over = st.reached && tt.stop_at_threshold;
+    while (!over && st.task_steps < st.task_budget) {
       const std::uint64_t seed =
           derive_seed(derive_seed(run.seed, static_cast<std::uint64_t>(st.task)),
                       static_cast<std::uint64_t>(st.segment));
       auto envs = make_batch(tt, agent, seed);
       const int n = envs->num_envs();
       long long segment_steps = 0;
-      // The criterion sees episodes in the order they started, and an episode only once every
-      // episode that started before it has ended: in order of ending, a batch's first episodes
-      // are its short ones (successes, in a goal task), which would fake an early threshold.
-      long long batch_step = 0;
-      std::vector<long long> started(n, 0);  // batch step at which env i's episode began
-      std::map<std::pair<long long, int>, std::pair<bool, double>> pending;
+      EpisodeOrder order;
+      order.begin_batch(n, st.task_steps);
+      FinishedEpisode ep;
+      double sps = 0.0;
       while (true) {
         const bool updated = agent.step(*envs);
-        ++batch_step;
         st.task_steps += n;
         st.total_steps += n;
         segment_steps += n;
@@ -427,51 +514,19 @@ TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopC
               agent.last_update().update, st.task + 1, st.task_steps,
               has_dir ? "; the last good checkpoint stays in " + ckpt_path.string() : ""));
         }
-        const double sps = session_sps();
-        for (const auto& ep : envs->finished()) {
-          ++st.task_episodes;
-          pending[{started[ep.env_index], ep.env_index}] = {ep.success, ep.episode_return};
-          started[ep.env_index] = batch_step;
-          EpisodeRecord rec;
-          rec.global_step = st.total_steps;
-          rec.task = st.task;
-          rec.episode = st.task_episodes;
-          rec.episode_return = ep.episode_return;
-          rec.length = ep.length;
-          rec.success = ep.success;
-          rec.wall_seconds = wall();
-          rec.steps_per_second = sps;
-          rec.update = agent.last_update();
-          if (has_dir) {
-            row = fmt::format("{},{},{},{},{},{},{:.3f},{:.0f},{},{},{},{}\n", rec.global_step,
-                              rec.task, rec.episode, rec.episode_return, rec.length,
-                              rec.success ? 1 : 0, rec.wall_seconds, rec.steps_per_second,
-                              rec.update.policy_loss, rec.update.value_loss, rec.update.entropy,
-                              rec.update.approx_kl);
-            curve << row;
-          }
-          if (run.on_episode) run.on_episode(rec);
+        sps = session_sps();
+        for (const auto& f : envs->finished()) {
+          order.finish(f.env_index, st.task_steps, f.success, f.episode_return, f.length);
         }
-        // Released: every episode that started before the earliest start still in flight
-        // (episodes that started together go together, in env order).
-        const long long oldest = *std::min_element(started.begin(), started.end());
-        while (!reached && !pending.empty() && pending.begin()->first.first < oldest) {
-          const auto [success, ret] = pending.begin()->second;
-          pending.erase(pending.begin());
-          ++st.released;
-          st.successes.push_back(success ? 1 : 0);
-          st.returns.push_back(ret);
-          if (static_cast<int>(st.successes.size()) > 4 * history) {
-            st.successes.erase(st.successes.begin(), st.successes.end() - history);
-            st.returns.erase(st.returns.begin(), st.returns.end() - history);
-          }
-          if (!reached && stop.holds(st.released, st.successes, st.returns)) {
-            reached = st.task_steps;
-          }
+        while (!over && order.pop_released(&ep)) over = release(ep, tt, sps);
+        progress.tick(st, ntasks, st.task_budget, sps, tracker.success_rate(), false);
+        if (evaluated && st.task_steps >= st.next_eval) {
+          evaluate(tt);
+          while (st.next_eval <= st.task_steps) st.next_eval += run.eval.every;
         }
-        progress.tick(st, ntasks, task_budget, sps, success_rate(st.successes, history), false);
         if (updated) {
           ++updates_this_call;
+          kill_point("train_update");
           if (run.stop_after_updates > 0 && updates_this_call >= run.stop_after_updates) {
             TrainResult cut;
             cut.tasks = st.done;
@@ -481,27 +536,33 @@ TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopC
             return cut;
           }
         }
-        if (reached || st.task_steps >= task_budget) break;
+        if (over || st.task_steps >= st.task_budget) break;
         if (updated && segment_steps >= run.checkpoint_every) break;
       }
+      // The batch goes: its running episodes are dropped, its finished ones all released.
+      while (!over && order.pop_any(&ep)) over = release(ep, tt, sps);
       agent.end_segment();
       ++st.segment;
-      if (!reached && st.task_steps < task_budget) checkpoint();
+      if (!over && st.task_steps < st.task_budget) checkpoint();
     }
+    if (evaluated && st.last_eval != st.task_steps) evaluate(tt);  // the final policy
     TaskResult tr;
     tr.task = tt.task.describe();
     tr.steps = st.task_steps;
     tr.episodes = st.task_episodes;
-    tr.steps_to_threshold = reached;
-    tr.final_success_rate = success_rate(st.successes, history);
+    tr.steps_to_threshold = st.reached;
+    tr.final_success_rate = tracker.success_rate();
     progress.message(fmt::format("task {}/{} ({}): {} after {} steps, {} episodes, success {:.2f}",
                                  st.task + 1, ntasks, tr.task,
-                                 reached ? "threshold reached" : "budget spent", tr.steps,
-                                 tr.episodes, tr.final_success_rate));
+                                 st.reached
+                                     ? fmt::format("threshold reached at {} steps", *st.reached)
+                                     : std::string("threshold not reached"),
+                                 tr.steps, tr.episodes, tr.final_success_rate));
     st.done.push_back(tr);
     ++st.task;
     st.started = false;
     st.reset_task();
+    tracker = CriterionTracker(stop);
     checkpoint();
   }
 

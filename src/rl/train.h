@@ -1,37 +1,44 @@
 // train(): an agent trained along a sequence of tasks (a curriculum; one task = learning from
 // scratch). The same networks carry on from task to task (a fidelity's observation layout does
 // not change with its task); the optimiser is reset at each task. A task ends when the stop
-// criterion holds (its steps-to-threshold is recorded) or its step budget is spent; then the
-// next task begins. No libtorch here.
+// criterion holds (unless the task asks to go on after it: its steps-to-threshold is recorded
+// either way) or its step budget is spent; then the next task begins. No libtorch here.
 //
-// Episode order: the stop criterion sees a task's episodes in the order they started, each once
-// every episode that started before it has ended (a batch's first episodes to end are its short
-// ones, in a goal task its successes: counted as they end, 64 envs would "reach" 0.85 before
-// learning anything). Steps to threshold is the task's step count when the criterion first
-// holds on that history; it includes the wait for the earlier-started episodes to end (at most
-// num_envs x the episode limit). Episodes in flight when a segment ends are dropped.
+// Episode order: the stop criterion sees a task's episodes in start order, each once every
+// episode that started at or before it has ended (rl/criterion.h, shared with the experiment's
+// metrics). Steps to threshold is the task's step count at the release of the episode with which
+// the criterion first holds; it includes the wait for the earlier-started episodes to end (at
+// most num_envs x the episode limit).
 //
 // Segments: the envs of a task are built afresh every `checkpoint_every` steps (rounded up to
-// whole updates) with seed derive_seed(derive_seed(seed, task), segment), dropping the
-// episodes in flight. That is what makes a run resumable bit for bit: a checkpoint is taken at
-// a segment's end, where nothing but the agent and the counters needs saving. A run with a
-// directory and one without make the same learning.
+// whole updates) with seed derive_seed(derive_seed(seed, task), segment). At a segment's end the
+// episodes still running are dropped and every finished one is released. That is what makes a
+// run resumable bit for bit: a checkpoint is taken at a segment's end, where nothing but the
+// agent and the counters needs saving. A run with a directory and one without make the same
+// learning.
+//
+// Evaluation (RunOptions::eval): the last task of the sequence (the target) is evaluated at its
+// step 0, every eval.every steps (at the first batch step at or past each multiple) and at its
+// end, with rl/evaluate.h on fixed seeds; training is not affected by it.
 //
 // A run directory holds:
 //   config.json   what the run was made with (agent config, stop criterion, budget, seed,
-//                 tasks, and the caller's extra fields); a different config in a used
-//                 directory is refused
-//   curve.csv     one row per finished episode: global_step, task, episode, return, length,
-//                 success, wall_seconds, steps_per_second, policy_loss, value_loss, entropy,
-//                 approx_kl (the losses of the agent's latest update); wall_seconds and
-//                 steps_per_second are wall-clock columns, every other one is a function of
-//                 the seeds
+//                 tasks, evaluation, and the caller's extra fields); a different config in a
+//                 used directory is refused
+//   curve.csv     one row per episode the criterion saw, in the order it saw them: global_step
+//                 (when the episode ended), task, episode (1-based, in release order),
+//                 start_step and release_step (global steps), env, return, length, success,
+//                 wall_seconds, steps_per_second, policy_loss, value_loss, entropy, approx_kl
+//                 (the losses of the agent's latest update); wall_seconds and steps_per_second
+//                 are wall-clock columns, every other one is a function of the seeds
+//   eval.csv      one row per evaluation: task, task_step, global_step, then success_rate,
+//                 mean_return, mean_length for the stochastic and the greedy policy
 //   checkpoint.bin  the agent and the trainer's counters, written atomically (temp + rename)
 //                 at each segment's end and each task's end
 //   result.json   written last, when the run has finished (TrainResult::to_json)
 // train() on a finished directory trains nothing: it loads the final agent and returns the
-// stored result. On a cut-off directory it resumes from the checkpoint (curve.csv is cut back
-// to the checkpoint's rows) and ends as the uninterrupted run would have.
+// stored result. On a cut-off directory it resumes from the checkpoint (curve.csv and eval.csv
+// are cut back to the checkpoint's rows) and ends as the uninterrupted run would have.
 //
 // A NaN or infinity in a loss, a gradient norm or a parameter stops the run with lfgen::Error;
 // the last checkpoint (all finite) stays.
@@ -48,6 +55,7 @@
 #include "oomdp/task.h"
 #include "rl/agent.h"
 #include "rl/config.h"
+#include "rl/evaluate.h"
 
 namespace lfgen::rl {
 
@@ -57,13 +65,21 @@ struct TrainTask {
   oomdp::Task task;
   env::EnvOptions options;
   long long budget = 0;  // steps on this task; 0: train()'s budget
+  // > 0: the task's budget is this many steps of the whole run, less the steps of the tasks
+  // before it (at least one batch): every run of a comparison then covers the same steps.
+  long long until_total_steps = 0;
+  // false: the task goes on after the criterion holds, until its budget is spent.
+  bool stop_at_threshold = true;
 };
 
 // One finished episode, as a curve.csv row.
 struct EpisodeRecord {
-  long long global_step = 0;  // env steps since the run began, when the episode ended
-  int task = 0;               // index in the task sequence
-  long long episode = 0;      // 1-based, within the task
+  long long global_step = 0;   // env steps since the run began, when the episode ended
+  long long start_step = 0;    // ... when it began
+  long long release_step = 0;  // ... when the stop criterion saw it
+  int env = 0;                 // its env's index in the batch
+  int task = 0;                // index in the task sequence
+  long long episode = 0;       // 1-based, within the task, in release order
   double episode_return = 0.0;
   int length = 0;
   bool success = false;
@@ -86,7 +102,8 @@ struct RunOptions {
   Progress progress = Progress::kNone;
   double log_every_seconds = 10.0;
   Json extra = Json::object();  // more fields for config.json (e.g. the CLI's spec path)
-  // Called for each finished episode (after it is written to curve.csv).
+  EvalOptions eval;             // evaluation of the last task (see above); every = 0: none
+  // Called for each episode the criterion sees (after it is written to curve.csv).
   std::function<void(const EpisodeRecord&)> on_episode;
   // Test hook: stop (as if killed, writing nothing more) after this many updates in this call;
   // 0: never. The returned result has finished = false.
@@ -100,6 +117,7 @@ struct TaskResult {
   // Steps on this task when the stop criterion first held; nullopt when it never did.
   std::optional<long long> steps_to_threshold;
   double final_success_rate = 0.0;  // over the criterion's largest window (last episodes)
+  bool operator==(const TaskResult&) const = default;
 };
 
 struct TrainResult {

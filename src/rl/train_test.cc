@@ -42,9 +42,9 @@ std::string curve_without_wall(const fs::path& p) {
     std::stringstream ls(line);
     std::string c;
     while (std::getline(ls, c, ',')) cols.push_back(c);
-    EXPECT_EQ(cols.size(), 12U) << line;
+    EXPECT_EQ(cols.size(), 15U) << line;
     for (std::size_t i = 0; i < cols.size(); ++i) {
-      if (i == 6 || i == 7) continue;
+      if (i == 9 || i == 10) continue;
       out += cols[i] + ",";
     }
     out += "\n";
@@ -56,6 +56,21 @@ Json result_without_wall(const fs::path& p) {
   Json j = Json::parse(read(p));
   j.erase("wall_seconds");
   return j;
+}
+
+// The rows of a CSV file, split (header included).
+std::vector<std::vector<std::string>> csv_rows(const fs::path& p) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(read(p));
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cols;
+    std::stringstream ls(line);
+    std::string c;
+    while (std::getline(ls, c, ',')) cols.push_back(c);
+    rows.push_back(std::move(cols));
+  }
+  return rows;
 }
 
 AgentConfig small_ppo() {
@@ -154,40 +169,61 @@ TEST(Train, FinishedRunIsNotRunAgainAndOtherConfigIsRefused) {
 }
 
 TEST(Train, PolicyCarriesAcrossTasks) {
-  // Learn the 6x6 task to threshold; the 7x7 task then starts from that policy: its first
-  // episodes are far shorter than a fresh agent's (a random walk finds the tree too, slowly).
+  // Learn the 6x6 task to threshold; the 7x7 task then starts from that policy. Its first
+  // evaluation (64 episodes on fixed seeds, before any training on 7x7) succeeds far more often
+  // than a fresh agent's, and its first wave of training episodes (in start order) is shorter.
   const auto tasks = two_crafter_tasks();
   StopCriterion stop;
   stop.threshold = 0.9;
-  auto first_lengths = [&](Agent& agent, const std::vector<TrainTask>& ts, int task) {
+  struct Start {
+    double first_wave_length = 0.0;
+    double eval_success = 0.0;
+    TrainResult result;
+  };
+  auto start_of = [&](Agent& agent, const std::vector<TrainTask>& ts, const std::string& name) {
+    const auto dir = fresh_dir(name);
+    const int task = static_cast<int>(ts.size()) - 1;
     double length = 0;
     int seen = 0;
     RunOptions run;
     run.seed = 3;
+    run.dir = dir.string();
+    run.eval.every = 1'000'000'000;  // at the target's step 0 and end only
+    run.eval.episodes = 64;
     run.on_episode = [&](const EpisodeRecord& e) {
       if (e.task == task && seen < 64) {
         ++seen;
         length += e.length;
       }
     };
-    const auto r = train(agent, ts, stop, 300'000, run);
-    return std::make_pair(length / seen, r);
+    Start s;
+    s.result = train(agent, ts, stop, 300'000, run);
+    s.first_wave_length = length / seen;
+    const auto rows = csv_rows(dir / "eval.csv");
+    EXPECT_EQ(rows[1][1], "0");
+    s.eval_success = std::stod(rows[1][3]);
+    fs::remove_all(dir);
+    return s;
   };
   AgentConfig c;  // default PPO
   auto carried = crafter_agent(c, 7);
   std::vector<TrainTask> seq = {{tasks[0].env_name, tasks[0].task, {}, 300'000}, tasks[1]};
-  const auto [carried_length, r] = first_lengths(*carried, seq, 1);
-  ASSERT_TRUE(r.tasks[0].steps_to_threshold.has_value());
+  const Start a = start_of(*carried, seq, "carried");
+  ASSERT_TRUE(a.result.tasks[0].steps_to_threshold.has_value());
   auto fresh = crafter_agent(c, 7);
-  const auto [fresh_length, r2] = first_lengths(*fresh, {tasks[1]}, 0);
-  std::printf("first 64 episodes on 7x7: mean length %.1f carried, %.1f fresh\n", carried_length,
-              fresh_length);
-  EXPECT_LT(carried_length, 0.5 * fresh_length);
+  const Start b = start_of(*fresh, {tasks[1]}, "fresh");
+  std::printf(
+      "7x7 at its start: evaluated success %.2f carried, %.2f fresh; first-wave length "
+      "%.1f carried, %.1f fresh\n",
+      a.eval_success, b.eval_success, a.first_wave_length, b.first_wave_length);
+  EXPECT_GT(a.eval_success, b.eval_success + 0.3);
+  EXPECT_LT(a.first_wave_length, b.first_wave_length);
   // The second task of a sequence was recorded with its own steps to threshold.
+  const TrainResult& r = a.result;
   ASSERT_EQ(r.tasks.size(), 2U);
   ASSERT_TRUE(r.total_steps_to_threshold.has_value());
   EXPECT_EQ(*r.total_steps_to_threshold, r.tasks[0].steps + *r.tasks[1].steps_to_threshold);
-  EXPECT_LT(*r.tasks[1].steps_to_threshold, r2.tasks[0].steps_to_threshold.value_or(300'000));
+  EXPECT_LT(*r.tasks[1].steps_to_threshold, b.result.tasks[0].steps_to_threshold.value_or(300'000));
 }
 
 TEST(Train, CloneIsIndependent) {
@@ -207,6 +243,152 @@ TEST(Train, CloneIsIndependent) {
   other.ppo.hidden = {8};
   auto d = crafter_agent(other, 3);
   EXPECT_THROW(d->load_state(a->save_state()), Error);
+}
+
+std::unique_ptr<Agent> fixed_agent(int num_envs) {
+  testing::register_test_envs();
+  AgentConfig c;
+  c.ppo.num_envs = num_envs;
+  c.ppo.rollout_steps = 16;
+  c.ppo.minibatches = 2;
+  auto e = env::make_env("rl_fixed", oomdp::Task{});
+  return make_agent(c, e->observation_space(), e->action_space(), 1);
+}
+
+TEST(Train, EpisodesAreReleasedInStartOrder) {
+  // 4 envs, episodes of exactly 7 steps, segments of 16 batch steps (4 x 16 = 64 env steps):
+  // each env ends 2 episodes per segment (at batch steps 7 and 14), the third is cut.
+  const auto dir = fresh_dir("release");
+  auto agent = fixed_agent(4);
+  env::EnvOptions opts;
+  opts.values["length"] = 7;
+  TrainTask t{"rl_fixed", oomdp::Task{}, opts, 640};
+  t.stop_at_threshold = false;
+  RunOptions run;
+  run.dir = dir.string();
+  run.checkpoint_every = 64;
+  const auto r = train(*agent, {t}, StopCriterion{}, 640, run);
+  const auto rows = csv_rows(dir / "curve.csv");
+  ASSERT_EQ(rows.size(), 1U + 10 * 8);
+  EXPECT_EQ(r.tasks[0].episodes, 80);
+  EXPECT_EQ(r.tasks[0].steps, 640);
+  // Start order within a segment: both first episodes of every env (start = segment start) come
+  // before any second one, env by env; released at the segment's end for the second ones.
+  ASSERT_EQ(rows[0][3], "start_step");
+  ASSERT_EQ(rows[0][4], "release_step");
+  ASSERT_EQ(rows[0][5], "env");
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(rows[1 + k][3], "0");
+    EXPECT_EQ(rows[1 + k][5], std::to_string(k));
+    EXPECT_EQ(rows[1 + k][0], "28");  // ended at batch step 7 (x 4 envs)
+    EXPECT_EQ(rows[5 + k][3], "28");
+    EXPECT_EQ(rows[5 + k][4], "56");
+  }
+  // Steps to threshold is the step of the release with which it first held (30 episodes).
+  ASSERT_TRUE(r.tasks[0].steps_to_threshold.has_value());
+  EXPECT_EQ(*r.tasks[0].steps_to_threshold, std::stoll(rows[30][4]));
+  fs::remove_all(dir);
+}
+
+TEST(Train, EveryEpisodeThatEndsIsSeenEvenWhenItsBatchGoes) {
+  // Episodes of 5 to 12 steps: at each segment's end some have ended while an earlier-started
+  // one still runs. They are released when the batch goes, not dropped: the criterion and
+  // curve.csv see every episode that ended.
+  const auto dir = fresh_dir("segment_end");
+  auto agent = fixed_agent(8);
+  env::EnvOptions opts;
+  opts.values["length"] = 5;
+  opts.values["jitter"] = 7;
+  TrainTask t{"rl_fixed", oomdp::Task{}, opts, 128 * 20};
+  t.stop_at_threshold = false;
+  RunOptions run;
+  run.dir = dir.string();
+  run.checkpoint_every = 128;
+  const long long before = testing::FixedEnv::ended().load();
+  const auto r = train(*agent, {t}, StopCriterion{}, 128 * 20, run);
+  const long long ended = testing::FixedEnv::ended().load() - before;
+  const auto rows = csv_rows(dir / "curve.csv");
+  EXPECT_EQ(r.tasks[0].episodes, ended);
+  EXPECT_EQ(static_cast<long long>(rows.size()) - 1, ended);
+  int at_segment_end = 0;  // released at a segment's end although it ended before
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const long long end = std::stoll(rows[i][0]), released = std::stoll(rows[i][4]);
+    EXPECT_LE(std::stoll(rows[i][3]), end);
+    EXPECT_LE(end, released);
+    if (released % 128 == 0 && end < released) ++at_segment_end;
+  }
+  EXPECT_GT(at_segment_end, 0);
+  fs::remove_all(dir);
+}
+
+TEST(Train, TargetGoesOnAfterTheThresholdUntilItsShareOfTheTotal) {
+  auto agent = fixed_agent(4);
+  TrainTask source{"rl_fixed", oomdp::Task{}, {}, 1'000};
+  TrainTask target{"rl_fixed", oomdp::Task{}, {}, 0};
+  target.until_total_steps = 2'000;
+  target.stop_at_threshold = false;
+  const auto r = train(*agent, {source, target}, StopCriterion{}, 5'000, {});
+  ASSERT_EQ(r.tasks.size(), 2U);
+  ASSERT_TRUE(r.tasks[0].steps_to_threshold.has_value());
+  EXPECT_LT(r.tasks[0].steps, 1'000);  // the source stops at its threshold
+  EXPECT_EQ(r.tasks[0].steps, *r.tasks[0].steps_to_threshold);
+  ASSERT_TRUE(r.tasks[1].steps_to_threshold.has_value());
+  EXPECT_LT(*r.tasks[1].steps_to_threshold, r.tasks[1].steps);
+  EXPECT_GE(r.total_steps, 2'000);  // the whole run covers 2000 steps (to the batch)
+  EXPECT_LT(r.total_steps, 2'000 + 4);
+}
+
+TEST(Train, EvaluationLeavesTrainingAsItWasAndIsWrittenToEvalCsv) {
+  const auto plain = fresh_dir("noeval");
+  const auto with = fresh_dir("witheval");
+  std::string curves[2];
+  for (int k = 0; k < 2; ++k) {
+    auto agent = crafter_agent(small_ppo(), 21);
+    RunOptions run;
+    run.seed = 2;
+    run.dir = (k == 0 ? plain : with).string();
+    run.checkpoint_every = 3'000;
+    if (k == 1) {
+      run.eval.every = 2'000;
+      run.eval.episodes = 6;
+    }
+    train(*agent, two_crafter_tasks(), StopCriterion{}, 9'000, run);
+    curves[k] = curve_without_wall(fs::path(run.dir) / "curve.csv");
+  }
+  EXPECT_EQ(curves[0], curves[1]);
+  EXPECT_FALSE(fs::exists(plain / "eval.csv"));
+  const auto rows = csv_rows(with / "eval.csv");
+  ASSERT_GE(rows.size(), 3U);
+  EXPECT_EQ(rows[0][0], "task");
+  // Only the last task is evaluated: at its step 0, at the first batch step past each multiple
+  // of 2000, and at its end.
+  EXPECT_EQ(rows[1][0], "1");
+  EXPECT_EQ(rows[1][1], "0");
+  long long prev = 0;
+  for (std::size_t i = 2; i < rows.size(); ++i) {
+    const long long step = std::stoll(rows[i][1]);
+    EXPECT_GT(step, prev);
+    prev = step;
+    const double s = std::stod(rows[i][3]);
+    EXPECT_GE(s, 0.0);
+    EXPECT_LE(s, 1.0);
+  }
+  const Json result = Json::parse(read(with / "result.json"));
+  EXPECT_EQ(prev, result["tasks"][1]["steps"].get<long long>());
+  // The same weights give the same evaluation: run again from scratch.
+  const auto again = fresh_dir("witheval2");
+  auto agent = crafter_agent(small_ppo(), 21);
+  RunOptions run;
+  run.seed = 2;
+  run.dir = again.string();
+  run.checkpoint_every = 3'000;
+  run.eval.every = 2'000;
+  run.eval.episodes = 6;
+  train(*agent, two_crafter_tasks(), StopCriterion{}, 9'000, run);
+  EXPECT_EQ(read(again / "eval.csv"), read(with / "eval.csv"));
+  fs::remove_all(plain);
+  fs::remove_all(with);
+  fs::remove_all(again);
 }
 
 TEST(Train, DivergenceStopsWithClearErrorAndKeepsLastCheckpoint) {

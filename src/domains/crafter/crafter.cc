@@ -188,8 +188,14 @@ Json Inventory::to_json() const {
 }
 
 void register_envs(env::Registry& registry) {
-  registry.add(GridEnv::info());
-  registry.add(TurtlebotEnv::info());
+  for (env::EnvInfo info : {GridEnv::info(), TurtlebotEnv::info()}) {
+    // The break goal holds at reset when the starting inventory already has what it asks.
+    info.goal_holds_at_reset = [name = info.name](const oomdp::Task& task, const env::EnvOptions&) {
+      const CrafterTask t = read_task(task, {0.0, 1e9, false, "units"}, name);
+      return t.goal == Goal::kBreak && t.wood >= t.wood_needed() && t.stone >= t.stone_needed();
+    };
+    registry.add(std::move(info));
+  }
 }
 
 }  // namespace lfgen::domains::crafter
