@@ -1,6 +1,7 @@
 # The paper's protocol on crafter: 10 seeds, the reference's beam search (15 candidates per
-# node, width 4, depth 3), one LF search per seed, full HF budgets. Hours on 2 cores; spread it
-# with --jobs and over machines with mpirun -np K.
+# node, width 4, depth 3), one LF search per seed. Every HF run (PPO) covers 2M HF steps, its
+# source tasks included (scratch reaches the threshold in well under that). About an hour on 2
+# cores; spread it with --jobs and over machines with mpirun -np K.
 spec: ../src/domains/crafter/crafter.yaml
 seeds: 10
 conditions: [scratch, lf_curriculum, lf_curriculum_noisy, handcrafted, random]
@@ -14,5 +15,6 @@ lf:
   target_steps: 1000000
 hf:
   algo: ppo
-  source_steps: 2000000
-  target_steps: 10000000
+  source_steps: 1000000    # per source task, each until its threshold
+  target_steps: 2000000    # every run's HF steps, source steps included
+  eval: {every: 50000, episodes: 32}

@@ -4,10 +4,16 @@
 # CHECK is one of:
 #   optimize_jobs     lfgen optimize gives the same curriculum.json with 1 and 2 jobs
 #   experiment_mpi    a tiny experiment under mpirun -np 2 writes the summary of one process
-#   experiment_resume a tiny experiment killed mid-way and run again ends with the same summary
+#   experiment_resume a tiny experiment killed inside an LF search and inside an HF run (kill
+#                     points: LFGEN_KILL_AT, base/kill_point.h) and run again ends with the same
+#                     summary; its per-run time-to-threshold is the trainer's
 set -euo pipefail
 lfgen=$1 src=$2 work=$3 check=$4
 rm -rf "$work" && mkdir -p "$work"
+# A low threshold, so that the tiny budgets reach it (the checks compare runs, not learning).
+cat > "$work/hf_agent.yaml" <<YAML
+stop: {threshold: 0.1, min_episodes: 20}
+YAML
 cat > "$work/tiny.yaml" <<YAML
 spec: $src/src/domains/crafter/crafter.yaml
 seeds: 2
@@ -20,6 +26,8 @@ lf:
 hf:
   source_steps: 60000
   target_steps: 150000
+  agent: hf_agent.yaml
+  eval: {every: 30000, episodes: 8}
 YAML
 fail() { echo "FAILED: $*" >&2; exit 1; }
 
@@ -44,9 +52,29 @@ case "$check" in
     ;;
   experiment_resume)
     "$lfgen" experiment "$work/tiny.yaml" --out "$work/full" --quiet --no-plot > /dev/null
-    # Kill a second run part-way (SIGKILL: nothing is cleaned up), then run the same command.
-    timeout -s KILL 6 "$lfgen" experiment "$work/tiny.yaml" --out "$work/cut" --quiet --no-plot > /dev/null 2>&1 || true
-    [ -f "$work/cut/summary.json" ] && fail "the run was not cut (make the kill earlier)"
+    # The experiment's time-to-threshold of every run is the trainer's steps_to_threshold.
+    /usr/bin/python3 - "$work/full/summary.json" <<'PY' || fail "time-to-threshold differs from the trainer's"
+import json, sys
+runs = json.load(open(sys.argv[1]))["runs"]
+n = 0
+for cond, per_seed in runs.items():
+    for r in per_seed:
+        t = r["trainer_steps_to_threshold"]
+        if r["censored"]:
+            assert t is None, (cond, r)
+        else:
+            assert t == r["time_to_threshold_with_offset"], (cond, r)
+            n += 1
+assert n > 0, "no run reached the threshold: the check checked nothing"
+PY
+    # Killed (SIGKILL: nothing is cleaned up) after the 2nd node of the first LF search, then
+    # after the 40th update of the HF runs, then run to the end: the same summary.
+    for kill in search_node:2 train_update:40; do
+      LFGEN_KILL_AT=$kill "$lfgen" experiment "$work/tiny.yaml" --out "$work/cut" --quiet --no-plot \
+        > /dev/null 2>&1 && fail "the run was not killed at $kill"
+      [ -f "$work/cut/summary.json" ] && fail "the run killed at $kill wrote a summary"
+    done
+    ls "$work/cut/lf/seed_0/nodes/"node_*.json > /dev/null || fail "no search node was kept"
     "$lfgen" experiment "$work/tiny.yaml" --out "$work/cut" --quiet --no-plot > /dev/null
     cmp "$work/full/summary.json" "$work/cut/summary.json" || fail "resumed experiment differs"
     # A finished experiment is not run again: the same command is quick and changes nothing.

@@ -2,8 +2,9 @@
 """Learning-curve figure of an lfgen experiment (the paper's Fig. 3).
 
 Reads DIR/curves.csv (written by `lfgen experiment`: one row per condition and grid step, with
-the mean and 95% band over seeds of the HF target's rolling success rate and return, against HF
-steps with each curriculum's source steps as an offset) and writes a PNG with two panels.
+the mean and 95% band over seeds of the HF target's evaluated success rate, for the stochastic
+and the greedy policy, against HF steps with each curriculum's source steps as an offset) and
+writes a PNG with two panels.
 
 Usage: /usr/bin/python3 tools/plot.py DIR -o CURVES.png
 """
@@ -41,15 +42,15 @@ def main() -> int:
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
     for name, s in series.items():
         x = s["step"]
-        for ax, key in zip(axes, ("success", "return")):
+        for ax, key in zip(axes, ("success", "greedy")):
             line, = ax.plot(x, s[key + "_mean"], label=name)
             ax.fill_between(x, s[key + "_low"], s[key + "_high"], alpha=0.2, color=line.get_color())
-    axes[0].set_ylabel("success rate (rolling)")
-    axes[1].set_ylabel("episode return (rolling)")
+    axes[0].set_ylabel("evaluated success rate (stochastic policy)")
+    axes[1].set_ylabel("evaluated success rate (greedy policy)")
     for ax in axes:
         ax.set_xlabel("HF steps (curricula offset by their source-task steps)")
         ax.grid(alpha=0.3)
-    axes[0].set_ylim(-0.02, 1.02)
+        ax.set_ylim(-0.02, 1.02)
     axes[0].legend(loc="lower right")
     fig.suptitle("HF target task: mean and 95% CI over seeds")
     fig.tight_layout()

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "curriculum/baselines.h"
+#include "env/registry.h"
 
 namespace lfgen::curriculum {
 namespace {
@@ -62,6 +63,32 @@ TEST(TaskSpaceTest, BuildablePredicateIsHonoured) {
                         [](const oomdp::Task& t) { return t.value("arena", "width") >= 10; });
   Rng rng(1);
   for (int i = 0; i < 200; ++i) EXPECT_GE(space.sample(rng, {})->value("arena", "width"), 10);
+}
+
+TEST(TaskSpaceTest, ForSpecLeavesOutTasksWhoseGoalHoldsAtReset) {
+  // A break task with 1 tree, no rock and 1 wood to start with is met before any action.
+  const auto spec = crafter();
+  const auto lf = lf_gen(spec);
+  const auto trivial = lf.lf_target.with_goal("break")
+                           .with_value("trees", "count", 1)
+                           .with_value("rocks", "count", 0)
+                           .with_value("robot", "wood", 1);
+  EXPECT_TRUE(env::goal_holds_at_reset("crafter_grid", trivial));
+  EXPECT_TRUE(env::goal_holds_at_reset("crafter_turtlebot", lf.to_hf(trivial)));
+  EXPECT_FALSE(env::goal_holds_at_reset("crafter_grid", trivial.with_value("robot", "wood", 0)));
+  EXPECT_FALSE(env::goal_holds_at_reset("crafter_grid", lf.lf_target));
+  const auto space = TaskSpace::for_spec(spec, lf);
+  EXPECT_FALSE(space.valid(trivial, {}));
+  EXPECT_TRUE(space.valid(trivial.with_value("robot", "wood", 0), {}));
+  Rng rng(5);
+  int breaks = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const auto t = space.sample(rng, {});
+    ASSERT_TRUE(t.has_value());
+    EXPECT_FALSE(env::goal_holds_at_reset("crafter_grid", *t)) << t->describe();
+    breaks += t->goal() == "break";
+  }
+  EXPECT_GT(breaks, 100);  // break tasks are still drawn, only not the trivial ones
 }
 
 TEST(TaskSpaceTest, SamplingIsDeterministicInTheSeed) {

@@ -3,5 +3,5 @@
 target_sources(lfgen PRIVATE experiment_config.cc)
 if(TARGET lfgen_rl)
   target_sources(lfgen_rl PRIVATE metrics.cc runner.cc)
-  lfgen_test(experiment_test metrics_test.cc LIBS lfgen_rl)
+  lfgen_test(experiment_test metrics_test.cc experiment_config_test.cc LIBS lfgen_rl)
 endif()

@@ -56,6 +56,15 @@ TEST(AgentConfig, YamlRefusesUnknownKeysAndBadValues) {
   EXPECT_THROW(parse_agent_file("ppo: {activation: sigmoid}\n", AgentFile{}), Error);
   EXPECT_THROW(parse_agent_file("speed: 3\n", AgentFile{}), Error);
   EXPECT_THROW(parse_agent_file("ppo: [1, 2\n", AgentFile{}), Error);
+  // minibatches must divide num_envs * rollout_steps, else samples would be dropped each epoch.
+  try {
+    parse_agent_file("ppo: {num_envs: 10, rollout_steps: 10, minibatches: 3}\n", AgentFile{});
+    FAIL() << "a minibatch count that does not divide the batch was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("divide"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(
+      parse_agent_file("ppo: {num_envs: 10, rollout_steps: 10, minibatches: 4}\n", AgentFile{}));
 }
 
 TEST(AgentConfig, JsonRoundTrip) {

@@ -226,6 +226,35 @@ TEST(Train, PolicyCarriesAcrossTasks) {
   EXPECT_LT(*r.tasks[1].steps_to_threshold, b.result.tasks[0].steps_to_threshold.value_or(300'000));
 }
 
+TEST(Train, ReseedGivesALoadedPolicyItsOwnSamples) {
+  // Beam children load their parent's state, random stream included: without reseeding they
+  // would all sample the same actions.
+  for (Algo algo : {Algo::kPpo, Algo::kReinforce}) {
+    AgentConfig c = small_ppo();
+    c.algo = algo;
+    const std::string parent = crafter_agent(c, 3)->save_state();
+    auto env = env::make_env("crafter_grid", testing::small_navigate_task());
+    std::vector<float> obs(64 * env->observation_space().flat_size());
+    for (int i = 0; i < 64; ++i) {
+      env->reset(static_cast<std::uint64_t>(i),
+                 std::span<float>(obs).subspan(i * env->observation_space().flat_size(),
+                                               env->observation_space().flat_size()));
+    }
+    auto sample = [&](std::optional<std::uint64_t> reseed) {
+      auto child = crafter_agent(c, 1000);
+      child->load_state(parent);
+      if (reseed) child->reseed(*reseed);
+      std::vector<float> actions(64);
+      child->act(obs, actions, /*deterministic=*/false);
+      return actions;
+    };
+    EXPECT_EQ(sample(std::nullopt), sample(std::nullopt)) << algo_name(algo);
+    EXPECT_EQ(sample(1), sample(1)) << algo_name(algo);
+    EXPECT_NE(sample(1), sample(2)) << algo_name(algo);
+    EXPECT_NE(sample(1), sample(std::nullopt)) << algo_name(algo);
+  }
+}
+
 TEST(Train, CloneIsIndependent) {
   auto a = crafter_agent(small_ppo(), 3);
   train(*a, {two_crafter_tasks()[0]}, StopCriterion{}, 4'000, {.seed = 1});
