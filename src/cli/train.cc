@@ -41,6 +41,8 @@ struct TrainArgs {
   std::uint64_t seed = 0;
   std::string config_path;
   std::string out;
+  long long eval_every = 0;
+  int eval_episodes = 32;
 };
 
 constexpr long long kHfDefaultSteps = 20'000'000;
@@ -139,6 +141,8 @@ void run_train(const TrainArgs& args) {
   run.seed = derive_seed(args.seed, 2);
   run.dir = args.out;
   if (file.checkpoint_every) run.checkpoint_every = *file.checkpoint_every;
+  run.eval.every = args.eval_every;
+  run.eval.episodes = args.eval_episodes;
   run.progress = rl::Progress::kAuto;
   run.extra = Json{{"spec", std::filesystem::absolute(args.spec_path).string()},
                    {"fidelity", args.fidelity},
@@ -168,6 +172,15 @@ void setup_train(CLI::App& app) {
   cmd->add_option("--seed", args->seed, "seed of the agent and the envs");
   cmd->add_option("--config", args->config_path,
                   "agent settings (YAML: threads, ppo, reinforce, stop, checkpoint_every)");
+  cmd->add_option("--eval-every", args->eval_every,
+                  "evaluate the last task's policy every N steps (and at its start and end) "
+                  "into OUT/eval.csv; 0: never")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--eval-episodes", args->eval_episodes,
+                  "episodes per evaluation and mode (stochastic, greedy), on fixed seeds")
+      ->check(CLI::Range(1, 4096))
+      ->capture_default_str();
   cmd->add_option("--out", args->out, "run directory")->required();
   cmd->callback([args] { run_train(*args); });
 }

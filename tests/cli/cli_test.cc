@@ -192,6 +192,14 @@ TEST(CliTrainTest, TrainsWritesARunAndDoesNothingTheSecondTime) {
       task + " --out " + dir + "/run");
   EXPECT_EQ(other.status, 2);
   EXPECT_EQ(std::filesystem::last_write_time(dir + "/run/curve.csv"), mtime);
+  // --eval-every writes eval.csv: the start, every 8000 steps, the end.
+  const auto eval = run_cli(args + "_eval --eval-every 8000 --eval-episodes 4");
+  ASSERT_EQ(eval.status, 0) << eval.err;
+  std::ifstream in(dir + "/run_eval/eval.csv");
+  std::string line;
+  int rows = 0;
+  while (std::getline(in, line)) ++rows;
+  EXPECT_GE(rows, 1 + 3);
 }
 
 TEST(CliExperimentTest, MissingConfigExitsTwo) {
