@@ -4,6 +4,10 @@
 # CHECK is one of:
 #   optimize_jobs     lfgen optimize gives the same curriculum.json with 1 and 2 jobs
 #   experiment_mpi    a tiny experiment under mpirun -np 2 writes the summary of one process
+#   train_resume      lfgen train killed (SIGKILL) 3, 7 and 5 updates into three runs and run
+#                     again ends with the curve and result of an uninterrupted run
+#   optimize_resume   lfgen optimize killed 1, 3 and 2 stored nodes into three runs and run
+#                     again writes the curriculum.json of an uninterrupted search
 #   experiment_resume a tiny experiment killed inside an LF search and inside an HF run (kill
 #                     points: LFGEN_KILL_AT, base/kill_point.h) and run again ends with the same
 #                     summary; its per-run time-to-threshold is the trainer's
@@ -42,6 +46,36 @@ case "$check" in
     [ "$nodes" -eq 10 ] || fail "expected 1 + 3 + 2 * 3 = 10 nodes in the search history, got $nodes"
     "$lfgen" optimize "${args[@]}" --seed 4 --out "$work/s4" > /dev/null 2>&1
     if cmp -s "$work/j1/curriculum.json" "$work/s4/curriculum.json"; then fail "another seed gave the same search"; fi
+    ;;
+  train_resume)
+    echo "checkpoint_every: 16384" > "$work/agent.yaml"  # a checkpoint every 2 updates
+    args=(train --spec "$src/src/domains/crafter/crafter.yaml" --fidelity lf --algo ppo
+          --steps 200000 --seed 5 --eval-every 50000 --eval-episodes 4 --config "$work/agent.yaml")
+    "$lfgen" "${args[@]}" --out "$work/full" > /dev/null 2>&1
+    for n in 3 7 5; do
+      LFGEN_KILL_AT=train_update:$n "$lfgen" "${args[@]}" --out "$work/cut" > /dev/null 2>&1 \
+        && fail "lfgen train was not killed at update $n"
+      [ -f "$work/cut/result.json" ] && fail "a run killed at update $n wrote result.json"
+    done
+    "$lfgen" "${args[@]}" --out "$work/cut" > /dev/null 2>&1
+    strip() { cut -d, -f1-9,12- "$1"; }  # curve.csv less its wall-clock columns
+    cmp <(strip "$work/full/curve.csv") <(strip "$work/cut/curve.csv") || fail "resumed curve.csv differs"
+    cmp "$work/full/eval.csv" "$work/cut/eval.csv" || fail "resumed eval.csv differs"
+    /usr/bin/python3 -c "import json,sys; a,b=(json.load(open(p)) for p in sys.argv[1:]); [d.pop('wall_seconds') for d in (a,b)]; sys.exit(a!=b)" \
+      "$work/full/result.json" "$work/cut/result.json" || fail "resumed result.json differs"
+    ;;
+  optimize_resume)
+    args=(optimize --spec "$src/src/domains/crafter/crafter.yaml" --candidates 3 --width 2 --depth 2
+          --source-steps 20000 --target-steps 40000 --seed 3)
+    "$lfgen" "${args[@]}" --out "$work/full" > /dev/null 2>&1
+    for n in 1 3 2; do
+      LFGEN_KILL_AT=search_node:$n "$lfgen" "${args[@]}" --out "$work/cut" > /dev/null 2>&1 \
+        && fail "lfgen optimize was not killed at node $n"
+      [ -f "$work/cut/curriculum.json" ] && fail "a search killed at node $n wrote curriculum.json"
+    done
+    "$lfgen" "${args[@]}" --out "$work/cut" > /dev/null 2>&1
+    cmp "$work/full/curriculum.json" "$work/cut/curriculum.json" || fail "resumed search differs"
+    ls "$work/cut/nodes/"*.policy > /dev/null 2>&1 && fail "a finished search left policies behind"
     ;;
   experiment_mpi)
     "$lfgen" experiment "$work/tiny.yaml" --out "$work/one" --quiet --no-plot > /dev/null
