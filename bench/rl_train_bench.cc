@@ -2,7 +2,7 @@
 // default configs on the crafter target tasks (DOMAINS.md: craft, 4 trees, 2 rocks, 1 table;
 // LF 12 x 12 cells, HF 3 x 3 m), one thread. One iteration = one PPO update (rollout of
 // num_envs x rollout_steps steps, then the epochs of minibatch updates), or for REINFORCE
-// 8192 batch steps with the updates they trigger.
+// 8192 batch steps with the updates they trigger. BM_PpoAct* time acting alone.
 #include <benchmark/benchmark.h>
 
 #include "env/registry.h"
@@ -58,8 +58,38 @@ void BM_ReinforceTrainHF(benchmark::State& s) {
   train_throughput(s, rl::Algo::kReinforce, oomdp::Fidelity::kHigh);
 }
 
+// Acting alone (the policy's forward pass and sampling for a batch of num_envs observations, as
+// training does every batch step), to split training's time into env steps, acting and updates.
+void act_throughput(benchmark::State& state, oomdp::Fidelity fidelity) {
+  const bool lf = fidelity == oomdp::Fidelity::kLow;
+  const char* name = lf ? "crafter_grid" : "crafter_turtlebot";
+  const auto config = rl::AgentConfig::defaults(rl::Algo::kPpo, fidelity);
+  std::vector<std::unique_ptr<env::Env>> envs;
+  for (int i = 0; i < config.ppo.num_envs; ++i)
+    envs.push_back(env::make_env(name, target(lf ? 12.0 : 3.0)));
+  env::VecEnv vec(std::move(envs), 1);
+  auto agent = rl::make_agent(config, vec.observation_space(), vec.action_space(), 1);
+  std::vector<float> actions(static_cast<std::size_t>(vec.num_envs()) * vec.action_dim());
+  long long steps = 0;
+  for (auto _ : state) {
+    for (int t = 0; t < 128; ++t) agent->act(vec.observations(), actions, false);
+    steps += 128LL * vec.num_envs();
+  }
+  state.counters["steps_per_second"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+}
+
+void BM_PpoActLF(benchmark::State& s) {
+  act_throughput(s, oomdp::Fidelity::kLow);
+}
+void BM_PpoActHF(benchmark::State& s) {
+  act_throughput(s, oomdp::Fidelity::kHigh);
+}
+
 }  // namespace
 
+BENCHMARK(BM_PpoActLF)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_PpoActHF)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_PpoTrainLF)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
 BENCHMARK(BM_PpoTrainHF)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
 BENCHMARK(BM_ReinforceTrainLF)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
