@@ -2,3 +2,4 @@
 lfgen_folder()
 add_subdirectory(template)
 add_subdirectory(crafter)
+add_subdirectory(pick_place)

@@ -1,7 +1,9 @@
 // A step allocates nothing: the global operator new of this test binary counts allocations
 // (it always forwards to malloc, so the other tests of the binary are unaffected), and the
 // tests below assert a count of zero across many reset() and step() calls of every registered
-// env and of a VecEnv of 64.
+// env and of a VecEnv of 64. An env that steps a physics engine may call it: what the engine
+// allocates with malloc is counted by that domain's own tests (for MuJoCo,
+// src/domains/pick_place/panda_env_test.cc counts mju_malloc).
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -48,22 +50,31 @@ TEST(Allocation, CounterSeesAllocations) {
   EXPECT_GE(g_allocations.load() - before, 1);
 }
 
+// A uniformly random action written into `a` (allocates nothing): Discrete or Box.
+void random_action(const Space& s, Rng& rng, std::span<float> a) {
+  if (s.is_discrete()) {
+    a[0] = static_cast<float>(rng.below(s.n()));
+    return;
+  }
+  for (int i = 0; i < s.flat_size(); ++i) a[i] = float(rng.uniform(s.low()[i], s.high()[i]));
+}
+
 TEST(Allocation, ResetAndStepAllocateNothing) {
   for (const auto& c : testing::suite_cases()) {
     SCOPED_TRACE(c.label());
     auto env = make_env(c.env, c.task, c.options);
     std::vector<float> obs(env->observation_space().flat_size());
-    const int n = env->action_space().n();
+    std::vector<float> action(env->action_space().flat_size());
     Rng rng(1);
-    float action[1] = {0};
     env->reset(0, obs);
     const long long before = g_allocations.load();
     std::uint64_t episode = 0;
-    for (int t = 0; t < 20000; ++t) {
-      action[0] = static_cast<float>(rng.below(n));
+    const int steps = c.steps(20000);
+    for (int t = 0; t < steps; ++t) {
+      random_action(env->action_space(), rng, action);
       if (env->step(action, obs).done()) env->reset(++episode, obs);
     }
-    EXPECT_EQ(g_allocations.load() - before, 0) << "allocations in 20000 steps";
+    EXPECT_EQ(g_allocations.load() - before, 0) << "allocations in " << steps << " steps";
     EXPECT_GT(episode, 0u);
   }
 }
@@ -74,16 +85,20 @@ TEST(Allocation, VecEnvStepAllocatesNothing) {
     std::vector<std::unique_ptr<Env>> envs;
     for (int i = 0; i < 64; ++i) envs.push_back(make_env(c.env, c.task, c.options));
     VecEnv vec(std::move(envs), 3);
-    std::vector<float> actions(64);
+    const int dim = vec.action_dim();
+    std::vector<float> actions(64 * std::size_t(dim));
     Rng rng(2);
     long long finished = 0;
     const long long before = g_allocations.load();
-    for (int t = 0; t < 1000; ++t) {
-      for (auto& a : actions) a = static_cast<float>(rng.below(vec.action_space().n()));
+    const int steps = c.steps(1000);
+    for (int t = 0; t < steps; ++t) {
+      for (int i = 0; i < 64; ++i) {
+        random_action(vec.action_space(), rng, std::span<float>(actions).subspan(i * dim, dim));
+      }
       vec.step(actions);
       finished += static_cast<long long>(vec.finished().size());
     }
-    EXPECT_EQ(g_allocations.load() - before, 0) << "allocations in 1000 VecEnv steps";
+    EXPECT_EQ(g_allocations.load() - before, 0) << "allocations in " << steps << " VecEnv steps";
     EXPECT_GT(finished, 0);
   }
 }

@@ -67,6 +67,8 @@ TEST(EnvSuite, EveryRegisteredEnvIsServedByAShippedSpec) {
   EXPECT_TRUE(covered.count("crafter_turtlebot"));
   EXPECT_TRUE(covered.count("template_line"));
   EXPECT_TRUE(covered.count("template_track"));
+  EXPECT_TRUE(covered.count("pick_place_grid"));
+  EXPECT_TRUE(covered.count("panda_pick_place"));
 }
 
 TEST(EnvSuite, ObservationsStayInsideTheirBounds) {
@@ -79,7 +81,7 @@ TEST(EnvSuite, ObservationsStayInsideTheirBounds) {
     Rng rng(5);
     env->reset(1, obs);
     ASSERT_TRUE(os.contains(obs));
-    for (int t = 0, episode = 1; t < 3000; ++t) {
+    for (int t = 0, episode = 1; t < c.steps(3000); ++t) {
       const auto a = random_action(env->action_space(), rng);
       ASSERT_TRUE(env->action_space().contains(a));
       const StepResult r = env->step(a, obs);
@@ -93,9 +95,10 @@ TEST(EnvSuite, ObservationsStayInsideTheirBounds) {
 TEST(EnvSuite, SameSeedSameTrajectoryDifferentSeedNot) {
   for (const auto& c : cases()) {
     SCOPED_TRACE(c.label());
-    const std::string a = trajectory(c, 11, 3, 1500);
-    EXPECT_EQ(a, trajectory(c, 11, 3, 1500));
-    EXPECT_NE(a, trajectory(c, 12, 3, 1500));
+    const int n = c.steps(1500);
+    const std::string a = trajectory(c, 11, 3, n);
+    EXPECT_EQ(a, trajectory(c, 11, 3, n));
+    EXPECT_NE(a, trajectory(c, 12, 3, n));
   }
 }
 
@@ -142,7 +145,7 @@ TEST(EnvSuite, TruncatesAtTheLimit) {
     std::vector<float> obs(env->observation_space().flat_size());
     Rng rng(4);
     int truncations = 0;
-    for (int episode = 0; episode < 50; ++episode) {
+    for (int episode = 0; episode < c.steps(50); ++episode) {
       env->reset(derive_seed(4, episode), obs);
       StepResult r;
       do {
@@ -174,18 +177,31 @@ TEST(EnvSuite, ActionsOutsideTheSpaceAreRefused) {
     SCOPED_TRACE(c.label());
     auto env = make_env(c.env, c.task, c.options);
     const Space& as = env->action_space();
-    ASSERT_TRUE(as.is_discrete());
     std::vector<float> obs(env->observation_space().flat_size());
     env->reset(0, obs);
-    const float n = static_cast<float>(as.n());
-    for (float bad : {-1.0F, n, n + 3, 0.5F, NAN, INFINITY}) {
-      const float a[1] = {bad};
-      EXPECT_THROW(env->step(a, obs), Error) << "action " << bad;
+    if (as.is_discrete()) {
+      const float n = static_cast<float>(as.n());
+      for (float bad : {-1.0F, n, n + 3, 0.5F, NAN, INFINITY}) {
+        const float a[1] = {bad};
+        EXPECT_THROW(env->step(a, obs), Error) << "action " << bad;
+      }
+      const float two[2] = {0, 0};
+      EXPECT_THROW(env->step(two, obs), Error);
+    } else {
+      // Box: each element in turn below, above, NaN, infinite; one float too few and too many.
+      const int size = as.flat_size();
+      for (int i = 0; i < size; ++i) {
+        for (float bad : {as.low()[i] - 0.5F, as.high()[i] + 0.5F, NAN, INFINITY}) {
+          std::vector<float> a(as.low());
+          a[i] = bad;
+          EXPECT_THROW(env->step(a, obs), Error) << "element " << i << " = " << bad;
+        }
+      }
+      EXPECT_THROW(env->step(std::vector<float>(size - 1, as.low()[0]), obs), Error);
+      EXPECT_THROW(env->step(std::vector<float>(size + 1, as.low()[0]), obs), Error);
     }
-    const float two[2] = {0, 0};
-    EXPECT_THROW(env->step(two, obs), Error);
     EXPECT_EQ(env->episode_steps(), 0) << "a refused action is no step";
-    const float ok[1] = {0};
+    const std::vector<float> ok = as.is_discrete() ? std::vector<float>{0} : as.low();
     EXPECT_NO_THROW(env->step(ok, obs));
   }
 }
@@ -202,7 +218,7 @@ TEST(EnvSuite, LayoutReplaysTheEpisodeExactly) {
     replay->reset(12345, b);  // the seed no longer matters
     ASSERT_EQ(a, b);
     Rng rng(8);
-    for (int t = 0; t < 200; ++t) {
+    for (int t = 0; t < c.steps(200); ++t) {
       const auto act = random_action(env->action_space(), rng);
       const StepResult ra = env->step(act, a);
       const StepResult rb = replay->step(act, b);

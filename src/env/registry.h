@@ -43,6 +43,9 @@ struct EnvInfo {
   // Whether `task` can be built with these options; on false, `why` says why. Left empty,
   // Registry::add fills it in by trying `make` (an lfgen::Error means "cannot").
   std::function<bool(const oomdp::Task&, const EnvOptions&, std::string* why)> can_build;
+  // A step costs a physics engine's time (about 1e-4 s or more, not 1e-7): the shared env tests
+  // take 10x fewer steps of such an env, to stay fast.
+  bool expensive_steps = false;
 };
 
 class Registry {

@@ -12,10 +12,11 @@ namespace {
 
 TEST(Registry, HoldsTheBuiltInEnvs) {
   const auto names = Registry::global().names();
-  for (const char* n : {"crafter_grid", "crafter_turtlebot", "template_line", "template_track"}) {
+  for (const char* n : {"crafter_grid", "crafter_turtlebot", "pick_place_grid", "panda_pick_place",
+                        "template_line", "template_track"}) {
     EXPECT_TRUE(Registry::global().contains(n)) << n;
   }
-  EXPECT_EQ(names.size(), 4u);
+  EXPECT_EQ(names.size(), 6u);
 }
 
 TEST(Registry, UnknownNamesAndDuplicatesAreErrors) {

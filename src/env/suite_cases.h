@@ -24,6 +24,8 @@ struct SuiteCase {
   oomdp::Task task;
   EnvOptions options;  // the spec's env options for that fidelity
   std::string label() const { return env + " (" + spec + ") on " + task.describe(); }
+  // How many steps a test loop of `n` steps takes on this env (fewer for expensive steps).
+  int steps(int n) const { return Registry::global().get(env).expensive_steps ? n / 10 : n; }
 };
 
 inline oomdp::Task random_task(const oomdp::Domain& domain, const oomdp::Task& like, Rng& rng) {

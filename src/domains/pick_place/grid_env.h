@@ -1,0 +1,133 @@
+// pick_place_grid: the pick-and-place domain's LF env, a 3D gridworld (DOMAINS.md,
+// "Pick-and-place domain", LF).
+//
+// The workspace is length x width x height cells (x, y, z; integers 1..8 each; one cell is
+// 0.05 m); cell (x, y, z) has 0-based indices, z = 0 is the floor. The effector is a cell; the
+// cube (the object) and, in a 2-object task, the distractor are cells; the target is a cell.
+//   actions (Discrete(7)): 0 +x, 1 -x, 2 +y, 3 -y, 4 +z, 5 -z, 6 toggle the gripper
+//   a move        goes one cell; a move past the workspace's bounds or into the distractor's
+//                 cell does nothing; a held cube moves with the effector (it is in its cell)
+//   toggle        open -> closed, and closing on the cube's cell grasps it (held);
+//                 closed -> open, and a held cube is released: it falls straight down to the
+//                 floor, or onto the distractor when that is below it
+// The distractor never moves and blocks its cell: the effector cannot enter it, the cube cannot
+// be in it, the target is never drawn on it.
+//
+// Observation (11 floats, positions in metres = cell index * 0.05, so a value means the same
+// whatever the workspace's size; bounds [0, 0.35] for positions, [0, 1] for the flags):
+//   [0, 3)  effector x, y, z
+//   [3, 6)  cube x, y, z
+//   [6, 9)  target x, y, z
+//   9       gripper closed (0/1)
+//   10      cube held (0/1)
+// The distractor is not observed (it only blocks).
+//
+// Goals (checked after every step): reach = the effector is in the cube's cell; pick = the cube
+// is held and at least one cell above the floor (a workspace 1 cell high cannot have it);
+// pick_and_place = the cube is in the target's cell (held or not).
+// Reward: step_reward (-1) a step, goal_reward (+1000) at the step that reaches the goal, which
+// terminates the episode; truncated at max_steps (50).
+//
+// Placement (every draw from the episode's seed): the distractor on a uniform floor cell among
+// those whose removal leaves the rest of the workspace connected (so every cell stays within
+// the effector's reach); the cube on a uniform floor cell other than the distractor's; the
+// target and then the effector each on a uniform cell that is neither the distractor's nor the
+// cube's (the cube's cell when no other is left: a 1-cell workspace). Gripper open, nothing
+// held. A 2-object task whose floor has a single cell (length = width = 1) has no cell for the
+// distractor: it builds, and the distractor is left out (it would block nothing the effector
+// can reach; see the README's deviations).
+//
+// Fixed layouts (EnvOptions.layout, the form of Env::layout_json()):
+//   {"effector": [x, y, z], "object": [x, y, 0], "target": [x, y, z],
+//    "distractor": [x, y, 0] or null}
+// "distractor" is required (a floor cell) in a 2-object task with more than one floor cell and
+// must be null or absent otherwise; no two of effector, cube, target may be on the distractor.
+//
+// Options: max_steps (50), step_reward (-1), goal_reward (1000). Episode state is a few cells:
+// reset() and step() allocate nothing.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <string>
+
+#include "base/random.h"
+#include "domains/pick_place/pick_place.h"
+#include "env/env.h"
+#include "env/registry.h"
+
+namespace lfgen::domains::pick_place {
+
+class GridEnv final : public env::Env {
+ public:
+  static constexpr const char* kName = "pick_place_grid";
+  static constexpr int kObsSize = 11;
+  static constexpr int kNumActions = 7;
+  static constexpr int kMaxSide = 8;  // cells per axis
+  static constexpr SizeLimits kSizeLimits{1, kMaxSide, true, "cells"};
+  enum Action : int { kPlusX, kMinusX, kPlusY, kMinusY, kPlusZ, kMinusZ, kToggle };
+
+  // Registry entry: name, doc, options, make, can_build.
+  static env::EnvInfo info();
+
+  // `options` resolved (every declared option present). Throws lfgen::Error on a bad layout.
+  GridEnv(const PickPlaceTask& task, const std::map<std::string, double>& options,
+          const Json& layout);
+
+  const env::Space& observation_space() const override { return obs_space_; }
+  const env::Space& action_space() const override { return act_space_; }
+  void reset(std::uint64_t seed, std::span<float> obs) override;
+  env::StepResult step(std::span<const float> action, std::span<float> obs) override;
+  int episode_steps() const override { return steps_; }
+  int max_episode_steps() const override { return max_steps_; }
+  Json state_json() const override;
+  Json layout_json() const override;
+  void draw(env::Canvas& canvas, bool beams) const override;
+  env::WorldBox world_box() const override { return views().world_box(); }
+
+ private:
+  struct Cell {
+    int x = 0, y = 0, z = 0;
+    bool operator==(const Cell&) const = default;
+  };
+  struct Layout {
+    Cell effector, object, target, distractor;
+    bool has_distractor = false;
+  };
+
+  int index(const Cell& c) const { return c.x + nx_ * (c.y + ny_ * c.z); }
+  Cell cell(int i) const { return {i % nx_, (i / nx_) % ny_, i / (nx_ * ny_)}; }
+  bool inside(const Cell& c) const {
+    return c.x >= 0 && c.x < nx_ && c.y >= 0 && c.y < ny_ && c.z >= 0 && c.z < nz_;
+  }
+  bool blocked(const Cell& c) const { return has_distractor_ && c == distractor_; }
+  // A uniform index in [0, n) that is none of `skip` (ascending, each < n, at most 2 of them).
+  static int draw_except(Rng& rng, int n, const int* skip, int skips);
+  bool goal_met() const;
+  void write_obs(std::span<float> obs) const;
+  Layout parse_layout(const Json& j) const;
+  void find_distractor_cells();
+  TwoViews views() const;
+
+  // Constant after construction.
+  PickPlaceTask task_;
+  int nx_ = 1, ny_ = 1, nz_ = 1;
+  int max_steps_ = 50;
+  float step_reward_ = -1.0F, goal_reward_ = 1000.0F;
+  env::Space obs_space_, act_space_;
+  bool fixed_ = false;
+  Layout fixed_layout_;
+  // Floor cells where a distractor leaves the rest connected (ascending indices).
+  std::array<std::int16_t, kMaxSide * kMaxSide> distractor_cells_{};
+  int num_distractor_cells_ = 0;
+
+  // Episode state.
+  Cell effector_, object_, target_, distractor_;
+  bool has_distractor_ = false;
+  bool closed_ = false, held_ = false;
+  int steps_ = 0;
+  bool done_ = true;
+};
+
+}  // namespace lfgen::domains::pick_place

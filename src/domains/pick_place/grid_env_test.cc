@@ -1,0 +1,327 @@
+// pick_place_grid: exact dynamics on fixed layouts, expected values worked out by hand; the
+// placement rules over many seeds; a scripted policy that reaches every goal on random tasks.
+#include "domains/pick_place/grid_env.h"
+
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "base/error.h"
+#include "base/random.h"
+#include "domains/pick_place/test_util.h"
+
+namespace lfgen::domains::pick_place {
+namespace {
+
+using testing::act;
+using testing::cell_at;
+using testing::make;
+using testing::pick_place_task;
+using Cell = std::array<int, 3>;
+
+constexpr const char* kGrid = "pick_place_grid";
+
+Json layout(Cell effector, Cell object, Cell target, const Json& distractor = nullptr) {
+  return {{"effector", effector}, {"object", object}, {"target", target},
+          {"distractor", distractor}};
+}
+
+float m(int cells) {
+  return static_cast<float>(cells) * static_cast<float>(kCellSize);
+}
+
+// The observation of a state, as the env must write it.
+std::vector<float> expected(Cell e, Cell o, Cell t, bool closed, bool held) {
+  return {m(e[0]), m(e[1]), m(e[2]), m(o[0]),    m(o[1]),  m(o[2]),
+          m(t[0]), m(t[1]), m(t[2]), float(closed), float(held)};
+}
+
+TEST(PickPlaceGrid, SpacesAndLimits) {
+  auto e = make(kGrid, pick_place_task("pick_and_place", 6, 6, 4));
+  EXPECT_EQ(e->observation_space().flat_size(), 11);
+  EXPECT_EQ(e->action_space().n(), 7);
+  EXPECT_EQ(e->max_episode_steps(), 50);
+  EXPECT_FLOAT_EQ(e->observation_space().high()[0], 0.35F);
+  EXPECT_EQ(e->observation_space().high()[10], 1.0F);
+}
+
+TEST(PickPlaceGrid, EachMoveGoesOneCellAndStopsAtTheBounds) {
+  // 4 x 3 x 2; effector at (1, 1, 0); the cube and target out of the way.
+  auto e = make(kGrid, pick_place_task("pick_and_place", 4, 3, 2),
+                layout({1, 1, 0}, {3, 0, 0}, {0, 2, 1}));
+  std::vector<float> obs(11);
+  e->reset(0, obs);
+  EXPECT_EQ(obs, expected({1, 1, 0}, {3, 0, 0}, {0, 2, 1}, false, false));
+  const std::pair<int, Cell> script[] = {
+      {GridEnv::kPlusX, {2, 1, 0}},  {GridEnv::kPlusX, {3, 1, 0}},  {GridEnv::kPlusX, {3, 1, 0}},
+      {GridEnv::kMinusX, {2, 1, 0}}, {GridEnv::kPlusY, {2, 2, 0}},  {GridEnv::kPlusY, {2, 2, 0}},
+      {GridEnv::kMinusY, {2, 1, 0}}, {GridEnv::kMinusY, {2, 0, 0}}, {GridEnv::kMinusY, {2, 0, 0}},
+      {GridEnv::kPlusZ, {2, 0, 1}},  {GridEnv::kPlusZ, {2, 0, 1}},  {GridEnv::kMinusZ, {2, 0, 0}},
+      {GridEnv::kMinusZ, {2, 0, 0}}, {GridEnv::kMinusX, {1, 0, 0}}, {GridEnv::kMinusX, {0, 0, 0}},
+      {GridEnv::kMinusX, {0, 0, 0}}};
+  int steps = 0;
+  for (const auto& [a, cell] : script) {
+    SCOPED_TRACE(::testing::Message() << "step " << steps << " action " << a);
+    const auto r = act(*e, a, obs);
+    EXPECT_EQ(++steps, e->episode_steps());
+    EXPECT_EQ(r.reward, -1.0F);
+    EXPECT_FALSE(r.done());
+    EXPECT_EQ(obs, expected(cell, {3, 0, 0}, {0, 2, 1}, false, false));
+  }
+  // A 1 x 1 x 1 workspace: no move goes anywhere.
+  auto one = make(kGrid, pick_place_task("pick", 1, 1, 1),
+                  layout({0, 0, 0}, {0, 0, 0}, {0, 0, 0}));
+  one->reset(0, obs);
+  for (int a = 0; a < 6; ++a) {
+    act(*one, a, obs);
+    EXPECT_EQ(cell_at(obs, 0), (Cell{0, 0, 0}));
+  }
+}
+
+TEST(PickPlaceGrid, GraspCarryReleaseAndFall) {
+  auto e = make(kGrid, pick_place_task("pick_and_place", 3, 3, 3),
+                layout({0, 0, 2}, {1, 1, 0}, {2, 1, 2}));
+  std::vector<float> obs(11);
+  e->reset(0, obs);
+  const Cell t{2, 1, 2};
+  // Closing away from the cube grasps nothing; opening again.
+  act(*e, GridEnv::kToggle, obs);
+  EXPECT_EQ(obs, expected({0, 0, 2}, {1, 1, 0}, t, true, false));
+  act(*e, GridEnv::kToggle, obs);
+  EXPECT_EQ(obs, expected({0, 0, 2}, {1, 1, 0}, t, false, false));
+  // Down onto the cube: the effector enters its cell; closing grasps it.
+  for (int a : {GridEnv::kPlusX, GridEnv::kPlusY, GridEnv::kMinusZ, GridEnv::kMinusZ}) {
+    act(*e, a, obs);
+  }
+  EXPECT_EQ(obs, expected({1, 1, 0}, {1, 1, 0}, t, false, false));
+  act(*e, GridEnv::kToggle, obs);
+  EXPECT_EQ(obs, expected({1, 1, 0}, {1, 1, 0}, t, true, true));
+  // Carried up two cells.
+  act(*e, GridEnv::kPlusZ, obs);
+  EXPECT_EQ(obs, expected({1, 1, 1}, {1, 1, 1}, t, true, true));
+  act(*e, GridEnv::kPlusZ, obs);
+  EXPECT_EQ(obs, expected({1, 1, 2}, {1, 1, 2}, t, true, true));
+  // Released: it falls to the floor; the effector stays.
+  auto r = act(*e, GridEnv::kToggle, obs);
+  EXPECT_EQ(obs, expected({1, 1, 2}, {1, 1, 0}, t, false, false));
+  EXPECT_EQ(r.reward, -1.0F);
+  // Closing again up there grasps nothing (the cube is below).
+  act(*e, GridEnv::kToggle, obs);
+  EXPECT_EQ(obs, expected({1, 1, 2}, {1, 1, 0}, t, true, false));
+  // Open, down, grasp, up, across into the target: +1000, terminated, success.
+  for (int a : {GridEnv::kToggle, GridEnv::kMinusZ, GridEnv::kMinusZ, GridEnv::kToggle,
+                GridEnv::kPlusZ, GridEnv::kPlusZ}) {
+    r = act(*e, a, obs);
+    EXPECT_FALSE(r.done());
+  }
+  r = act(*e, GridEnv::kPlusX, obs);
+  EXPECT_EQ(obs, expected({2, 1, 2}, {2, 1, 2}, t, true, true));
+  EXPECT_EQ(r.reward, 1000.0F);
+  EXPECT_TRUE(r.terminated);
+  EXPECT_TRUE(r.success);
+  EXPECT_FALSE(r.truncated);
+  EXPECT_EQ(e->episode_steps(), 18);
+  EXPECT_THROW(act(*e, GridEnv::kPlusX, obs), Error);
+}
+
+TEST(PickPlaceGrid, ReleasedOnTheTargetSucceedsAfterTheFall) {
+  // Target on the floor: carry above it and let go.
+  auto e = make(kGrid, pick_place_task("pick_and_place", 2, 1, 3),
+                layout({0, 0, 0}, {0, 0, 0}, {1, 0, 0}));
+  std::vector<float> obs(11);
+  e->reset(0, obs);
+  for (int a : {GridEnv::kToggle, GridEnv::kPlusZ, GridEnv::kPlusZ, GridEnv::kPlusX}) {
+    EXPECT_FALSE(act(*e, a, obs).done());
+  }
+  const auto r = act(*e, GridEnv::kToggle, obs);
+  EXPECT_EQ(obs, expected({1, 0, 2}, {1, 0, 0}, {1, 0, 0}, false, false));
+  EXPECT_TRUE(r.terminated);
+  EXPECT_EQ(r.reward, 1000.0F);
+}
+
+TEST(PickPlaceGrid, TheDistractorBlocksItsCell) {
+  // A 3 x 1 x 2 corridor: the cube at x = 0, the distractor at x = 1, the target at x = 2.
+  const auto task = pick_place_task("pick_and_place", 3, 1, 2, 2);
+  auto e = make(kGrid, task, layout({0, 0, 0}, {0, 0, 0}, {2, 0, 0}, Cell{1, 0, 0}));
+  std::vector<float> obs(11);
+  e->reset(0, obs);
+  EXPECT_EQ(e->state_json()["distractor"].get<Cell>(), (Cell{1, 0, 0}));
+  act(*e, GridEnv::kPlusX, obs);  // blocked: the effector cannot enter the distractor's cell
+  EXPECT_EQ(cell_at(obs, 0), (Cell{0, 0, 0}));
+  act(*e, GridEnv::kToggle, obs);  // grasp
+  act(*e, GridEnv::kPlusZ, obs);
+  act(*e, GridEnv::kPlusX, obs);  // over the distractor
+  EXPECT_EQ(obs, expected({1, 0, 1}, {1, 0, 1}, {2, 0, 0}, true, true));
+  act(*e, GridEnv::kMinusZ, obs);  // blocked, cube and all
+  EXPECT_EQ(obs, expected({1, 0, 1}, {1, 0, 1}, {2, 0, 0}, true, true));
+  act(*e, GridEnv::kToggle, obs);  // released: it lands on the distractor, one cell up
+  EXPECT_EQ(obs, expected({1, 0, 1}, {1, 0, 1}, {2, 0, 0}, false, false));
+  act(*e, GridEnv::kToggle, obs);  // and can be grasped there again
+  EXPECT_EQ(obs[10], 1.0F);
+  act(*e, GridEnv::kPlusX, obs);
+  const auto r = act(*e, GridEnv::kMinusZ, obs);
+  EXPECT_EQ(obs, expected({2, 0, 0}, {2, 0, 0}, {2, 0, 0}, true, true));
+  EXPECT_TRUE(r.success);
+  // Layouts that put something on the distractor are refused, naming it.
+  for (const Json& bad : {layout({1, 0, 0}, {0, 0, 0}, {2, 0, 0}, Cell{1, 0, 0}),
+                          layout({0, 0, 0}, {1, 0, 0}, {2, 0, 0}, Cell{1, 0, 0}),
+                          layout({0, 0, 0}, {0, 0, 0}, {1, 0, 0}, Cell{1, 0, 0}),
+                          layout({0, 0, 0}, {0, 0, 0}, {2, 0, 0}, Cell{1, 0, 1}),
+                          layout({0, 0, 0}, {0, 0, 0}, {2, 0, 0})}) {
+    EXPECT_THROW(make(kGrid, task, bad), Error) << bad.dump();
+  }
+}
+
+TEST(PickPlaceGrid, EachGoal) {
+  std::vector<float> obs(11);
+  // reach: into the cube's cell.
+  auto reach = make(kGrid, pick_place_task("reach", 3, 3, 2), layout({0, 1, 1}, {1, 1, 0}, {2, 2, 1}));
+  reach->reset(0, obs);
+  EXPECT_FALSE(act(*reach, GridEnv::kPlusX, obs).done());  // above it
+  auto r = act(*reach, GridEnv::kMinusZ, obs);
+  EXPECT_TRUE(r.terminated && r.success);
+  EXPECT_EQ(r.reward, 1000.0F);
+  // pick: held on the floor is not enough; one cell up is.
+  auto pick = make(kGrid, pick_place_task("pick", 3, 3, 2), layout({1, 1, 0}, {1, 1, 0}, {2, 2, 1}));
+  pick->reset(0, obs);
+  EXPECT_FALSE(act(*pick, GridEnv::kToggle, obs).done());
+  EXPECT_EQ(obs[10], 1.0F);
+  r = act(*pick, GridEnv::kPlusZ, obs);
+  EXPECT_TRUE(r.terminated && r.success);
+  // pick_and_place: the cube in the target's cell, held or not (here held, in the air, next to
+  // a distractor).
+  auto air = make(kGrid, pick_place_task("pick_and_place", 2, 1, 2, 2),
+                  layout({0, 0, 0}, {0, 0, 0}, {0, 0, 1}, Cell{1, 0, 0}));
+  air->reset(0, obs);
+  EXPECT_FALSE(act(*air, GridEnv::kToggle, obs).done());
+  r = act(*air, GridEnv::kPlusZ, obs);
+  EXPECT_TRUE(r.terminated && r.success);
+  // A 1-cell-high workspace: pick can never hold.
+  auto flat = make(kGrid, pick_place_task("pick", 3, 3, 1), layout({1, 1, 0}, {1, 1, 0}, {0, 0, 0}));
+  flat->reset(0, obs);
+  for (int t = 0; t < 50; ++t) {
+    r = act(*flat, t % 7, obs);
+    EXPECT_FALSE(r.success);
+  }
+  EXPECT_TRUE(r.truncated);
+}
+
+TEST(PickPlaceGrid, TruncatesAfter50Steps) {
+  auto e = make(kGrid, pick_place_task("pick_and_place", 6, 6, 4));
+  std::vector<float> obs(11);
+  e->reset(3, obs);
+  env::StepResult r;
+  int steps = 0;
+  do {
+    r = act(*e, GridEnv::kToggle, obs);  // never moves the cube
+    ++steps;
+  } while (!r.done());
+  EXPECT_EQ(steps, 50);
+  EXPECT_TRUE(r.truncated);
+  EXPECT_FALSE(r.terminated);
+}
+
+TEST(PickPlaceGrid, PlacementFollowsItsRules) {
+  struct Case {
+    int nx, ny, nz, objects;
+  };
+  for (const Case c : {Case{6, 6, 4, 1}, Case{6, 6, 4, 2}, Case{2, 2, 1, 2}, Case{1, 1, 1, 1},
+                       Case{1, 1, 3, 2}, Case{8, 8, 8, 2}, Case{3, 1, 1, 2}, Case{1, 4, 2, 2}}) {
+    SCOPED_TRACE(::testing::Message() << c.nx << "x" << c.ny << "x" << c.nz << " " << c.objects);
+    auto e = make(kGrid, pick_place_task("pick_and_place", c.nx, c.ny, c.nz, c.objects));
+    std::vector<float> obs(11);
+    std::set<Cell> cubes, distractors;
+    for (std::uint64_t seed = 0; seed < 400; ++seed) {
+      e->reset(seed, obs);
+      const Json s = e->state_json();
+      const auto ef = s["effector"].get<Cell>(), o = s["object"].get<Cell>(),
+                 t = s["target"].get<Cell>();
+      EXPECT_EQ(o[2], 0) << "the cube starts on the floor";
+      EXPECT_EQ(obs[9], 0.0F);
+      EXPECT_EQ(obs[10], 0.0F);
+      const bool spare = c.nx * c.ny * c.nz > 1 + (s["distractor"].is_null() ? 0 : 1);
+      if (spare) {
+        EXPECT_NE(t, o);
+        EXPECT_NE(ef, o);
+      }
+      cubes.insert(o);
+      if (!s["distractor"].is_null()) {
+        const auto d = s["distractor"].get<Cell>();
+        EXPECT_EQ(d[2], 0);
+        EXPECT_NE(d, o);
+        EXPECT_NE(d, t);
+        EXPECT_NE(d, ef);
+        distractors.insert(d);
+      }
+    }
+    const bool distractor = c.objects == 2 && c.nx * c.ny > 1;
+    EXPECT_EQ(distractors.empty(), !distractor);
+    if (!distractor) EXPECT_EQ(int(cubes.size()), c.nx * c.ny) << "every floor cell gets the cube";
+    if (c.ny == 1 && c.nz == 1 && distractor) {
+      // A corridor: only its ends keep the rest connected.
+      for (const Cell& d : distractors) EXPECT_TRUE(d[0] == 0 || d[0] == c.nx - 1) << d[0];
+    }
+  }
+}
+
+TEST(PickPlaceGrid, LayoutsAreChecked) {
+  const auto task = pick_place_task("pick", 4, 4, 3);
+  for (const Json& bad :
+       {Json::array(), Json{{"effector", {0, 0, 0}}, {"object", {1, 1, 0}}},
+        layout({0, 0, 3}, {1, 1, 0}, {2, 2, 2}), layout({0, 0, 0}, {1, 1, 1}, {2, 2, 2}),
+        layout({0, 0, 0}, {1, 1, 0}, {2, 2, 2}, Cell{3, 3, 0}),
+        Json{{"effector", {0, 0, 0}}, {"object", {1, 1, 0}}, {"target", {2, 2, 2}}, {"cube", 1}},
+        Json{{"effector", {0.5, 0, 0}}, {"object", {1, 1, 0}}, {"target", {2, 2, 2}}}}) {
+    EXPECT_THROW(make(kGrid, task, bad), Error) << bad.dump();
+  }
+  try {
+    make(kGrid, task, layout({0, 0, 3}, {1, 1, 0}, {2, 2, 2}));
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("outside the 4 x 4 x 3 workspace"), std::string::npos)
+        << e.what();
+  }
+  // A 1 x 1 floor has no cell for a distractor: none may be given.
+  EXPECT_NO_THROW(make(kGrid, pick_place_task("pick", 1, 1, 3, 2), layout({0, 0, 1}, {0, 0, 0}, {0, 0, 2})));
+}
+
+TEST(PickPlaceGrid, ScriptedPolicySolvesEveryGoalOnRandomTasks) {
+  Rng rng(17);
+  int episodes = 0;
+  for (int task_i = 0; task_i < 300; ++task_i) {
+    const int nx = 1 + int(rng.below(8)), ny = 1 + int(rng.below(8)), nz = 1 + int(rng.below(8));
+    const int objects = 1 + int(rng.below(2));
+    const Goal goal = static_cast<Goal>(rng.below(3));
+    if (goal == Goal::kPick && nz < 2) continue;  // the spec's requirement: 2 cells of height
+    const auto task = pick_place_task(goal_name(goal), nx, ny, nz, objects);
+    SCOPED_TRACE(task.describe());
+    auto e = make(kGrid, task);
+    const testing::GridScript script(goal, nx, ny, nz);
+    std::vector<float> obs(11);
+    for (std::uint64_t seed = 0; seed < 5; ++seed) {
+      e->reset(derive_seed(task_i, seed), obs);
+      env::StepResult r;
+      do {
+        const int a = script.action(obs, e->state_json());
+        ASSERT_GE(a, 0) << e->state_json().dump();
+        r = act(*e, a, obs);
+      } while (!r.done());
+      EXPECT_TRUE(r.success) << "seed " << seed << ": " << e->state_json().dump();
+      ++episodes;
+    }
+  }
+  EXPECT_GT(episodes, 1000);
+  // The target task, 200 seeds.
+  auto e = make(kGrid, pick_place_task("pick_and_place", 6, 6, 4));
+  const testing::GridScript script(Goal::kPickAndPlace, 6, 6, 4);
+  std::vector<float> obs(11);
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    e->reset(seed, obs);
+    env::StepResult r;
+    do r = act(*e, script.action(obs, e->state_json()), obs);
+    while (!r.done());
+    EXPECT_TRUE(r.success) << "seed " << seed;
+  }
+}
+
+}  // namespace
+}  // namespace lfgen::domains::pick_place

@@ -1,0 +1,177 @@
+// panda_pick_place: the pick-and-place domain's HF env, a Franka Panda arm on a table simulated
+// by MuJoCo (DOMAINS.md, "Pick-and-place domain", HF). A goal-conditioned env (env/goal_env.h).
+//
+// Frame (metres): the origin is the centre of the workspace's floor on the table top, x points
+// away from the robot (whose base stands at x = -0.5), z up. The workspace is the box
+// [-L/2, L/2] x [-W/2, W/2] x [0, H] (L, W, H: the task's wall.length, width, height, each in
+// [0.05, 0.4]). The scene (panda.xml, panda_model.h) is a Panda written from its published DH
+// parameters, a table, 4 cm cubes (0.1 kg) and the target (a site that nothing touches).
+//
+// Action (Box [-1, 1]^4), one every 0.04 s (20 MuJoCo steps of 2 ms):
+//   a[0:3]  effector displacement 0.05 m * a[0:3] from the effector's current position, the
+//           target then clipped to the effector box: the workspace plus 0.05 m on x and y and
+//           above, and z >= 0.02 (the height of a cube's centre, so that the fingertips clear
+//           the table)
+//   a[3]    finger width target = current width + 0.2 m * a[3], clipped to [0, 0.08] m
+// The effector (the hand's site `tcp`, between the fingertip pads) is driven by damped least
+// squares IK on the site's Jacobian (mj_jacSite, panda_ik.h) with the gripper pointing down at a
+// fixed yaw (fingers closing along y), into the joints' position servos; the servos run with
+// gravity and bias compensation (qfrc_applied = the last qfrc_bias), as the real arm's
+// controller does, so that holding still is holding still.
+//
+// Observation (25 floats; panda-gym's layout, then the goals):
+//   [0, 3)    effector position (m)               [3, 6)    effector velocity (m/s)
+//   6         finger width (m: the two finger joints' sum, clipped to their range 0..0.08,
+//             since MuJoCo's joint limits are soft by a millimetre)
+//   [7, 10)   cube position (m)                    [10, 13)  cube orientation: Euler angles
+//             roll, pitch, yaw (rad), R = Rz(yaw) Ry(pitch) Rx(roll), as PyBullet's
+//             getEulerFromQuaternion; roll, yaw in [-pi, pi], pitch in [-pi/2, pi/2]
+//   [13, 16)  cube linear velocity (m/s, world)    [16, 19)  cube angular velocity (rad/s, world)
+//   [19, 22)  achieved goal                        [22, 25)  desired goal
+// The distractor is not observed. Declared bounds: positions +-2 m, velocities +-20 m/s,
+// angular velocities +-200 rad/s, angles +-pi, width [0, 0.1].
+//
+// Goals (achieved goal; desired goal; holds when):
+//   reach           effector position; cube position; |a - d| < 0.05 m
+//   pick            cube position; the cube's start + (0, 0, 0.05); a_z >= d_z (lifted 5 cm:
+//                   the cube can be that high only in the gripper, or flying)
+//   pick_and_place  cube position; target position; |a - d| < 0.05 m
+// Reward: goal_reward (+1) at a step where the goal holds, step_reward (-1) otherwise; computed
+// by compute_reward() from the goals in the observation, so a relabelled transition gets the
+// same reward as a real one. Episodes never terminate; they are truncated after max_steps (50)
+// and succeed when the goal holds at the last step (StepResult::success: the goal holds now).
+//
+// Placement (every draw from the episode's seed): the cube's centre uniform over the
+// workspace's floor ([-L/2, L/2] x [-W/2, W/2], resting on the table, unrotated); the
+// distractor likewise, at least 4.5 cm from the cube along x or y (after 64 rejected draws, the
+// two go to opposite corners); the target uniform over [-L/2, L/2] x [-W/2, W/2] x [0.02, H].
+// The arm starts in the posture that puts the effector at (0, 0, min(0.15, H + 0.05)), gripper
+// pointing down and open; the posture is solved once when the env is built.
+//
+// Fixed layouts (EnvOptions.layout, the form of Env::layout_json()), metres:
+//   {"object": [x, y], "distractor": [x, y] or null, "target": [x, y, z]}
+// the cubes inside the workspace's floor, no closer than 4 cm along both x and y, the target
+// inside the workspace (z in [0.02, H]); "distractor" required with 2 cubes, null or absent
+// with one.
+//
+// Options: max_steps (50), step_reward (-1), goal_reward (1).
+// Allocation: reset() and step() allocate nothing; MuJoCo's mj_step works in the arena that
+// mj_makeData preallocated (panda_env_test.cc counts MuJoCo's mallocs, alloc_test.cc our news).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "domains/pick_place/panda_ik.h"
+#include "domains/pick_place/panda_model.h"
+#include "domains/pick_place/pick_place.h"
+#include "env/goal_env.h"
+#include "env/registry.h"
+
+struct mjData_;
+typedef struct mjData_ mjData;  // NOLINT: MuJoCo's own spelling
+
+namespace lfgen::domains::pick_place {
+
+class PandaEnv final : public env::GoalEnv {
+ public:
+  static constexpr const char* kName = "panda_pick_place";
+  static constexpr int kObsSize = 25;
+  static constexpr int kActionSize = 4;
+  static constexpr SizeLimits kSizeLimits{0.05, 0.4, false, "m"};
+  // Observation offsets.
+  static constexpr int kEffectorPos = 0, kEffectorVel = 3, kWidth = 6, kObjectPos = 7,
+                       kObjectEuler = 10, kObjectVel = 13, kObjectAngVel = 16, kAchieved = 19,
+                       kDesired = 22, kGoalSize = 3;
+  // Dynamics (DOMAINS.md).
+  static constexpr double kMoveScale = 0.05;    // m per unit action
+  static constexpr double kWidthScale = 0.2;    // m per unit action
+  static constexpr double kMaxWidth = 0.08;     // m, both fingers
+  static constexpr int kSubsteps = 20;          // MuJoCo steps per action
+  static constexpr double kMargin = 0.05;       // effector box beyond the workspace, m
+  static constexpr double kCubeHalf = 0.02;     // m
+  static constexpr double kMinEffectorZ = 0.02; // m
+  static constexpr double kGoalDistance = 0.05; // m
+  static constexpr double kLift = 0.05;         // m
+
+  // Registry entry: name, doc, options, make, can_build.
+  static env::EnvInfo info();
+
+  // `options` resolved. Throws lfgen::Error on a bad layout.
+  PandaEnv(const PickPlaceTask& task, const std::map<std::string, double>& options,
+           const Json& layout);
+  ~PandaEnv() override;
+  PandaEnv(const PandaEnv&) = delete;
+  PandaEnv& operator=(const PandaEnv&) = delete;
+
+  const env::Space& observation_space() const override { return obs_space_; }
+  const env::Space& action_space() const override { return act_space_; }
+  void reset(std::uint64_t seed, std::span<float> obs) override;
+  env::StepResult step(std::span<const float> action, std::span<float> obs) override;
+  int episode_steps() const override { return steps_; }
+  int max_episode_steps() const override { return max_steps_; }
+  Json state_json() const override;
+  Json layout_json() const override;
+  void draw(env::Canvas& canvas, bool beams) const override;
+  env::WorldBox world_box() const override { return views().world_box(); }
+
+  env::GoalLayout goal_layout() const override { return {kAchieved, kDesired, kGoalSize}; }
+  float compute_reward(std::span<const float> achieved,
+                       std::span<const float> desired) const override;
+  bool is_success(std::span<const float> achieved, std::span<const float> desired) const override;
+
+  // For tests and benchmarks: the shared model and this env's simulation state.
+  const PandaModel& panda() const { return *pm_; }
+  const mjData* data() const { return d_.get(); }
+  // The effector box (lo, hi per axis) that action targets are clipped to.
+  const std::array<double, 3>& effector_lo() const { return box_lo_; }
+  const std::array<double, 3>& effector_hi() const { return box_hi_; }
+  // The posture the arm starts in.
+  const std::array<double, kArmJoints>& start_posture() const { return q_start_; }
+
+ private:
+  struct DataDeleter {
+    void operator()(mjData* d) const;
+  };
+  struct Layout {
+    std::array<double, 2> object{}, distractor{};
+    std::array<double, 3> target{};
+  };
+
+  static Layout parse_layout(const Json& j, const PickPlaceTask& task);
+  Layout draw_layout(std::uint64_t seed) const;
+  void solve_start_posture();
+  // Position-dependent quantities and the effector's Jacobian for the current qpos.
+  void update_kinematics();
+  // IK joint targets for an effector target position (the fixed orientation).
+  void joint_targets(const double* target, double* q) const;
+  void write_obs(std::span<float> obs) const;
+  TwoViews views() const;
+
+  // Constant after construction.
+  PickPlaceTask task_;
+  const PandaModel* pm_ = nullptr;
+  int max_steps_ = 50;
+  float step_reward_ = -1.0F, goal_reward_ = 1.0F;
+  env::Space obs_space_, act_space_;
+  std::array<double, 3> box_lo_{}, box_hi_{};
+  std::array<double, kArmJoints> q_start_{};
+  std::array<double, kArmJoints> q_lo_{}, q_hi_{};  // the IK's limits: the joints' less a margin
+  DlsIk ik_;
+  bool fixed_ = false;
+  Layout fixed_layout_;
+
+  // Episode state: the simulation, and what the goals need.
+  std::unique_ptr<mjData, DataDeleter> d_;
+  std::vector<double> jacp_, jacr_;  // 3 x nv each, for the current qpos
+  std::array<double, 3> desired_{};  // the desired goal (pick: start + lift; else the target)
+  Layout layout_;                    // this episode's start
+  int steps_ = 0;
+  bool done_ = true;
+};
+
+}  // namespace lfgen::domains::pick_place
