@@ -2,8 +2,12 @@
 //               [--seed S] [--actions 0,3,4,...] [--trace]
 // Steps the fidelity's env on a task, with a uniformly random policy or the given actions
 // (played in order, repeated if --steps asks for more), resetting when an episode ends (episode
-// k is seeded with derive_seed(seed, k)). --trace prints one JSON line per step; the last line
-// is always a JSON summary with steps_per_second.
+// k is seeded with derive_seed(seed, k)). A Discrete env's actions are indices, comma-separated
+// (--actions 0,3,4); a Box env's are vectors, semicolon-separated, each comma-separated
+// (--actions "0,0,-1,1;0,0,1,-1"); the random policy draws a Box action uniformly inside its
+// bounds. --trace prints one JSON line per step; the last line is always a JSON summary with
+// steps_per_second.
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <sstream>
@@ -27,21 +31,45 @@ struct RolloutArgs {
   bool trace = false;
 };
 
-std::vector<float> parse_actions(const std::string& text) {
+std::vector<float> parse_numbers(const std::string& text, char sep, const char* example) {
   std::vector<float> out;
   std::stringstream ss(text);
   std::string item;
-  while (std::getline(ss, item, ',')) {
+  while (std::getline(ss, item, sep)) {
     try {
       std::size_t used = 0;
       const float a = std::stof(item, &used);
       if (used != item.size()) throw std::invalid_argument(item);
       out.push_back(a);
     } catch (const std::exception&) {
-      throw Error("--actions: '" + item + "' is not a number; give e.g. --actions 0,3,4");
+      throw Error("--actions: '" + item + "' is not a number; give e.g. --actions " + example);
     }
   }
-  if (out.empty()) throw Error("--actions: give at least one action, e.g. --actions 0,3,4");
+  return out;
+}
+
+// The actions to play, flat: one float each (Discrete) or flat_size floats each (Box).
+std::vector<float> parse_actions(const std::string& text, const env::Space& space) {
+  if (space.is_discrete()) {
+    std::vector<float> out = parse_numbers(text, ',', "0,3,4");
+    if (out.empty()) throw Error("--actions: give at least one action, e.g. --actions 0,3,4");
+    return out;
+  }
+  const int n = space.flat_size();
+  std::vector<float> out;
+  std::stringstream ss(text);
+  std::string vector;
+  const char* example = "\"0,0,-1,1;0,0,1,-1\" (vectors separated by ';')";
+  while (std::getline(ss, vector, ';')) {
+    const std::vector<float> v = parse_numbers(vector, ',', example);
+    if (static_cast<int>(v.size()) != n) {
+      throw Error("--actions: '" + vector + "' has " + std::to_string(v.size()) +
+                  " numbers; this env's actions are " + space.describe() + ", so give " +
+                  std::to_string(n) + " per action, e.g. --actions " + example);
+    }
+    out.insert(out.end(), v.begin(), v.end());
+  }
+  if (out.empty()) throw Error(std::string("--actions: give at least one action, e.g. ") + example);
   return out;
 }
 
@@ -49,11 +77,13 @@ void run_rollout(const RolloutArgs& args) {
   BuiltEnv built = build_env(args.request);
   env::Env& env = *built.env;
   const env::Space& as = env.action_space();
-  if (!as.is_discrete()) throw Error("lfgen rollout drives discrete-action envs only");
+  const int dim = as.flat_size();
   std::vector<float> actions;
-  if (!args.actions.empty()) actions = parse_actions(args.actions);
+  if (!args.actions.empty()) actions = parse_actions(args.actions, as);
+  const long long given = static_cast<long long>(actions.size()) / dim;
   long long steps = args.steps;
-  if (steps < 0) steps = actions.empty() ? 1000 : static_cast<long long>(actions.size());
+  if (steps < 0) steps = actions.empty() ? 1000 : given;
+  std::vector<float> act(dim);
 
   std::vector<float> obs(env.observation_space().flat_size());
   Rng policy(derive_seed(args.seed, 0xA11CE));
@@ -63,22 +93,27 @@ void run_rollout(const RolloutArgs& args) {
   long long finished = 0, successes = 0;
   const auto t0 = std::chrono::steady_clock::now();
   for (long long t = 0; t < steps; ++t) {
-    const float a =
-        actions.empty() ? static_cast<float>(policy.below(as.n())) : actions[t % actions.size()];
-    const float act[1] = {a};
+    if (!actions.empty()) {
+      const auto from = actions.begin() + (t % given) * dim;
+      std::copy(from, from + dim, act.begin());
+    } else if (as.is_discrete()) {
+      act[0] = static_cast<float>(policy.below(as.n()));
+    } else {
+      for (int i = 0; i < dim; ++i) act[i] = float(policy.uniform(as.low()[i], as.high()[i]));
+    }
     const env::StepResult r = env.step(act, obs);
     ep_return += r.reward;
     if (args.trace) {
       Json line{{"step", t},
                 {"episode", episode},
-                {"action", a},
+                {"action", as.is_discrete() ? Json(act[0]) : Json(act)},
                 {"observation", obs},
                 {"reward", r.reward},
                 {"terminated", r.terminated},
                 {"truncated", r.truncated},
                 {"success", r.success}};
       const Json state = env.state_json();
-      for (const char* key : {"agent", "inventory"}) {
+      for (const char* key : {"agent", "inventory", "effector", "object", "gripper", "held"}) {
         if (state.contains(key)) line[key] = state[key];
       }
       std::cout << line.dump() << "\n";
@@ -118,7 +153,9 @@ void setup_rollout(CLI::App& app) {
                   "steps to take (default 1000, or the number of --actions)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--seed", args->seed, "seed of the episodes and of the random policy");
-  cmd->add_option("--actions", args->actions, "actions to play, comma-separated, e.g. 0,3,4");
+  cmd->add_option("--actions", args->actions,
+                  "actions to play: indices comma-separated (0,3,4), or for a Box action space "
+                  "vectors separated by ';' (\"0,0,-1,1;0,0,1,-1\")");
   cmd->add_flag("--trace", args->trace, "print one JSON line per step");
   cmd->callback([args] { run_rollout(*args); });
 }

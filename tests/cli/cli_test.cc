@@ -141,6 +141,52 @@ TEST(CliRenderTest, WritesAPng) {
   }
 }
 
+TEST(CliRolloutTest, DrivesBothPickAndPlaceFidelities) {
+  // LF: discrete actions, 11 floats; HF: Box actions (random, then given as vectors), 25 floats.
+  struct Case {
+    std::string args;
+    std::size_t obs, steps;
+  };
+  const std::string spec = "--spec src/domains/pick_place/pick_place.yaml ";
+  for (const Case& c :
+       {Case{spec + "--fidelity lf --steps 60 --trace --seed 1", 11, 60},
+        Case{spec + "--fidelity hf --steps 3 --trace --seed 1", 25, 3},
+        Case{spec + "--fidelity hf --trace --actions \"0,0,-1,1;0.5,0,1,-1\"", 25, 2}}) {
+    const auto r = run_cli("rollout " + c.args);
+    ASSERT_EQ(r.status, 0) << c.args << ": " << r.err;
+    std::istringstream lines(r.out);
+    std::string line;
+    std::size_t steps = 0;
+    while (std::getline(lines, line)) {
+      const auto j = nlohmann::json::parse(line);
+      if (!j.contains("observation")) continue;
+      EXPECT_EQ(j["observation"].size(), c.obs);
+      EXPECT_TRUE(j.contains("effector") && j.contains("object")) << line;
+      if (c.obs == 25) EXPECT_EQ(j["action"].size(), 4U);
+      ++steps;
+    }
+    EXPECT_EQ(steps, c.steps) << c.args;
+  }
+  const auto bad = run_cli("rollout " + spec + "--fidelity hf --actions 0,0,1");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("give 4 per action"), std::string::npos) << bad.err;
+}
+
+TEST(CliRenderTest, DrawsThePickAndPlaceScene) {
+  const std::string dir = temp_dir("render_pick_place");
+  for (const char* fid : {"lf", "hf"}) {
+    const std::string png = dir + "/" + fid + ".png";
+    const auto r = run_cli(std::string("render --spec src/domains/pick_place/pick_place.yaml "
+                                       "--fidelity ") +
+                           fid + " -o " + png);
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::ifstream in(png, std::ios::binary);
+    char magic[8] = {};
+    in.read(magic, 8);
+    EXPECT_EQ(std::string(magic + 1, 3), "PNG") << fid;
+  }
+}
+
 TEST(CliTransferTest, MapsTheHandcraftedCurriculumToHf) {
   const auto r = run_cli(
       "transfer --spec src/domains/crafter/crafter.yaml --curriculum "

@@ -125,9 +125,10 @@ GridEnv::Layout GridEnv::parse_layout(const Json& j) const {
     }
     const Cell c{v[0], v[1], v[2]};
     if (!inside(c)) {
-      throw Error(fmt::format("{}{} ({}, {}, {}) is outside the {} x {} x {} workspace (x in 0..{}, "
-                              "y in 0..{}, z in 0..{})",
-                              where, key, c.x, c.y, c.z, nx_, ny_, nz_, nx_ - 1, ny_ - 1, nz_ - 1));
+      throw Error(
+          fmt::format("{}{} ({}, {}, {}) is outside the {} x {} x {} workspace (x in 0..{}, "
+                      "y in 0..{}, z in 0..{})",
+                      where, key, c.x, c.y, c.z, nx_, ny_, nz_, nx_ - 1, ny_ - 1, nz_ - 1));
     }
     return c;
   };
@@ -142,8 +143,9 @@ GridEnv::Layout GridEnv::parse_layout(const Json& j) const {
     throw Error(where + "this task has 2 objects: give \"distractor\": [x, y, 0]");
   }
   if (!wants && given) {
-    throw Error(where + (task_.objects == 1 ? "a 1-object task has no distractor"
-                                            : "a 1 x 1 floor has no cell for the distractor") +
+    throw Error(where +
+                (task_.objects == 1 ? "a 1-object task has no distractor"
+                                    : "a 1 x 1 floor has no cell for the distractor") +
                 "; drop \"distractor\" or set it to null");
   }
   if (given) {

@@ -22,8 +22,8 @@ using Cell = std::array<int, 3>;
 constexpr const char* kGrid = "pick_place_grid";
 
 Json layout(Cell effector, Cell object, Cell target, const Json& distractor = nullptr) {
-  return {{"effector", effector}, {"object", object}, {"target", target},
-          {"distractor", distractor}};
+  return {
+      {"effector", effector}, {"object", object}, {"target", target}, {"distractor", distractor}};
 }
 
 float m(int cells) {
@@ -32,7 +32,7 @@ float m(int cells) {
 
 // The observation of a state, as the env must write it.
 std::vector<float> expected(Cell e, Cell o, Cell t, bool closed, bool held) {
-  return {m(e[0]), m(e[1]), m(e[2]), m(o[0]),    m(o[1]),  m(o[2]),
+  return {m(e[0]), m(e[1]), m(e[2]), m(o[0]),       m(o[1]),    m(o[2]),
           m(t[0]), m(t[1]), m(t[2]), float(closed), float(held)};
 }
 
@@ -69,8 +69,7 @@ TEST(PickPlaceGrid, EachMoveGoesOneCellAndStopsAtTheBounds) {
     EXPECT_EQ(obs, expected(cell, {3, 0, 0}, {0, 2, 1}, false, false));
   }
   // A 1 x 1 x 1 workspace: no move goes anywhere.
-  auto one = make(kGrid, pick_place_task("pick", 1, 1, 1),
-                  layout({0, 0, 0}, {0, 0, 0}, {0, 0, 0}));
+  auto one = make(kGrid, pick_place_task("pick", 1, 1, 1), layout({0, 0, 0}, {0, 0, 0}, {0, 0, 0}));
   one->reset(0, obs);
   for (int a = 0; a < 6; ++a) {
     act(*one, a, obs);
@@ -175,14 +174,16 @@ TEST(PickPlaceGrid, TheDistractorBlocksItsCell) {
 TEST(PickPlaceGrid, EachGoal) {
   std::vector<float> obs(11);
   // reach: into the cube's cell.
-  auto reach = make(kGrid, pick_place_task("reach", 3, 3, 2), layout({0, 1, 1}, {1, 1, 0}, {2, 2, 1}));
+  auto reach =
+      make(kGrid, pick_place_task("reach", 3, 3, 2), layout({0, 1, 1}, {1, 1, 0}, {2, 2, 1}));
   reach->reset(0, obs);
   EXPECT_FALSE(act(*reach, GridEnv::kPlusX, obs).done());  // above it
   auto r = act(*reach, GridEnv::kMinusZ, obs);
   EXPECT_TRUE(r.terminated && r.success);
   EXPECT_EQ(r.reward, 1000.0F);
   // pick: held on the floor is not enough; one cell up is.
-  auto pick = make(kGrid, pick_place_task("pick", 3, 3, 2), layout({1, 1, 0}, {1, 1, 0}, {2, 2, 1}));
+  auto pick =
+      make(kGrid, pick_place_task("pick", 3, 3, 2), layout({1, 1, 0}, {1, 1, 0}, {2, 2, 1}));
   pick->reset(0, obs);
   EXPECT_FALSE(act(*pick, GridEnv::kToggle, obs).done());
   EXPECT_EQ(obs[10], 1.0F);
@@ -197,7 +198,8 @@ TEST(PickPlaceGrid, EachGoal) {
   r = act(*air, GridEnv::kPlusZ, obs);
   EXPECT_TRUE(r.terminated && r.success);
   // A 1-cell-high workspace: pick can never hold.
-  auto flat = make(kGrid, pick_place_task("pick", 3, 3, 1), layout({1, 1, 0}, {1, 1, 0}, {0, 0, 0}));
+  auto flat =
+      make(kGrid, pick_place_task("pick", 3, 3, 1), layout({1, 1, 0}, {1, 1, 0}, {0, 0, 0}));
   flat->reset(0, obs);
   for (int t = 0; t < 50; ++t) {
     r = act(*flat, t % 7, obs);
@@ -281,7 +283,8 @@ TEST(PickPlaceGrid, LayoutsAreChecked) {
         << e.what();
   }
   // A 1 x 1 floor has no cell for a distractor: none may be given.
-  EXPECT_NO_THROW(make(kGrid, pick_place_task("pick", 1, 1, 3, 2), layout({0, 0, 1}, {0, 0, 0}, {0, 0, 2})));
+  EXPECT_NO_THROW(
+      make(kGrid, pick_place_task("pick", 1, 1, 3, 2), layout({0, 0, 1}, {0, 0, 0}, {0, 0, 2})));
 }
 
 TEST(PickPlaceGrid, ScriptedPolicySolvesEveryGoalOnRandomTasks) {

@@ -23,7 +23,7 @@
 <mujoco model="panda_pick_place">
   <compiler angle="radian"/>
   <option timestep="0.002" integrator="Euler" gravity="0 0 -9.81"/>
-  <size nstack="200000"/>
+  <size nstack="60000"/>
 
   <default>
     <joint limited="true" armature="0.1" damping="40"/>

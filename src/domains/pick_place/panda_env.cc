@@ -61,8 +61,9 @@ void PandaEnv::DataDeleter::operator()(mjData* d) const {
 env::EnvInfo PandaEnv::info() {
   env::EnvInfo i;
   i.name = kName;
-  i.doc = "pick-and-place HF: Franka Panda in MuJoCo, Box[-1,1]^4 actions, 25 floats with goals; "
-          "see panda_env.h";
+  i.doc =
+      "pick-and-place HF: Franka Panda in MuJoCo, Box[-1,1]^4 actions, 25 floats with goals; "
+      "see panda_env.h";
   i.options = {{"max_steps", 50.0, "episode limit in steps of 0.04 s (truncation)"},
                {"step_reward", -1.0, "reward of a step where the goal does not hold"},
                {"goal_reward", 1.0, "reward of a step where the goal holds"}};
@@ -137,8 +138,9 @@ PandaEnv::Layout PandaEnv::parse_layout(const Json& j, const PickPlaceTask& task
     }
     std::array<double, 2> v{json_number(p[0], key), json_number(p[1], key)};
     if (std::abs(v[0]) > hx || std::abs(v[1]) > hy) {
-      throw Error(fmt::format("{}{} ({}, {}) is outside the workspace's floor [{}, {}] x [{}, {}] m",
-                              where, key, v[0], v[1], -hx, hx, -hy, hy));
+      throw Error(
+          fmt::format("{}{} ({}, {}) is outside the workspace's floor [{}, {}] x [{}, {}] m", where,
+                      key, v[0], v[1], -hx, hx, -hy, hy));
     }
     return v;
   };
@@ -156,8 +158,9 @@ PandaEnv::Layout PandaEnv::parse_layout(const Json& j, const PickPlaceTask& task
     l.distractor = read_xy("distractor");
     if (std::abs(l.distractor[0] - l.object[0]) < 2 * kCubeHalf &&
         std::abs(l.distractor[1] - l.object[1]) < 2 * kCubeHalf) {
-      throw Error(where + "the cubes overlap; their centres must be at least 0.04 m apart along x "
-                          "or y");
+      throw Error(where +
+                  "the cubes overlap; their centres must be at least 0.04 m apart along x "
+                  "or y");
     }
   }
   if (!j.contains("target")) throw Error(where + "needs \"target\": [x, y, z]");
@@ -169,8 +172,9 @@ PandaEnv::Layout PandaEnv::parse_layout(const Json& j, const PickPlaceTask& task
   const double zlo = kCubeHalf, zhi = std::max(kCubeHalf, task.height);
   if (std::abs(l.target[0]) > hx || std::abs(l.target[1]) > hy || l.target[2] < zlo ||
       l.target[2] > zhi) {
-    throw Error(fmt::format("{}target ({}, {}, {}) is outside [{}, {}] x [{}, {}] x [{}, {}] m", where,
-                            l.target[0], l.target[1], l.target[2], -hx, hx, -hy, hy, zlo, zhi));
+    throw Error(fmt::format("{}target ({}, {}, {}) is outside [{}, {}] x [{}, {}] x [{}, {}] m",
+                            where, l.target[0], l.target[1], l.target[2], -hx, hx, -hy, hy, zlo,
+                            zhi));
   }
   return l;
 }
@@ -347,8 +351,8 @@ void PandaEnv::write_obs(std::span<float> obs) const {
   }
   // MuJoCo's joint limits are soft: a finger pressed against its stop can read a millimetre past
   // it. The width is reported inside the fingers' range.
-  obs[kWidth] = static_cast<float>(
-      std::clamp(d->qpos[kArmJoints] + d->qpos[kArmJoints + 1], 0.0, kMaxWidth));
+  obs[kWidth] =
+      static_cast<float>(std::clamp(d->qpos[kArmJoints] + d->qpos[kArmJoints + 1], 0.0, kMaxWidth));
   const double* pos = d->qpos + pm_->object_qpos;
   const double* quat = pos + 3;  // w, x, y, z
   const double w = quat[0], x = quat[1], y = quat[2], z = quat[3];

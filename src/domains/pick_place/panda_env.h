@@ -88,15 +88,15 @@ class PandaEnv final : public env::GoalEnv {
                        kObjectEuler = 10, kObjectVel = 13, kObjectAngVel = 16, kAchieved = 19,
                        kDesired = 22, kGoalSize = 3;
   // Dynamics (DOMAINS.md).
-  static constexpr double kMoveScale = 0.05;    // m per unit action
-  static constexpr double kWidthScale = 0.2;    // m per unit action
-  static constexpr double kMaxWidth = 0.08;     // m, both fingers
-  static constexpr int kSubsteps = 20;          // MuJoCo steps per action
-  static constexpr double kMargin = 0.05;       // effector box beyond the workspace, m
-  static constexpr double kCubeHalf = 0.02;     // m
-  static constexpr double kMinEffectorZ = 0.02; // m
-  static constexpr double kGoalDistance = 0.05; // m
-  static constexpr double kLift = 0.05;         // m
+  static constexpr double kMoveScale = 0.05;     // m per unit action
+  static constexpr double kWidthScale = 0.2;     // m per unit action
+  static constexpr double kMaxWidth = 0.08;      // m, both fingers
+  static constexpr int kSubsteps = 20;           // MuJoCo steps per action
+  static constexpr double kMargin = 0.05;        // effector box beyond the workspace, m
+  static constexpr double kCubeHalf = 0.02;      // m
+  static constexpr double kMinEffectorZ = 0.02;  // m
+  static constexpr double kGoalDistance = 0.05;  // m
+  static constexpr double kLift = 0.05;          // m
 
   // Registry entry: name, doc, options, make, can_build.
   static env::EnvInfo info();

@@ -230,6 +230,25 @@ TEST(PandaEnv, ScriptedControllerSolvesTheTargetTaskAndPick) {
   }
 }
 
+TEST(PandaEnv, ScriptedControllerSolvesRandomTasksOfTheSpecsRanges) {
+  // Workspaces anywhere in [0.05, 0.4] m (at least 0.1 high, the spec's requirement for pick
+  // and pick_and_place), one cube or two, every goal.
+  Rng rng(3);
+  int successes = 0;
+  const int tasks = 30;
+  for (int i = 0; i < tasks; ++i) {
+    const double l = rng.uniform(0.05, 0.4), w = rng.uniform(0.05, 0.4), h = rng.uniform(0.1, 0.4);
+    const int objects = 1 + int(rng.below(2));
+    const auto goal = static_cast<Goal>(rng.below(3));
+    const auto task = pick_place_task(goal_name(goal), l, w, h, objects);
+    auto e = make(kPanda, task);
+    const bool ok = scripted_episode(*e, goal, std::uint64_t(i));
+    EXPECT_TRUE(ok) << task.describe() << ": " << e->state_json().dump();
+    successes += ok;
+  }
+  EXPECT_GE(successes, tasks * 9 / 10);
+}
+
 TEST(PandaEnv, GoalFunctionsArePure) {
   const float a[3] = {0.1F, 0.0F, 0.02F};
   const float near[3] = {0.1F, 0.049F, 0.02F}, far[3] = {0.1F, 0.051F, 0.02F};
@@ -294,8 +313,10 @@ TEST(PandaEnv, LayoutsAreChecked) {
   const Json ok = {{"object", {0.0, 0.0}}, {"distractor", {0.05, 0.0}}, {"target", {0, 0, 0.1}}};
   EXPECT_NO_THROW(make(kPanda, two, ok));
   for (const Json& bad :
-       {Json{{"object", {0.0, 0.0}}, {"target", {0, 0, 0.1}}},                            // no distractor
-        Json{{"object", {0.0, 0.0}}, {"distractor", {0.03, 0.03}}, {"target", {0, 0, 0.1}}},  // overlap
+       {Json{{"object", {0.0, 0.0}}, {"target", {0, 0, 0.1}}},  // no distractor
+        Json{{"object", {0.0, 0.0}},
+             {"distractor", {0.03, 0.03}},
+             {"target", {0, 0, 0.1}}},  // overlap
         Json{{"object", {0.2, 0.0}}, {"distractor", {-0.1, 0.0}}, {"target", {0, 0, 0.1}}},
         Json{{"object", {0.0, 0.0}}, {"distractor", {0.1, 0.0}}, {"target", {0, 0, 0.3}}},
         Json{{"object", {0.0, 0.0}}, {"distractor", {0.1, 0.0}}, {"target", {0, 0}}},

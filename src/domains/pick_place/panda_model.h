@@ -36,9 +36,13 @@ struct PandaModel {
 };
 
 // The usual home pose of the Panda (DOMAINS.md): [0, -pi/4, 0, -3pi/4, 0, pi/2, pi/4].
-inline constexpr std::array<double, kArmJoints> kHomePose = {
-    0.0, -0.78539816339744831, 0.0, -2.3561944901923448, 0.0, 1.5707963267948966,
-    0.78539816339744831};
+inline constexpr std::array<double, kArmJoints> kHomePose = {0.0,
+                                                             -0.78539816339744831,
+                                                             0.0,
+                                                             -2.3561944901923448,
+                                                             0.0,
+                                                             1.5707963267948966,
+                                                             0.78539816339744831};
 
 // The MJCF text as shipped (both cubes).
 std::string_view panda_xml();

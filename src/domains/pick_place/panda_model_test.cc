@@ -60,7 +60,8 @@ T4 flange(const double* q) {
   const double d[7] = {0.333, 0, 0.316, 0, 0.384, 0, 0};
   const double alpha[7] = {0, -kPi / 2, kPi / 2, kPi / 2, -kPi / 2, kPi / 2, kPi / 2};
   T4 t = trans(-0.5, 0, 0);  // the base's place on the table
-  for (int i = 0; i < 7; ++i) t = t * rot_x(alpha[i]) * trans(a[i], 0, 0) * rot_z(q[i]) * trans(0, 0, d[i]);
+  for (int i = 0; i < 7; ++i)
+    t = t * rot_x(alpha[i]) * trans(a[i], 0, 0) * rot_z(q[i]) * trans(0, 0, d[i]);
   return t * trans(0, 0, 0.107);
 }
 

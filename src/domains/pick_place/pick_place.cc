@@ -110,7 +110,8 @@ int read_max_steps(const std::map<std::string, double>& options, const std::stri
 float read_reward(const std::map<std::string, double>& options, const char* key,
                   const std::string& env) {
   const double v = options.at(key);
-  if (!std::isfinite(v)) throw Error(fmt::format("{}: option {} must be a finite number", env, key));
+  if (!std::isfinite(v))
+    throw Error(fmt::format("{}: option {} must be a finite number", env, key));
   return static_cast<float>(v);
 }
 

@@ -96,29 +96,29 @@ TEST(PickPlaceTask, OutOfRangeTasksAreRefusedNamingTheProblem) {
       {"pick_place_grid", pick_place_task("pick", 4, 9, 4), "workspace.width = 9 is out of range"},
       {"pick_place_grid", pick_place_task("pick", 4, 4, 2.5), "must be an integer in [1, 8] cells"},
       {"pick_place_grid", pick_place_task("pick", 4, 4, 4, 3), "object.count"},
-      {"pick_place_grid", pick_place_task("pick", 4, 4, 4, 0), "must be 1 (the cube to place) or 2"},
+      {"pick_place_grid", pick_place_task("pick", 4, 4, 4, 0),
+       "must be 1 (the cube to place) or 2"},
       {"pick_place_grid", pick_place_task("stack", 4, 4, 4), "unknown pick-and-place goal 'stack'"},
       {"panda_pick_place", pick_place_task("pick", 0.04, 0.3, 0.2), "in [0.05, 0.4] m"},
       {"panda_pick_place", pick_place_task("pick", 0.3, 0.41, 0.2), "workspace.width = 0.41"},
       {"panda_pick_place", pick_place_task("pick", 0.3, 0.3, NAN), "workspace.height = nan"},
       {"panda_pick_place", pick_place_task("pick", 0.3, 0.3, 0.2, 3), "object.count"},
-      {"panda_pick_place",
-       oomdp::Task("pick", {{"cubes", "object", {{"count", 1}}}}),
+      {"panda_pick_place", oomdp::Task("pick", {{"cubes", "object", {{"count", 1}}}}),
        "exactly one object of class wall"},
       {"panda_pick_place",
        oomdp::Task("pick", {{"ws", "wall", {{"length", 0.1}, {"width", 0.1}, {"height", 0.1}}},
                             {"ws2", "wall", {{"length", 0.1}, {"width", 0.1}, {"height", 0.1}}}}),
        "this one has 2"},
-      {"panda_pick_place",
-       oomdp::Task("pick", {{"ws", "wall", {{"length", 0.1}, {"width", 0.1}}}}),
+      {"panda_pick_place", oomdp::Task("pick", {{"ws", "wall", {{"length", 0.1}, {"width", 0.1}}}}),
        "lacks parameter 'height'"},
       {"panda_pick_place",
        oomdp::Task("pick", {{"ws", "wall", {{"length", 0.1}, {"width", 0.1}, {"height", 0.1}}},
                             {"t", "tree", {{"count", 1}}}}),
        "class 'tree', which the pick-and-place envs do not know"},
       {"panda_pick_place",
-       oomdp::Task("pick", {{"ws", "wall",
-                             {{"length", 0.1}, {"width", 0.1}, {"height", 0.1}, {"depth", 1}}}}),
+       oomdp::Task(
+           "pick",
+           {{"ws", "wall", {{"length", 0.1}, {"width", 0.1}, {"height", 0.1}, {"depth", 1}}}}),
        "parameter 'depth', unknown here"},
   };
   for (const auto& b : bad) {
@@ -129,10 +129,12 @@ TEST(PickPlaceTask, OutOfRangeTasksAreRefusedNamingTheProblem) {
   // Options: unknown names and bad values.
   const auto ok = pick_place_task("pick", 4, 4, 4);
   for (const char* env : {"pick_place_grid", "panda_pick_place"}) {
-    const auto task = std::string(env) == "pick_place_grid" ? ok : pick_place_task("pick", 0.2, 0.2, 0.2);
+    const auto task =
+        std::string(env) == "pick_place_grid" ? ok : pick_place_task("pick", 0.2, 0.2, 0.2);
     EXPECT_NE(error_of(env, task, {{"max_step", 5}}).find("valid options: "), std::string::npos);
     EXPECT_NE(error_of(env, task, {{"max_steps", 0}}).find("max_steps = 0"), std::string::npos);
-    EXPECT_NE(error_of(env, task, {{"goal_reward", INFINITY}}).find("goal_reward must be a finite number"),
+    EXPECT_NE(error_of(env, task, {{"goal_reward", INFINITY}})
+                  .find("goal_reward must be a finite number"),
               std::string::npos);
     EXPECT_EQ(error_of(env, task, {{"max_steps", 7}, {"step_reward", 0}}), "");
   }

@@ -21,9 +21,9 @@ namespace lfgen::domains::pick_place::testing {
 
 inline oomdp::Task pick_place_task(const std::string& goal, double length, double width,
                                    double height, int objects = 1) {
-  return oomdp::Task(goal,
-                     {{"workspace", "wall", {{"length", length}, {"width", width}, {"height", height}}},
-                      {"cubes", "object", {{"count", double(objects)}}}});
+  return oomdp::Task(
+      goal, {{"workspace", "wall", {{"length", length}, {"width", width}, {"height", height}}},
+             {"cubes", "object", {{"count", double(objects)}}}});
 }
 
 inline std::unique_ptr<env::Env> make(const std::string& name, const oomdp::Task& task,
@@ -73,8 +73,8 @@ class GridScript {
  private:
   // First action of a shortest path from a to b avoiding cell d.
   int step_towards(std::array<int, 3> a, std::array<int, 3> b, std::array<int, 3> d) const {
-    static constexpr int kDelta[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0},
-                                         {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    static constexpr int kDelta[6][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                         {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
     const int cells = n_[0] * n_[1] * n_[2];
     auto idx = [&](const std::array<int, 3>& c) { return c[0] + n_[0] * (c[1] + n_[1] * c[2]); };
     std::vector<int> first(cells, -1), queue;
@@ -165,7 +165,8 @@ class PandaScript {
     to[2] = z;
   }
   static double dist(const float* a, const float* b) {
-    return std::sqrt(std::pow(a[0] - b[0], 2) + std::pow(a[1] - b[1], 2) + std::pow(a[2] - b[2], 2));
+    return std::sqrt(std::pow(a[0] - b[0], 2) + std::pow(a[1] - b[1], 2) +
+                     std::pow(a[2] - b[2], 2));
   }
   Goal goal_;
   Phase phase_ = kAbove;
