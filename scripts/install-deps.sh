@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libtorch-dev libopenblas0-pthread
-  libmujoco-dev libeigen3-dev
+  libmujoco-dev libeigen3-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev libspdlog-dev
   libtbb-dev libopenmpi-dev openmpi-bin
   libcairo2-dev

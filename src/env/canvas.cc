@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 
 #include <cairo.h>
 
@@ -73,6 +75,34 @@ void Canvas::text(double x, double y, const std::string& s, Color c, double size
   cairo_set_font_size(impl_->cr, size_px);
   cairo_move_to(impl_->cr, impl_->px(x), impl_->py(y));
   cairo_show_text(impl_->cr, s.c_str());
+}
+
+void Canvas::image(double x, double y, double w, double h, const unsigned char* rgb, int width_px,
+                   int height_px) {
+  LFGEN_CHECK(width_px > 0 && height_px > 0 && w > 0 && h > 0);
+  cairo_surface_t* img = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width_px, height_px);
+  const int stride = cairo_image_surface_get_stride(img);
+  unsigned char* data = cairo_image_surface_get_data(img);
+  cairo_surface_flush(img);
+  for (int r = 0; r < height_px; ++r) {
+    auto* row = reinterpret_cast<std::uint32_t*>(data + std::ptrdiff_t(r) * stride);
+    for (int c = 0; c < width_px; ++c) {
+      const unsigned char* p = rgb + 3 * (std::ptrdiff_t(r) * width_px + c);
+      row[c] = (std::uint32_t(p[0]) << 16) | (std::uint32_t(p[1]) << 8) | std::uint32_t(p[2]);
+    }
+  }
+  cairo_surface_mark_dirty(img);
+  cairo_save(impl_->cr);
+  cairo_translate(impl_->cr, impl_->px(x), impl_->py(y + h));
+  cairo_scale(impl_->cr, w * impl_->scale / width_px, h * impl_->scale / height_px);
+  cairo_set_source_surface(impl_->cr, img, 0, 0);
+  cairo_paint(impl_->cr);
+  cairo_restore(impl_->cr);
+  cairo_surface_destroy(img);
+}
+
+double Canvas::pixels_per_unit() const {
+  return impl_->scale;
 }
 
 void Canvas::write_png(const std::string& path) const {

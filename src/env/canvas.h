@@ -26,6 +26,12 @@ class Canvas {
   void line(double x0, double y0, double x1, double y1, Color c, double line_px = 1.0);
   // Text at a world position, `size_px` pixels high.
   void text(double x, double y, const std::string& s, Color c, double size_px = 12.0);
+  // An RGB picture (width_px x height_px, rows top to bottom, 3 bytes a pixel) stretched over
+  // the world rectangle [x, x + w] x [y, y + h].
+  void image(double x, double y, double w, double h, const unsigned char* rgb, int width_px,
+             int height_px);
+  // Picture pixels per world unit: the resolution at which to make a picture for image().
+  double pixels_per_unit() const;
   // Writes a PNG; throws lfgen::Error when the file cannot be written.
   void write_png(const std::string& path) const;
 

@@ -21,6 +21,18 @@ target_compile_options(lfgen_pick_place PRIVATE -Wall -Wextra)
 target_sources(lfgen PRIVATE $<TARGET_OBJECTS:lfgen_pick_place>)
 target_link_libraries(lfgen PRIVATE ${MUJOCO_LIBRARY})
 
+# MuJoCo's offscreen renderer for `lfgen render` needs an OpenGL context: EGL (Mesa's
+# surfaceless platform works headless). Optional: without it the picture has the cairo views.
+find_path(EGL_INCLUDE_DIR EGL/egl.h)
+find_library(EGL_LIBRARY EGL)
+if(EGL_INCLUDE_DIR AND EGL_LIBRARY)
+  target_compile_definitions(lfgen_pick_place PRIVATE LFGEN_HAVE_EGL=1)
+  target_include_directories(lfgen_pick_place SYSTEM PRIVATE ${EGL_INCLUDE_DIR})
+  target_link_libraries(lfgen PRIVATE ${EGL_LIBRARY})
+else()
+  message(STATUS "lfgen: EGL not found; pictures of panda_pick_place will have no MuJoCo view")
+endif()
+
 # The tests count MuJoCo's own allocations, so they see its headers too.
 if(tests AND LFGEN_BUILD_TESTS)
   lfgen_test(domains_pick_place_test ${tests} LIBS ${MUJOCO_LIBRARY})

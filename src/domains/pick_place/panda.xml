@@ -24,6 +24,10 @@
   <compiler angle="radian"/>
   <option timestep="0.002" integrator="Euler" gravity="0 0 -9.81"/>
   <size nstack="60000"/>
+  <visual>
+    <global offwidth="1600" offheight="1200"/>
+    <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5"/>
+  </visual>
 
   <default>
     <joint limited="true" armature="0.1" damping="40"/>

@@ -10,6 +10,7 @@
 
 #include "base/error.h"
 #include "base/random.h"
+#include "domains/pick_place/panda_render.h"
 #include "env/canvas.h"
 
 namespace lfgen::domains::pick_place {
@@ -22,6 +23,7 @@ constexpr double kJointMargin = 0.02;  // rad: IK targets stay this far inside t
 constexpr double kStartHeight = 0.15;  // m: the effector's start above the table, at most
 constexpr double kMinGap = 0.045;      // m: cube centres at least this far apart along x or y
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kPanelAspect = 4.0 / 3.0;  // MuJoCo's picture: width / height
 
 double dist3(std::span<const float> a, std::span<const float> b) {
   double s = 0.0;
@@ -186,10 +188,10 @@ void PandaEnv::update_kinematics() {
   mj_jacSite(m, d_.get(), jacp_.data(), jacr_.data(), pm_->tcp_site);
 }
 
-void PandaEnv::joint_targets(const double* target, double* q) const {
+double PandaEnv::ik_step(const DlsIk& ik, const double* target, double* dq) const {
   const mjModel* m = pm_->model;
   const mjData* d = d_.get();
-  double jac[6 * kArmJoints], err[6], dq[kArmJoints];
+  double jac[6 * kArmJoints], err[6];
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < kArmJoints; ++c) {
       jac[r * kArmJoints + c] = jacp_[std::size_t(r) * m->nv + c];
@@ -199,12 +201,14 @@ void PandaEnv::joint_targets(const double* target, double* q) const {
   const double* p = d->site_xpos + 3 * pm_->tcp_site;
   for (int i = 0; i < 3; ++i) err[i] = target[i] - p[i];
   orientation_error(d->site_xmat + 9 * pm_->tcp_site, kHandDown, err + 3);
-  ik_.solve(jac, err, d->qpos, q_start_.data(), q_lo_.data(), q_hi_.data(), dq);
-  for (int k = 0; k < kArmJoints; ++k) q[k] = d->qpos[k] + dq[k];
+  ik.solve(jac, err, d->qpos, q_start_.data(), q_lo_.data(), q_hi_.data(), dq);
+  double squared = 0.0;
+  for (double e : err) squared += e * e;
+  return squared;
 }
 
 void PandaEnv::solve_start_posture() {
-  // Kinematic IK from the home pose to the start point, once per env.
+  // Kinematic IK from the home pose to the start point, once per env: many small undamped steps.
   const mjModel* m = pm_->model;
   mjData* d = d_.get();
   mj_resetData(m, d);
@@ -216,24 +220,13 @@ void PandaEnv::solve_start_posture() {
   solver.nullspace_gain = 0.0;
   solver.max_step = 0.1;
   double err = 1.0;
-  for (int it = 0; it < 500 && err > 1e-9; ++it) {
+  for (int it = 0; it < 500 && err > 1e-20; ++it) {
     update_kinematics();
-    double jac[6 * kArmJoints], e[6], dq[kArmJoints];
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < kArmJoints; ++c) {
-        jac[r * kArmJoints + c] = jacp_[std::size_t(r) * m->nv + c];
-        jac[(r + 3) * kArmJoints + c] = jacr_[std::size_t(r) * m->nv + c];
-      }
-    }
-    const double* p = d->site_xpos + 3 * pm_->tcp_site;
-    for (int i = 0; i < 3; ++i) e[i] = start[i] - p[i];
-    orientation_error(d->site_xmat + 9 * pm_->tcp_site, kHandDown, e + 3);
-    err = 0.0;
-    for (double v : e) err += v * v;
-    solver.solve(jac, e, d->qpos, q_start_.data(), q_lo_.data(), q_hi_.data(), dq);
+    double dq[kArmJoints];
+    err = ik_step(solver, start, dq);
     for (int k = 0; k < kArmJoints; ++k) d->qpos[k] += dq[k];
   }
-  LFGEN_CHECK(err < 1e-8);  // the start point lies well inside the arm's reach
+  LFGEN_CHECK(err < 1e-12);  // within a micrometre: the start lies well inside the reach
   std::copy(d->qpos, d->qpos + kArmJoints, q_start_.begin());
 }
 
@@ -302,7 +295,9 @@ env::StepResult PandaEnv::step(std::span<const float> action, std::span<float> o
   for (int i = 0; i < 3; ++i) {
     target[i] = std::clamp(p[i] + kMoveScale * action[i], box_lo_[i], box_hi_[i]);
   }
-  joint_targets(target, d->ctrl);
+  double dq[kArmJoints];
+  ik_step(ik_, target, dq);
+  for (int k = 0; k < kArmJoints; ++k) d->ctrl[k] = d->qpos[k] + dq[k];
   const double width = d->qpos[kArmJoints] + d->qpos[kArmJoints + 1];
   const double width_target = std::clamp(width + kWidthScale * action[3], 0.0, kMaxWidth);
   d->ctrl[kArmJoints] = d->ctrl[kArmJoints + 1] = width_target / 2;
@@ -412,6 +407,12 @@ Json PandaEnv::state_json() const {
   return j;
 }
 
+env::WorldBox PandaEnv::world_box() const {
+  env::WorldBox b = views().world_box();
+  b.x1 += kPanelAspect * (b.y1 - b.y0);  // room for MuJoCo's picture
+  return b;
+}
+
 TwoViews PandaEnv::views() const {
   return {-0.6, 0.3, -0.3, 0.3, -0.04, 0.7, 0.06};
 }
@@ -425,7 +426,7 @@ void PandaEnv::draw(env::Canvas& canvas, bool /*beams*/) const {
       arm{0.35, 0.35, 0.4}, joint{0.1, 0.1, 0.15}, finger{0.15, 0.15, 0.15}, tcp{0.9, 0.2, 0.2};
   // The table (its top is z = 0), the workspace box.
   canvas.fill_rect(v.x0, v.y0, v.x1 - v.x0, v.y1 - v.y0, table);
-  canvas.fill_rect(v.x0 + v.side_dx(), v.z0 - v.z0 + v.y0, v.x1 - v.x0, -v.z0, table);
+  canvas.fill_rect(v.x0 + v.side_dx(), v.y0, v.x1 - v.x0, -v.z0, table);  // z in [z0, 0]
   v.stroke_box(canvas, 0, 0, task_.height / 2, task_.length / 2, task_.width / 2, task_.height / 2,
                workspace, 2.0);
   const double* t = d->mocap_pos + 3 * pm_->target_mocap;
@@ -457,6 +458,19 @@ void PandaEnv::draw(env::Canvas& canvas, bool /*beams*/) const {
   const double* e = d->site_xpos + 3 * pm_->tcp_site;
   v.fill_disc(canvas, e[0], e[1], e[2], 0.007, tcp);
   v.captions(canvas);
+  // MuJoCo's picture, at the canvas's resolution, right of the views.
+  const env::WorldBox b = v.world_box();
+  const double h = b.y1 - b.y0, w = kPanelAspect * h;
+  int width_px = std::max(1, static_cast<int>(w * canvas.pixels_per_unit()));
+  int height_px = std::max(1, static_cast<int>(h * canvas.pixels_per_unit()));
+  std::vector<unsigned char> rgb;
+  std::string why;
+  if (render_scene(m, d, width_px, height_px, rgb, &why)) {
+    canvas.image(b.x1, b.y0, w, h, rgb.data(), width_px, height_px);
+  } else {
+    canvas.text(b.x1 + 0.02 * w, b.y0 + 0.5 * h, "no MuJoCo view: " + why, env::Color{0.4, 0, 0},
+                11.0);
+  }
 }
 
 }  // namespace lfgen::domains::pick_place

@@ -117,7 +117,9 @@ class PandaEnv final : public env::GoalEnv {
   Json state_json() const override;
   Json layout_json() const override;
   void draw(env::Canvas& canvas, bool beams) const override;
-  env::WorldBox world_box() const override { return views().world_box(); }
+  // Top and side views (cairo), then MuJoCo's own perspective picture where an offscreen
+  // OpenGL context can be made (panda_render.h), else a line saying why.
+  env::WorldBox world_box() const override;
 
   env::GoalLayout goal_layout() const override { return {kAchieved, kDesired, kGoalSize}; }
   float compute_reward(std::span<const float> achieved,
@@ -147,8 +149,9 @@ class PandaEnv final : public env::GoalEnv {
   void solve_start_posture();
   // Position-dependent quantities and the effector's Jacobian for the current qpos.
   void update_kinematics();
-  // IK joint targets for an effector target position (the fixed orientation).
-  void joint_targets(const double* target, double* q) const;
+  // One IK step from the current posture towards an effector position (at the fixed
+  // orientation): writes the joints' change dq, returns the squared 6D error it started from.
+  double ik_step(const DlsIk& ik, const double* target, double* dq) const;
   void write_obs(std::span<float> obs) const;
   TwoViews views() const;
 
