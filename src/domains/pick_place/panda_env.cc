@@ -306,11 +306,8 @@ env::StepResult PandaEnv::step(std::span<const float> action, std::span<float> o
     std::copy(d->qfrc_bias, d->qfrc_bias + kRobotDofs, d->qfrc_applied);
     mj_step(m, d);
   }
-  if (d->warning[mjWARN_BADQACC].number > 0) {
-    throw Error(std::string(kName) +
-                ": the simulation became unstable (MuJoCo reset it); this is a bug in lfgen's "
-                "panda model, please report the seed and actions");
-  }
+  // MuJoCo resets a simulation whose accelerations blew up: a bug in panda.xml or the control.
+  LFGEN_CHECK(d->warning[mjWARN_BADQACC].number == 0);
   update_kinematics();
   write_obs(obs);
   env::StepResult r;
