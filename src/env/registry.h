@@ -48,6 +48,9 @@ struct EnvInfo {
   // with success and teaches nothing, so the curriculum's task space leaves it out. Left empty:
   // never.
   std::function<bool(const oomdp::Task&, const EnvOptions&)> goal_holds_at_reset;
+  // A step costs a physics engine's time (about 1e-4 s or more, not 1e-7): the shared env tests
+  // take 10x fewer steps of such an env, to stay fast.
+  bool expensive_steps = false;
 };
 
 class Registry {
