@@ -341,9 +341,11 @@ TEST(PandaEnv, LayoutsAreChecked) {
 
 // MuJoCo allocates through mju_malloc, which calls mju_user_malloc when it is set.
 std::atomic<long long> g_mujoco_mallocs{0};
+// Aligned as MuJoCo's own allocator aligns: mj_makeData lays out its arena from the address it
+// gets, and mj_copyData refuses two mjData whose arenas were laid out differently.
 void* counting_malloc(std::size_t n) {
   g_mujoco_mallocs.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(n);
+  return std::aligned_alloc(64, (n + 63) / 64 * 64);
 }
 
 TEST(PandaEnv, StepsAllocateNothingInMujoco) {
