@@ -19,6 +19,11 @@ constexpr int kOffset[8] = {1,  1 + GridEnv::kStride,  GridEnv::kStride,  -1 + G
                             -1, -1 - GridEnv::kStride, -GridEnv::kStride, 1 - GridEnv::kStride};
 constexpr int kEdge[4] = {1, GridEnv::kStride, -1, -GridEnv::kStride};
 
+// An arena whose narrower side exceeds what max_grid_packing computes holds kMaxItems in its
+// reference packing, so the constructor never asks for its packing.
+constexpr int kWideSide = kMaxPackingNarrowSide + 1;
+static_assert(kMaxItems <= ((kWideSide + 1) / 2) * ((kWideSide + 1) / 2));
+
 bool is_item(std::uint8_t k) {
   return k >= static_cast<std::uint8_t>(Kind::kTree);
 }
@@ -66,12 +71,17 @@ GridEnv::GridEnv(const CrafterTask& task, const std::map<std::string, double>& o
       prox_[diag][k] = p > 0.0 ? static_cast<float>(p) : 0.0F;
     }
   }
-  const int capacity = ((w_ + 1) / 2) * ((h_ + 1) / 2);
-  if (task_.items() > capacity) {
-    throw Error(fmt::format(
-        "{}: {} items ({} trees, {} rocks, {} tables) cannot be placed in a {} x {} arena: items "
-        "may not share an edge, and this size holds at most {}; use a larger arena or fewer items",
-        kName, task_.items(), task_.trees, task_.rocks, task_.tables, w_, h_, capacity));
+  if (task_.items() > reference_packing_capacity(w_, h_)) {
+    // Only narrow arenas get here (kMaxItems fits the reference packing of any other).
+    packing_ = &max_grid_packing(w_, h_);
+    if (task_.items() > packing_->capacity) {
+      throw Error(fmt::format(
+          "{}: {} items ({} trees, {} rocks, {} tables) cannot be placed in a {} x {} arena: "
+          "items may not share an edge and every free cell must be reachable, and this size "
+          "holds at most {}; use a larger arena or fewer items",
+          kName, task_.items(), task_.trees, task_.rocks, task_.tables, w_, h_,
+          packing_->capacity));
+    }
   }
   // Border walls, once; the interior is rewritten at every reset.
   grid_.fill(static_cast<std::uint8_t>(Kind::kWall));
@@ -231,7 +241,9 @@ void GridEnv::place_fallback(Rng& rng) {
   const int per_row = (w_ + 1) / 2;
   for (const auto& [kind, count] : kinds) {
     for (int i = 0; i < count; ++i, ++slot) {
-      grid_[cell(2 * (slot % per_row), 2 * (slot / per_row))] = static_cast<std::uint8_t>(kind);
+      const auto [x, y] =
+          packing_ ? packing_->cells[slot] : std::pair{2 * (slot % per_row), 2 * (slot / per_row)};
+      grid_[cell(x, y)] = static_cast<std::uint8_t>(kind);
     }
   }
   LFGEN_CHECK(reachable());

@@ -15,10 +15,13 @@
 // tables), each uniform over the interior cells that are free and share no edge with an item;
 // the layout is kept only if every free cell can be reached from every other and every item has
 // a free neighbour (so every item is reachable); the agent then starts on a uniform free cell
-// with a uniform heading. After 64 failed layouts (tight arenas) the env falls back to its
-// reference packing, the items on the cells with even (x, y) (0-based) in row-major order.
-// Buildable tasks: those whose items fit that packing, ceil(width / 2) * ceil(height / 2)
-// items; any other task is refused when the env is built.
+// with a uniform heading. After 64 failed layouts (tight arenas) the env falls back to a fixed
+// packing: when the items fit ceil(width / 2) * ceil(height / 2), the reference packing, on the
+// cells with even (x, y) (0-based) in row-major order; otherwise the first cells of the
+// largest packing (grid_packing.h), in its order.
+// Buildable tasks: exactly those whose items can be placed under these rules, i.e. at most
+// max_grid_packing(width, height).capacity items (4 x 4: 5, 6 x 6: 12, 12 x 12: 36 or more);
+// any other task is refused when the env is built.
 //
 // Options: crafter.h's shared table (max_steps default 100). Episode state is a fixed-size
 // grid; reset() and step() allocate nothing.
@@ -31,6 +34,7 @@
 
 #include "base/random.h"
 #include "domains/crafter/crafter.h"
+#include "domains/crafter/grid_packing.h"
 #include "env/env.h"
 #include "env/registry.h"
 
@@ -96,6 +100,8 @@ class GridEnv final : public env::Env {
   int w_ = 0, h_ = 0;
   bool fixed_ = false;
   Layout fixed_layout_;
+  // The largest packing, when the task has more items than the reference packing holds.
+  const GridPacking* packing_ = nullptr;
   env::Space obs_space_, act_space_;
   std::array<std::array<float, 2 * kStride>, 2> prox_{};  // [diagonal][k]: 1 - d / max_range
 

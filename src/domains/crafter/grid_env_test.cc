@@ -1,12 +1,14 @@
 // crafter_grid: exact dynamics on fixed layouts, expected values worked out by hand.
 #include "domains/crafter/grid_env.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
 #include <gtest/gtest.h>
 
 #include "base/error.h"
+#include "domains/crafter/grid_packing.h"
 #include "domains/crafter/test_util.h"
 
 namespace lfgen::domains::crafter {
@@ -249,11 +251,13 @@ TEST(GridEnv, PlacementNeverPutsItemsOnOrNextToEachOther) {
 
 TEST(GridEnv, RefusesTasksItCannotBuild) {
   std::string why;
-  // 4 x 4 holds at most 4 items that share no edge under the reference packing.
-  EXPECT_TRUE(env::can_build(kGrid, crafter_task("craft", 4, 4, 2, 1, 1), {}, &why)) << why;
-  EXPECT_FALSE(env::can_build(kGrid, crafter_task("craft", 4, 4, 3, 1, 1), {}, &why));
+  // 4 x 4 holds 5 items that share no edge with every free cell reachable (corners and one
+  // inner cell), one more than the reference packing; 6 do not fit (grid_packing_test.cc).
+  EXPECT_TRUE(env::can_build(kGrid, crafter_task("craft", 4, 4, 3, 1, 1), {}, &why)) << why;
+  EXPECT_FALSE(env::can_build(kGrid, crafter_task("craft", 4, 4, 3, 2, 1), {}, &why));
   EXPECT_NE(why.find("cannot be placed"), std::string::npos) << why;
-  EXPECT_THROW(make(kGrid, crafter_task("craft", 4, 4, 3, 1, 1)), Error);
+  EXPECT_NE(why.find("at most 5"), std::string::npos) << why;
+  EXPECT_THROW(make(kGrid, crafter_task("craft", 4, 4, 3, 2, 1)), Error);
   EXPECT_THROW(make(kGrid, crafter_task("fly", 6, 6, 1, 1, 1)), Error);      // unknown goal
   EXPECT_THROW(make(kGrid, crafter_task("craft", 6.5, 6, 1, 1, 1)), Error);  // not a cell count
   EXPECT_THROW(make(kGrid, crafter_task("craft", 40, 6, 1, 1, 1)), Error);   // too large
@@ -267,6 +271,75 @@ TEST(GridEnv, RefusesTasksItCannotBuild) {
   EXPECT_THROW(make(kGrid, oomdp::Task("craft", {{"a", "wall", {{"width", 6.0}, {"height", 6.0}}},
                                                  {"l", "lamp", {{"count", 1.0}}}})),
                Error);
+}
+
+// Every task of up to capacity items is built, and its episodes start from valid layouts
+// (items apart, every free cell reachable, the agent on a free cell); one more item is refused.
+TEST(GridEnv, BuildsExactlyTheTasksThatFit) {
+  std::vector<std::pair<int, int>> sizes;
+  for (int w = 2; w <= 8; ++w) {
+    for (int h = w; h <= 8; ++h) sizes.push_back({w, h});
+  }
+  for (auto wh : {std::pair{2, 30}, {3, 17}, {4, 13}, {13, 4}, {10, 14}}) sizes.push_back(wh);
+  std::vector<float> obs(35);
+  for (const auto& [w, h] : sizes) {
+    const int capacity = std::min(max_grid_packing(w, h).capacity, kMaxItems);
+    for (int k : {capacity - 1, capacity}) {
+      if (k < 0) continue;
+      // Items split over the three kinds within their limits (tables first, then rocks).
+      const int tables = std::min(k, kMaxTables), rocks = std::min(k - tables, kMaxRocks);
+      const int trees = k - tables - rocks;
+      const auto task = crafter_task("craft", w, h, trees, rocks, tables);
+      std::string why;
+      ASSERT_TRUE(env::can_build(kGrid, task, {}, &why)) << w << " x " << h << ": " << why;
+      auto e = make(kGrid, task);
+      for (std::uint64_t seed = 0; seed < 40; ++seed) {
+        e->reset(seed, obs);
+        const Json l = e->layout_json();
+        std::vector<std::pair<int, int>> cells;
+        for (const char* key : {"trees", "rocks", "tables"}) {
+          for (const auto& p : l[key]) cells.push_back({p[0].get<int>(), p[1].get<int>()});
+        }
+        ASSERT_EQ(static_cast<int>(cells.size()), k);
+        ASSERT_TRUE(testing::valid_grid_placement(w, h, cells))
+            << w << " x " << h << ", " << k << " items, seed " << seed << ": " << l.dump();
+        const std::pair<int, int> agent{l["agent"]["x"].get<int>(), l["agent"]["y"].get<int>()};
+        ASSERT_EQ(std::count(cells.begin(), cells.end(), agent), 0) << l.dump();
+      }
+    }
+    if (capacity + 1 <= kMaxItems && capacity + 1 - kMaxTables <= kMaxTrees + kMaxRocks) {
+      const int k = capacity + 1, tables = std::min(k, kMaxTables);
+      const int rocks = std::min(k - tables, kMaxRocks), trees = k - tables - rocks;
+      std::string why;
+      EXPECT_FALSE(
+          env::can_build(kGrid, crafter_task("craft", w, h, trees, rocks, tables), {}, &why))
+          << w << " x " << h << ", " << k << " items";
+      EXPECT_NE(why.find("at most " + std::to_string(capacity)), std::string::npos) << why;
+    }
+  }
+}
+
+// Tasks the reference packing already held draw the same layouts as before the largest packing
+// was added: a checksum (FNV-1a over the layouts of 200 seeds) of tight and loose tasks,
+// recorded with the code before the change.
+// Recorded with the code of commit bababd0 (before the largest packing).
+constexpr std::uint64_t kReferenceLayoutsHash = 875844331498911911ULL;
+TEST(GridEnv, PlacementOfTasksThatFitTheReferencePackingIsUnchanged) {
+  const std::vector<oomdp::Task> tasks = {
+      crafter_task("craft", 4, 4, 2, 1, 1), crafter_task("craft", 5, 5, 5, 3, 1),
+      crafter_task("break", 7, 4, 5, 3, 0), crafter_task("craft", 12, 12, 4, 2, 1)};
+  std::uint64_t hash = 14695981039346656037ULL;
+  std::vector<float> obs(35);
+  for (const auto& task : tasks) {
+    auto e = make(kGrid, task);
+    for (std::uint64_t seed = 0; seed < 200; ++seed) {
+      e->reset(seed, obs);
+      for (const char c : e->layout_json().dump()) {
+        hash = (hash ^ static_cast<unsigned char>(c)) * 1099511628211ULL;
+      }
+    }
+  }
+  EXPECT_EQ(hash, kReferenceLayoutsHash);
 }
 
 TEST(GridEnv, ReadsTasksByClassNotByName) {
