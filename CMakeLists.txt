@@ -17,6 +17,26 @@ string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" LFGEN_TOP_LEV
 option(LFGEN_BUILD_TESTS "Build lfgen's tests" ${LFGEN_TOP_LEVEL})
 option(LFGEN_BUILD_BENCH "Build lfgen's benchmarks" ${LFGEN_TOP_LEVEL})
 option(LFGEN_WITH_TORCH "Build the RL agents (libtorch)" ON)
+# libFuzzer targets (fuzz/): clang only; `make fuzz` configures a separate build for them.
+option(LFGEN_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang++)" OFF)
+if(LFGEN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "LFGEN_FUZZ needs clang: configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Everything is instrumented for coverage and checked by ASan and UBSan; the targets link the
+  # libFuzzer driver (fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# `make test-asan`: the whole build under AddressSanitizer and UndefinedBehaviorSanitizer (gcc or
+# clang). An error of either stops the program (-fno-sanitize-recover), so that ctest sees it.
+option(LFGEN_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(LFGEN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -96,6 +116,9 @@ if(LFGEN_BUILD_PYTHON)
 endif()
 if(LFGEN_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(LFGEN_BUILD_TESTS OR LFGEN_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(LFGEN_BUILD_BENCH)
   add_subdirectory(bench)

@@ -5,7 +5,7 @@ PYTHON ?= /usr/bin/python3
 PREFIX ?= /usr/local
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build test run bench format tidy clean install
+.PHONY: deps configure build test test-asan fuzz run bench format tidy clean install
 
 deps:
 	@bash scripts/install-deps.sh
@@ -18,6 +18,26 @@ build: configure
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# The unit suite under AddressSanitizer and UndefinedBehaviorSanitizer, in its own build folder
+# (see README, "What lfgen guarantees").
+ASAN_BUILD ?= build-asan
+test-asan: deps
+	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLFGEN_SANITIZE=ON \
+	  -DLFGEN_BUILD_BENCH=OFF -DLFGEN_BUILD_PYTHON=OFF $(CMAKE_FLAGS) > /dev/null
+	@cmake --build $(ASAN_BUILD) -j $(JOBS)
+	cd $(ASAN_BUILD) && ctest --output-on-failure -j $(JOBS) $(ASAN_CTEST_ARGS)
+
+# libFuzzer targets (fuzz/), built by clang in their own folder, each run FUZZ_SECONDS.
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS ?=
+fuzz: deps
+	@cmake -S . -B $(FUZZ_BUILD) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DLFGEN_FUZZ=ON -DLFGEN_WITH_TORCH=OFF -DLFGEN_BUILD_TESTS=OFF -DLFGEN_BUILD_BENCH=OFF \
+	  -DLFGEN_BUILD_PYTHON=OFF > /dev/null
+	@cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_all
+	fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
 # The main job: the paper's crafter experiment end to end on its default budget. Run again, it
 # resumes a cut-off experiment or, when finished, prints its table again.
@@ -38,4 +58,4 @@ install: build
 	cmake --install $(BUILD) --prefix $(PREFIX)
 
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) $(ASAN_BUILD) $(FUZZ_BUILD)

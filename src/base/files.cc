@@ -1,19 +1,64 @@
 #include "base/files.h"
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "base/error.h"
+#include "base/quote.h"
 
 namespace lfgen {
 
-std::string read_file(const std::string& path) {
+std::string read_file(const std::string& path, std::size_t max_bytes) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const auto status = fs::status(path, ec);
+  if (ec || !fs::exists(status)) {
+    throw Error("cannot read " + quote(path) + ": it does not exist; check the path");
+  }
+  if (!fs::is_regular_file(status)) {
+    throw Error("cannot read " + quote(path) + ": it is not a regular file");
+  }
+  const auto size = fs::file_size(path, ec);
+  if (!ec && size > max_bytes) {
+    throw Error("cannot read " + quote(path) + ": it holds " + std::to_string(size) +
+                " bytes, more than the " + std::to_string(max_bytes) +
+                " lfgen reads for such a file; is it the right file?");
+  }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot read '" + path + "': check that it exists and is readable");
+  if (!in) throw Error("cannot read " + quote(path) + ": check that it is readable");
   std::stringstream ss;
   ss << in.rdbuf();
-  return ss.str();
+  if (in.bad()) throw Error("cannot read " + quote(path) + ": a read error occurred");
+  std::string bytes = ss.str();
+  if (bytes.size() > max_bytes) {  // it grew while we read it
+    throw Error("cannot read " + quote(path) + ": it holds more than " + std::to_string(max_bytes) +
+                " bytes");
+  }
+  return bytes;
+}
+
+void prepare_output_dir(const std::string& dir) {
+  namespace fs = std::filesystem;
+  const std::string folder = "output folder " + quote(dir);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw Error("cannot create " + folder + ": " + ec.message() + "; choose another --out");
+  if (!fs::is_directory(dir, ec)) {
+    throw Error(folder + " is not a folder; choose another --out");
+  }
+  // One probe per process (MPI ranks may prepare the same folder at once).
+  const fs::path probe = fs::path(dir) / (".lfgen_write_probe." + std::to_string(getpid()));
+  {
+    std::ofstream out(probe, std::ios::binary | std::ios::trunc);
+    out << "probe";
+    if (!out.flush()) {
+      throw Error("cannot write in " + folder + "; check its permissions or choose another --out");
+    }
+  }
+  fs::remove(probe, ec);
 }
 
 void write_file_atomic(const std::string& path, const std::string& bytes) {
@@ -22,17 +67,28 @@ void write_file_atomic(const std::string& path, const std::string& bytes) {
   if (target.has_parent_path()) {
     std::error_code ec;
     fs::create_directories(target.parent_path(), ec);
+    if (ec) {
+      throw Error("cannot write " + quote(path) + ": cannot create its folder (" + ec.message() +
+                  "); check that the output folder is writable");
+    }
   }
   const fs::path tmp = target.string() + ".tmp";
+  auto fail = [&](const std::string& why) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw Error("cannot write " + quote(path) + ": " + why);
+  };
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error("cannot write '" + path + "': check that the folder is writable");
+    if (!out) fail("check that the folder exists and is writable");
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    if (!out.flush()) throw Error("cannot write '" + path + "': is the disk full?");
+    if (!out.flush()) fail("the write failed; is the disk full?");
+    out.close();
+    if (out.fail()) fail("the write failed; is the disk full?");
   }
   std::error_code ec;
   fs::rename(tmp, target, ec);
-  if (ec) throw Error("cannot write '" + path + "': " + ec.message());
+  if (ec) fail(ec.message());
 }
 
 }  // namespace lfgen

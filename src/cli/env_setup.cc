@@ -2,12 +2,12 @@
 
 #include <CLI/CLI.hpp>
 
-#include <fstream>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/files.h"
+#include "base/json_parse.h"
+#include "base/quote.h"
 #include "env/registry.h"
 #include "lfgen/lf_gen.h"
 #include "oomdp/spec.h"
@@ -34,15 +34,8 @@ BuiltEnv build_env(const EnvRequest& request) {
   env::EnvOptions options = env::with_source_task(
       info, env::spec_env_options(spec, oomdp::parse_fidelity(request.fidelity)), out.source_task);
   if (!request.layout_path.empty()) {
-    std::ifstream in(request.layout_path);
-    if (!in) throw Error("cannot read layout file '" + request.layout_path + "'");
-    std::stringstream text;
-    text << in.rdbuf();
-    try {
-      options.layout = Json::parse(text.str());
-    } catch (const Json::parse_error& e) {
-      throw Error("layout file '" + request.layout_path + "' is not valid JSON: " + e.what());
-    }
+    options.layout = parse_json(read_file(request.layout_path, kMaxInputFileBytes),
+                                "layout file " + quote(request.layout_path));
   }
   out.env = info.make(out.task, options);
   return out;

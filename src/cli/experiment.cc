@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/files.h"
 #include "cli/command.h"
 #include "cli/plot_script.h"
 #include "experiment/runner.h"
@@ -39,6 +40,7 @@ void setup_experiment(CLI::App& app) {
   cmd->add_flag("--no-plot", a->no_plot, "do not draw curves.png");
   cmd->callback([a] {
     const auto cfg = experiment::load_experiment_config(a->config);
+    prepare_output_dir(a->out);
     auto comm = make_comm();
     const auto r = experiment::run_experiment(cfg, {a->out, a->jobs, a->quiet}, *comm);
     if (comm->rank() != 0) return;

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/files.h"
 #include "cli/command.h"
 #include "curriculum/baselines.h"
 #include "curriculum/beam_search.h"
@@ -70,8 +71,18 @@ void run_optimize(const OptimizeArgs& a) {
     log += line + "\n";
     std::cerr << line << "\n";
   };
+  if (const std::string why =
+          oomdp::search_limits_problem(cfg.candidates, cfg.beam_width, cfg.depth);
+      !why.empty()) {
+    throw Error("the beam search's " + why);
+  }
+  for (long long budget : {cfg.source_budget, cfg.target_budget}) {
+    if (const std::string why = oomdp::step_budget_problem(budget); !why.empty()) {
+      throw Error("the search's step budget: " + why);
+    }
+  }
   const fs::path out(a.out);
-  fs::create_directories(out);
+  prepare_output_dir(a.out);
   std::cerr << fmt::format("lfgen optimize: {} candidates per node, width {}, depth {}, {} jobs\n",
                            cfg.candidates, cfg.beam_width, cfg.depth, cfg.jobs);
   const auto trainer = rl::make_curriculum_trainer(

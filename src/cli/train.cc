@@ -21,6 +21,7 @@
 #include "base/error.h"
 #include "base/random.h"
 #include "cli/command.h"
+#include "curriculum/curriculum.h"
 #include "env/registry.h"
 #include "lfgen/lf_gen.h"
 #include "oomdp/spec.h"
@@ -45,33 +46,11 @@ struct TrainArgs {
 
 constexpr long long kHfDefaultSteps = 20'000'000;
 
+// The curriculum file's tasks (curriculum::load_curriculum), each validated against `domain`.
 std::vector<oomdp::Task> read_curriculum(const std::string& path, const oomdp::Domain& domain) {
-  std::ifstream in(path);
-  if (!in) throw Error("cannot read curriculum file '" + path + "': check the path");
-  std::stringstream text;
-  text << in.rdbuf();
-  Json j;
-  try {
-    j = Json::parse(text.str());
-  } catch (const Json::parse_error& e) {
-    throw Error("curriculum file '" + path + "' is not valid JSON: " + e.what());
-  }
-  if (!j.is_object() || !j.contains("tasks") || !j["tasks"].is_array() || j["tasks"].empty()) {
-    throw Error("curriculum file '" + path +
-                "' must be {\"tasks\": [TASK, ...]} with at least one task (the last is the "
-                "target)");
-  }
-  std::vector<oomdp::Task> tasks;
-  for (std::size_t i = 0; i < j["tasks"].size(); ++i) {
-    const std::string what = path + ": tasks[" + std::to_string(i) + "]";
-    oomdp::Task t;
-    try {
-      t = oomdp::task_from_json(j["tasks"][i]);
-    } catch (const Error& e) {
-      throw Error(what + ": " + e.what());
-    }
-    t.validate(domain, what);
-    tasks.push_back(std::move(t));
+  std::vector<oomdp::Task> tasks = curriculum::load_curriculum(path).tasks;
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    tasks[i].validate(domain, path + ": tasks[" + std::to_string(i) + "]");
   }
   return tasks;
 }
@@ -79,6 +58,9 @@ std::vector<oomdp::Task> read_curriculum(const std::string& path, const oomdp::D
 void run_train(const TrainArgs& args) {
   if (!args.task_path.empty() && !args.curriculum_path.empty()) {
     throw Error("give --task or --curriculum, not both");
+  }
+  if (const std::string why = oomdp::step_budget_problem(args.steps); !why.empty()) {
+    throw Error("--steps: " + why);
   }
   const oomdp::Spec spec = oomdp::load_spec(args.spec_path);
   const oomdp::Fidelity fidelity = oomdp::parse_fidelity(args.fidelity);

@@ -1,12 +1,12 @@
 #include "curriculum/curriculum.h"
 
-#include <fstream>
-#include <sstream>
-
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/files.h"
+#include "base/json_parse.h"
+#include "base/quote.h"
 
 namespace lfgen::curriculum {
 
@@ -27,25 +27,38 @@ Curriculum curriculum_from_json(const Json& j) {
   if (!j.is_object() || !j.contains("tasks") || !j.at("tasks").is_array()) {
     throw Error("a curriculum must be {\"fidelity\": \"lf\"|\"hf\", \"tasks\": [TASK, ...]}");
   }
+  if (j.at("tasks").size() > static_cast<std::size_t>(kMaxCurriculumTasks)) {
+    throw Error(fmt::format("a curriculum of {} tasks is longer than the {} lfgen trains along",
+                            j.at("tasks").size(), kMaxCurriculumTasks));
+  }
   Curriculum c;
+  if (j.contains("fidelity") && !j.at("fidelity").is_string()) {
+    throw Error("a curriculum's \"fidelity\" must be \"lf\" or \"hf\"");
+  }
   c.fidelity = j.value("fidelity", std::string());
-  for (const auto& t : j.at("tasks")) c.tasks.push_back(oomdp::task_from_json(t));
+  for (std::size_t i = 0; i < j.at("tasks").size(); ++i) {
+    try {
+      c.tasks.push_back(oomdp::task_from_json(j.at("tasks")[i]));
+    } catch (const Error& e) {
+      throw Error(fmt::format("tasks[{}]: {}", i, e.what()));
+    }
+  }
   if (c.tasks.empty()) throw Error("a curriculum needs at least one task (the target)");
   return c;
 }
 
-Curriculum load_curriculum(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(fmt::format("cannot read curriculum file '{}': check the path", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
+Curriculum parse_curriculum(std::string_view json_text, const std::string& name) {
+  const std::string what = "curriculum file " + quote(name);
+  const Json j = parse_json(json_text, what);
   try {
-    return curriculum_from_json(Json::parse(ss.str()));
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(fmt::format("curriculum file '{}' is not valid JSON: {}", path, e.what()));
+    return curriculum_from_json(j);
   } catch (const Error& e) {
-    throw Error(fmt::format("curriculum file '{}': {}", path, e.what()));
+    throw Error(what + ": " + e.what());
   }
+}
+
+Curriculum load_curriculum(const std::string& path) {
+  return parse_curriculum(read_file(path, kMaxInputFileBytes), path);
 }
 
 }  // namespace lfgen::curriculum

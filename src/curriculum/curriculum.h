@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "base/json.h"
@@ -19,8 +20,15 @@ struct Curriculum {
   bool operator==(const Curriculum&) const = default;
 };
 
+// Longest curriculum lfgen reads: every task of it is trained on in turn.
+inline constexpr int kMaxCurriculumTasks = 1000;
+
 Json curriculum_json(const Curriculum& c);
+// Throws lfgen::Error naming the problem (and the task's index).
 Curriculum curriculum_from_json(const Json& j);
+// A curriculum file's text -> Curriculum; `name` (the file) prefixes every message. The fuzz
+// target fuzz/curriculum_fuzz.cc calls this.
+Curriculum parse_curriculum(std::string_view json_text, const std::string& name);
 // Reads a curriculum file; throws lfgen::Error naming the file on any problem.
 Curriculum load_curriculum(const std::string& path);
 

@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "base/error.h"
+#include "base/quote.h"
 #include "domains/register.h"
 
 namespace lfgen::env {
@@ -48,7 +49,7 @@ void Registry::add(EnvInfo info) {
 const EnvInfo& Registry::get(const std::string& name) const {
   auto it = envs_.find(name);
   if (it == envs_.end()) {
-    throw Error("unknown env '" + name + "'; registered envs: " + join(names()));
+    throw Error("unknown env " + quote(name) + "; registered envs: " + join(names()));
   }
   return it->second;
 }
@@ -80,8 +81,8 @@ std::map<std::string, double> resolve_options(const EnvInfo& info, const EnvOpti
     if (!out.count(name)) {
       std::vector<std::string> valid;
       for (const auto& o : info.options) valid.push_back(o.name);
-      throw Error("env '" + info.name + "' has no option '" + name +
-                  "'; valid options: " + join(valid));
+      throw Error("env '" + info.name + "' has no option " + quote(name) +
+                  "; valid options: " + join(valid));
     }
     out[name] = value;
   }

@@ -1,6 +1,7 @@
 #include "experiment/experiment_config.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <set>
 
@@ -9,6 +10,9 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/files.h"
+#include "base/quote.h"
+#include "oomdp/spec.h"
 
 namespace lfgen::experiment {
 
@@ -18,17 +22,28 @@ constexpr Condition kAll[] = {Condition::kScratch, Condition::kLfCurriculum,
                               Condition::kLfCurriculumNoisy, Condition::kHandcrafted,
                               Condition::kRandom};
 
+// "FILE:LINE: KEY: MSG", the file and key escaped; `msg` quotes what it repeats of the input.
 [[noreturn]] void fail(const std::string& file, const YAML::Node& n, const std::string& key,
                        const std::string& msg) {
-  throw Error(fmt::format("{}:{}: {}: {}", file, n.Mark().line + 1, key, msg));
+  const int line = n.IsDefined() ? n.Mark().line + 1 : 0;
+  throw Error(fmt::format("{}:{}: {}: {}", escape(file), line, escape(key), msg));
+}
+
+std::string text(const std::string& file, const YAML::Node& n, const std::string& key) {
+  if (!n.IsScalar()) fail(file, n, key, "must be a string");
+  // An escape such as "\uD800" can make a scalar that is not UTF-8 (JSON holds UTF-8 only).
+  if (first_invalid_utf8(n.Scalar()) != std::string::npos) {
+    fail(file, n, key, quote(n.Scalar()) + " is not UTF-8 text");
+  }
+  return n.Scalar();
 }
 
 void check_keys(const std::string& file, const YAML::Node& map, const std::string& where,
                 const std::vector<std::string>& allowed) {
-  if (!map.IsMap()) fail(file, map, where, "must be a mapping");
+  if (!map.IsMap()) fail(file, map, where.empty() ? "(top level)" : where, "must be a mapping");
   std::set<std::string> seen;
   for (const auto& kv : map) {
-    const auto k = kv.first.as<std::string>();
+    const auto k = text(file, kv.first, where.empty() ? "(key)" : where);
     const std::string key = where.empty() ? k : where + "." + k;
     if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
       std::string valid;
@@ -39,12 +54,13 @@ void check_keys(const std::string& file, const YAML::Node& map, const std::strin
   }
 }
 
-long long positive(const std::string& file, const YAML::Node& n, const std::string& key,
-                   long long min) {
+// An integer in [min, max].
+long long integer(const std::string& file, const YAML::Node& n, const std::string& key,
+                  long long min, long long max) {
   double v = 0;
-  if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) ||
-      v != static_cast<double>(static_cast<long long>(v)) || v < static_cast<double>(min)) {
-    fail(file, n, key, fmt::format("must be an integer >= {}", min));
+  if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v) ||
+      v != std::floor(v) || v < static_cast<double>(min) || v > static_cast<double>(max)) {
+    fail(file, n, key, fmt::format("must be an integer in {}..{}", min, max));
   }
   return static_cast<long long>(v);
 }
@@ -63,25 +79,38 @@ StageConfig read_stage(const std::string& file, const YAML::Node& n, const std::
   if (lf) keys.emplace_back("beam");
   check_keys(file, n, where, keys);
   if (n["algo"]) {
-    s.algo = n["algo"].as<std::string>();
+    s.algo = text(file, n["algo"], where + ".algo");
     if (s.algo != "ppo" && s.algo != "reinforce")
-      fail(file, n["algo"], where + ".algo", "use ppo or reinforce");
+      fail(file, n["algo"], where + ".algo", quote(s.algo) + " is unknown: use ppo or reinforce");
   }
-  if (n["agent"]) s.agent_file = resolve(file, n["agent"].as<std::string>());
-  if (n["source_steps"])
-    s.source_steps = positive(file, n["source_steps"], where + ".source_steps", 1);
-  if (n["target_steps"])
-    s.target_steps = positive(file, n["target_steps"], where + ".target_steps", 1);
+  if (n["agent"]) s.agent_file = resolve(file, text(file, n["agent"], where + ".agent"));
+  if (n["source_steps"]) {
+    s.source_steps = integer(file, n["source_steps"], where + ".source_steps", 1, oomdp::kMaxSteps);
+  }
+  if (n["target_steps"]) {
+    s.target_steps = integer(file, n["target_steps"], where + ".target_steps", 1, oomdp::kMaxSteps);
+  }
   if (lf && n["beam"]) {
     const YAML::Node b = n["beam"];
     check_keys(file, b, where + ".beam", {"candidates", "width", "depth"});
-    if (b["candidates"])
-      s.candidates =
-          static_cast<int>(positive(file, b["candidates"], where + ".beam.candidates", 1));
-    if (b["width"])
-      s.beam_width = static_cast<int>(positive(file, b["width"], where + ".beam.width", 1));
-    if (b["depth"])
-      s.depth = static_cast<int>(positive(file, b["depth"], where + ".beam.depth", 0));
+    if (b["candidates"]) {
+      s.candidates = static_cast<int>(
+          integer(file, b["candidates"], where + ".beam.candidates", 1, oomdp::kMaxCandidates));
+    }
+    if (b["width"]) {
+      s.beam_width = static_cast<int>(
+          integer(file, b["width"], where + ".beam.width", 1, oomdp::kMaxBeamWidth));
+    }
+    if (b["depth"]) {
+      s.depth =
+          static_cast<int>(integer(file, b["depth"], where + ".beam.depth", 0, oomdp::kMaxDepth));
+    }
+    // The breadth limit holds for the pair; a value left out comes from the spec, checked there.
+    if (const std::string why =
+            oomdp::search_limits_problem(s.candidates.value_or(1), s.beam_width.value_or(1), 0);
+        !why.empty()) {
+      fail(file, b, where + ".beam", why);
+    }
   }
   return s;
 }
@@ -109,21 +138,25 @@ Condition parse_condition(const std::string& s) {
     if (s == condition_name(c)) return c;
   }
   throw Error(
-      fmt::format("unknown condition '{}'; valid: scratch, lf_curriculum, lf_curriculum_noisy, "
+      fmt::format("unknown condition {}; valid: scratch, lf_curriculum, lf_curriculum_noisy, "
                   "handcrafted, random",
-                  s));
+                  quote(s)));
 }
 
-ExperimentConfig load_experiment_config(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) {
+ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std::string& path) {
+  if (yaml_text.size() > oomdp::kMaxSpecBytes) {
     throw Error(
-        fmt::format("experiment config '{}' does not exist: check the path (see configs/)", path));
+        fmt::format("{}: the config is {} bytes, more than the {} an experiment config "
+                    "may be",
+                    escape(path), yaml_text.size(), oomdp::kMaxSpecBytes));
   }
+  require_utf8(yaml_text, path);
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
+    root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
-    throw Error(fmt::format("{}:{}: not valid YAML: {}", path, e.mark.line + 1, e.msg));
+    throw Error(
+        fmt::format("{}:{}: not valid YAML: {}", escape(path), e.mark.line + 1, escape(e.msg)));
   }
   ExperimentConfig c;
   c.path = path;
@@ -131,14 +164,27 @@ ExperimentConfig load_experiment_config(const std::string& path) {
     check_keys(path, root, "",
                {"spec", "seeds", "conditions", "lf_optimization", "handcrafted", "noise_scale",
                 "lf", "hf"});
-    if (!root["spec"]) throw Error(fmt::format("{}: spec: missing; name the spec file", path));
-    c.spec = resolve(path, root["spec"].as<std::string>());
+    if (!root["spec"])
+      throw Error(fmt::format("{}: spec: missing; name the spec file", escape(path)));
+    c.spec = resolve(path, text(path, root["spec"], "spec"));
     if (const YAML::Node s = root["seeds"]; s) {
       if (s.IsSequence()) {
-        for (const auto& x : s)
-          c.seeds.push_back(static_cast<std::uint64_t>(positive(path, x, "seeds", 0)));
+        if (s.size() > static_cast<std::size_t>(kMaxSeeds)) {
+          fail(path, s, "seeds",
+               fmt::format("lists {} seeds, more than the {} an experiment runs", s.size(),
+                           kMaxSeeds));
+        }
+        std::set<std::uint64_t> seen;
+        for (const auto& x : s) {
+          const auto seed =
+              static_cast<std::uint64_t>(integer(path, x, "seeds", 0, 9'000'000'000'000'000));
+          if (!seen.insert(seed).second) {
+            fail(path, x, "seeds", fmt::format("seed {} is listed twice; list each once", seed));
+          }
+          c.seeds.push_back(seed);
+        }
       } else {
-        const long long n = positive(path, s, "seeds", 1);
+        const long long n = integer(path, s, "seeds", 1, kMaxSeeds);
         for (long long i = 0; i < n; ++i) c.seeds.push_back(static_cast<std::uint64_t>(i));
       }
     } else {
@@ -148,34 +194,61 @@ ExperimentConfig load_experiment_config(const std::string& path) {
     if (const YAML::Node cs = root["conditions"]; cs) {
       if (!cs.IsSequence()) fail(path, cs, "conditions", "must be a list");
       for (const auto& x : cs) {
+        Condition cond{};
         try {
-          c.conditions.push_back(parse_condition(x.as<std::string>()));
+          cond = parse_condition(text(path, x, "conditions"));
         } catch (const Error& e) {
           fail(path, x, "conditions", e.what());
         }
+        if (std::find(c.conditions.begin(), c.conditions.end(), cond) != c.conditions.end()) {
+          fail(path, x, "conditions",
+               fmt::format("{} is listed twice; list each once", condition_name(cond)));
+        }
+        c.conditions.push_back(cond);
       }
+      if (c.conditions.empty()) fail(path, cs, "conditions", "list at least one condition");
     } else {
       c.conditions.assign(std::begin(kAll), std::end(kAll));
     }
     if (const YAML::Node o = root["lf_optimization"]; o) {
-      const auto v = o.as<std::string>();
-      if (v != "per_seed" && v != "once") fail(path, o, "lf_optimization", "use per_seed or once");
+      const auto v = text(path, o, "lf_optimization");
+      if (v != "per_seed" && v != "once") {
+        fail(path, o, "lf_optimization", quote(v) + " is unknown: use per_seed or once");
+      }
       c.optimize_once = v == "once";
     }
-    if (root["handcrafted"]) c.handcrafted = resolve(path, root["handcrafted"].as<std::string>());
-    if (root["noise_scale"]) c.noise_scale = root["noise_scale"].as<double>();
+    if (root["handcrafted"]) {
+      c.handcrafted = resolve(path, text(path, root["handcrafted"], "handcrafted"));
+    }
+    if (const YAML::Node ns = root["noise_scale"]; ns) {
+      double v = 0;
+      if (!ns.IsScalar() || !YAML::convert<double>::decode(ns, v) || !std::isfinite(v) || v < 0 ||
+          v > 1e6) {
+        fail(path, ns, "noise_scale", "must be a number in [0, 1e6] (1: the paper's sigma)");
+      }
+      c.noise_scale = v;
+    }
     c.lf = read_stage(path, root["lf"], "lf", true);
     c.hf = read_stage(path, root["hf"], "hf", false);
   } catch (const YAML::Exception& e) {
-    throw Error(fmt::format("{}:{}: {}", path, e.mark.line + 1, e.msg));
+    throw Error(fmt::format("{}:{}: {}", escape(path), e.mark.line + 1, escape(e.msg)));
   }
   const bool needs_handcrafted = std::find(c.conditions.begin(), c.conditions.end(),
                                            Condition::kHandcrafted) != c.conditions.end();
   if (needs_handcrafted && c.handcrafted.empty()) {
-    throw Error(fmt::format(
-        "{}: handcrafted: missing; the handcrafted condition needs a curriculum file", path));
+    throw Error(
+        fmt::format("{}: handcrafted: missing; the handcrafted condition needs a curriculum file",
+                    escape(path)));
   }
   return c;
+}
+
+ExperimentConfig load_experiment_config(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) {
+    throw Error(fmt::format("experiment config {} does not exist: check the path (see configs/)",
+                            quote(path)));
+  }
+  return parse_experiment_config(read_file(path, oomdp::kMaxSpecBytes), path);
 }
 
 Json ExperimentConfig::to_json() const {

@@ -55,6 +55,15 @@ struct ExperimentConfig {
   Json to_json() const;
 };
 
+// Most seeds an experiment runs (each one is a search and a run per condition).
+inline constexpr int kMaxSeeds = 10000;
+
+// Reads and checks an experiment config. Throws lfgen::Error (file:line: key: problem; what is
+// valid): an unknown key, a value of the wrong type or out of its range (step budgets and the
+// beam within the spec's limits, oomdp/spec.h), a seed or condition listed twice.
 ExperimentConfig load_experiment_config(const std::string& path);
+// The same from YAML text; `path` stands for the file in messages and is the folder relative
+// paths are resolved against. The fuzz target fuzz/experiment_config_fuzz.cc calls this.
+ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std::string& path);
 
 }  // namespace lfgen::experiment

@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/json_parse.h"
+#include "base/quote.h"
 
 namespace lfgen {
 
@@ -20,9 +22,9 @@ const Affine& AffineMap::get(const std::string& object, const std::string& param
     if (p != o->second.end()) return p->second;
   }
   throw Error(
-      fmt::format("the mapping has no entry for {}.{}: the task's objects must be those "
+      fmt::format("the mapping has no entry for {}: the task's objects must be those "
                   "of the spec's target task",
-                  object, param));
+                  quote(object + "." + param)));
 }
 
 oomdp::Task AffineMap::to_hf(const oomdp::Task& lf_task) const {
@@ -64,19 +66,39 @@ void to_json(Json& j, const AffineMap& m) {
 }
 
 AffineMap affine_map_from_json(const Json& j) {
+  const std::string want = " (want {OBJECT: {PARAM: {\"k\": K, \"l\": L}}})";
+  if (!j.is_object()) throw Error("malformed mapping JSON: not an object" + want);
   AffineMap m;
-  try {
-    for (const auto& [obj, params] : j.items()) {
-      for (const auto& [p, a] : params.items()) {
-        m.set(obj, p, {a.at("k").get<double>(), a.at("l").get<double>()});
-      }
+  for (const auto& [obj, params] : j.items()) {
+    if (!params.is_object()) {
+      throw Error("malformed mapping JSON: " + quote(obj) + " is not an object" + want);
     }
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(
-        std::string("malformed mapping JSON (want {OBJECT: {PARAM: {\"k\": K, \"l\": L}}}): ") +
-        e.what());
+    for (const auto& [p, a] : params.items()) {
+      const std::string where = quote(obj + "." + p);
+      if (!a.is_object() || !a.contains("k") || !a.contains("l") || !a.at("k").is_number() ||
+          !a.at("l").is_number()) {
+        throw Error("malformed mapping JSON: " + where + " needs numbers \"k\" and \"l\"" + want);
+      }
+      const Affine f{a.at("k").get<double>(), a.at("l").get<double>()};
+      // k = 0 maps every LF value to l: to_lf would divide by it.
+      if (!std::isfinite(f.k) || !std::isfinite(f.l) || f.k == 0.0) {
+        throw Error("malformed mapping JSON: " + where +
+                    " needs a finite, non-zero k and a finite l");
+      }
+      m.set(obj, p, f);
+    }
   }
   return m;
+}
+
+AffineMap parse_affine_map(std::string_view json_text, const std::string& name) {
+  const std::string what = "mapping file " + quote(name);
+  const Json j = parse_json(json_text, what);
+  try {
+    return affine_map_from_json(j);
+  } catch (const Error& e) {
+    throw Error(what + ": " + e.what());
+  }
 }
 
 }  // namespace lfgen

@@ -4,6 +4,7 @@
 
 #include <map>
 #include <string>
+#include <string_view>
 
 #include "base/json.h"
 #include "oomdp/domain.h"
@@ -41,8 +42,12 @@ class AffineMap {
   std::map<std::string, std::map<std::string, Affine>> entries_;
 };
 
-// JSON: {OBJECT: {PARAM: {"k": K, "l": L}}}
+// JSON: {OBJECT: {PARAM: {"k": K, "l": L}}}. affine_map_from_json throws lfgen::Error on
+// another shape, a non-number, a non-finite k or l, or k = 0.
 void to_json(Json& j, const AffineMap& m);
 AffineMap affine_map_from_json(const Json& j);
+// A mapping's JSON text (e.g. `lfgen generate`'s "mapping" member written to a file) ->
+// AffineMap; `name` prefixes every message. The fuzz target fuzz/mapping_fuzz.cc calls this.
+AffineMap parse_affine_map(std::string_view json_text, const std::string& name);
 
 }  // namespace lfgen

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/quote.h"
 
 namespace lfgen {
 
@@ -34,11 +35,12 @@ LfGenResult lf_gen(const oomdp::Domain& hf_domain, const oomdp::Task& hf_target,
       throw Error(
           fmt::format("{}.{} has cardinality {} > n = {} and needs a discretization "
                       "constant X: add lf_gen.discretization.{}.{}",
-                      cls, p.name, p.range.cardinality(), config.max_cardinality, cls, p.name));
+                      escape(cls), escape(p.name), p.range.cardinality(), config.max_cardinality,
+                      escape(cls), escape(p.name)));
     }
     if (!(it->second > 0) || !std::isfinite(it->second)) {
-      throw Error(fmt::format("X for {}.{} is {}; it must be a finite number > 0", cls, p.name,
-                              it->second));
+      throw Error(fmt::format("X for {}.{} is {}; it must be a finite number > 0", escape(cls),
+                              escape(p.name), it->second));
     }
     return it->second;
   };
@@ -58,7 +60,14 @@ LfGenResult lf_gen(const oomdp::Domain& hf_domain, const oomdp::Task& hf_target,
       if (lo > hi) {
         throw Error(
             fmt::format("{}.{}: X = {} leaves no integer in [{}, {}] / X; choose a smaller X",
-                        c.name, p.name, x, p.range.lo(), p.range.hi()));
+                        escape(c.name), escape(p.name), x, p.range.lo(), p.range.hi()));
+      }
+      // LF values are integers held in doubles: past 2^53 they would no longer be exact.
+      if (std::fabs(lo) > 9e15 || std::fabs(hi) > 9e15) {
+        throw Error(
+            fmt::format("{}.{}: X = {} makes the LF range [{}, {}] / X reach beyond 9e15 cells; "
+                        "choose a larger X",
+                        escape(c.name), escape(p.name), x, p.range.lo(), p.range.hi()));
       }
       lc.parameters.push_back(
           {p.name,

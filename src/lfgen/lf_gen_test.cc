@@ -112,6 +112,33 @@ TEST(LfGenTest, RefusesMissingOrBadX) {
   EXPECT_THROW(lf_gen(spec.domain, spec.target, cfg), Error);
 }
 
+TEST(LfGenTest, HugeRangesAreDiscretizedWithoutEnumeratingOrRefused) {
+  const auto spec = crafter();
+  // wall.width over [0, 1e9] m with X = 1: a billion LF cells, built from the bounds alone.
+  oomdp::Domain d(
+      spec.domain.name(), spec.domain.envs(), spec.domain.goals(),
+      {{"wall",
+        {{"width", Range::continuous(0, 1e9), "m"}, {"height", Range::continuous(1, 3), "m"}}},
+       spec.domain.classes()[1],
+       spec.domain.classes()[2],
+       spec.domain.classes()[3],
+       spec.domain.classes()[4]});
+  oomdp::LfGenConfig cfg = spec.lf_gen;
+  cfg.discretization[{"wall", "width"}] = 1.0;
+  const auto r = lf_gen(d, spec.target, cfg);
+  EXPECT_EQ(r.lf_domain.get_parameter("wall", "width").range, Range::integer(0, 1000000000));
+  EXPECT_EQ(r.lf_target.value("arena", "width"), 3.0);
+  // An X so small that the LF cells would pass 9e15, where doubles stop counting exactly.
+  cfg.discretization[{"wall", "width"}] = 1e-300;
+  try {
+    lf_gen(d, spec.target, cfg);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("beyond 9e15 cells; choose a larger X"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(LfGenTest, SmallNDiscretizesDiscreteRangesToo) {
   // With n = 3 the tree count (6 values) needs X; X = 1 keeps integers.
   auto spec = crafter();

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/quote.h"
 
 namespace lfgen::oomdp {
 
@@ -16,7 +17,7 @@ std::string join_names(const std::vector<T>& items, F name) {
   std::string s;
   for (const auto& x : items) {
     if (!s.empty()) s += ", ";
-    s += name(x);
+    s += escape(name(x));
   }
   return s;
 }
@@ -30,7 +31,7 @@ const char* fidelity_name(Fidelity f) {
 Fidelity parse_fidelity(const std::string& s) {
   if (s == "lf") return Fidelity::kLow;
   if (s == "hf") return Fidelity::kHigh;
-  throw Error(fmt::format("unknown fidelity '{}': use lf or hf", s));
+  throw Error(fmt::format("unknown fidelity {}: use lf or hf", quote(s)));
 }
 
 const Parameter* ObjectClass::find(const std::string& param) const {
@@ -50,8 +51,8 @@ Domain::Domain(std::string name, std::map<std::string, std::string> envs,
 const std::string& Domain::env_name(Fidelity f) const {
   auto it = envs_.find(fidelity_name(f));
   if (it == envs_.end()) {
-    throw Error(fmt::format("domain '{}' names no env for fidelity {}: add it under envs:", name_,
-                            fidelity_name(f)));
+    throw Error(fmt::format("domain {} names no env for fidelity {}: add it under envs:",
+                            quote(name_), fidelity_name(f)));
   }
   return it->second;
 }
@@ -69,14 +70,15 @@ const ObjectClass* Domain::find_class(const std::string& name) const {
 
 const ObjectClass& Domain::get_class(const std::string& name) const {
   if (const auto* c = find_class(name)) return *c;
-  throw Error(fmt::format("unknown class '{}'; the classes are: {}", name,
+  throw Error(fmt::format("unknown class {}; the classes are: {}", quote(name),
                           join_names(classes_, [](const ObjectClass& c) { return c.name; })));
 }
 
 const Parameter& Domain::get_parameter(const std::string& cls, const std::string& param) const {
   const auto& c = get_class(cls);
   if (const auto* p = c.find(param)) return *p;
-  throw Error(fmt::format("class '{}' has no parameter '{}'; its parameters are: {}", cls, param,
+  throw Error(fmt::format("class {} has no parameter {}; its parameters are: {}", quote(cls),
+                          quote(param),
                           join_names(c.parameters, [](const Parameter& p) { return p.name; })));
 }
 
@@ -116,7 +118,7 @@ Domain domain_from_json(const Json& j) {
     return {j.value("name", std::string()), std::move(envs),
             j.at("goals").get<std::vector<std::string>>(), std::move(classes)};
   } catch (const nlohmann::json::exception& e) {
-    throw Error(std::string("malformed domain JSON: ") + e.what());
+    throw Error(std::string("malformed domain JSON: ") + escape(e.what(), 400));
   }
 }
 

@@ -133,8 +133,14 @@ std::string Range::describe() const {
     case Kind::kInteger:
       return fmt::format("integers {}..{}", fmt_num(lo_), fmt_num(hi_));
     case Kind::kDiscrete: {
+      // A long set shows its first values and its last, so that a message stays short.
+      constexpr std::size_t kShown = 12;
       std::string s = "{";
       for (std::size_t i = 0; i < values_.size(); ++i) {
+        if (values_.size() > kShown + 1 && i == kShown) {
+          s += fmt::format(", ... ({} values in all), {}", values_.size(), fmt_num(values_.back()));
+          break;
+        }
         if (i > 0) s += ", ";
         s += fmt_num(values_[i]);
       }
@@ -185,7 +191,9 @@ Range range_from_json(const Json& j) {
   const double lo = j.at("range")[0].get<double>();
   const double hi = j.at("range")[1].get<double>();
   if (j.value("integer", false)) {
-    if (!is_int(lo) || !is_int(hi)) throw Error("an integer range needs integer bounds");
+    if (!is_int(lo) || !is_int(hi) || std::fabs(lo) > 9e15 || std::fabs(hi) > 9e15) {
+      throw Error("an integer range needs integer bounds of at most 9e15 in magnitude");
+    }
     return Range::integer(static_cast<std::int64_t>(lo), static_cast<std::int64_t>(hi));
   }
   return Range::continuous(lo, hi);

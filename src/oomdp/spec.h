@@ -5,6 +5,7 @@
 // refused with the file, line, key and what would be valid.
 #pragma once
 
+#include <cstddef>
 #include <map>
 #include <string>
 #include <vector>
@@ -13,6 +14,30 @@
 #include "oomdp/task.h"
 
 namespace lfgen::oomdp {
+
+// Limits of a spec. A spec is a small hand-written file (the shipped ones are ~1 KiB); past a
+// limit it is refused with the limit named, so that a wrong or hostile file gets a message
+// instead of exhausting memory or time:
+//   - the YAML text: yaml-cpp holds ~80 bytes per byte of text (a 3.6 MB file took 290 MB);
+//   - classes, parameters, goals and discrete values: everything later walks these lists;
+//   - the beam: a search holds one policy per candidate of a depth (candidates x width of
+//     them, ~50-200 KiB each) and every node it evaluated (depth x candidates x width);
+//   - step budgets: 1e15 steps are years at lfgen's speed, and sums of budgets stay exact.
+inline constexpr std::size_t kMaxSpecBytes = std::size_t{1} << 20;
+inline constexpr int kMaxClasses = 1000;
+inline constexpr int kMaxParameters = 100;  // per class
+inline constexpr int kMaxGoals = 100;
+inline constexpr int kMaxDiscreteValues = 100000;
+inline constexpr int kMaxCandidates = 1000;
+inline constexpr int kMaxBeamWidth = 100;
+inline constexpr int kMaxBeamBreadth = 10000;  // candidates x width
+inline constexpr int kMaxDepth = 20;
+inline constexpr long long kMaxSteps = 1'000'000'000'000'000;  // per task budget
+// What is beyond the limits above in a beam or a step budget, e.g. "candidates = 5000 is more
+// than lfgen searches (at most 1000)"; "" when nothing is. Shared by the spec loader and the
+// experiment config, which prefix the file, line and key.
+std::string search_limits_problem(long long candidates, long long beam_width, long long depth);
+std::string step_budget_problem(long long steps);
 
 // "class.param", e.g. {"wall", "width"}.
 struct ParamRef {
@@ -72,7 +97,8 @@ struct Spec {
 
 // Reads and validates a spec file. Throws lfgen::Error (file:line: key: problem; what is valid).
 Spec load_spec(const std::string& path);
-// The same, from YAML text; `name` stands for the file in messages.
+// The same, from YAML text; `name` stands for the file in messages. The fuzz target
+// fuzz/spec_fuzz.cc calls this.
 Spec parse_spec(const std::string& yaml_text, const std::string& name = "<string>");
 
 }  // namespace lfgen::oomdp

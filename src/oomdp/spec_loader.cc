@@ -1,24 +1,26 @@
 // Spec loading: YAML -> Spec, with every key checked. Each refusal names the file, the line, the
 // key and what would be valid, so that a user can mend the spec without reading lfgen's code.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
 #include "base/error.h"
+#include "base/files.h"
+#include "base/quote.h"
 #include "oomdp/spec.h"
 
 namespace lfgen::oomdp {
 
 namespace {
 
+// "a, b, c", each name escaped (names come from the spec).
 std::string join(const std::vector<std::string>& v) {
   std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + escape(x);
   return s;
 }
 
@@ -26,11 +28,28 @@ class Reader {
  public:
   explicit Reader(std::string file) : file_(std::move(file)) {}
 
+  // Throws "FILE:LINE: KEY: MSG". The file and key are escaped here (they hold what the user
+  // wrote); `msg` must quote what it repeats of the input itself.
   [[noreturn]] void fail(const YAML::Node& node, const std::string& key,
                          const std::string& msg) const {
     const int line = node.IsDefined() && node.Mark().line >= 0 ? node.Mark().line + 1 : 0;
-    if (line > 0) throw Error(fmt::format("{}:{}: {}: {}", file_, line, key, msg));
-    throw Error(fmt::format("{}: {}: {}", file_, key, msg));
+    if (line > 0) throw Error(fmt::format("{}:{}: {}: {}", escape(file_), line, escape(key), msg));
+    throw Error(fmt::format("{}: {}: {}", escape(file_), escape(key), msg));
+  }
+
+  // A mapping key as a string; a key that is a list or a mapping is refused.
+  std::string key(const YAML::Node& k, const std::string& where) const {
+    const std::string at = where.empty() ? "(top level)" : where;
+    if (!k.IsScalar()) fail(k, at, "a key must be a plain name, not a list or mapping");
+    return utf8(k, at);
+  }
+
+  // The scalar, which must be UTF-8 (an escape such as "\uD800" can make one that is not).
+  std::string utf8(const YAML::Node& node, const std::string& key) const {
+    if (first_invalid_utf8(node.Scalar()) != std::string::npos) {
+      fail(node, key, quote(node.Scalar()) + " is not UTF-8 text");
+    }
+    return node.Scalar();
   }
 
   // Refuses any key of `map` not in `allowed`, and keys given twice.
@@ -38,7 +57,7 @@ class Reader {
                   const std::vector<std::string>& allowed) const {
     std::set<std::string> seen;
     for (const auto& kv : map) {
-      const auto k = kv.first.as<std::string>();
+      const auto k = key(kv.first, where);
       const std::string key = where.empty() ? k : where + "." + k;
       if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
         fail(kv.first, key, fmt::format("unknown key; valid keys here: {}", join(allowed)));
@@ -64,23 +83,28 @@ class Reader {
 
   std::string string(const YAML::Node& node, const std::string& key) const {
     if (!node.IsScalar()) fail(node, key, "must be a string");
-    return node.as<std::string>();
+    return utf8(node, key);
   }
 
   double number(const YAML::Node& node, const std::string& key) const {
     if (!node.IsScalar()) fail(node, key, "must be a number");
     double v = 0.0;
     if (!YAML::convert<double>::decode(node, v)) {
-      fail(node, key, fmt::format("'{}' is not a number", node.Scalar()));
+      fail(node, key, fmt::format("{} is not a number", quote(node.Scalar())));
     }
-    if (!std::isfinite(v)) fail(node, key, fmt::format("{} is not a finite number", node.Scalar()));
+    if (!std::isfinite(v)) {
+      fail(node, key, fmt::format("{} is not a finite number", quote(node.Scalar())));
+    }
     return v;
   }
 
+  // An integer of at most 9e15 in magnitude (exact as a double).
   long long integer(const YAML::Node& node, const std::string& key) const {
     const double v = number(node, key);
     if (v != std::floor(v) || std::fabs(v) > 9e15) {
-      fail(node, key, fmt::format("{} is not an integer", node.Scalar()));
+      fail(
+          node, key,
+          fmt::format("{} is not an integer (of at most 9e15 in magnitude)", quote(node.Scalar())));
     }
     return static_cast<long long>(v);
   }
@@ -117,6 +141,12 @@ Range read_range(const Reader& r, const YAML::Node& node, const std::string& key
       if (node["integer"].IsDefined()) {
         r.fail(node["integer"], key + ".integer", "applies to range: [lo, hi] only");
       }
+      if (vals.size() > static_cast<std::size_t>(kMaxDiscreteValues)) {
+        r.fail(vals, key + ".values",
+               fmt::format("lists {} values, more than the {} a discrete set may hold; use "
+                           "range: [lo, hi], integer: true for a long run of integers",
+                           vals.size(), kMaxDiscreteValues));
+      }
       std::vector<double> v;
       std::set<double> seen;
       for (const auto& x : vals) {
@@ -150,18 +180,27 @@ Range read_range(const Reader& r, const YAML::Node& node, const std::string& key
 
 std::vector<ObjectClass> read_classes(const Reader& r, const YAML::Node& node) {
   r.require_map(node, "classes", "e.g. classes: {wall: {width: {range: [1.0, 3.0], unit: m}}}");
+  if (node.size() > static_cast<std::size_t>(kMaxClasses)) {
+    r.fail(node, "classes",
+           fmt::format("{} classes, more than the {} a spec may define", node.size(), kMaxClasses));
+  }
   std::vector<ObjectClass> classes;
   std::set<std::string> names;
   for (const auto& ckv : node) {
-    const auto cname = ckv.first.as<std::string>();
+    const auto cname = r.key(ckv.first, "classes");
     const std::string ckey = "classes." + cname;
     if (!names.insert(cname).second) r.fail(ckv.first, ckey, "class defined twice; define it once");
     const YAML::Node params = ckv.second;
     if (!params.IsMap()) r.fail(params, ckey, "must map parameter names to ranges");
+    if (params.size() > static_cast<std::size_t>(kMaxParameters)) {
+      r.fail(params, ckey,
+             fmt::format("{} parameters, more than the {} a class may have", params.size(),
+                         kMaxParameters));
+    }
     ObjectClass c{cname, {}};
     std::set<std::string> pnames;
     for (const auto& pkv : params) {
-      const auto pname = pkv.first.as<std::string>();
+      const auto pname = r.key(pkv.first, ckey);
       const std::string pkey = ckey + "." + pname;
       if (!pnames.insert(pname).second) {
         r.fail(pkv.first, pkey, "parameter defined twice; define it once");
@@ -182,11 +221,11 @@ std::vector<ObjectClass> read_classes(const Reader& r, const YAML::Node& node) {
 
 ParamRef read_ref(const Reader& r, const YAML::Node& node, const std::string& key,
                   const Domain& domain) {
-  const std::string s = node.as<std::string>();
+  const std::string s = r.string(node, key);
   const auto dot = s.find('.');
   if (dot == std::string::npos || dot == 0 || dot + 1 == s.size()) {
     r.fail(node, key,
-           fmt::format("'{}' must name a parameter as class.parameter, e.g. wall.width", s));
+           fmt::format("{} must name a parameter as class.parameter, e.g. wall.width", quote(s)));
   }
   ParamRef ref{s.substr(0, dot), s.substr(dot + 1)};
   const ObjectClass* c = domain.find_class(ref.cls);
@@ -194,14 +233,14 @@ ParamRef read_ref(const Reader& r, const YAML::Node& node, const std::string& ke
     std::vector<std::string> names;
     for (const auto& k : domain.classes()) names.push_back(k.name);
     r.fail(node, key,
-           fmt::format("'{}' names no class; the classes are: {}", ref.cls, join(names)));
+           fmt::format("{} names no class; the classes are: {}", quote(ref.cls), join(names)));
   }
   if (c->find(ref.param) == nullptr) {
     std::vector<std::string> names;
     for (const auto& p : c->parameters) names.push_back(ref.cls + "." + p.name);
     r.fail(node, key,
-           fmt::format("'{}' names no parameter; the parameters of {} are: {}", s, ref.cls,
-                       join(names)));
+           fmt::format("{} names no parameter; the parameters of {} are: {}", quote(s),
+                       escape(ref.cls), join(names)));
   }
   return ref;
 }
@@ -213,14 +252,18 @@ Task read_target(const Reader& r, const YAML::Node& node, const Domain& domain) 
   const std::string goal = r.string(g, "target.goal");
   if (!domain.has_goal(goal)) {
     r.fail(g, "target.goal",
-           fmt::format("'{}' is not in goals; valid: {}", goal, join(domain.goals())));
+           fmt::format("{} is not in goals; valid: {}", quote(goal), join(domain.goals())));
   }
   const YAML::Node objs = r.require(node, "objects", "target", "list the target's objects");
   r.require_map(objs, "target.objects", "e.g. objects: {arena: {class: wall, width: 3.0}}");
+  if (objs.size() > static_cast<std::size_t>(kMaxObjects)) {
+    r.fail(objs, "target.objects",
+           fmt::format("{} objects, more than the {} a task may hold", objs.size(), kMaxObjects));
+  }
   std::vector<Object> objects;
   std::set<std::string> names;
   for (const auto& okv : objs) {
-    const auto oname = okv.first.as<std::string>();
+    const auto oname = r.key(okv.first, "target.objects");
     const std::string okey = "target.objects." + oname;
     if (!names.insert(oname).second) r.fail(okv.first, okey, "object defined twice");
     const YAML::Node on = okv.second;
@@ -232,7 +275,7 @@ Task read_target(const Reader& r, const YAML::Node& node, const Domain& domain) 
       std::vector<std::string> cs;
       for (const auto& k : domain.classes()) cs.push_back(k.name);
       r.fail(cn, okey + ".class",
-             fmt::format("unknown class '{}'; the classes are: {}", cname, join(cs)));
+             fmt::format("unknown class {}; the classes are: {}", quote(cname), join(cs)));
     }
     std::vector<std::string> allowed{"class"};
     for (const auto& p : c->parameters) allowed.push_back(p.name);
@@ -243,17 +286,19 @@ Task read_target(const Reader& r, const YAML::Node& node, const Domain& domain) 
       const std::string vkey = okey + "." + p.name;
       if (!vn.IsDefined() || vn.IsNull()) {
         r.fail(on, vkey,
-               fmt::format("missing; class {} needs a value for {} in {}", cname, p.name,
-                           p.range.describe()));
+               fmt::format("missing; class {} needs a value for {} in {}", escape(cname),
+                           escape(p.name), p.range.describe()));
       }
       const double v = r.number(vn, vkey);
       if (p.range.is_integral() && v != std::floor(v)) {
-        r.fail(vn, vkey,
-               fmt::format("{} is not an integer; valid: {}", vn.Scalar(), p.range.describe()));
+        r.fail(
+            vn, vkey,
+            fmt::format("{} is not an integer; valid: {}", quote(vn.Scalar()), p.range.describe()));
       }
       if (!p.range.contains(v)) {
         r.fail(vn, vkey,
-               fmt::format("{} is outside its range; valid: {}", vn.Scalar(), p.range.describe()));
+               fmt::format("{} is outside its range; valid: {}", quote(vn.Scalar()),
+                           p.range.describe()));
       }
       o.values.emplace_back(p.name, v);
     }
@@ -271,7 +316,8 @@ LfGenConfig read_lf_gen(const Reader& r, const YAML::Node& node, const Domain& d
                                  "give n, the largest parameter cardinality kept as is (e.g. 10)");
   const double nv = r.number(n, "lf_gen.max_cardinality");
   if (nv != std::floor(nv) || nv < 1 || nv > 1e9) {
-    r.fail(n, "lf_gen.max_cardinality", fmt::format("{} must be a positive integer", n.Scalar()));
+    r.fail(n, "lf_gen.max_cardinality",
+           fmt::format("{} must be a positive integer (at most 1e9)", quote(n.Scalar())));
   }
   cfg.max_cardinality = static_cast<int>(nv);
   const YAML::Node disc = node["discretization"];
@@ -280,7 +326,7 @@ LfGenConfig read_lf_gen(const Reader& r, const YAML::Node& node, const Domain& d
                   "map class.parameter to X, e.g. {wall.width: 0.25}");
     std::set<std::string> seen;
     for (const auto& kv : disc) {
-      const std::string k = kv.first.as<std::string>();
+      const std::string k = r.key(kv.first, "lf_gen.discretization");
       const std::string key = "lf_gen.discretization." + k;
       if (!seen.insert(k).second) r.fail(kv.first, key, "given twice");
       ParamRef ref = read_ref(r, kv.first, key, domain);
@@ -301,7 +347,8 @@ LfGenConfig read_lf_gen(const Reader& r, const YAML::Node& node, const Domain& d
         r.fail(disc.IsDefined() ? disc : node, "lf_gen.discretization",
                fmt::format("{}.{} has cardinality {} > max_cardinality {} and so needs a "
                            "discretization constant X: add {}.{}: X (HF units per LF unit)",
-                           c.name, p.name, card, cfg.max_cardinality, c.name, p.name));
+                           escape(c.name), escape(p.name), card, cfg.max_cardinality,
+                           escape(c.name), escape(p.name)));
       }
     }
   }
@@ -313,8 +360,10 @@ std::vector<Requirement> read_requirement_set(const Reader& r, const YAML::Node&
   if (!node.IsMap())
     r.fail(node, key, "must map class.parameter to a minimum, e.g. {tree.count: 2}");
   std::vector<Requirement> reqs;
+  std::set<std::string> seen;
   for (const auto& kv : node) {
-    const std::string k = kv.first.as<std::string>();
+    const std::string k = r.key(kv.first, key);
+    if (!seen.insert(k).second) r.fail(kv.first, key + "." + k, "given twice; give it once");
     reqs.push_back(
         {read_ref(r, kv.first, key + "." + k, domain), r.number(kv.second, key + "." + k)});
   }
@@ -329,13 +378,15 @@ CurriculumSpec read_curriculum(const Reader& r, const YAML::Node& node, const Do
                {"requires", "non_decreasing", "unique_goals", "beam", "budget"});
   if (const YAML::Node req = node["requires"]; req.IsDefined()) {
     r.require_map(req, "curriculum.requires", "map each goal to its minimum requirements");
+    std::set<std::string> seen;
     for (const auto& gkv : req) {
-      const std::string goal = gkv.first.as<std::string>();
+      const std::string goal = r.key(gkv.first, "curriculum.requires");
       const std::string gkey = "curriculum.requires." + goal;
       if (!domain.has_goal(goal)) {
         r.fail(gkv.first, gkey,
-               fmt::format("'{}' is not in goals; valid: {}", goal, join(domain.goals())));
+               fmt::format("{} is not in goals; valid: {}", quote(goal), join(domain.goals())));
       }
+      if (!seen.insert(goal).second) r.fail(gkv.first, gkey, "given twice; give it once");
       GoalRequirements gr;
       const YAML::Node any = gkv.second["any"];
       if (gkv.second.IsMap() && any.IsDefined()) {
@@ -368,21 +419,29 @@ CurriculumSpec read_curriculum(const Reader& r, const YAML::Node& node, const Do
   if (const YAML::Node b = node["beam"]; b.IsDefined()) {
     r.require_map(b, "curriculum.beam", "e.g. beam: {candidates: 15, width: 4, depth: 3}");
     r.check_keys(b, "curriculum.beam", {"candidates", "width", "depth"});
+    // Clamped before the int cast; check_search_limits below names the limit.
+    auto small = [](long long v) { return static_cast<int>(std::min<long long>(v, 1 << 30)); };
     if (b["candidates"].IsDefined())
-      cs.candidates = static_cast<int>(positive(b, "candidates", "curriculum.beam", 1));
-    if (b["width"].IsDefined())
-      cs.beam_width = static_cast<int>(positive(b, "width", "curriculum.beam", 1));
-    if (b["depth"].IsDefined())
-      cs.depth = static_cast<int>(positive(b, "depth", "curriculum.beam", 0));
+      cs.candidates = small(positive(b, "candidates", "curriculum.beam", 1));
+    if (b["width"].IsDefined()) cs.beam_width = small(positive(b, "width", "curriculum.beam", 1));
+    if (b["depth"].IsDefined()) cs.depth = small(positive(b, "depth", "curriculum.beam", 0));
+  }
+  if (const std::string why = search_limits_problem(cs.candidates, cs.beam_width, cs.depth);
+      !why.empty()) {
+    r.fail(node["beam"], "curriculum.beam", why);
   }
   if (const YAML::Node b = node["budget"]; b.IsDefined()) {
     r.require_map(b, "curriculum.budget",
                   "e.g. budget: {source_steps: 200000, target_steps: 1000000}");
     r.check_keys(b, "curriculum.budget", {"source_steps", "target_steps"});
-    if (b["source_steps"].IsDefined())
-      cs.source_steps = positive(b, "source_steps", "curriculum.budget", 1);
-    if (b["target_steps"].IsDefined())
-      cs.target_steps = positive(b, "target_steps", "curriculum.budget", 1);
+    for (const char* k : {"source_steps", "target_steps"}) {
+      if (!b[k].IsDefined()) continue;
+      const long long v = positive(b, k, "curriculum.budget", 1);
+      if (const std::string why = step_budget_problem(v); !why.empty()) {
+        r.fail(b[k], std::string("curriculum.budget.") + k, why);
+      }
+      (std::string(k) == "source_steps" ? cs.source_steps : cs.target_steps) = v;
+    }
   }
   return cs;
 }
@@ -402,18 +461,24 @@ Spec read_spec(const Reader& r, const YAML::Node& root) {
   if (const YAML::Node e = root["envs"]; e.IsDefined()) {
     r.require_map(e, "envs", "e.g. envs: {hf: crafter_turtlebot, lf: crafter_grid}");
     r.check_keys(e, "envs", {"hf", "lf"});
-    for (const auto& kv : e)
-      envs[kv.first.as<std::string>()] = r.string(kv.second, "envs." + kv.first.as<std::string>());
+    for (const auto& kv : e) {
+      const std::string fid = r.key(kv.first, "envs");
+      envs[fid] = r.string(kv.second, "envs." + fid);
+    }
   }
 
   const YAML::Node gn =
       r.require(root, "goals", "", "list the goals, e.g. goals: [navigate, craft]");
   if (!gn.IsSequence() || gn.size() == 0) r.fail(gn, "goals", "must be a non-empty list of names");
+  if (gn.size() > static_cast<std::size_t>(kMaxGoals)) {
+    r.fail(gn, "goals",
+           fmt::format("{} goals, more than the {} a domain may have", gn.size(), kMaxGoals));
+  }
   std::vector<std::string> goals;
   for (const auto& g : gn) {
     std::string s = r.string(g, "goals");
     if (std::find(goals.begin(), goals.end(), s) != goals.end())
-      r.fail(g, "goals", "'" + s + "' is listed twice");
+      r.fail(g, "goals", quote(s) + " is listed twice");
     goals.push_back(std::move(s));
   }
 
@@ -436,13 +501,13 @@ Spec read_spec(const Reader& r, const YAML::Node& root) {
     r.require_map(e, "env", "e.g. env: {lf: {max_steps: 100}, hf: {max_steps: 600}}");
     r.check_keys(e, "env", {"hf", "lf"});
     for (const auto& fkv : e) {
-      const std::string fid = fkv.first.as<std::string>();
+      const std::string fid = r.key(fkv.first, "env");
       const YAML::Node opts = fkv.second;
       if (!opts.IsMap()) r.fail(opts, "env." + fid, "must map option names to numbers");
       auto& out = spec.env_options[fid];
       std::set<std::string> seen;
       for (const auto& okv : opts) {
-        const std::string k = okv.first.as<std::string>();
+        const std::string k = r.key(okv.first, "env." + fid);
         if (!seen.insert(k).second) r.fail(okv.first, "env." + fid + "." + k, "given twice");
         out[k] = r.number(okv.second, "env." + fid + "." + k);
       }
@@ -467,18 +532,44 @@ bool CurriculumSpec::meets_requirements(const Task& task) const {
   return false;
 }
 
+std::string search_limits_problem(long long candidates, long long beam_width, long long depth) {
+  auto over = [](const char* what, long long v, long long limit) {
+    return fmt::format("{} = {} is more than lfgen searches (at most {})", what, v, limit);
+  };
+  if (candidates > kMaxCandidates) return over("candidates", candidates, kMaxCandidates);
+  if (beam_width > kMaxBeamWidth) return over("width", beam_width, kMaxBeamWidth);
+  if (depth > kMaxDepth) return over("depth", depth, kMaxDepth);
+  if (candidates * beam_width > kMaxBeamBreadth) {
+    return fmt::format(
+        "candidates x width = {} x {} is more than the {} policies a search may hold at once",
+        candidates, beam_width, kMaxBeamBreadth);
+  }
+  return "";
+}
+
+std::string step_budget_problem(long long steps) {
+  if (steps <= kMaxSteps) return "";
+  return fmt::format("{} steps is more than a task's budget may be (at most 1e15)", steps);
+}
+
 Spec parse_spec(const std::string& yaml_text, const std::string& name) {
   Reader r(name);
+  if (yaml_text.size() > kMaxSpecBytes) {
+    throw Error(fmt::format("{}: the spec is {} bytes, more than the {} a spec may be",
+                            escape(name), yaml_text.size(), kMaxSpecBytes));
+  }
+  require_utf8(yaml_text, name);
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
-    throw Error(fmt::format("{}:{}: not valid YAML: {}", name, e.mark.line + 1, e.msg));
+    throw Error(
+        fmt::format("{}:{}: not valid YAML: {}", escape(name), e.mark.line + 1, escape(e.msg)));
   }
   try {
     return read_spec(r, root);
   } catch (const YAML::Exception& e) {
-    throw Error(fmt::format("{}:{}: {}", name, e.mark.line + 1, e.msg));
+    throw Error(fmt::format("{}:{}: {}", escape(name), e.mark.line + 1, escape(e.msg)));
   }
 }
 
@@ -486,15 +577,11 @@ Spec load_spec(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw Error(
-        fmt::format("spec file '{}' does not exist: check the path (shipped specs are in "
+        fmt::format("spec file {} does not exist: check the path (shipped specs are in "
                     "src/domains/*/*.yaml)",
-                    path));
+                    quote(path)));
   }
-  std::ifstream in(path);
-  if (!in) throw Error(fmt::format("cannot read spec file '{}'", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_spec(ss.str(), path);
+  return parse_spec(read_file(path, kMaxSpecBytes), path);
 }
 
 }  // namespace lfgen::oomdp

@@ -239,6 +239,110 @@ TEST(SpecLoaderTest, RefusesTargetThatBreaksItsGoalsRequirements) {
                  {"spec.yaml:11", "target", "requirements"});
 }
 
+// Whether `msg` is safe to print: printable ASCII only (the specs below write no other bytes
+// except the ones the message must escape).
+bool printable(const std::string& msg) {
+  for (const char c : msg) {
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7F) return false;
+  }
+  return true;
+}
+
+std::string refusal(const std::string& text) {
+  try {
+    parse_spec(text, "spec.yaml");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+TEST(SpecLoaderTest, MessagesEscapeBytesThatAreNotPrintable) {
+  // A control byte in a key (yaml-cpp takes it as part of the name).
+  std::string m = refusal(std::string(kSpec) + "colour\x01: red\n");
+  EXPECT_NE(m.find("colour\\x01: unknown key"), std::string::npos) << m;
+  EXPECT_TRUE(printable(m)) << m;
+  // A terminal escape sequence in a class name, echoed where the class is named.
+  m = refusal(replace(kSpec, "{class: tree, count: 4}", "{class: \"tr\x1b[31mee\", count: 4}"));
+  EXPECT_NE(m.find("'tr\\x1b[31mee'"), std::string::npos) << m;
+  EXPECT_TRUE(printable(m)) << m;
+  // A value that is not a number.
+  m = refusal(replace(kSpec, "count: 4}", "count: \"4\x7f\"}"));
+  EXPECT_NE(m.find("'4\\x7f' is not a number"), std::string::npos) << m;
+  EXPECT_TRUE(printable(m)) << m;
+  // A byte that is not UTF-8: refused where it is, before YAML parsing.
+  m = refusal(replace(kSpec, "goals: [navigate,",
+                      "goals: [nav\xff"
+                      "igate,"));
+  EXPECT_NE(m.find("spec.yaml: line 3, column 12: byte 0xff is not UTF-8 text"), std::string::npos)
+      << m;
+  EXPECT_TRUE(printable(m)) << m;
+  // The file name too.
+  try {
+    parse_spec("just text",
+               "sp\x01"
+               "ec.yaml");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("sp\\x01ec.yaml"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SpecLoaderTest, RefusesSpecsPastItsLimits) {
+  // A million objects: the text alone is past the size limit.
+  std::string huge = kSpec;
+  std::string objects;
+  for (int i = 0; i < 1000000; ++i)
+    objects += "    t" + std::to_string(i) + ": {class: tree, count: 0}\n";
+  huge = replace(huge, "    rocks: {class: rock", objects + "    rocks: {class: rock");
+  EXPECT_NE(refusal(huge).find("more than the 1048576 a spec may be"), std::string::npos);
+  // 1001 objects fit the size, not the object limit.
+  objects.clear();
+  for (int i = 0; i < 1001; ++i)
+    objects += "    t" + std::to_string(i) + ": {class: tree, count: 0}\n";
+  std::string m =
+      refusal(replace(kSpec, "    rocks: {class: rock", objects + "    rocks: {class: rock"));
+  EXPECT_NE(m.find("target.objects: 1004 objects, more than the 1000 a task may hold"),
+            std::string::npos)
+      << m;
+  // A discrete set of 100001 values (a long run of integers belongs in range: [lo, hi]).
+  std::string values = "0";
+  for (int i = 1; i <= 100000; ++i) values += ", " + std::to_string(i);
+  m = refusal(replace(kSpec, "values: [0, 1, 2, 3, 4, 5]", "values: [" + values + "]"));
+  EXPECT_NE(m.find("lists 100001 values, more than the 100000"), std::string::npos) << m;
+  // A beam of a million candidates, a wide beam, too many policies at once, too deep.
+  expect_refused(replace(kSpec, "candidates: 5", "candidates: 1000000"),
+                 {"spec.yaml:24", "curriculum.beam", "candidates = 1000000", "at most 1000"});
+  expect_refused(replace(kSpec, "width: 2, depth", "width: 101, depth"),
+                 {"curriculum.beam", "width = 101", "at most 100"});
+  expect_refused(replace(kSpec, "candidates: 5, width: 2", "candidates: 200, width: 60"),
+                 {"curriculum.beam", "200 x 60", "10000 policies"});
+  expect_refused(replace(kSpec, "depth: 1", "depth: 21"), {"depth = 21", "at most 20"});
+  // An absurd budget, and one that is not even an exact integer.
+  expect_refused(replace(kSpec, "  beam:", "  budget: {source_steps: 5000000000000000}\n  beam:"),
+                 {"curriculum.budget.source_steps", "at most 1e15"});
+  expect_refused(replace(kSpec, "  beam:", "  budget: {source_steps: 10000000000000000}\n  beam:"),
+                 {"curriculum.budget.source_steps", "not an integer (of at most 9e15"});
+  expect_refused(replace(kSpec, "  beam:", "  budget: {target_steps: 1e300}\n  beam:"),
+                 {"curriculum.budget.target_steps", "not an integer"});
+  expect_refused(replace(kSpec, "candidates: 5", "candidates: 1e300"),
+                 {"curriculum.beam.candidates", "not an integer"});
+}
+
+TEST(SpecLoaderTest, ARangeOfABillionValuesIsNotEnumerated) {
+  // Loading, LF_Gen's cardinality test and describing the range cost the same for any size.
+  const std::string billion = replace(kSpec, "rock: {count: {range: [0, 3], integer: true}}",
+                                      "rock: {count: {range: [0, 1000000000], integer: true}}");
+  // More values than n = 10 and no X: refused naming the cardinality.
+  expect_refused(billion, {"rock.count has cardinality 1000000001 > max_cardinality 10"});
+  const Spec s = parse_spec(
+      replace(billion, "wall.height: 0.25}", "wall.height: 0.25, rock.count: 1}"), "spec.yaml");
+  const Range& r = s.domain.get_parameter("rock", "count").range;
+  EXPECT_EQ(r.cardinality(), 1e9 + 1);
+  EXPECT_EQ(r.describe(), "integers 0..1000000000");
+  EXPECT_EQ(r.at(999999999), 999999999.0);
+}
+
 TEST(SpecLoaderTest, ShippedSpecsLoad) {
   const std::string dir = LFGEN_SOURCE_DIR;
   EXPECT_NO_THROW(load_spec(dir + "/src/domains/crafter/crafter.yaml"));

@@ -1,13 +1,14 @@
 #include "oomdp/task.h"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/files.h"
+#include "base/json_parse.h"
+#include "base/quote.h"
 
 namespace lfgen::oomdp {
 
@@ -15,7 +16,8 @@ double Object::get(const std::string& param) const {
   for (const auto& [k, v] : values) {
     if (k == param) return v;
   }
-  throw Error(fmt::format("object '{}' (class {}) has no parameter '{}'", name, cls, param));
+  throw Error(fmt::format("object {} (class {}) has no parameter {}", quote(name), escape(cls),
+                          quote(param)));
 }
 
 bool Object::has(const std::string& param) const {
@@ -38,8 +40,8 @@ const Object* Task::find(const std::string& object) const {
 const Object& Task::get(const std::string& object) const {
   if (const auto* o = find(object)) return *o;
   std::string names;
-  for (const auto& o : objects_) names += (names.empty() ? "" : ", ") + o.name;
-  throw Error(fmt::format("the task has no object '{}'; its objects are: {}", object, names));
+  for (const auto& o : objects_) names += (names.empty() ? "" : ", ") + escape(o.name);
+  throw Error(fmt::format("the task has no object {}; its objects are: {}", quote(object), names));
 }
 
 double Task::value(const std::string& object, const std::string& param) const {
@@ -72,7 +74,7 @@ Task Task::with_value(const std::string& object, const std::string& param, doubl
       }
     }
   }
-  throw Error(fmt::format("the task has no parameter '{}.{}'", object, param));
+  throw Error(fmt::format("the task has no parameter {}", quote(object + "." + param)));
 }
 
 Task Task::with_goal(std::string goal) const {
@@ -84,37 +86,36 @@ Task Task::with_goal(std::string goal) const {
 void Task::validate(const Domain& domain, const std::string& what) const {
   if (!domain.has_goal(goal_)) {
     std::string goals;
-    for (const auto& g : domain.goals()) goals += (goals.empty() ? "" : ", ") + g;
-    throw Error(
-        fmt::format("{}: goal '{}' is not one of the domain's goals: {}", what, goal_, goals));
+    for (const auto& g : domain.goals()) goals += (goals.empty() ? "" : ", ") + escape(g);
+    throw Error(fmt::format("{}: goal {} is not one of the domain's goals: {}", escape(what),
+                            quote(goal_), goals));
   }
   for (const auto& o : objects_) {
     const ObjectClass* c = domain.find_class(o.cls);
     if (c == nullptr) {
       std::string names;
-      for (const auto& k : domain.classes()) names += (names.empty() ? "" : ", ") + k.name;
-      throw Error(fmt::format("{}: object '{}' has unknown class '{}'; the classes are: {}", what,
-                              o.name, o.cls, names));
+      for (const auto& k : domain.classes()) names += (names.empty() ? "" : ", ") + escape(k.name);
+      throw Error(fmt::format("{}: object {} has unknown class {}; the classes are: {}",
+                              escape(what), quote(o.name), quote(o.cls), names));
     }
     for (const auto& [k, v] : o.values) {
       if (c->find(k) == nullptr) {
-        throw Error(
-            fmt::format("{}: object '{}' has parameter '{}', which class '{}' does not have", what,
-                        o.name, k, o.cls));
+        throw Error(fmt::format("{}: object {} has parameter {}, which class {} does not have",
+                                escape(what), quote(o.name), quote(k), quote(o.cls)));
       }
     }
     for (const auto& p : c->parameters) {
       if (!o.has(p.name)) {
-        throw Error(
-            fmt::format("{}: object '{}' (class {}) lacks parameter '{}'; give it a value in {}",
-                        what, o.name, o.cls, p.name, p.range.describe()));
+        throw Error(fmt::format(
+            "{}: object {} (class {}) lacks parameter {}; give it a value in {}", escape(what),
+            quote(o.name), escape(o.cls), quote(p.name), p.range.describe()));
       }
       const double v = o.get(p.name);
       if (!p.range.contains(v)) {
         const bool wrong_type = p.range.is_integral() && std::isfinite(v) && v != std::floor(v);
-        throw Error(fmt::format("{}: {}.{} = {} is {}; valid: {}", what, o.name, p.name, v,
-                                wrong_type ? "not an integer" : "outside its range",
-                                p.range.describe()));
+        throw Error(fmt::format(
+            "{}: {}.{} = {} is {}; valid: {}", escape(what), escape(o.name), escape(p.name), v,
+            wrong_type ? "not an integer" : "outside its range", p.range.describe()));
       }
     }
   }
@@ -147,22 +148,28 @@ void to_json(Json& j, const Task& t) {
 }
 
 Task task_from_json(const Json& j) {
-  if (!j.is_object() || !j.contains("goal") || !j.contains("objects")) {
+  if (!j.is_object() || !j.contains("goal") || !j.contains("objects") ||
+      !j.at("objects").is_object()) {
     throw Error(
         "a task must be {\"goal\": \"...\", \"objects\": {NAME: {\"class\": \"...\", PARAM: "
         "VALUE}}}");
   }
   if (!j.at("goal").is_string()) throw Error("a task's \"goal\" must be a string");
+  if (j.at("objects").size() > static_cast<std::size_t>(kMaxObjects)) {
+    throw Error(fmt::format("a task holds {} objects, more than the {} a task may hold",
+                            j.at("objects").size(), kMaxObjects));
+  }
   std::vector<Object> objects;
   for (const auto& [name, oj] : j.at("objects").items()) {
     if (!oj.is_object() || !oj.contains("class") || !oj.at("class").is_string()) {
-      throw Error(fmt::format("task object '{}' needs \"class\": \"...\"", name));
+      throw Error(fmt::format("task object {} needs \"class\": \"...\"", quote(name)));
     }
     Object o{name, oj.at("class").get<std::string>(), {}};
     for (const auto& [k, v] : oj.items()) {
       if (k == "class") continue;
       if (!v.is_number()) {
-        throw Error(fmt::format("task object '{}': parameter '{}' must be a number", name, k));
+        throw Error(
+            fmt::format("task object {}: parameter {} must be a number", quote(name), quote(k)));
       }
       o.values.emplace_back(k, v.get<double>());
     }
@@ -171,22 +178,18 @@ Task task_from_json(const Json& j) {
   return {j.at("goal").get<std::string>(), std::move(objects)};
 }
 
-Task load_task(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(fmt::format("cannot read task file '{}': check the path", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  Json j;
-  try {
-    j = Json::parse(ss.str());
-  } catch (const nlohmann::json::parse_error& e) {
-    throw Error(fmt::format("task file '{}' is not valid JSON: {}", path, e.what()));
-  }
+Task parse_task(std::string_view json_text, const std::string& name) {
+  const std::string what = "task file " + quote(name);
+  const Json j = parse_json(json_text, what);
   try {
     return task_from_json(j);
   } catch (const Error& e) {
-    throw Error(fmt::format("task file '{}': {}", path, e.what()));
+    throw Error(what + ": " + e.what());
   }
+}
+
+Task load_task(const std::string& path) {
+  return parse_task(read_file(path, kMaxInputFileBytes), path);
 }
 
 }  // namespace lfgen::oomdp

@@ -5,6 +5,7 @@
 
 #include <map>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -12,6 +13,10 @@
 #include "oomdp/domain.h"
 
 namespace lfgen::oomdp {
+
+// Most objects a task may hold (a spec's target, a task file). Every sampler, mapping and env
+// walks a task's objects; the shipped tasks have 5.
+inline constexpr int kMaxObjects = 1000;
 
 // An object: its name in the task (e.g. "arena"), its class (e.g. "wall") and its parameter
 // values, by parameter name. Values are doubles; integer parameters hold integral doubles.
@@ -66,7 +71,12 @@ class Task {
 
 // JSON: {"goal": "...", "objects": {NAME: {"class": "...", PARAM: VALUE, ...}}}
 void to_json(Json& j, const Task& t);
+// Throws lfgen::Error naming the problem (not an object, a missing or non-string goal or
+// class, a value that is not a number, more than kMaxObjects objects).
 Task task_from_json(const Json& j);
+// A task file's text -> Task; `name` (the file) prefixes every message. The fuzz target
+// fuzz/task_fuzz.cc calls this.
+Task parse_task(std::string_view json_text, const std::string& name);
 // Reads a task file; throws lfgen::Error naming the file on a missing file or bad JSON.
 Task load_task(const std::string& path);
 

@@ -4,14 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/files.h"
+#include "base/quote.h"
+#include "oomdp/spec.h"
 
 namespace lfgen::rl {
 
@@ -22,7 +23,7 @@ const char* algo_name(Algo a) {
 Algo parse_algo(const std::string& s) {
   if (s == "ppo") return Algo::kPpo;
   if (s == "reinforce") return Algo::kReinforce;
-  throw Error("unknown algorithm '" + s + "': valid ones are ppo, reinforce");
+  throw Error("unknown algorithm " + quote(s) + ": valid ones are ppo, reinforce");
 }
 
 const char* activation_name(Activation a) {
@@ -32,7 +33,7 @@ const char* activation_name(Activation a) {
 Activation parse_activation(const std::string& s) {
   if (s == "relu") return Activation::kRelu;
   if (s == "tanh") return Activation::kTanh;
-  throw Error("unknown activation '" + s + "': valid ones are relu, tanh");
+  throw Error("unknown activation " + quote(s) + ": valid ones are relu, tanh");
 }
 
 AgentConfig AgentConfig::defaults(Algo algo, oomdp::Fidelity fidelity) {
@@ -189,11 +190,12 @@ void fields_from_json(Fields fields, C& c, const Json& j, const std::string& wha
       try {
         get(it.value(), v);
       } catch (const nlohmann::json::exception& e) {
-        throw Error(what + "." + it.key() + ": " + e.what());
+        throw Error(what + "." + escape(it.key()) + ": " + escape(e.what(), 400));
       }
     });
     if (!found) {
-      throw Error(what + ": unknown key '" + it.key() + "'; valid keys: " + valid_keys(fields, c));
+      throw Error(what + ": unknown key " + quote(it.key()) +
+                  "; valid keys: " + valid_keys(fields, c));
     }
   }
 }
@@ -201,7 +203,13 @@ void fields_from_json(Fields fields, C& c, const Json& j, const std::string& wha
 // ---- YAML ------------------------------------------------------------------------------------
 
 std::string at(const std::string& name, const YAML::Node& n) {
-  return fmt::format("{}:{}", name, n.Mark().line + 1);
+  return fmt::format("{}:{}", escape(name), n.Mark().line + 1);
+}
+
+// A mapping key (a scalar); `where` prefixes the message.
+std::string key_of(const YAML::Node& k, const std::string& where) {
+  if (!k.IsScalar()) throw Error(where + ": a key must be a plain name, not a list or mapping");
+  return k.Scalar();
 }
 
 template <class T>
@@ -210,7 +218,7 @@ T scalar(const YAML::Node& n, const std::string& where, const char* expected) {
   try {
     return n.as<T>();
   } catch (const YAML::Exception&) {
-    throw Error(where + ": expected " + expected + ", got '" + n.Scalar() + "'");
+    throw Error(where + ": expected " + expected + ", got " + quote(n.Scalar()));
   }
 }
 
@@ -254,16 +262,16 @@ void fields_from_yaml(Fields fields, C& c, const YAML::Node& node, const std::st
                       const std::string& section) {
   if (!node.IsMap()) throw Error(at(name, node) + ": " + section + ": expected a mapping");
   for (const auto& kv : node) {
-    const auto key = kv.first.as<std::string>();
+    const auto key = key_of(kv.first, at(name, kv.first) + ": " + section);
     bool found = false;
     fields(c, [&](const char* field, auto& v) {
       if (key != field) return;
       found = true;
-      yget(kv.second, v, at(name, kv.second) + ": " + section + "." + key);
+      yget(kv.second, v, at(name, kv.second) + ": " + section + "." + escape(key));
     });
     if (!found) {
-      throw Error(at(name, kv.first) + ": " + section + ": unknown key '" + key +
-                  "'; valid keys: " + valid_keys(fields, c));
+      throw Error(at(name, kv.first) + ": " + section + ": unknown key " + quote(key) +
+                  "; valid keys: " + valid_keys(fields, c));
     }
   }
 }
@@ -276,13 +284,67 @@ void check_positive(long long v, const std::string& what) {
   if (v <= 0) throw Error(what + " must be positive, got " + std::to_string(v));
 }
 
-void validate(const AgentFile& f, const std::string& name) {
+// The limits of config.h, and the ranges of the rates and coefficients.
+void check_limits(const AgentFile& f, const std::string& name) {  // `name` escaped
+  auto at_most = [&](long long v, long long max, const std::string& what) {
+    if (v > max) {
+      throw Error(
+          fmt::format("{}: {} = {} is more than lfgen allows (at most {})", name, what, v, max));
+    }
+  };
+  auto in = [&](double v, double lo, double hi, const std::string& what, bool open_lo = false) {
+    if (v < lo || v > hi || (open_lo && v == lo)) {
+      throw Error(fmt::format("{}: {} = {} must be in {}{}, {}]", name, what, v,
+                              open_lo ? "(" : "[", lo, hi));
+    }
+  };
+  auto net = [&](const std::vector<int>& hidden, const std::string& what) {
+    at_most(static_cast<long long>(hidden.size()), kMaxLayers, what + " (layers)");
+    for (int h : hidden) at_most(h, kMaxWidth, what);
+  };
+  const auto& p = f.agent.ppo;
+  at_most(p.num_envs, kMaxEnvs, "ppo.num_envs");
+  at_most(static_cast<long long>(p.num_envs) * p.rollout_steps, kMaxBatch,
+          "ppo.num_envs x ppo.rollout_steps");
+  at_most(p.epochs, kMaxEpochs, "ppo.epochs");
+  net(p.hidden, "ppo.hidden");
+  in(p.learning_rate, 0, 1, "ppo.learning_rate", true);
+  in(p.adam_epsilon, 0, 1, "ppo.adam_epsilon", true);
+  in(p.gamma, 0, 1, "ppo.gamma");
+  in(p.gae_lambda, 0, 1, "ppo.gae_lambda");
+  in(p.clip_range, 0, 10, "ppo.clip_range", true);
+  in(p.value_clip, 0, 1e6, "ppo.value_clip");
+  in(p.value_coef, 0, 1e6, "ppo.value_coef");
+  in(p.entropy_coef, 0, 1e6, "ppo.entropy_coef");
+  in(p.max_grad_norm, 0, 1e6, "ppo.max_grad_norm");
+  in(p.reward_scale, 0, 1e6, "ppo.reward_scale", true);
+  in(p.reward_clip, 0, 1e6, "ppo.reward_clip");
+  in(p.init_log_std, -20, 20, "ppo.init_log_std");
+  const auto& r = f.agent.reinforce;
+  at_most(r.num_envs, kMaxEnvs, "reinforce.num_envs");
+  at_most(r.batch_episodes, kMaxBatchEpisodes, "reinforce.batch_episodes");
+  net(r.hidden, "reinforce.hidden");
+  in(r.learning_rate, 0, 1, "reinforce.learning_rate", true);
+  in(r.rmsprop_alpha, 0, 1, "reinforce.rmsprop_alpha");
+  in(r.rmsprop_epsilon, 0, 1, "reinforce.rmsprop_epsilon", true);
+  in(r.gamma, 0, 1, "reinforce.gamma");
+  at_most(f.agent.threads, kMaxThreads, "threads");
+  at_most(f.stop.min_episodes, kMaxWindow, "stop.min_episodes");
+  if (f.stop.min_episodes < 0) throw Error(name + ": stop.min_episodes must be >= 0");
+  at_most(static_cast<long long>(f.stop.windows.size()), 16, "stop.windows (count)");
+  for (int w : f.stop.windows) at_most(w, kMaxWindow, "stop.windows");
+  in(f.stop.threshold, 0, 1, "stop.threshold");
+  if (f.checkpoint_every) at_most(*f.checkpoint_every, kMaxCheckpointEvery, "checkpoint_every");
+}
+
+void validate(const AgentFile& f, const std::string& file) {
+  const std::string name = escape(file);
   const auto& p = f.agent.ppo;
   check_positive(p.num_envs, name + ": ppo.num_envs");
   check_positive(p.rollout_steps, name + ": ppo.rollout_steps");
   check_positive(p.epochs, name + ": ppo.epochs");
   check_positive(p.minibatches, name + ": ppo.minibatches");
-  if (p.num_envs * p.rollout_steps < p.minibatches) {
+  if (static_cast<long long>(p.num_envs) * p.rollout_steps < p.minibatches) {
     throw Error(name + ": ppo.minibatches must be at most num_envs * rollout_steps");
   }
   for (int h : p.hidden) check_positive(h, name + ": ppo.hidden");
@@ -295,22 +357,13 @@ void validate(const AgentFile& f, const std::string& name) {
   if (f.stop.windows.empty()) throw Error(name + ": stop.windows must not be empty");
   for (int w : f.stop.windows) check_positive(w, name + ": stop.windows");
   if (f.checkpoint_every) check_positive(*f.checkpoint_every, name + ": checkpoint_every");
+  check_limits(f, name);
 }
 
-}  // namespace
-
-AgentFile parse_agent_file(const std::string& yaml_text, AgentFile base, const std::string& name) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw Error(fmt::format("{}:{}: bad YAML: {}", name, e.mark.line + 1, e.msg));
-  }
-  if (root.IsNull()) return base;
-  if (!root.IsMap()) throw Error(name + ": expected a mapping of agent settings");
+void read_agent_yaml(const YAML::Node& root, AgentFile& base, const std::string& name) {
   for (const auto& kv : root) {
-    const auto key = kv.first.as<std::string>();
-    const auto where = at(name, kv.second) + ": " + key;
+    const auto key = key_of(kv.first, at(name, kv.first));
+    const auto where = at(name, kv.second) + ": " + escape(key);
     if (key == "ppo") {
       fields_from_yaml(ppo_table, base.agent.ppo, kv.second, name, "ppo");
     } else if (key == "reinforce") {
@@ -324,20 +377,45 @@ AgentFile parse_agent_file(const std::string& yaml_text, AgentFile base, const s
       yget(kv.second, v, where);
       base.checkpoint_every = v;
     } else {
-      throw Error(at(name, kv.first) + ": unknown key '" + key +
-                  "'; valid keys: threads, ppo, reinforce, stop, checkpoint_every");
+      throw Error(at(name, kv.first) + ": unknown key " + quote(key) +
+                  "; valid keys: threads, ppo, reinforce, stop, checkpoint_every");
     }
+  }
+}
+
+}  // namespace
+
+AgentFile parse_agent_file(const std::string& yaml_text, AgentFile base, const std::string& name) {
+  if (yaml_text.size() > oomdp::kMaxSpecBytes) {
+    throw Error(fmt::format("{}: the agent config is {} bytes, more than the {} it may be",
+                            escape(name), yaml_text.size(), oomdp::kMaxSpecBytes));
+  }
+  require_utf8(yaml_text, name);
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw Error(fmt::format("{}:{}: bad YAML: {}", escape(name), e.mark.line + 1, escape(e.msg)));
+  }
+  if (root.IsNull()) return base;
+  if (!root.IsMap()) throw Error(escape(name) + ": expected a mapping of agent settings");
+  try {
+    read_agent_yaml(root, base, name);
+  } catch (const YAML::Exception& e) {
+    throw Error(fmt::format("{}:{}: {}", escape(name), e.mark.line + 1, escape(e.msg)));
   }
   validate(base, name);
   return base;
 }
 
 AgentFile load_agent_file(const std::string& path, AgentFile base) {
-  std::ifstream in(path);
-  if (!in) throw Error("cannot read agent config '" + path + "': check the path");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_agent_file(ss.str(), std::move(base), path);
+  std::string text;
+  try {
+    text = read_file(path, oomdp::kMaxSpecBytes);
+  } catch (const Error& e) {
+    throw Error(std::string("agent config: ") + e.what());
+  }
+  return parse_agent_file(text, std::move(base), path);
 }
 
 void to_json(Json& j, const PpoConfig& c) {
@@ -363,16 +441,18 @@ AgentConfig agent_config_from_json(const Json& j) {
   if (!j.is_object()) throw Error("agent config: expected an object");
   for (auto it = j.begin(); it != j.end(); ++it) {
     if (it.key() == "algo") {
+      if (!it.value().is_string()) throw Error("agent config: algo must be a string");
       c.algo = parse_algo(it.value().get<std::string>());
     } else if (it.key() == "threads") {
+      if (!it.value().is_number_integer()) throw Error("agent config: threads must be an integer");
       c.threads = it.value().get<int>();
     } else if (it.key() == "ppo") {
       fields_from_json(ppo_table, c.ppo, it.value(), "agent config: ppo");
     } else if (it.key() == "reinforce") {
       fields_from_json(reinforce_table, c.reinforce, it.value(), "agent config: reinforce");
     } else {
-      throw Error("agent config: unknown key '" + it.key() +
-                  "'; valid keys: algo, threads, ppo, reinforce");
+      throw Error("agent config: unknown key " + quote(it.key()) +
+                  "; valid keys: algo, threads, ppo, reinforce");
     }
   }
   return c;

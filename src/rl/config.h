@@ -111,6 +111,20 @@ struct StopCriterion {
   bool operator==(const StopCriterion&) const = default;
 };
 
+// Limits of an agent config, past which parse_agent_file refuses it with the limit named (a
+// run's memory grows with them: PPO's batch buffer is num_envs x rollout_steps observations,
+// the networks hold layers x width^2 weights three times over with Adam, the stop criterion
+// keeps 4 x its largest window of episodes, REINFORCE keeps batch_episodes whole episodes):
+inline constexpr int kMaxEnvs = 4096;            // ppo.num_envs, reinforce.num_envs
+inline constexpr long long kMaxBatch = 1 << 20;  // ppo num_envs x rollout_steps
+inline constexpr int kMaxEpochs = 1000;
+inline constexpr int kMaxLayers = 8;     // hidden layers
+inline constexpr int kMaxWidth = 2048;   // units per hidden layer
+inline constexpr int kMaxThreads = 256;  // threads
+inline constexpr int kMaxBatchEpisodes = 1000;
+inline constexpr int kMaxWindow = 100000;  // stop.windows, stop.min_episodes
+inline constexpr long long kMaxCheckpointEvery = 1'000'000'000'000'000;  // steps
+
 // Everything an agent file (YAML) may set. Keys (all optional):
 //   threads: 1
 //   ppo: {num_envs: 64, rollout_steps: 128, ..., hidden: [64, 64], activation: relu}
@@ -125,6 +139,8 @@ struct AgentFile {
 // Applies the keys of the YAML file at `path` on top of `base` (so that per-fidelity defaults
 // stay where the file says nothing). Throws lfgen::Error (file, key, what is valid).
 AgentFile load_agent_file(const std::string& path, AgentFile base);
+// The same from YAML text; `name` stands for the file in messages. The fuzz target
+// fuzz/agent_config_fuzz.cc calls this.
 AgentFile parse_agent_file(const std::string& yaml_text, AgentFile base,
                            const std::string& name = "<string>");
 

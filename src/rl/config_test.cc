@@ -71,6 +71,45 @@ TEST(AgentConfig, JsonRoundTrip) {
   EXPECT_THROW(agent_config_from_json(Json::parse(R"({"ppo": {"nope": 1}})")), Error);
 }
 
+TEST(AgentConfig, YamlRefusesPastTheLimits) {
+  auto refusal = [](const std::string& text) {
+    try {
+      parse_agent_file(text, AgentFile{}, "agent.yaml");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  // Each would need gigabytes (or overflow an int) before the first step.
+  EXPECT_NE(refusal("ppo: {num_envs: 100000}\n").find("ppo.num_envs = 100000 is more than"),
+            std::string::npos);
+  EXPECT_NE(refusal("ppo: {num_envs: 4096, rollout_steps: 1000000}\n")
+                .find("num_envs x ppo.rollout_steps"),
+            std::string::npos);
+  EXPECT_NE(refusal("ppo: {hidden: [100000]}\n").find("ppo.hidden = 100000"), std::string::npos);
+  EXPECT_NE(refusal("ppo: {hidden: [8, 8, 8, 8, 8, 8, 8, 8, 8]}\n").find("(layers)"),
+            std::string::npos);
+  EXPECT_NE(refusal("reinforce: {batch_episodes: 1000000}\n").find("reinforce.batch_episodes"),
+            std::string::npos);
+  EXPECT_NE(refusal("threads: 100000\n").find("threads = 100000"), std::string::npos);
+  EXPECT_NE(refusal("stop: {windows: [1000000000]}\n").find("stop.windows"), std::string::npos);
+  EXPECT_NE(refusal("ppo: {num_envs: 99999999999}\n").find("expected an integer"),
+            std::string::npos);
+  EXPECT_NE(refusal("ppo: {gamma: 1.5}\n").find("ppo.gamma = 1.5 must be in [0, 1]"),
+            std::string::npos);
+  EXPECT_NE(refusal("ppo: {learning_rate: 0}\n").find("must be in (0, 1]"), std::string::npos);
+  EXPECT_NE(refusal("stop: {threshold: 2}\n").find("stop.threshold"), std::string::npos);
+  // What the user wrote is quoted safely, and bytes that are not UTF-8 are refused.
+  EXPECT_NE(refusal("ppo: {epo\x01"
+                    "chs: 3}\n")
+                .find("'epo\\x01chs'"),
+            std::string::npos);
+  EXPECT_NE(refusal("ppo: {activation: \"re\x1blu\"}\n").find("'re\\x1blu'"), std::string::npos);
+  EXPECT_NE(refusal("threads: 1\xff\n").find("byte 0xff is not UTF-8"), std::string::npos);
+  // The defaults and the shipped fuzz seed (every key) are within the limits.
+  EXPECT_EQ(refusal("threads: 1\n"), "(accepted)");
+}
+
 TEST(StopCriterion, ReferenceRule) {
   StopCriterion s;  // >= 30 episodes, > 0.85 over the last 10 and the last 40
   std::vector<unsigned char> wins(29, 1);

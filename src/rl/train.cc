@@ -20,6 +20,7 @@
 #include "base/files.h"
 #include "base/random.h"
 #include "env/vec_env.h"
+#include "rl/checkpoint.h"
 
 namespace lfgen::rl {
 
@@ -78,8 +79,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-constexpr char kMagic[8] = {'L', 'F', 'G', 'C', 'K', 'P', 'T', '1'};
-
 void write_atomic(const fs::path& path, const std::string& bytes) {
   write_file_atomic(path.string(), bytes);
 }
@@ -95,17 +94,6 @@ Json parse_json_file(const fs::path& path) {
     throw Error("'" + path.string() + "' is not valid JSON (" + e.what() +
                 "); delete the run directory to start again");
   }
-}
-
-void put_u64(std::string& s, std::uint64_t v) {
-  for (int i = 0; i < 8; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xFF));
-}
-
-std::uint64_t get_u64(const std::string& s, std::size_t at) {
-  std::uint64_t v = 0;
-  for (int i = 0; i < 8; ++i)
-    v |= static_cast<std::uint64_t>(static_cast<unsigned char>(s[at + i])) << (8 * i);
-  return v;
 }
 
 // The trainer's counters: everything besides the agent that a resumed run needs.
@@ -331,20 +319,16 @@ TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopC
       write_atomic(config_path, config.dump(2) + "\n");
     }
     if (fs::exists(ckpt_path)) {
-      const std::string bytes = read_file(ckpt_path);
-      if (bytes.size() < 24 || bytes.compare(0, 8, std::string(kMagic, 8)) != 0) {
-        throw Error("'" + ckpt_path.string() + "' is not an lfgen checkpoint");
-      }
-      const std::uint64_t jl = get_u64(bytes, 8);
-      if (bytes.size() < 24 + jl) throw Error("'" + ckpt_path.string() + "' is truncated");
-      const std::uint64_t al = get_u64(bytes, 16 + jl);
-      if (bytes.size() != 24 + jl + al) throw Error("'" + ckpt_path.string() + "' is truncated");
+      const CheckpointParts parts = decode_checkpoint(read_file(ckpt_path), ckpt_path.string());
       try {
-        st = State::from_json(Json::parse(bytes.substr(16, jl)));
+        st = State::from_json(parts.state);
       } catch (const nlohmann::json::exception& e) {
         throw Error("'" + ckpt_path.string() + "' is damaged: " + e.what());
       }
-      agent.load_state(bytes.substr(24 + jl, al));
+      if (st.task < 0 || st.task > ntasks || st.task_steps < 0 || st.total_steps < 0) {
+        throw Error("'" + ckpt_path.string() + "' is damaged: its counters are out of range");
+      }
+      agent.load_state(parts.agent);
     }
     if (fs::exists(result_path) && fs::exists(ckpt_path)) {
       return TrainResult::from_json(parse_json_file(result_path));  // finished: nothing to do
@@ -378,14 +362,7 @@ TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopC
     st.curve_bytes = fs::file_size(curve_path);
     State saved = st;
     saved.wall_before = wall();
-    const std::string js = saved.to_json(history).dump();
-    const std::string agent_bytes = agent.save_state();
-    std::string bytes(kMagic, 8);
-    put_u64(bytes, js.size());
-    bytes += js;
-    put_u64(bytes, agent_bytes.size());
-    bytes += agent_bytes;
-    write_atomic(ckpt_path, bytes);
+    write_atomic(ckpt_path, encode_checkpoint(saved.to_json(history).dump(), agent.save_state()));
   };
 
   ProgressPrinter progress(run.progress, run.log_every_seconds);

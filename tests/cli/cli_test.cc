@@ -76,6 +76,63 @@ TEST(CliErrorsTest, FailureLeavesAnExistingOutputUntouched) {
   EXPECT_EQ(s, "previous");
 }
 
+TEST(CliErrorsTest, BinarySpecBytesAreEscapedInTheMessage) {
+  const std::string dir = temp_dir("binary_spec");
+  std::ifstream in(source_dir() + "/src/domains/crafter/crafter.yaml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::ofstream(dir + "/ansi.yaml") << ss.str() << "colour\x1b[31m: red\n";
+  auto r = run_cli("generate " + dir + "/ansi.yaml");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("colour\\x1b[31m: unknown key"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\x1b'), std::string::npos) << r.err;
+  std::ofstream(dir + "/latin1.yaml") << "domain: caf\xe9\n";
+  r = run_cli("generate " + dir + "/latin1.yaml");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("line 1, column 12: byte 0xe9 is not UTF-8 text"), std::string::npos)
+      << r.err;
+}
+
+TEST(CliErrorsTest, AnUnwritableOutputIsAClearError) {
+  // A path through a regular file cannot be created, whoever runs the test (root included).
+  const std::string dir = temp_dir("unwritable");
+  std::ofstream(dir + "/file") << "x";
+  auto r = run_cli("generate src/domains/crafter/crafter.yaml -o " + dir + "/file/sub/lf.json");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("cannot write"), std::string::npos) << r.err;
+#ifdef LFGEN_WITH_TORCH
+  r = run_cli("optimize --spec src/domains/crafter/crafter.yaml --out " + dir + "/file/search");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("cannot create output folder"), std::string::npos) << r.err;
+  r = run_cli("experiment configs/crafter.yaml --out " + dir + "/file/exp");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("cannot create output folder"), std::string::npos) << r.err;
+  r = run_cli(
+      "train --spec src/domains/crafter/crafter.yaml --fidelity lf --algo ppo --steps 1000 "
+      "--out " +
+      dir + "/file/run");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("cannot create run directory"), std::string::npos) << r.err;
+#endif
+}
+
+#ifdef LFGEN_WITH_TORCH
+TEST(CliErrorsTest, AbsurdBudgetsAndBeamsAreRefusedBeforeAnyWork) {
+  const std::string dir = temp_dir("absurd");
+  auto r = run_cli(
+      "train --spec src/domains/crafter/crafter.yaml --fidelity lf --algo ppo "
+      "--steps 100000000000000000 --out " +
+      dir + "/run");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("--steps"), std::string::npos) << r.err;
+  r = run_cli("optimize --spec src/domains/crafter/crafter.yaml --candidates 1000000 --out " + dir +
+              "/search");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("candidates = 1000000"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/search"));
+}
+#endif
+
 TEST(CliErrorsTest, UnknownSubcommandOrOptionExitsTwo) {
   EXPECT_EQ(run_cli("frobnicate").status, 2);
   EXPECT_EQ(run_cli("generate src/domains/crafter/crafter.yaml --colour red").status, 2);

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/quote.h"
 #include "domains/crafter/grid_env.h"
 #include "domains/crafter/turtlebot_env.h"
 
@@ -32,7 +33,8 @@ Goal parse_goal(const std::string& goal) {
   if (goal == "navigate") return Goal::kNavigate;
   if (goal == "break") return Goal::kBreak;
   if (goal == "craft") return Goal::kCraft;
-  throw Error("unknown crafter goal '" + goal + "'; the crafter envs know: navigate, break, craft");
+  throw Error("unknown crafter goal " + quote(goal) +
+              "; the crafter envs know: navigate, break, craft");
 }
 
 const char* goal_name(Goal g) {
@@ -78,19 +80,19 @@ CrafterTask read_task(const oomdp::Task& task, const SizeLimits& limits, const s
     auto it = kClasses.find(o.cls);
     if (it == kClasses.end()) {
       throw Error(fmt::format(
-          "{}: object '{}' has class '{}', which the crafter envs do not know; known classes: "
+          "{}: object {} has class {}, which the crafter envs do not know; known classes: "
           "wall, tree, rock, crafting_table, agent",
-          env, o.name, o.cls));
+          env, quote(o.name), quote(o.cls)));
     }
     for (const auto& [param, value] : o.values) {
       if (!it->second.count(param)) {
-        throw Error(fmt::format("{}: object '{}' (class {}) has parameter '{}', unknown here", env,
-                                o.name, o.cls, param));
+        throw Error(fmt::format("{}: object {} (class {}) has parameter {}, unknown here", env,
+                                quote(o.name), escape(o.cls), quote(param)));
       }
     }
     for (const auto& param : it->second) {
       if (!o.has(param)) {
-        throw Error(fmt::format("{}: object '{}' (class {}) lacks parameter '{}'", env, o.name,
+        throw Error(fmt::format("{}: object {} (class {}) lacks parameter '{}'", env, quote(o.name),
                                 o.cls, param));
       }
     }
@@ -113,7 +115,7 @@ CrafterTask read_task(const oomdp::Task& task, const SizeLimits& limits, const s
         std::isfinite(v) && v >= limits.lo && v <= limits.hi && (!limits.integral || is_integer(v));
     if (!ok) {
       throw Error(fmt::format("{}: {}.{} = {} is out of range; it must be {} in [{}, {}] {}", env,
-                              arena.name, p, v, limits.integral ? "an integer" : "a number",
+                              escape(arena.name), p, v, limits.integral ? "an integer" : "a number",
                               limits.lo, limits.hi, limits.unit));
     }
   }
@@ -154,8 +156,9 @@ void check_step(const char* env, bool done, const env::Space& space,
 
 int read_max_steps(const std::map<std::string, double>& options, const std::string& env) {
   const double v = options.at("max_steps");
-  if (!is_integer(v) || v < 1 || v > 1e9) {
-    throw Error(fmt::format("{}: option max_steps = {} must be an integer in 1..1e9", env, v));
+  if (!is_integer(v) || v < 1 || v > kMaxEpisodeSteps) {
+    throw Error(fmt::format("{}: option max_steps = {} must be an integer in 1..{}", env, v,
+                            kMaxEpisodeSteps));
   }
   return static_cast<int>(v);
 }
@@ -164,8 +167,10 @@ Rewards read_rewards(const std::map<std::string, double>& options, const std::st
   Rewards r;
   for (const char* k : {"step_reward", "goal_reward", "break_bonus", "wall_penalty"}) {
     auto it = options.find(k);
-    if (it != options.end() && !std::isfinite(it->second)) {
-      throw Error(fmt::format("{}: option {} must be a finite number", env, k));
+    // Rewards are floats: a larger magnitude would not fit (and would overflow the returns).
+    if (it != options.end() && !(std::fabs(it->second) <= 1e9)) {
+      throw Error(
+          fmt::format("{}: option {} = {} must be a number in [-1e9, 1e9]", env, k, it->second));
     }
   }
   r.step = static_cast<float>(options.at("step_reward"));

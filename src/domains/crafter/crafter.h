@@ -83,6 +83,9 @@ inline constexpr int kMaxTables = 4;
 inline constexpr int kMaxItems = kMaxTrees + kMaxRocks + kMaxTables;
 inline constexpr int kMaxStartWood = 16;
 inline constexpr int kMaxStartStone = 16;
+// Longest episode (option max_steps): an agent may keep a whole episode in memory (REINFORCE
+// does, 83 floats a step in HF), so the limit keeps that within a few hundred MB a batch.
+inline constexpr int kMaxEpisodeSteps = 100000;
 
 enum class Goal { kNavigate, kBreak, kCraft };
 Goal parse_goal(const std::string& goal);  // throws lfgen::Error naming the known goals

@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/json_parse.h"
+#include "base/quote.h"
 #include "env/canvas.h"
 
 namespace lfgen::domains::crafter {
@@ -28,10 +30,13 @@ bool is_item(std::uint8_t k) {
   return k >= static_cast<std::uint8_t>(Kind::kTree);
 }
 
+// An integer of the layout; cells lie in 0..29, headings in 0..3, and larger magnitudes are
+// refused here, before the cast (the callers name the valid range of what they read).
 int json_int(const Json& j, const std::string& what) {
   if (!j.is_number() || !std::isfinite(j.get<double>()) ||
-      std::floor(j.get<double>()) != j.get<double>()) {
-    throw Error("crafter_grid layout: " + what + " must be an integer (a cell), got " + j.dump());
+      std::floor(j.get<double>()) != j.get<double>() || std::fabs(j.get<double>()) > 1e6) {
+    throw Error("crafter_grid layout: " + what + " must be an integer (a cell), got " +
+                json_excerpt(j));
   }
   return static_cast<int>(j.get<double>());
 }
@@ -93,11 +98,13 @@ GridEnv::GridEnv(const CrafterTask& task, const std::map<std::string, double>& o
 }
 
 GridEnv::Layout GridEnv::parse_layout(const Json& j) const {
-  if (!j.is_object()) throw Error("crafter_grid layout: must be a JSON object, got " + j.dump());
+  if (!j.is_object()) {
+    throw Error("crafter_grid layout: must be a JSON object, got " + json_excerpt(j));
+  }
   for (const auto& [key, value] : j.items()) {
     if (key != "agent" && key != "trees" && key != "rocks" && key != "tables") {
-      throw Error("crafter_grid layout: unknown key '" + key +
-                  "'; valid keys: agent, trees, rocks, tables");
+      throw Error("crafter_grid layout: unknown key " + quote(key) +
+                  "; valid keys: agent, trees, rocks, tables");
     }
   }
   Layout l;
@@ -120,12 +127,12 @@ GridEnv::Layout GridEnv::parse_layout(const Json& j) const {
       throw Error(
           fmt::format("crafter_grid layout: '{}' must list {} cells [x, y] (the task's "
                       "count), got {}",
-                      key, count, list.dump()));
+                      key, count, json_excerpt(list)));
     }
     for (const auto& p : list) {
       if (!p.is_array() || p.size() != 2) {
-        throw Error(
-            fmt::format("crafter_grid layout: each of '{}' must be [x, y], got {}", key, p.dump()));
+        throw Error(fmt::format("crafter_grid layout: each of '{}' must be [x, y], got {}", key,
+                                json_excerpt(p)));
       }
       const int x = json_int(p[0], key), y = json_int(p[1], key);
       in_bounds(x, y, key);

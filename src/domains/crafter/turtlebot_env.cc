@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/json_parse.h"
+#include "base/quote.h"
 #include "env/canvas.h"
 
 namespace lfgen::domains::crafter {
@@ -24,7 +26,7 @@ bool is_item(Kind k) {
 double json_number(const Json& j, const std::string& what) {
   if (!j.is_number() || !std::isfinite(j.get<double>())) {
     throw Error("crafter_turtlebot layout: " + what + " must be a finite number (metres or " +
-                "radians), got " + j.dump());
+                "radians), got " + json_excerpt(j));
   }
   return j.get<double>();
 }
@@ -116,10 +118,11 @@ TurtlebotEnv::TurtlebotEnv(const CrafterTask& task, const std::map<std::string, 
 
 TurtlebotEnv::Layout TurtlebotEnv::parse_layout(const Json& j) const {
   const std::string who = std::string(kName) + " layout";
-  if (!j.is_object()) throw Error(who + ": must be a JSON object, got " + j.dump());
+  if (!j.is_object()) throw Error(who + ": must be a JSON object, got " + json_excerpt(j));
   for (const auto& [key, value] : j.items()) {
     if (key != "agent" && key != "trees" && key != "rocks" && key != "tables") {
-      throw Error(who + ": unknown key '" + key + "'; valid keys: agent, trees, rocks, tables");
+      throw Error(who + ": unknown key " + quote(key) +
+                  "; valid keys: agent, trees, rocks, tables");
     }
   }
   Layout l;
@@ -133,11 +136,12 @@ TurtlebotEnv::Layout TurtlebotEnv::parse_layout(const Json& j) const {
       throw Error(
           fmt::format("{}: '{}' must list {} centres [x, y] in metres (the task's count), "
                       "got {}",
-                      who, key, count, list.dump()));
+                      who, key, count, json_excerpt(list)));
     }
     for (const auto& p : list) {
       if (!p.is_array() || p.size() != 2) {
-        throw Error(fmt::format("{}: each of '{}' must be [x, y], got {}", who, key, p.dump()));
+        throw Error(
+            fmt::format("{}: each of '{}' must be [x, y], got {}", who, key, json_excerpt(p)));
       }
       const double x = json_number(p[0], key), y = json_number(p[1], key);
       if (x - kItemHalf < 0 || x + kItemHalf > w_ || y - kItemHalf < 0 || y + kItemHalf > h_) {

@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/json_parse.h"
+#include "base/quote.h"
 #include "base/random.h"
 #include "env/canvas.h"
 #include "env/env.h"
@@ -24,7 +26,7 @@ constexpr double kCell = 0.1;  // m per LF cell (the spec's X)
 double read_length(const oomdp::Task& task, const std::string& env, double lo, double hi,
                    bool integral) {
   if (task.goal() != "reach_end") {
-    throw Error(env + ": unknown goal '" + task.goal() + "'; this env knows: reach_end");
+    throw Error(env + ": unknown goal " + quote(task.goal()) + "; this env knows: reach_end");
   }
   const oomdp::Object* corridor = task.first_of_class("corridor");
   if (!corridor) throw Error(env + ": the task needs an object of class corridor");
@@ -50,7 +52,7 @@ class CorridorEnv final : public env::Env {
     // Step 3: a fixed layout (optional) replaces random placement, for exact replays.
     if (!layout.is_null()) {
       if (!layout.is_object() || !layout.contains("x") || !layout.at("x").is_number()) {
-        throw Error("template layout: expected {\"x\": START}, got " + layout.dump());
+        throw Error("template layout: expected {\"x\": START}, got " + json_excerpt(layout));
       }
       fixed_x_ = layout.at("x").get<double>();
       if (!(fixed_x_ >= 0 && fixed_x_ <= end()) || (cells_ && std::floor(fixed_x_) != fixed_x_)) {

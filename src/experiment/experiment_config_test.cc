@@ -1,0 +1,94 @@
+// The experiment config's refusals: every key checked, limits named, input quoted safely.
+#include "experiment/experiment_config.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "base/error.h"
+#include "oomdp/spec.h"
+
+namespace lfgen::experiment {
+namespace {
+
+const char* kConfig = R"(spec: ../src/domains/crafter/crafter.yaml
+seeds: 3
+conditions: [scratch, lf_curriculum]
+lf:
+  algo: ppo
+  beam: {candidates: 6, width: 2, depth: 3}
+  source_steps: 200000
+hf:
+  target_steps: 2000000
+)";
+
+std::string with(const std::string& from, const std::string& to) {
+  std::string s = kConfig;
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) s.replace(at, from.size(), to);
+  return s;
+}
+
+std::string refusal(const std::string& text) {
+  try {
+    parse_experiment_config(text, "configs/x.yaml");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+TEST(ExperimentConfig, ReadsAndResolvesPaths) {
+  const auto c = parse_experiment_config(kConfig, "configs/x.yaml");
+  EXPECT_EQ(c.spec, "src/domains/crafter/crafter.yaml");
+  EXPECT_EQ(c.seeds, (std::vector<std::uint64_t>{0, 1, 2}));
+  EXPECT_EQ(c.conditions.size(), 2U);
+  EXPECT_EQ(*c.lf.candidates, 6);
+  EXPECT_EQ(*c.hf.target_steps, 2000000);
+}
+
+TEST(ExperimentConfig, RefusesPastItsLimits) {
+  EXPECT_NE(refusal(with("seeds: 3", "seeds: 1000000000000"))
+                .find("seeds: must be an integer in 1..10000"),
+            std::string::npos);
+  EXPECT_NE(refusal(with("candidates: 6", "candidates: 1000000")).find("lf.beam.candidates"),
+            std::string::npos);
+  EXPECT_NE(refusal(with("candidates: 6, width: 2", "candidates: 500, width: 50"))
+                .find("500 x 50 is more than the 10000 policies"),
+            std::string::npos);
+  EXPECT_NE(refusal(with("source_steps: 200000", "source_steps: 1e18")).find("1..1000000000000000"),
+            std::string::npos);
+  EXPECT_NE(refusal(with("target_steps: 2000000", "target_steps: 1e300")).find("hf.target_steps"),
+            std::string::npos);
+  EXPECT_NE(refusal(std::string(kConfig) + "noise_scale: -1\n").find("noise_scale"),
+            std::string::npos);
+  EXPECT_NE(refusal(with("seeds: 3", "seeds: [1, 2, 1]")).find("seed 1 is listed twice"),
+            std::string::npos);
+  EXPECT_NE(refusal(with("[scratch, lf_curriculum]", "[scratch, scratch]")).find("listed twice"),
+            std::string::npos);
+  const std::string big(oomdp::kMaxSpecBytes + 1, '#');
+  EXPECT_NE(refusal(big).find("more than the 1048576"), std::string::npos);
+}
+
+TEST(ExperimentConfig, QuotesWhatItEchoes) {
+  std::string m = refusal(with("algo: ppo", "algo: \"p\x1bpo\""));
+  EXPECT_NE(m.find("'p\\x1bpo' is unknown"), std::string::npos) << m;
+  m = refusal(with("[scratch, lf_curriculum]", "[scratch, \"sc\x01\"]"));
+  EXPECT_NE(m.find("'sc\\x01'"), std::string::npos) << m;
+  // Bytes that are not UTF-8 are refused with their place, before YAML parsing; a string that
+  // is not UTF-8 could not be written into the run's JSON.
+  m = refusal(with("crafter.yaml", "crafter\xff.yaml"));
+  EXPECT_NE(m.find("configs/x.yaml: line 1, column 37: byte 0xff is not UTF-8 text"),
+            std::string::npos)
+      << m;
+}
+
+TEST(ExperimentConfig, WhatItAcceptsWritesAsJson) {
+  const auto c = parse_experiment_config(
+      with("spec: ../src/domains/crafter/crafter.yaml", "spec: \"caf\xC3\xA9.yaml\""),
+      "configs/x.yaml");
+  EXPECT_NO_THROW(c.to_json().dump());
+}
+
+}  // namespace
+}  // namespace lfgen::experiment
