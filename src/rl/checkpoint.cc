@@ -1,5 +1,6 @@
 #include "rl/checkpoint.h"
 
+#include <algorithm>
 #include <cstdint>
 
 #include <nlohmann/json.hpp>
@@ -40,9 +41,13 @@ std::string encode_checkpoint(const std::string& state_json, const std::string& 
 CheckpointParts decode_checkpoint(std::string_view bytes, const std::string& path) {
   const std::string file = quote(path);
   const std::string remedy = "; delete it (and its run directory's result.json) to start over";
-  if (bytes.size() < sizeof kMagic + 2 * kLengthBytes ||
-      bytes.substr(0, sizeof kMagic) != std::string_view(kMagic, sizeof kMagic)) {
+  const std::string_view magic(kMagic, sizeof kMagic);
+  if (bytes.empty()) throw Error(file + " is empty (truncated)" + remedy);
+  if (bytes.substr(0, std::min(bytes.size(), magic.size())) != magic.substr(0, bytes.size())) {
     throw Error(file + " is not an lfgen checkpoint" + remedy);
+  }
+  if (bytes.size() < magic.size() + 2 * kLengthBytes) {
+    throw Error(file + " is truncated (" + std::to_string(bytes.size()) + " bytes)" + remedy);
   }
   // Every length is checked against what is left, so that no sum can overflow.
   std::size_t at = sizeof kMagic;
