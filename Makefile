@@ -20,8 +20,14 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 # The unit suite under AddressSanitizer and UndefinedBehaviorSanitizer, in its own build folder
-# (see README, "What lfgen guarantees").
+# (see README, "What lfgen guarantees"). Left out by default: the `pipeline` label (end-to-end
+# runs of the CLI, 5-15 minutes each under ASan instead of about one: they test the pipeline's
+# outputs, which the unit suite's training, search and resume tests cover under ASan), the
+# install check (it links a consumer without the sanitizer flags against the instrumented
+# library), and the Python tests (not built: Debian's python3 is not instrumented and would need
+# libasan preloaded). ASAN_CTEST_ARGS= runs everything that is built.
 ASAN_BUILD ?= build-asan
+ASAN_CTEST_ARGS ?= -LE pipeline -E install_and_find_package
 test-asan: deps
 	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLFGEN_SANITIZE=ON \
 	  -DLFGEN_BUILD_BENCH=OFF -DLFGEN_BUILD_PYTHON=OFF $(CMAKE_FLAGS) > /dev/null
