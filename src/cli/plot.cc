@@ -1,11 +1,17 @@
 // lfgen plot DIR -o CURVES.png: redraws an experiment's learning curves.
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
+#include <vector>
 
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
 #include "base/error.h"
+#include "base/quote.h"
 #include "cli/command.h"
 #include "cli/plot_script.h"
 
@@ -29,14 +35,24 @@ void draw_curves(const std::string& dir, const std::string& png) {
     throw Error("tools/plot.py not found: set LFGEN_PLOT_SCRIPT to its path");
   }
   if (!fs::exists(fs::path(dir) / "curves.csv")) {
-    throw Error(fmt::format("'{}' has no curves.csv: run `lfgen experiment CONFIG --out {}` first",
-                            dir, dir));
+    throw Error(fmt::format("{} has no curves.csv: run `lfgen experiment CONFIG --out {}` first",
+                            quote(dir), escape(dir)));
   }
-  const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' -o '{}'", script, dir, png);
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) {
+  // Run without a shell: the paths are passed as they are, whatever characters they hold.
+  const std::string python = "/usr/bin/python3";
+  std::vector<std::string> args = {python, script, dir, "-o", png};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  int status = 0;
+  const bool ran = posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ) == 0 &&
+                   waitpid(pid, &status, 0) == pid;
+  if (!ran || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     throw Error(
-        fmt::format("plotting failed ({}): is python3-matplotlib installed? (make deps)", cmd));
+        fmt::format("plotting failed ({} {} {} -o {}): is python3-matplotlib installed? "
+                    "(make deps)",
+                    python, quote(script), quote(dir), quote(png)));
   }
 }
 

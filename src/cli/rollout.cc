@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/quote.h"
 #include "base/random.h"
 #include "cli/command.h"
 #include "cli/env_setup.h"
@@ -38,7 +39,7 @@ std::vector<float> parse_actions(const std::string& text) {
       if (used != item.size()) throw std::invalid_argument(item);
       out.push_back(a);
     } catch (const std::exception&) {
-      throw Error("--actions: '" + item + "' is not a number; give e.g. --actions 0,3,4");
+      throw Error("--actions: " + quote(item) + " is not a number; give e.g. --actions 0,3,4");
     }
   }
   if (out.empty()) throw Error("--actions: give at least one action, e.g. --actions 0,3,4");

@@ -6,6 +6,7 @@
 #include <cairo.h>
 
 #include "base/error.h"
+#include "base/quote.h"
 
 namespace lfgen::env {
 
@@ -79,7 +80,7 @@ void Canvas::write_png(const std::string& path) const {
   cairo_surface_flush(impl_->surface);
   const cairo_status_t status = cairo_surface_write_to_png(impl_->surface, path.c_str());
   if (status != CAIRO_STATUS_SUCCESS) {
-    throw Error("cannot write picture '" + path + "': " + cairo_status_to_string(status) +
+    throw Error("cannot write picture " + quote(path) + ": " + cairo_status_to_string(status) +
                 " (check that the folder exists and is writable)");
   }
 }

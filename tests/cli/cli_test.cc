@@ -2,6 +2,7 @@
 // on, exit status 2 with a message naming the problem on bad input, nothing lost on failure.
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -132,6 +133,25 @@ TEST(CliErrorsTest, AbsurdBudgetsAndBeamsAreRefusedBeforeAnyWork) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/search"));
 }
 #endif
+
+TEST(CliPlotTest, PathsReachTheScriptAsTheyAre) {
+  // The plot script runs without a shell: a folder named with a quote and a semicolon is one
+  // argument (once a shell command line, which such a name broke, or worse).
+  const std::string dir = temp_dir("plot_paths");
+  const std::string odd = dir + "/it's; touch " + dir + "/injected";
+  std::filesystem::create_directories(odd);
+  std::ofstream(odd + "/curves.csv") << "condition,step,success\n";
+  const std::string script = dir + "/fake_plot.py";
+  std::ofstream(script) << "import sys\nopen(sys.argv[3], 'w').write(sys.argv[1])\n";
+  setenv("LFGEN_PLOT_SCRIPT", script.c_str(), 1);
+  const auto r = run_cli("plot \"" + odd + "\" -o \"" + dir + "/out.png\"");
+  unsetenv("LFGEN_PLOT_SCRIPT");
+  EXPECT_EQ(r.status, 0) << r.err;
+  std::ifstream in(dir + "/out.png");
+  std::string got((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(got, odd);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/injected"));
+}
 
 TEST(CliErrorsTest, UnknownSubcommandOrOptionExitsTwo) {
   EXPECT_EQ(run_cli("frobnicate").status, 2);
