@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "domains/crafter/crafter.h"
+#include "domains/crafter/grid_packing.h"
 #include "domains/crafter/test_util.h"
 #include "env/registry.h"
 #include "lfgen/lf_gen.h"
@@ -120,6 +121,35 @@ TEST(Mapping, ChannelOrderIsTheSameInBothFidelities) {
   EXPECT_EQ(ho[80], 2.0F);
   EXPECT_EQ(lo[33], 1.0F);
   EXPECT_EQ(ho[81], 1.0F);
+}
+
+// The curriculum search draws tasks that both fidelities build. crafter_grid builds more tasks
+// than its reference packing held (grid_packing.h), but in the shipped spec's ranges the HF
+// env refuses every one of them, so the search's draws, and the experiment's results, are
+// what they were.
+TEST(Mapping, TasksTheGridNewlyBuildsAreRefusedInHf) {
+  const LfGenResult gen = lf_gen(spec());
+  int newly = 0;
+  for (int w = 4; w <= 12; ++w) {
+    for (int h = 4; h <= 12; ++h) {
+      for (int trees = 0; trees <= 5; ++trees) {
+        for (int rocks = 0; rocks <= 3; ++rocks) {
+          for (int tables = 0; tables <= 1; ++tables) {
+            if (trees + rocks + tables <= reference_packing_capacity(w, h)) continue;
+            const oomdp::Task lf = gen.lf_target.with_value("arena", "width", w)
+                                       .with_value("arena", "height", h)
+                                       .with_value("trees", "count", trees)
+                                       .with_value("rocks", "count", rocks)
+                                       .with_value("table", "count", tables);
+            if (!env::can_build("crafter_grid", lf)) continue;
+            ++newly;
+            EXPECT_FALSE(env::can_build("crafter_turtlebot", gen.to_hf(lf))) << lf.describe();
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(newly, 0);  // there are such tasks (4 x 4 with 5 items, ...)
 }
 
 }  // namespace
