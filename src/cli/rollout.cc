@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/quote.h"
 #include "base/random.h"
 #include "cli/command.h"
 #include "cli/env_setup.h"
@@ -42,7 +43,7 @@ std::vector<float> parse_numbers(const std::string& text, char sep, const char* 
       if (used != item.size()) throw std::invalid_argument(item);
       out.push_back(a);
     } catch (const std::exception&) {
-      throw Error("--actions: '" + item + "' is not a number; give e.g. --actions " + example);
+      throw Error("--actions: " + quote(item) + " is not a number; give e.g. --actions " + example);
     }
   }
   return out;

@@ -1,46 +1,116 @@
+// The experiment config's refusals: every key checked, limits named, input quoted safely.
 #include "experiment/experiment_config.h"
-
-#include <unistd.h>
-
-#include <filesystem>
-#include <fstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "oomdp/spec.h"
 
 namespace lfgen::experiment {
 namespace {
 
-std::string write_config(const std::string& name, const std::string& text) {
-  const auto p = std::filesystem::temp_directory_path() /
-                 (name + "_" + std::to_string(static_cast<long>(getpid())) + ".yaml");
-  std::ofstream(p) << text;
-  return p.string();
+const char* kConfig = R"(spec: ../src/domains/crafter/crafter.yaml
+seeds: 3
+conditions: [scratch, lf_curriculum]
+lf:
+  algo: ppo
+  beam: {candidates: 6, width: 2, depth: 3}
+  source_steps: 200000
+hf:
+  target_steps: 2000000
+)";
+
+std::string with(const std::string& from, const std::string& to) {
+  std::string s = kConfig;
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) s.replace(at, from.size(), to);
+  return s;
 }
 
-const char* kBase = "spec: crafter.yaml\nconditions: [scratch]\n";
+std::string refusal(const std::string& text) {
+  try {
+    parse_experiment_config(text, "configs/x.yaml");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+TEST(ExperimentConfig, ReadsAndResolvesPaths) {
+  const auto c = parse_experiment_config(kConfig, "configs/x.yaml");
+  EXPECT_EQ(c.spec, "src/domains/crafter/crafter.yaml");
+  EXPECT_EQ(c.seeds, (std::vector<std::uint64_t>{0, 1, 2}));
+  EXPECT_EQ(c.conditions.size(), 2U);
+  EXPECT_EQ(*c.lf.candidates, 6);
+  EXPECT_EQ(*c.hf.target_steps, 2000000);
+}
+
+TEST(ExperimentConfig, RefusesPastItsLimits) {
+  EXPECT_NE(refusal(with("seeds: 3", "seeds: 1000000000000"))
+                .find("seeds: must be an integer in 1..10000"),
+            std::string::npos);
+  EXPECT_NE(refusal(with("candidates: 6", "candidates: 1000000")).find("lf.beam.candidates"),
+            std::string::npos);
+  EXPECT_NE(refusal(with("candidates: 6, width: 2", "candidates: 500, width: 50"))
+                .find("500 x 50 is more than the 10000 policies"),
+            std::string::npos);
+  EXPECT_NE(refusal(with("source_steps: 200000", "source_steps: 1e18")).find("1..1000000000000000"),
+            std::string::npos);
+  EXPECT_NE(refusal(with("target_steps: 2000000", "target_steps: 1e300")).find("hf.target_steps"),
+            std::string::npos);
+  EXPECT_NE(refusal(std::string(kConfig) + "noise_scale: -1\n").find("noise_scale"),
+            std::string::npos);
+  EXPECT_NE(refusal(with("seeds: 3", "seeds: [1, 2, 1]")).find("seed 1 is listed twice"),
+            std::string::npos);
+  EXPECT_NE(refusal(with("[scratch, lf_curriculum]", "[scratch, scratch]")).find("listed twice"),
+            std::string::npos);
+  const std::string big(oomdp::kMaxSpecBytes + 1, '#');
+  EXPECT_NE(refusal(big).find("more than the 1048576"), std::string::npos);
+}
+
+TEST(ExperimentConfig, QuotesWhatItEchoes) {
+  std::string m = refusal(with("algo: ppo", "algo: \"p\x1bpo\""));
+  EXPECT_NE(m.find("'p\\x1bpo' is unknown"), std::string::npos) << m;
+  m = refusal(with("[scratch, lf_curriculum]", "[scratch, \"sc\x01\"]"));
+  EXPECT_NE(m.find("'sc\\x01'"), std::string::npos) << m;
+  // Bytes that are not UTF-8 are refused with their place, before YAML parsing; a string that
+  // is not UTF-8 could not be written into the run's JSON.
+  m = refusal(with("crafter.yaml", "crafter\xff.yaml"));
+  EXPECT_NE(m.find("configs/x.yaml: line 1, column 37: byte 0xff is not UTF-8 text"),
+            std::string::npos)
+      << m;
+}
+
+TEST(ExperimentConfig, WhatItAcceptsWritesAsJson) {
+  const auto c = parse_experiment_config(
+      with("spec: ../src/domains/crafter/crafter.yaml", "spec: \"caf\xC3\xA9.yaml\""),
+      "configs/x.yaml");
+  EXPECT_NO_THROW(c.to_json().dump());
+}
 
 TEST(ExperimentConfig, HfEvaluationAndThresholdKeys) {
-  const auto c = load_experiment_config(write_config(
-      "exp_eval", std::string(kBase) + "hf: {target_steps: 1000, stop_at_threshold: true, "
-                                       "eval: {every: 100, episodes: 8}}\n"));
+  const auto c = parse_experiment_config(
+      with("target_steps: 2000000",
+           "target_steps: 1000\n  stop_at_threshold: true\n  eval: {every: 100, episodes: 8}"),
+      "configs/x.yaml");
   EXPECT_TRUE(c.hf.stop_at_threshold);
   EXPECT_EQ(c.hf.eval_every, 100);
   EXPECT_EQ(c.hf.eval_episodes, 8);
-  const auto d = load_experiment_config(write_config("exp_default", kBase));
+  const auto d = parse_experiment_config(kConfig, "configs/x.yaml");
   EXPECT_FALSE(d.hf.stop_at_threshold);  // the target trains on to the horizon by default
   EXPECT_FALSE(d.hf.eval_every.has_value());
 }
 
 TEST(ExperimentConfig, RefusesBadEvaluationKeys) {
-  for (const char* bad :
-       {"hf: {eval: {evry: 100}}\n", "hf: {eval: {every: 0}}\n", "hf: {eval: {episodes: 100000}}\n",
-        "hf: {stop_at_threshold: maybe}\n", "lf: {eval: {every: 100}}\n"}) {
-    EXPECT_THROW(load_experiment_config(write_config("exp_bad", std::string(kBase) + bad)), Error)
-        << bad;
+  for (const char* bad : {"eval: {evry: 100}", "eval: {every: 0}", "eval: {episodes: 100000}",
+                          "stop_at_threshold: maybe"}) {
+    const std::string m = refusal(with("target_steps: 2000000", std::string("target_steps: 2000000\n  ") + bad));
+    EXPECT_NE(m, "(accepted)") << bad;
   }
+  EXPECT_NE(refusal(with("source_steps: 200000", "source_steps: 200000\n  eval: {every: 100}")),
+            "(accepted)");
 }
 
 }  // namespace

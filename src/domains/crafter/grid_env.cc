@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/json_parse.h"
+#include "base/quote.h"
 #include "env/canvas.h"
 
 namespace lfgen::domains::crafter {
@@ -19,14 +21,22 @@ constexpr int kOffset[8] = {1,  1 + GridEnv::kStride,  GridEnv::kStride,  -1 + G
                             -1, -1 - GridEnv::kStride, -GridEnv::kStride, 1 - GridEnv::kStride};
 constexpr int kEdge[4] = {1, GridEnv::kStride, -1, -GridEnv::kStride};
 
+// An arena whose narrower side exceeds what max_grid_packing computes holds kMaxItems in its
+// reference packing, so the constructor never asks for its packing.
+constexpr int kWideSide = kMaxPackingNarrowSide + 1;
+static_assert(kMaxItems <= ((kWideSide + 1) / 2) * ((kWideSide + 1) / 2));
+
 bool is_item(std::uint8_t k) {
   return k >= static_cast<std::uint8_t>(Kind::kTree);
 }
 
+// An integer of the layout; cells lie in 0..29, headings in 0..3, and larger magnitudes are
+// refused here, before the cast (the callers name the valid range of what they read).
 int json_int(const Json& j, const std::string& what) {
   if (!j.is_number() || !std::isfinite(j.get<double>()) ||
-      std::floor(j.get<double>()) != j.get<double>()) {
-    throw Error("crafter_grid layout: " + what + " must be an integer (a cell), got " + j.dump());
+      std::floor(j.get<double>()) != j.get<double>() || std::fabs(j.get<double>()) > 1e6) {
+    throw Error("crafter_grid layout: " + what + " must be an integer (a cell), got " +
+                json_excerpt(j));
   }
   return static_cast<int>(j.get<double>());
 }
@@ -66,12 +76,17 @@ GridEnv::GridEnv(const CrafterTask& task, const std::map<std::string, double>& o
       prox_[diag][k] = p > 0.0 ? static_cast<float>(p) : 0.0F;
     }
   }
-  const int capacity = ((w_ + 1) / 2) * ((h_ + 1) / 2);
-  if (task_.items() > capacity) {
-    throw Error(fmt::format(
-        "{}: {} items ({} trees, {} rocks, {} tables) cannot be placed in a {} x {} arena: items "
-        "may not share an edge, and this size holds at most {}; use a larger arena or fewer items",
-        kName, task_.items(), task_.trees, task_.rocks, task_.tables, w_, h_, capacity));
+  if (task_.items() > reference_packing_capacity(w_, h_)) {
+    // Only narrow arenas get here (kMaxItems fits the reference packing of any other).
+    packing_ = &max_grid_packing(w_, h_);
+    if (task_.items() > packing_->capacity) {
+      throw Error(fmt::format(
+          "{}: {} items ({} trees, {} rocks, {} tables) cannot be placed in a {} x {} arena: "
+          "items may not share an edge and every free cell must be reachable, and this size "
+          "holds at most {}; use a larger arena or fewer items",
+          kName, task_.items(), task_.trees, task_.rocks, task_.tables, w_, h_,
+          packing_->capacity));
+    }
   }
   // Border walls, once; the interior is rewritten at every reset.
   grid_.fill(static_cast<std::uint8_t>(Kind::kWall));
@@ -83,11 +98,13 @@ GridEnv::GridEnv(const CrafterTask& task, const std::map<std::string, double>& o
 }
 
 GridEnv::Layout GridEnv::parse_layout(const Json& j) const {
-  if (!j.is_object()) throw Error("crafter_grid layout: must be a JSON object, got " + j.dump());
+  if (!j.is_object()) {
+    throw Error("crafter_grid layout: must be a JSON object, got " + json_excerpt(j));
+  }
   for (const auto& [key, value] : j.items()) {
     if (key != "agent" && key != "trees" && key != "rocks" && key != "tables") {
-      throw Error("crafter_grid layout: unknown key '" + key +
-                  "'; valid keys: agent, trees, rocks, tables");
+      throw Error("crafter_grid layout: unknown key " + quote(key) +
+                  "; valid keys: agent, trees, rocks, tables");
     }
   }
   Layout l;
@@ -110,12 +127,12 @@ GridEnv::Layout GridEnv::parse_layout(const Json& j) const {
       throw Error(
           fmt::format("crafter_grid layout: '{}' must list {} cells [x, y] (the task's "
                       "count), got {}",
-                      key, count, list.dump()));
+                      key, count, json_excerpt(list)));
     }
     for (const auto& p : list) {
       if (!p.is_array() || p.size() != 2) {
-        throw Error(
-            fmt::format("crafter_grid layout: each of '{}' must be [x, y], got {}", key, p.dump()));
+        throw Error(fmt::format("crafter_grid layout: each of '{}' must be [x, y], got {}", key,
+                                json_excerpt(p)));
       }
       const int x = json_int(p[0], key), y = json_int(p[1], key);
       in_bounds(x, y, key);
@@ -231,7 +248,9 @@ void GridEnv::place_fallback(Rng& rng) {
   const int per_row = (w_ + 1) / 2;
   for (const auto& [kind, count] : kinds) {
     for (int i = 0; i < count; ++i, ++slot) {
-      grid_[cell(2 * (slot % per_row), 2 * (slot / per_row))] = static_cast<std::uint8_t>(kind);
+      const auto [x, y] =
+          packing_ ? packing_->cells[slot] : std::pair{2 * (slot % per_row), 2 * (slot / per_row)};
+      grid_[cell(x, y)] = static_cast<std::uint8_t>(kind);
     }
   }
   LFGEN_CHECK(reachable());
