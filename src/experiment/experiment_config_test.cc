@@ -106,7 +106,8 @@ TEST(ExperimentConfig, HfEvaluationAndThresholdKeys) {
 TEST(ExperimentConfig, RefusesBadEvaluationKeys) {
   for (const char* bad : {"eval: {evry: 100}", "eval: {every: 0}", "eval: {episodes: 100000}",
                           "stop_at_threshold: maybe"}) {
-    const std::string m = refusal(with("target_steps: 2000000", std::string("target_steps: 2000000\n  ") + bad));
+    const std::string m =
+        refusal(with("target_steps: 2000000", std::string("target_steps: 2000000\n  ") + bad));
     EXPECT_NE(m, "(accepted)") << bad;
   }
   EXPECT_NE(refusal(with("source_steps: 200000", "source_steps: 200000\n  eval: {every: 100}")),

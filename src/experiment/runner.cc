@@ -1,5 +1,6 @@
 #include "experiment/runner.h"
 
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -8,13 +9,16 @@
 #include <map>
 #include <mutex>
 #include <sstream>
+#include <system_error>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
 #include "base/files.h"
+#include "base/json_parse.h"
 #include "base/parallel.h"
+#include "base/quote.h"
 #include "base/random.h"
 #include "curriculum/baselines.h"
 #include "curriculum/beam_search.h"
@@ -36,6 +40,18 @@ std::string slurp(const fs::path& p) {
 }
 void write_atomic(const fs::path& p, const std::string& text) {
   write_file_atomic(p.string(), text);
+}
+
+constexpr const char* kRedoSearch =
+    "delete it to redo that seed's search (the finished nodes in nodes/ are kept)";
+
+// A file of a finished LF search (curriculum.json, cost.json), read back on every run.
+Json search_file(const fs::path& p) {
+  try {
+    return parse_json(slurp(p), quote(p.string()));
+  } catch (const Error& e) {
+    throw Error(fmt::format("{}: {}", e.what(), kRedoSearch));
+  }
 }
 
 rl::AgentFile agent_file(const StageConfig& s, oomdp::Fidelity f) {
@@ -132,9 +148,22 @@ CsvRows task_rows(const fs::path& csv, int task) {
       throw Error(
           fmt::format("'{}' has a damaged row: delete the run folder to redo it", csv.string()));
     }
-    if (std::stoi(cells[c_task]) == task) out.rows.push_back(std::move(cells));
+    if (cells[c_task] == std::to_string(task)) out.rows.push_back(std::move(cells));
   }
   return out;
+}
+
+// A cell of a run's CSV file as a number; anything else is a damaged file, named.
+template <typename T>
+T cell(const std::string& text, const fs::path& csv) {
+  T v{};
+  const char* end = text.data() + text.size();
+  const auto [p, ec] = std::from_chars(text.data(), end, v);
+  if (ec != std::errc() || p != end) {
+    throw Error(fmt::format("'{}' has a damaged cell {}: delete the run folder to redo it",
+                            csv.string(), quote(text)));
+  }
+  return v;
 }
 
 // The target task's episodes from curve.csv, in the criterion's order, at their release step
@@ -146,8 +175,8 @@ std::vector<CurvePoint> target_curve(const fs::path& csv, int target_index, long
   std::vector<CurvePoint> out;
   out.reserve(t.rows.size());
   for (const auto& r : t.rows) {
-    out.push_back({std::stoll(r[c_step]) - offset, std::stoi(r[c_succ]) != 0, std::stod(r[c_ret]),
-                   std::stoi(r[c_len])});
+    out.push_back({cell<long long>(r[c_step], csv) - offset, cell<int>(r[c_succ], csv) != 0,
+                   cell<double>(r[c_ret], csv), cell<int>(r[c_len], csv)});
   }
   return out;
 }
@@ -161,8 +190,9 @@ std::vector<EvalPoint> target_evals(const fs::path& csv, int target_index) {
   std::vector<EvalPoint> out;
   out.reserve(t.rows.size());
   for (const auto& r : t.rows) {
-    out.push_back({std::stoll(r[c_step]), std::stod(r[c_s]), std::stod(r[c_g]), std::stod(r[c_r]),
-                   std::stod(r[c_gr])});
+    out.push_back({cell<long long>(r[c_step], csv), cell<double>(r[c_s], csv),
+                   cell<double>(r[c_g], csv), cell<double>(r[c_r], csv),
+                   cell<double>(r[c_gr], csv)});
   }
   return out;
 }
@@ -274,10 +304,15 @@ ExperimentResult run_experiment(const ExperimentConfig& cfg, const RunnerOptions
       write_atomic(dir / "curriculum.json",
                    curriculum::search_json(result, lf.lf_target).dump(2) + "\n");
     }
-    Json item = Json::parse(slurp(dir / "curriculum.json"));
+    Json item = search_file(dir / "curriculum.json");
+    try {
+      curriculum::curriculum_from_json(item);
+    } catch (const std::exception& e) {
+      throw Error(fmt::format("'{}' is damaged ({}): {}", (dir / "curriculum.json").string(),
+                              e.what(), kRedoSearch));
+    }
     item["seed"] = seed;
-    item["cost"] =
-        fs::exists(dir / "cost.json") ? Json::parse(slurp(dir / "cost.json")) : Json(nullptr);
+    item["cost"] = fs::exists(dir / "cost.json") ? search_file(dir / "cost.json") : Json(nullptr);
     mine.push_back(item.dump());
   }
   std::map<std::uint64_t, Json> searches;

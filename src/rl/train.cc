@@ -300,7 +300,18 @@ class RowFile {
   RowFile() = default;
   void open(const fs::path& path, const char* header, std::uintmax_t* bytes) {
     path_ = path;
-    if (fs::exists(path) && *bytes > 0) {
+    if (*bytes > 0) {
+      // The checkpoint recorded this many bytes: a file that is gone or shorter was cut or
+      // replaced after it, and resuming would leave a hole in the rows.
+      std::error_code ec;
+      const std::uintmax_t have = fs::file_size(path, ec);
+      if (ec || have < *bytes) {
+        throw Error("'" + path.string() + "' is " +
+                    (ec ? std::string("missing")
+                        : "shorter than the checkpoint recorded (" + std::to_string(have) + " < " +
+                              std::to_string(*bytes) + " bytes)") +
+                    ": the run cannot resume; delete the run directory to start again");
+      }
       fs::resize_file(path, *bytes);
       out_.open(path, std::ios::app | std::ios::binary);
     } else {
@@ -376,7 +387,12 @@ TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopC
       agent.load_state(parts.agent);
     }
     if (fs::exists(result_path) && fs::exists(ckpt_path)) {
-      return TrainResult::from_json(parse_json_file(result_path));  // finished: nothing to do
+      try {
+        return TrainResult::from_json(parse_json_file(result_path));  // finished: nothing to do
+      } catch (const Error& e) {
+        throw Error("'" + result_path.string() + "' is damaged (" + e.what() +
+                    "): delete it and run again to write it from the final checkpoint");
+      }
     }
     curve.open(dir / "curve.csv", kCurveHeader, &st.curve_bytes);
     if (run.eval.every > 0) evals.open(dir / "eval.csv", kEvalHeader, &st.eval_bytes);

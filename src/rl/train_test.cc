@@ -147,6 +147,54 @@ TEST(Train, KilledAndResumedEqualsUninterrupted) {
   }
 }
 
+// What a resume finds damaged is named, never read as if whole: a cut curve.csv (its rows would
+// have a hole), a result.json that is not one. A deleted result.json is written again from the
+// final checkpoint, the same as before.
+TEST(Train, DamagedFilesFoundOnResumeAreNamed) {
+  RunOptions run;
+  run.seed = 4;
+  run.checkpoint_every = 2048;
+  const auto dir = fresh_dir("damaged");
+  run.dir = dir.string();
+  auto message = [&](RunOptions r) -> std::string {
+    auto a = crafter_agent(small_ppo(), 4);
+    try {
+      train(*a, two_crafter_tasks(), StopCriterion{}, 8'000, r);
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "(accepted)";
+  };
+  RunOptions cut = run;
+  cut.stop_after_updates = 6;  // 3,072 steps: past the first segment's checkpoint
+  ASSERT_EQ(message(cut), "(accepted)");
+  ASSERT_TRUE(fs::exists(dir / "checkpoint.bin"));
+  const auto curve = dir / "curve.csv";
+  const std::string rows = read(curve);
+  fs::resize_file(curve, rows.find('\n') + 1);  // the header alone: the checkpoint saw rows
+  std::string m = message(run);
+  EXPECT_NE(m.find("curve.csv' is shorter than the checkpoint recorded"), std::string::npos) << m;
+  fs::remove(curve);
+  m = message(run);
+  EXPECT_NE(m.find("curve.csv' is missing"), std::string::npos) << m;
+
+  fs::remove_all(dir);
+  ASSERT_EQ(message(run), "(accepted)");
+  const auto result = dir / "result.json";
+  const Json whole = result_without_wall(result);
+  const std::string bytes = read(result);
+  std::ofstream(result, std::ios::trunc) << bytes.substr(0, bytes.size() / 2);
+  m = message(run);
+  EXPECT_NE(m.find("result.json' is damaged"), std::string::npos) << m;
+  std::ofstream(result, std::ios::trunc) << "{}";
+  m = message(run);
+  EXPECT_NE(m.find("result.json' is damaged"), std::string::npos) << m;
+  fs::remove(result);
+  ASSERT_EQ(message(run), "(accepted)");
+  EXPECT_EQ(result_without_wall(result), whole);
+  fs::remove_all(dir);
+}
+
 TEST(Train, FinishedRunIsNotRunAgainAndOtherConfigIsRefused) {
   const auto dir = fresh_dir("finished");
   RunOptions run;
