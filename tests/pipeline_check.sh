@@ -4,6 +4,8 @@
 # CHECK is one of:
 #   optimize_jobs     lfgen optimize gives the same curriculum.json with 1 and 2 jobs
 #   experiment_mpi    a tiny experiment under mpirun -np 2 writes the summary of one process
+#   experiment_jobs   a smaller one writes the same summary with 1 and 2 jobs (threads; the
+#                     check `make test-tsan` runs under ThreadSanitizer)
 #   train_resume      lfgen train killed (SIGKILL) 3, 7 and 5 updates into three runs and run
 #                     again ends with the curve and result of an uninterrupted run
 #   optimize_resume   lfgen optimize killed 1, 3 and 2 stored nodes into three runs and run
@@ -83,6 +85,13 @@ case "$check" in
       "$lfgen" experiment "$work/tiny.yaml" --out "$work/two" --quiet --no-plot > "$work/mpi.out"
     cmp "$work/one/summary.json" "$work/two/summary.json" || fail "2-rank summary differs from the 1-process one"
     grep -q "| scratch | 2 |" "$work/mpi.out" || fail "rank 0 did not print the table"
+    ;;
+  experiment_jobs)
+    sed -e 's/^conditions: .*/conditions: [scratch, lf_curriculum, random]/' \
+        -e 's/target_steps: 150000/target_steps: 60000/' "$work/tiny.yaml" > "$work/duo.yaml"
+    "$lfgen" experiment "$work/duo.yaml" --out "$work/j1" --jobs 1 --quiet --no-plot > /dev/null
+    "$lfgen" experiment "$work/duo.yaml" --out "$work/j2" --jobs 2 --quiet --no-plot > /dev/null
+    cmp "$work/j1/summary.json" "$work/j2/summary.json" || fail "summary.json differs between 1 and 2 jobs"
     ;;
   experiment_resume)
     "$lfgen" experiment "$work/tiny.yaml" --out "$work/full" --quiet --no-plot > /dev/null
