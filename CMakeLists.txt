@@ -38,6 +38,18 @@ if(LFGEN_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# `make test-tsan`: ThreadSanitizer over the tests that run threads (parallel_for, the search and
+# the experiment with two jobs). libtorch is not instrumented: its own threads are off (one intra-op
+# thread, rl/config.h), and what lfgen's threads share is lfgen's code, which is.
+option(LFGEN_TSAN "Build with -fsanitize=thread" OFF)
+if(LFGEN_TSAN)
+  if(LFGEN_SANITIZE)
+    message(FATAL_ERROR "LFGEN_TSAN and LFGEN_SANITIZE cannot be combined: use two build folders")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 

@@ -5,7 +5,7 @@ PYTHON ?= /usr/bin/python3
 PREFIX ?= /usr/local
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build test test-asan fuzz run bench format tidy clean install
+.PHONY: deps configure build test test-asan test-tsan fuzz run bench format tidy clean install
 
 deps:
 	@bash scripts/install-deps.sh
@@ -33,6 +33,18 @@ test-asan: deps
 	  -DLFGEN_BUILD_BENCH=OFF -DLFGEN_BUILD_PYTHON=OFF $(CMAKE_FLAGS) > /dev/null
 	@cmake --build $(ASAN_BUILD) -j $(JOBS)
 	cd $(ASAN_BUILD) && ctest --output-on-failure -j $(JOBS) $(ASAN_CTEST_ARGS)
+
+# ThreadSanitizer over the tests that run threads: parallel_for, the beam search with two jobs
+# (unit test and `lfgen optimize --jobs 2`) and the experiment with two jobs. Only what they need
+# is built. A report goes to build-tsan/tsan.PID (the pipeline checks hide the CLI's stderr).
+TSAN_BUILD ?= build-tsan
+TSAN_TESTS ?= Parallel|SameResultWithOneOrTwoJobs|pipeline_optimize_jobs|pipeline_experiment_jobs
+test-tsan: deps
+	@cmake -S . -B $(TSAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLFGEN_TSAN=ON \
+	  -DLFGEN_BUILD_BENCH=OFF -DLFGEN_BUILD_PYTHON=OFF $(CMAKE_FLAGS) > /dev/null
+	@cmake --build $(TSAN_BUILD) -j $(JOBS) --target base_test curriculum_test lfgen_cli
+	cd $(TSAN_BUILD) && TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 log_path=$(CURDIR)/$(TSAN_BUILD)/tsan" \
+	  ctest --output-on-failure -R '$(TSAN_TESTS)'
 
 # libFuzzer targets (fuzz/), built by clang in their own folder, each run FUZZ_SECONDS.
 FUZZ_BUILD ?= build-fuzz

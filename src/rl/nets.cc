@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <mutex>
 #include <sstream>
 #include <type_traits>
 
@@ -144,8 +145,22 @@ UpdateStats stats_from_tensor(const torch::Tensor& t) {
   return s;
 }
 
+namespace {
+
+// libtorch 1.13 reads and writes archives through torch::jit's (de)serializer, which shares
+// tables between calls: ThreadSanitizer reports a race between two threads reading archives at
+// once (a parallel beam search loading its parents' policies, `make test-tsan`). So archives are
+// read and written one at a time; that is once per search node or checkpoint, nothing per step.
+std::mutex& archive_mutex() {
+  static std::mutex mu;
+  return mu;
+}
+
+}  // namespace
+
 std::string archive_bytes(torch::serialize::OutputArchive& archive) {
   std::ostringstream out;
+  const std::lock_guard<std::mutex> lock(archive_mutex());
   archive.save_to(out);
   return out.str();
 }
@@ -153,6 +168,7 @@ std::string archive_bytes(torch::serialize::OutputArchive& archive) {
 void archive_from_bytes(torch::serialize::InputArchive& archive, const std::string& bytes) {
   std::istringstream in(bytes);
   try {
+    const std::lock_guard<std::mutex> lock(archive_mutex());
     archive.load_from(in);
   } catch (const c10::Error& e) {
     throw Error(std::string("cannot read agent state: the checkpoint is damaged (") +
