@@ -6,6 +6,7 @@
 #include <string>
 
 #include "env/env.h"
+#include "env/spec_env.h"
 #include "oomdp/domain.h"
 #include "oomdp/task.h"
 
@@ -22,15 +23,9 @@ struct EnvRequest {
   std::string layout_path;  // empty: random placement
 };
 
-struct BuiltEnv {
-  std::string env_name;
-  oomdp::Fidelity fidelity = oomdp::Fidelity::kLow;
-  oomdp::Task task;
-  bool source_task = false;  // the task differs from the fidelity's target
-  std::unique_ptr<env::Env> env;
-};
+using BuiltEnv = env::SpecEnv;
 
-// Throws lfgen::Error (bad spec, task, layout, options; a task the env cannot build).
+// Reads the request's files and calls env::make_spec_env. Throws lfgen::Error (bad spec, task, layout, options; a task the env cannot build).
 BuiltEnv build_env(const EnvRequest& request);
 
 // Adds --spec, --fidelity, --task and --layout, filling `request`.

@@ -39,10 +39,8 @@ void setup_experiment(CLI::App& app) {
   cmd->add_flag("--quiet", a->quiet, "no progress lines");
   cmd->add_flag("--no-plot", a->no_plot, "do not draw curves.png");
   cmd->callback([a] {
-    const auto cfg = experiment::load_experiment_config(a->config);
-    prepare_output_dir(a->out);
     auto comm = make_comm();
-    const auto r = experiment::run_experiment(cfg, {a->out, a->jobs, a->quiet}, *comm);
+    const auto r = experiment::run_experiment_file(a->config, {a->out, a->jobs, a->quiet}, *comm);
     if (comm->rank() != 0) return;
     std::cout << r.markdown << "\n";
     std::cout << "summary: " << r.summary_path << "\n";

@@ -10,23 +10,16 @@
 // --seed seeds both the agent (derive_seed(seed, 1)) and the envs (derive_seed(seed, 2)).
 // Source tasks (all but a curriculum's last, or a --task other than the target) get the env's
 // source_task option (the crafter break bonus).
-#include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
-#include "base/random.h"
 #include "cli/command.h"
 #include "curriculum/curriculum.h"
-#include "env/registry.h"
-#include "lfgen/lf_gen.h"
+#include "experiment/spec_train.h"
 #include "oomdp/spec.h"
-#include "rl/agent.h"
-#include "rl/config.h"
 #include "rl/train.h"
 
 namespace lfgen::cli {
@@ -46,17 +39,6 @@ struct TrainArgs {
   int eval_episodes = 32;
 };
 
-constexpr long long kHfDefaultSteps = 20'000'000;
-
-// The curriculum file's tasks (curriculum::load_curriculum), each validated against `domain`.
-std::vector<oomdp::Task> read_curriculum(const std::string& path, const oomdp::Domain& domain) {
-  std::vector<oomdp::Task> tasks = curriculum::load_curriculum(path).tasks;
-  for (std::size_t i = 0; i < tasks.size(); ++i) {
-    tasks[i].validate(domain, path + ": tasks[" + std::to_string(i) + "]");
-  }
-  return tasks;
-}
-
 void run_train(const TrainArgs& args) {
   if (!args.task_path.empty() && !args.curriculum_path.empty()) {
     throw Error("give --task or --curriculum, not both");
@@ -64,73 +46,25 @@ void run_train(const TrainArgs& args) {
   if (const std::string why = oomdp::step_budget_problem(args.steps); !why.empty()) {
     throw Error("--steps: " + why);
   }
-  const oomdp::Spec spec = oomdp::load_spec(args.spec_path);
-  const oomdp::Fidelity fidelity = oomdp::parse_fidelity(args.fidelity);
-  const bool lf = fidelity == oomdp::Fidelity::kLow;
-  const LfGenResult gen = lf_gen(spec);
-  const oomdp::Domain& domain = lf ? gen.lf_domain : spec.domain;
-  const oomdp::Task& target = lf ? gen.lf_target : spec.target;
-  const std::string env_name = spec.domain.env_name(fidelity);
-  const env::EnvInfo& info = env::Registry::global().get(env_name);
-
-  std::vector<oomdp::Task> tasks;
-  std::vector<bool> source;
+  experiment::SpecTrainRequest r;
+  r.spec_path = args.spec_path;
+  r.fidelity = oomdp::parse_fidelity(args.fidelity);
   if (!args.curriculum_path.empty()) {
-    tasks = read_curriculum(args.curriculum_path, domain);
-    for (std::size_t i = 0; i < tasks.size(); ++i) source.push_back(i + 1 < tasks.size());
+    r.curriculum = curriculum::load_curriculum(args.curriculum_path).tasks;
+    r.tasks_name = args.curriculum_path;
   } else if (!args.task_path.empty()) {
-    oomdp::Task t = oomdp::load_task(args.task_path);
-    t.validate(domain, args.task_path);
-    source.push_back(!(t == target));
-    tasks.push_back(std::move(t));
-  } else {
-    tasks.push_back(target);
-    source.push_back(false);
+    r.task = oomdp::load_task(args.task_path);
+    r.tasks_name = args.task_path;
   }
-
-  const env::EnvOptions base = env::spec_env_options(spec, oomdp::parse_fidelity(args.fidelity));
-  std::vector<rl::TrainTask> train_tasks;
-  for (std::size_t i = 0; i < tasks.size(); ++i) {
-    rl::TrainTask tt;
-    tt.env_name = env_name;
-    tt.task = tasks[i];
-    tt.options = env::with_source_task(info, base, source[i]);
-    if (args.steps > 0) {
-      tt.budget = args.steps;
-    } else if (lf) {
-      tt.budget = source[i] ? spec.curriculum.source_steps : spec.curriculum.target_steps;
-    } else {
-      tt.budget = kHfDefaultSteps;
-    }
-    std::string why;
-    if (!env::can_build(env_name, tt.task, tt.options, &why)) {
-      throw Error("task " + std::to_string(i + 1) + " (" + tt.task.describe() +
-                  ") cannot be built by " + env_name + ": " + why);
-    }
-    train_tasks.push_back(std::move(tt));
-  }
-
-  rl::AgentFile file;
-  file.agent = rl::AgentConfig::defaults(rl::parse_algo(args.algo), fidelity);
-  file.stop = rl::StopCriterion::defaults(fidelity);
-  if (!args.config_path.empty()) file = rl::load_agent_file(args.config_path, file);
-  file.agent.algo = rl::parse_algo(args.algo);
-
-  auto probe = env::make_env(env_name, train_tasks.front().task, train_tasks.front().options);
-  auto agent = rl::make_agent(file.agent, probe->observation_space(), probe->action_space(),
-                              derive_seed(args.seed, 1));
-  rl::RunOptions run;
-  run.seed = derive_seed(args.seed, 2);
-  run.dir = args.out;
-  if (file.checkpoint_every) run.checkpoint_every = *file.checkpoint_every;
-  run.eval.every = args.eval_every;
-  run.eval.episodes = args.eval_episodes;
-  run.progress = rl::Progress::kAuto;
-  run.extra = Json{{"spec", std::filesystem::absolute(args.spec_path).string()},
-                   {"fidelity", args.fidelity},
-                   {"seed", args.seed},
-                   {"command", "train"}};
-  const auto result = rl::train(*agent, train_tasks, file.stop, train_tasks.front().budget, run);
+  r.algo = args.algo;
+  r.steps = args.steps;
+  r.seed = args.seed;
+  r.config_path = args.config_path;
+  r.out = args.out;
+  r.eval_every = args.eval_every;
+  r.eval_episodes = args.eval_episodes;
+  r.progress = rl::Progress::kAuto;
+  const auto result = experiment::train_on_spec(oomdp::load_spec(args.spec_path), r);
   std::cout << result.to_json().dump(2) << std::endl;
 }
 

@@ -34,16 +34,8 @@ void setup_transfer(CLI::App& app) {
     const auto spec = oomdp::load_spec(a->spec);
     const auto lf = lf_gen(spec);
     const auto lf_c = curriculum::load_curriculum(a->curriculum);
-    const std::string hf_env = spec.domain.env_name(oomdp::Fidelity::kHigh);
-    const env::EnvOptions opts = env::spec_env_options(spec, oomdp::Fidelity::kHigh);
-    curriculum::HfBuildable buildable;
-    if (env::Registry::global().contains(hf_env)) {
-      buildable = [hf_env, opts](const oomdp::Task& t) { return env::can_build(hf_env, t, opts); };
-    }
-    const auto hf =
-        curriculum::transfer(lf_c, spec, lf, {a->noise, a->noise_scale, a->seed}, buildable);
-    Json doc = curriculum::curriculum_json(hf);
-    doc["noise"] = a->noise ? Json{{"scale", a->noise_scale}, {"seed", a->seed}} : Json(nullptr);
+    const Json doc =
+        curriculum::transfer_document(lf_c, spec, lf, {a->noise, a->noise_scale, a->seed});
     const std::string text = doc.dump(2) + "\n";
     if (a->out.empty()) {
       std::cout << text;

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "base/error.h"
+#include "env/registry.h"
 
 namespace lfgen::curriculum {
 
@@ -45,6 +46,21 @@ Curriculum transfer(const Curriculum& lf, const oomdp::Spec& spec, const LfGenRe
   }
   hf.tasks.push_back(spec.target);
   return hf;
+}
+
+HfBuildable hf_buildable(const oomdp::Spec& spec) {
+  const std::string hf_env = spec.domain.env_name(oomdp::Fidelity::kHigh);
+  if (!env::Registry::global().contains(hf_env)) return {};
+  const env::EnvOptions opts = env::spec_env_options(spec, oomdp::Fidelity::kHigh);
+  return [hf_env, opts](const oomdp::Task& t) { return env::can_build(hf_env, t, opts); };
+}
+
+Json transfer_document(const Curriculum& lf, const oomdp::Spec& spec, const LfGenResult& lf_gen,
+                       const NoiseConfig& noise) {
+  Json doc = curriculum_json(transfer(lf, spec, lf_gen, noise, hf_buildable(spec)));
+  doc["noise"] =
+      noise.enabled ? Json{{"scale", noise.scale}, {"seed", noise.seed}} : Json(nullptr);
+  return doc;
 }
 
 }  // namespace lfgen::curriculum

@@ -31,6 +31,15 @@ using HfBuildable = std::function<bool(const oomdp::Task& hf_task)>;
 Curriculum transfer(const Curriculum& lf, const oomdp::Spec& spec, const LfGenResult& lf_gen,
                     const NoiseConfig& noise = {}, const HfBuildable& buildable = {});
 
+// Whether the spec's HF env (when registered) can build a task with the spec's HF options; empty
+// when the HF env is not registered (every task is taken).
+HfBuildable hf_buildable(const oomdp::Spec& spec);
+
+// `lfgen transfer`'s output document: curriculum_json of transfer(lf, spec, lf_gen, noise,
+// hf_buildable(spec)) plus "noise": {"scale", "seed"} (null for the exact mapping).
+Json transfer_document(const Curriculum& lf, const oomdp::Spec& spec, const LfGenResult& lf_gen,
+                       const NoiseConfig& noise);
+
 // One noisy draw of an HF task (the exact image of an LF task), redrawn until valid.
 oomdp::Task noisy_task(const oomdp::Task& exact_hf, const oomdp::Spec& spec, double scale, Rng& rng,
                        const HfBuildable& buildable = {}, int max_tries = 10000);

@@ -106,6 +106,33 @@ double Canvas::pixels_per_unit() const {
   return impl_->scale;
 }
 
+int Canvas::width_px() const {
+  return cairo_image_surface_get_width(impl_->surface);
+}
+
+int Canvas::height_px() const {
+  return cairo_image_surface_get_height(impl_->surface);
+}
+
+void Canvas::read_rgb(std::span<unsigned char> rgb) const {
+  const int w = width_px(), h = height_px();
+  LFGEN_CHECK(rgb.size() == std::size_t(w) * h * 3);
+  cairo_surface_flush(impl_->surface);
+  const int stride = cairo_image_surface_get_stride(impl_->surface);
+  const unsigned char* data = cairo_image_surface_get_data(impl_->surface);
+  for (int r = 0; r < h; ++r) {
+    const auto* row = reinterpret_cast<const std::uint32_t*>(data + std::ptrdiff_t(r) * stride);
+    for (int c = 0; c < w; ++c) {
+      // ARGB32 is premultiplied; the canvas is painted opaque white first, so alpha is 255.
+      const std::uint32_t p = row[c];
+      unsigned char* out = rgb.data() + 3 * (std::ptrdiff_t(r) * w + c);
+      out[0] = static_cast<unsigned char>((p >> 16) & 0xFF);
+      out[1] = static_cast<unsigned char>((p >> 8) & 0xFF);
+      out[2] = static_cast<unsigned char>(p & 0xFF);
+    }
+  }
+}
+
 void Canvas::write_png(const std::string& path) const {
   cairo_surface_flush(impl_->surface);
   const cairo_status_t status = cairo_surface_write_to_png(impl_->surface, path.c_str());

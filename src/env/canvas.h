@@ -4,6 +4,7 @@
 #pragma once
 
 #include <memory>
+#include <span>
 #include <string>
 
 namespace lfgen::env {
@@ -32,6 +33,12 @@ class Canvas {
              int height_px);
   // Picture pixels per world unit: the resolution at which to make a picture for image().
   double pixels_per_unit() const;
+  // The picture's size in pixels.
+  int width_px() const;
+  int height_px() const;
+  // Copies the picture into `rgb` (height_px x width_px x 3 bytes, rows top to bottom, R G B
+  // a pixel); LFGEN_CHECKs that `rgb` has exactly that size.
+  void read_rgb(std::span<unsigned char> rgb) const;
   // Writes a PNG; throws lfgen::Error when the file cannot be written.
   void write_png(const std::string& path) const;
 

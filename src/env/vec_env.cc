@@ -45,6 +45,16 @@ void VecEnv::reset_env(int i) {
   ep_length_[i] = 0;
 }
 
+void VecEnv::reset(std::uint64_t seed) {
+  seed_ = seed;
+  finished_.clear();
+  std::fill(rewards_.begin(), rewards_.end(), 0.0F);
+  std::fill(terminated_.begin(), terminated_.end(), 0);
+  std::fill(truncated_.begin(), truncated_.end(), 0);
+  std::fill(episode_index_.begin(), episode_index_.end(), 0);
+  for (int i = 0; i < num_envs(); ++i) reset_env(i);
+}
+
 void VecEnv::step(std::span<const float> actions) {
   if (actions.size() != std::size_t(num_envs()) * act_dim_) {
     throw Error("VecEnv::step: expected " + std::to_string(num_envs() * act_dim_) +

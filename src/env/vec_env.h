@@ -35,6 +35,10 @@ class VecEnv {
   int obs_dim() const { return obs_dim_; }
   int action_dim() const { return act_dim_; }
 
+  // Starts every env afresh as construction does, with a new seed: episode counters go back to
+  // 0 and env i's next episodes are seeded from derive_seed(seed, i). Allocates nothing.
+  void reset(std::uint64_t seed);
+
   // Steps every env with its row of `actions` (num_envs x action_dim floats).
   void step(std::span<const float> actions);
 

@@ -87,5 +87,22 @@ TEST(VecEnv, SameSeedSameBatch) {
       std::equal(a.observations().begin(), a.observations().end(), c.observations().begin()));
 }
 
+TEST(VecEnv, ResetWithASeedStartsAsAFreshBatchOfThatSeed) {
+  VecEnv a(grid_envs(3, 4), 5), fresh(grid_envs(3, 4), 8);
+  std::vector<float> actions(3, 1.0F);
+  for (int t = 0; t < 9; ++t) a.step(actions);  // past two episode ends
+  a.reset(8);
+  EXPECT_TRUE(std::equal(a.observations().begin(), a.observations().end(),
+                         fresh.observations().begin()));
+  for (int t = 0; t < 9; ++t) {
+    a.step(actions);
+    fresh.step(actions);
+    ASSERT_TRUE(std::equal(a.observations().begin(), a.observations().end(),
+                           fresh.observations().begin()))
+        << "step " << t;
+    EXPECT_EQ(a.finished().size(), fresh.finished().size());
+  }
+}
+
 }  // namespace
 }  // namespace lfgen::env

@@ -473,4 +473,11 @@ ExperimentResult run_experiment(const ExperimentConfig& cfg, const RunnerOptions
   return result;
 }
 
+ExperimentResult run_experiment_file(const std::string& config_path, const RunnerOptions& options,
+                                     Comm& comm) {
+  const ExperimentConfig cfg = load_experiment_config(config_path);
+  prepare_output_dir(options.out_dir);
+  return run_experiment(cfg, options, comm);
+}
+
 }  // namespace lfgen::experiment

@@ -46,5 +46,9 @@ struct ExperimentResult {
 
 ExperimentResult run_experiment(const ExperimentConfig& config, const RunnerOptions& options,
                                 Comm& comm);
+// What `lfgen experiment CONFIG --out DIR` and Python's `lfgen.experiment` run: the config file
+// loaded (load_experiment_config), the output folder prepared, then run_experiment.
+ExperimentResult run_experiment_file(const std::string& config_path, const RunnerOptions& options,
+                                     Comm& comm);
 
 }  // namespace lfgen::experiment

@@ -1,0 +1,101 @@
+#include "experiment/spec_optimize.h"
+
+#include <filesystem>
+#include <mutex>
+
+#include <fmt/format.h>
+
+#include "base/error.h"
+#include "base/files.h"
+#include "base/random.h"
+#include "curriculum/baselines.h"
+#include "curriculum/beam_search.h"
+#include "lfgen/lf_gen.h"
+#include "rl/config.h"
+#include "rl/curriculum_trainer.h"
+
+namespace lfgen::experiment {
+
+SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeRequest& a) {
+  namespace fs = std::filesystem;
+  if (a.out.empty()) throw Error("the search needs an output folder (out)");
+  const auto lf = lf_gen(spec);
+  const rl::Algo algo = rl::parse_algo(a.algo);
+  rl::AgentFile agent{rl::AgentConfig::defaults(algo, oomdp::Fidelity::kLow),
+                      rl::StopCriterion::defaults(oomdp::Fidelity::kLow), std::nullopt};
+  if (!a.config_path.empty()) agent = rl::load_agent_file(a.config_path, agent);
+  agent.agent.algo = algo;
+
+  const auto space = curriculum::TaskSpace::for_spec(spec, lf);
+
+  curriculum::BeamSearchConfig cfg;
+  cfg.candidates = a.candidates.value_or(spec.curriculum.candidates);
+  cfg.beam_width = a.width.value_or(spec.curriculum.beam_width);
+  cfg.depth = a.depth.value_or(spec.curriculum.depth);
+  cfg.source_budget = a.source_steps.value_or(spec.curriculum.source_steps);
+  cfg.target_budget = a.target_steps.value_or(spec.curriculum.target_steps);
+  cfg.jobs = a.jobs;
+  cfg.seed = a.seed;
+  if (cfg.jobs < 1) throw Error("jobs must be at least 1, got " + std::to_string(cfg.jobs));
+  std::string log;
+  std::mutex mu;
+  cfg.log = [&](const std::string& line) {
+    std::lock_guard<std::mutex> lock(mu);
+    log += line + "\n";
+    if (a.log) a.log(line);
+  };
+  if (const std::string why =
+          oomdp::search_limits_problem(cfg.candidates, cfg.beam_width, cfg.depth);
+      !why.empty()) {
+    throw Error("the beam search's " + why);
+  }
+  for (long long budget : {cfg.source_budget, cfg.target_budget}) {
+    if (const std::string why = oomdp::step_budget_problem(budget); !why.empty()) {
+      throw Error("the search's step budget: " + why);
+    }
+  }
+  const fs::path out(a.out);
+  prepare_output_dir(a.out);
+  cfg.dir = (out / "nodes").string();
+  cfg.fingerprint = Json{{"agent", agent.agent}, {"stop", agent.stop}, {"spec", a.spec_path}};
+  if (a.log) {
+    a.log(fmt::format("lfgen optimize: {} candidates per node, width {}, depth {}, {} jobs",
+                      cfg.candidates, cfg.beam_width, cfg.depth, cfg.jobs));
+  }
+  const auto trainer = rl::make_curriculum_trainer(
+      rl::curriculum_trainer_config(spec, oomdp::Fidelity::kLow, agent.agent, agent.stop));
+  const auto result = curriculum::beam_search(space, trainer, cfg);
+  Json doc = curriculum::search_json(result, lf.lf_target);
+  log += fmt::format("search: {} nodes, {} LF steps, {:.1f} s wall\n", result.history.size(),
+                     result.total_steps, result.wall_seconds);
+
+  if (a.baselines) {
+    Json b = Json::object();
+    auto score = [&](const std::string& name, const curriculum::Curriculum& c) {
+      const auto n = curriculum::score_curriculum(space, trainer, c.sources(), cfg, cfg.seed);
+      b[name] = curriculum::node_json(n);
+      log += fmt::format("baseline {}: score {} ({})\n", name, n.score,
+                         n.reached ? "reached" : "NOT reached");
+    };
+    score("none", curriculum::none_curriculum(space));
+    score("random", curriculum::random_curriculum(space, cfg.depth, derive_seed(cfg.seed, 55)));
+    if (!a.handcrafted.empty()) {
+      score("handcrafted", curriculum::handcrafted_curriculum(space, a.handcrafted));
+    }
+    doc["baselines"] = b;
+  }
+  SpecOptimizeResult r;
+  r.written = (out / "curriculum.json").string();
+  write_file_atomic((out / "search.log").string(), log);
+  write_file_atomic(r.written, doc.dump(2) + "\n");
+  r.report = fmt::format("best curriculum (score {} LF steps, {}):\n", result.best.score,
+                         result.best.reached ? "target reached" : "target NOT reached");
+  for (const auto& t : result.best.sources) r.report += "  " + t.describe() + "\n";
+  r.report += "  " + lf.lf_target.describe() + "  (target)\n";
+  r.report += fmt::format("search: {} nodes, {} LF steps, {:.1f} s; wrote {}\n",
+                          result.history.size(), result.total_steps, result.wall_seconds, r.written);
+  r.document = std::move(doc);
+  return r;
+}
+
+}  // namespace lfgen::experiment

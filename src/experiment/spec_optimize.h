@@ -1,0 +1,46 @@
+// The LF curriculum search on a spec, as `lfgen optimize` and Python's `lfgen.optimize` run it:
+// ACuTE beam search with the spec's curriculum settings (each overridable), optionally scoring
+// the none, random and handcrafted baselines. Writes OUT/curriculum.json (the best curriculum,
+// its score and every node of the search; curriculum::search_json) and OUT/search.log. Needs
+// lfgen_rl.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>  // SpecOptimizeResult holds a Json
+
+#include "base/json.h"
+#include "oomdp/spec.h"
+
+namespace lfgen::experiment {
+
+struct SpecOptimizeRequest {
+  std::string spec_path;    // recorded in the search's fingerprint
+  std::string out;          // output folder (required)
+  std::string config_path;  // LF agent file (YAML); empty: the defaults of algo
+  std::string algo = "ppo";
+  std::uint64_t seed = 0;
+  int jobs = 1;  // candidates trained in parallel
+  // nullopt: the spec's curriculum section.
+  std::optional<int> candidates, width, depth;
+  std::optional<long long> source_steps, target_steps;
+  bool baselines = false;
+  std::string handcrafted;  // handcrafted curriculum file scored with the baselines
+  // Progress lines (the search's log); called from worker threads, one call at a time. Empty:
+  // none.
+  std::function<void(const std::string&)> log;
+};
+
+struct SpecOptimizeResult {
+  Json document;        // curriculum.json's content
+  std::string report;   // what `lfgen optimize` prints: the best curriculum and the search cost
+  std::string written;  // path of curriculum.json
+};
+
+// Throws lfgen::Error for bad settings, an agent file or an output folder that cannot be used.
+SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeRequest& request);
+
+}  // namespace lfgen::experiment

@@ -1,0 +1,92 @@
+#include "experiment/spec_train.h"
+
+#include <filesystem>
+#include <utility>
+
+#include "base/error.h"
+#include "base/random.h"
+#include "env/registry.h"
+#include "lfgen/lf_gen.h"
+#include "rl/agent.h"
+#include "rl/config.h"
+
+namespace lfgen::experiment {
+
+rl::TrainResult train_on_spec(const oomdp::Spec& spec, const SpecTrainRequest& request) {
+  if (request.task && request.curriculum) throw Error("give a task or a curriculum, not both");
+  if (const std::string why = oomdp::step_budget_problem(request.steps); !why.empty()) {
+    throw Error("steps: " + why);
+  }
+  const rl::Algo algo = rl::parse_algo(request.algo);
+  const oomdp::Fidelity fidelity = request.fidelity;
+  const bool lf = fidelity == oomdp::Fidelity::kLow;
+  const LfGenResult gen = lf_gen(spec);
+  const oomdp::Domain& domain = lf ? gen.lf_domain : spec.domain;
+  const oomdp::Task& target = lf ? gen.lf_target : spec.target;
+  const std::string env_name = spec.domain.env_name(fidelity);
+  const env::EnvInfo& info = env::Registry::global().get(env_name);
+
+  std::vector<oomdp::Task> tasks;
+  std::vector<bool> source;
+  if (request.curriculum) {
+    tasks = *request.curriculum;
+    if (tasks.empty()) throw Error(request.tasks_name + ": the curriculum has no tasks");
+    for (std::size_t i = 0; i < tasks.size(); ++i) {
+      tasks[i].validate(domain, request.tasks_name + ": tasks[" + std::to_string(i) + "]");
+      source.push_back(i + 1 < tasks.size());
+    }
+  } else if (request.task) {
+    request.task->validate(domain, request.tasks_name);
+    tasks.push_back(*request.task);
+    source.push_back(!(*request.task == target));
+  } else {
+    tasks.push_back(target);
+    source.push_back(false);
+  }
+
+  const env::EnvOptions base = env::spec_env_options(spec, fidelity);
+  std::vector<rl::TrainTask> train_tasks;
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    rl::TrainTask tt;
+    tt.env_name = env_name;
+    tt.task = tasks[i];
+    tt.options = env::with_source_task(info, base, source[i]);
+    if (request.steps > 0) {
+      tt.budget = request.steps;
+    } else if (lf) {
+      tt.budget = source[i] ? spec.curriculum.source_steps : spec.curriculum.target_steps;
+    } else {
+      tt.budget = kHfDefaultSteps;
+    }
+    std::string why;
+    if (!env::can_build(env_name, tt.task, tt.options, &why)) {
+      throw Error("task " + std::to_string(i + 1) + " (" + tt.task.describe() +
+                  ") cannot be built by " + env_name + ": " + why);
+    }
+    train_tasks.push_back(std::move(tt));
+  }
+
+  rl::AgentFile file;
+  file.agent = rl::AgentConfig::defaults(algo, fidelity);
+  file.stop = rl::StopCriterion::defaults(fidelity);
+  if (!request.config_path.empty()) file = rl::load_agent_file(request.config_path, file);
+  file.agent.algo = algo;
+
+  auto probe = env::make_env(env_name, train_tasks.front().task, train_tasks.front().options);
+  auto agent = rl::make_agent(file.agent, probe->observation_space(), probe->action_space(),
+                              derive_seed(request.seed, 1));
+  rl::RunOptions run;
+  run.seed = derive_seed(request.seed, 2);
+  run.dir = request.out;
+  if (file.checkpoint_every) run.checkpoint_every = *file.checkpoint_every;
+  run.eval.every = request.eval_every;
+  run.eval.episodes = request.eval_episodes;
+  run.progress = request.progress;
+  run.extra = Json{{"spec", std::filesystem::absolute(request.spec_path).string()},
+                   {"fidelity", oomdp::fidelity_name(fidelity)},
+                   {"seed", request.seed},
+                   {"command", "train"}};
+  return rl::train(*agent, train_tasks, file.stop, train_tasks.front().budget, run);
+}
+
+}  // namespace lfgen::experiment
