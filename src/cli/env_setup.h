@@ -25,7 +25,8 @@ struct EnvRequest {
 
 using BuiltEnv = env::SpecEnv;
 
-// Reads the request's files and calls env::make_spec_env. Throws lfgen::Error (bad spec, task, layout, options; a task the env cannot build).
+// Reads the request's files and calls env::make_spec_env. Throws lfgen::Error (bad spec, task,
+// layout, options; a task the env cannot build).
 BuiltEnv build_env(const EnvRequest& request);
 
 // Adds --spec, --fidelity, --task and --layout, filling `request`.

@@ -58,8 +58,7 @@ HfBuildable hf_buildable(const oomdp::Spec& spec) {
 Json transfer_document(const Curriculum& lf, const oomdp::Spec& spec, const LfGenResult& lf_gen,
                        const NoiseConfig& noise) {
   Json doc = curriculum_json(transfer(lf, spec, lf_gen, noise, hf_buildable(spec)));
-  doc["noise"] =
-      noise.enabled ? Json{{"scale", noise.scale}, {"seed", noise.seed}} : Json(nullptr);
+  doc["noise"] = noise.enabled ? Json{{"scale", noise.scale}, {"seed", noise.seed}} : Json(nullptr);
   return doc;
 }
 

@@ -92,13 +92,13 @@ TEST(VecEnv, ResetWithASeedStartsAsAFreshBatchOfThatSeed) {
   std::vector<float> actions(3, 1.0F);
   for (int t = 0; t < 9; ++t) a.step(actions);  // past two episode ends
   a.reset(8);
-  EXPECT_TRUE(std::equal(a.observations().begin(), a.observations().end(),
-                         fresh.observations().begin()));
+  EXPECT_TRUE(
+      std::equal(a.observations().begin(), a.observations().end(), fresh.observations().begin()));
   for (int t = 0; t < 9; ++t) {
     a.step(actions);
     fresh.step(actions);
-    ASSERT_TRUE(std::equal(a.observations().begin(), a.observations().end(),
-                           fresh.observations().begin()))
+    ASSERT_TRUE(
+        std::equal(a.observations().begin(), a.observations().end(), fresh.observations().begin()))
         << "step " << t;
     EXPECT_EQ(a.finished().size(), fresh.finished().size());
   }

@@ -92,8 +92,9 @@ SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeR
                          result.best.reached ? "target reached" : "target NOT reached");
   for (const auto& t : result.best.sources) r.report += "  " + t.describe() + "\n";
   r.report += "  " + lf.lf_target.describe() + "  (target)\n";
-  r.report += fmt::format("search: {} nodes, {} LF steps, {:.1f} s; wrote {}\n",
-                          result.history.size(), result.total_steps, result.wall_seconds, r.written);
+  r.report +=
+      fmt::format("search: {} nodes, {} LF steps, {:.1f} s; wrote {}\n", result.history.size(),
+                  result.total_steps, result.wall_seconds, r.written);
   r.document = std::move(doc);
   return r;
 }

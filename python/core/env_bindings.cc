@@ -1,0 +1,386 @@
+// The env cores behind lfgen.Env and lfgen.VectorEnv (python/lfgen/): a spec's env at one
+// fidelity, stepped with preallocated buffers. The Gymnasium surface (spaces, seeding, info
+// dicts) is the Python layer's; these hold the C++ envs and move numbers.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "base/error.h"
+#include "base/random.h"
+#include "bindings.h"
+#include "convert.h"
+#include "env/canvas.h"
+#include "env/goal_env.h"
+#include "env/spec_env.h"
+#include "env/vec_env.h"
+#include "oomdp/spec.h"
+
+namespace lfgen::python {
+namespace {
+
+py::dict space_dict(const env::Space& s) {
+  py::dict d;
+  d["kind"] = s.is_discrete() ? "discrete" : "box";
+  if (s.is_discrete()) {
+    d["n"] = s.n();
+  } else {
+    d["shape"] = py::tuple(py::cast(s.shape()));
+    d["low"] = py::array_t<float>(static_cast<py::ssize_t>(s.low().size()), s.low().data());
+    d["high"] = py::array_t<float>(static_cast<py::ssize_t>(s.high().size()), s.high().data());
+  }
+  return d;
+}
+
+// Reads one action (a Python int, a numpy scalar or a sequence of floats) into `out`, refusing
+// one outside the space with a message naming the space.
+void read_action(const py::handle& action, const env::Space& space, std::span<float> out) {
+  if (space.is_discrete()) {
+    double v = 0.0;
+    try {
+      v = action.cast<double>();
+    } catch (const py::cast_error&) {
+      throw Error("the action must be an integer in [0, " + std::to_string(space.n()) + ") for " +
+                  space.describe() + ", got " + py::repr(action).cast<std::string>());
+    }
+    out[0] = static_cast<float>(v);
+  } else {
+    py::array_t<float, py::array::c_style | py::array::forcecast> a;
+    try {
+      a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(action);
+    } catch (const py::error_already_set&) {
+    }
+    if (!a || a.size() != static_cast<py::ssize_t>(out.size())) {
+      throw Error("the action must be " + std::to_string(out.size()) + " numbers for " +
+                  space.describe() + ", got " + py::repr(action).cast<std::string>());
+    }
+    std::copy(a.data(), a.data() + out.size(), out.begin());
+  }
+  if (!space.contains(out)) {
+    throw Error("the action " + py::repr(action).cast<std::string>() + " is outside " +
+                space.describe() + "; give one inside the action space");
+  }
+}
+
+py::array_t<std::uint8_t> render_rgb(const env::Env& e, int width_px, bool beams) {
+  if (width_px < 16 || width_px > 8192) {
+    throw Error("render width must be 16..8192 pixels, got " + std::to_string(width_px));
+  }
+  const env::WorldBox box = e.world_box();
+  env::Canvas canvas(width_px, box.x0, box.y0, box.x1, box.y1);
+  e.draw(canvas, beams);
+  py::array_t<std::uint8_t> out({canvas.height_px(), canvas.width_px(), 3});
+  canvas.read_rgb(
+      std::span<unsigned char>(out.mutable_data(), static_cast<std::size_t>(out.size())));
+  return out;
+}
+
+// One env of a spec: lfgen.Env's core.
+class EnvCore {
+ public:
+  EnvCore(const std::string& spec_path, const std::string& fidelity, const py::object& task,
+          const py::dict& options) {
+    const oomdp::Spec spec = oomdp::load_spec(spec_path);
+    env::SpecEnvRequest r;
+    r.fidelity = fidelity_from_py(fidelity);
+    r.task = task_from_py(task, "task");
+    r.overrides = env_options_from_py(options);
+    built_ = env::make_spec_env(spec, r);
+    obs_.assign(env().observation_space().flat_size(), 0.0F);
+    act_.assign(env().action_space().flat_size(), 0.0F);
+    goal_ = env::as_goal_env(env());
+  }
+
+  env::Env& env() const { return *built_.env; }
+
+  py::array_t<float> reset(std::uint64_t seed) {
+    env().reset(seed, obs_);
+    return observation();
+  }
+
+  // (observation, reward, terminated, truncated, success)
+  py::tuple step(const py::handle& action) {
+    read_action(action, env().action_space(), act_);
+    const env::StepResult r = env().step(act_, obs_);
+    return py::make_tuple(observation(), r.reward, r.terminated, r.truncated, r.success);
+  }
+
+  py::array_t<float> observation() const {
+    return py::array_t<float>(static_cast<py::ssize_t>(obs_.size()), obs_.data());
+  }
+
+  py::object goal_layout() const {
+    if (!goal_) return py::none();
+    const env::GoalLayout g = goal_->goal_layout();
+    return py::make_tuple(g.achieved_offset, g.desired_offset, g.size);
+  }
+
+  // Rewards (or successes) of goal pairs: rows of `achieved` and `desired` (..., size).
+  py::array_t<float> goal_values(
+      const py::array_t<float, py::array::c_style | py::array::forcecast>& achieved,
+      const py::array_t<float, py::array::c_style | py::array::forcecast>& desired,
+      bool success) const {
+    if (!goal_) throw Error(built_.env_name + " is not goal-conditioned: it has no compute_reward");
+    const int size = goal_->goal_layout().size;
+    if (achieved.ndim() < 1 || achieved.shape(achieved.ndim() - 1) != size ||
+        achieved.ndim() != desired.ndim() || achieved.size() != desired.size()) {
+      throw Error("achieved_goal and desired_goal must have the same shape (..., " +
+                  std::to_string(size) + ")");
+    }
+    std::vector<py::ssize_t> shape(achieved.shape(), achieved.shape() + achieved.ndim() - 1);
+    py::array_t<float> out(shape);
+    const py::ssize_t rows = achieved.size() / size;
+    float* o = out.mutable_data();
+    for (py::ssize_t i = 0; i < rows; ++i) {
+      const std::span<const float> a(achieved.data() + i * size, size);
+      const std::span<const float> d(desired.data() + i * size, size);
+      o[i] = success ? float(goal_->is_success(a, d)) : goal_->compute_reward(a, d);
+    }
+    return out;
+  }
+
+  const env::SpecEnv& built() const { return built_; }
+
+ private:
+  env::SpecEnv built_;
+  std::vector<float> obs_, act_;
+  const env::GoalEnv* goal_ = nullptr;
+};
+
+// A batch of envs of a spec: lfgen.VectorEnv's core. Observations, rewards and flags live in
+// the C++ VecEnv's buffers; the numpy arrays handed out are views of them.
+class VecEnvCore {
+ public:
+  VecEnvCore(const std::string& spec_path, const std::string& fidelity, int num_envs,
+             const py::object& task, std::uint64_t seed, const py::dict& options) {
+    if (num_envs < 1 || num_envs > 65536) {
+      throw Error("num_envs must be 1..65536, got " + std::to_string(num_envs));
+    }
+    const oomdp::Spec spec = oomdp::load_spec(spec_path);
+    env::SpecEnvRequest r;
+    r.fidelity = fidelity_from_py(fidelity);
+    r.task = task_from_py(task, "task");
+    r.overrides = env_options_from_py(options);
+    env::SpecEnv first = env::make_spec_env(spec, r);
+    const env::EnvInfo& info = env::Registry::global().get(first.env_name);
+    std::vector<std::unique_ptr<env::Env>> envs;
+    envs.push_back(std::move(first.env));
+    for (int i = 1; i < num_envs; ++i) envs.push_back(info.make(first.task, first.options));
+    built_ = std::move(first);
+    vec_ = std::make_unique<env::VecEnv>(std::move(envs), seed);
+    actions_.assign(std::size_t(num_envs) * vec_->action_dim(), 0.0F);
+  }
+
+  env::VecEnv& vec() { return *vec_; }
+  const env::SpecEnv& built() const { return built_; }
+
+  void reset(std::uint64_t seed) {
+    py::gil_scoped_release release;
+    vec_->reset(seed);
+  }
+
+  // Steps every env; returns how many episodes ended.
+  int step(const py::array& actions) {
+    read_actions(actions);
+    py::gil_scoped_release release;
+    vec_->step(actions_);
+    return static_cast<int>(vec_->finished().size());
+  }
+
+  // `batches` batch steps with uniformly random actions drawn in C++: the C++ rate that
+  // bench/python_vec_env_bench.py compares Python's against. Returns seconds.
+  double random_steps(long long batches, std::uint64_t seed) {
+    py::gil_scoped_release release;
+    const env::Space& as = vec_->action_space();
+    const int dim = vec_->action_dim();
+    Rng rng(seed);
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long long b = 0; b < batches; ++b) {
+      for (int i = 0; i < vec_->num_envs(); ++i) {
+        float* a = actions_.data() + std::size_t(i) * dim;
+        if (as.is_discrete()) {
+          a[0] = static_cast<float>(rng.below(as.n()));
+        } else {
+          for (int k = 0; k < dim; ++k) a[k] = float(rng.uniform(as.low()[k], as.high()[k]));
+        }
+      }
+      vec_->step(actions_);
+    }
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+ private:
+  template <typename T>
+  void convert(const py::array& a) {
+    const T* src = static_cast<const T*>(a.data());
+    for (std::size_t i = 0; i < actions_.size(); ++i) actions_[i] = static_cast<float>(src[i]);
+  }
+
+  // The batch's actions -> actions_ (no allocation for C-contiguous int or float arrays);
+  // every action is checked before any env steps, so a refused batch changes nothing.
+  void read_actions(const py::array& actions) {
+    const int n = vec_->num_envs();
+    const int dim = vec_->action_dim();
+    const env::Space& as = vec_->action_space();
+    const bool shape_ok = as.is_discrete() ? (actions.ndim() == 1 && actions.shape(0) == n)
+                                           : (actions.ndim() == 2 && actions.shape(0) == n &&
+                                              actions.shape(1) == dim);
+    if (!shape_ok) {
+      std::string got = "(";
+      for (py::ssize_t d = 0; d < actions.ndim(); ++d) {
+        got += (d ? ", " : "") + std::to_string(actions.shape(d));
+      }
+      got += actions.ndim() == 1 ? ",)" : ")";
+      throw Error("actions must have shape " +
+                  (as.is_discrete() ? "(" + std::to_string(n) + ",)"
+                                    : "(" + std::to_string(n) + ", " + std::to_string(dim) + ")") +
+                  " (num_envs" + (as.is_discrete() ? "" : " x action size") + ") for " +
+                  as.describe() + ", got " + got);
+    }
+    const py::dtype dt = actions.dtype();
+    const bool contiguous = (actions.flags() & py::array::c_style) != 0;
+    if (contiguous && dt.is(py::dtype::of<std::int64_t>())) {
+      convert<std::int64_t>(actions);
+    } else if (contiguous && dt.is(py::dtype::of<std::int32_t>())) {
+      convert<std::int32_t>(actions);
+    } else if (contiguous && dt.is(py::dtype::of<float>())) {
+      convert<float>(actions);
+    } else if (contiguous && dt.is(py::dtype::of<double>())) {
+      convert<double>(actions);
+    } else {
+      const char kind = dt.kind();
+      if (kind != 'i' && kind != 'u' && kind != 'f' && kind != 'b') {
+        throw Error("actions must be a numeric numpy array, got dtype " +
+                    py::str(dt).cast<std::string>());
+      }
+      auto f = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(actions);
+      std::copy(f.data(), f.data() + actions_.size(), actions_.begin());
+    }
+    for (int i = 0; i < n; ++i) {
+      const std::span<const float> a(actions_.data() + std::size_t(i) * dim, dim);
+      if (!as.contains(a)) {
+        throw Error("actions[" + std::to_string(i) +
+                    "] = " + (dim == 1 ? std::to_string(a[0]) : std::string("(vector)")) +
+                    " is outside " + as.describe() + "; give actions inside the action space");
+      }
+    }
+  }
+
+  env::SpecEnv built_;
+  std::unique_ptr<env::VecEnv> vec_;
+  std::vector<float> actions_;
+};
+
+// A numpy view of `n` x `dim` elements owned by `owner` (kept alive by the array).
+template <typename T>
+py::array view(const T* data, py::ssize_t n, py::ssize_t dim, const py::handle& owner,
+               const py::dtype& dt) {
+  if (dim == 0) {
+    return py::array(dt, {n}, {py::ssize_t(sizeof(T))}, data, owner);
+  }
+  return py::array(dt, {n, dim}, {py::ssize_t(sizeof(T)) * dim, py::ssize_t(sizeof(T))}, data,
+                   owner);
+}
+
+py::dict spec_env_dict(const env::SpecEnv& b) {
+  py::dict d;
+  d["env_name"] = b.env_name;
+  d["fidelity"] = oomdp::fidelity_name(b.fidelity);
+  d["task"] = to_py(Json(b.task));
+  d["source_task"] = b.source_task;
+  py::dict opts;
+  for (const auto& [k, v] : b.options.values) opts[py::str(k)] = v;
+  d["options"] = opts;
+  return d;
+}
+
+}  // namespace
+
+void bind_envs(py::module_& m) {
+  py::class_<EnvCore>(m, "_EnvCore", "The C++ env behind lfgen.Env (internal).")
+      .def(py::init<const std::string&, const std::string&, const py::object&, const py::dict&>(),
+           py::arg("spec"), py::arg("fidelity"), py::arg("task"), py::arg("options"))
+      .def("reset", &EnvCore::reset, py::arg("seed"))
+      .def("step", &EnvCore::step, py::arg("action"))
+      .def("observation", &EnvCore::observation)
+      .def(
+          "render",
+          [](const EnvCore& e, int width, bool beams) { return render_rgb(e.env(), width, beams); },
+          py::arg("width") = 480, py::arg("beams") = false)
+      .def("state", [](const EnvCore& e) { return to_py(e.env().state_json()); })
+      .def("layout", [](const EnvCore& e) { return to_py(e.env().layout_json()); })
+      .def("compute_reward",
+           [](const EnvCore& e,
+              const py::array_t<float, py::array::c_style | py::array::forcecast>& a,
+              const py::array_t<float, py::array::c_style | py::array::forcecast>& d) {
+             return e.goal_values(a, d, false);
+           })
+      .def("is_success",
+           [](const EnvCore& e,
+              const py::array_t<float, py::array::c_style | py::array::forcecast>& a,
+              const py::array_t<float, py::array::c_style | py::array::forcecast>& d) {
+             return e.goal_values(a, d, true);
+           })
+      .def_property_readonly("goal_layout", &EnvCore::goal_layout)
+      .def_property_readonly(
+          "observation_space",
+          [](const EnvCore& e) { return space_dict(e.env().observation_space()); })
+      .def_property_readonly("action_space",
+                             [](const EnvCore& e) { return space_dict(e.env().action_space()); })
+      .def_property_readonly("info", [](const EnvCore& e) { return spec_env_dict(e.built()); })
+      .def_property_readonly("episode_steps",
+                             [](const EnvCore& e) { return e.env().episode_steps(); })
+      .def_property_readonly("max_episode_steps",
+                             [](const EnvCore& e) { return e.env().max_episode_steps(); });
+
+  py::class_<VecEnvCore>(m, "_VecEnvCore", "The C++ VecEnv behind lfgen.VectorEnv (internal).")
+      .def(py::init<const std::string&, const std::string&, int, const py::object&, std::uint64_t,
+                    const py::dict&>(),
+           py::arg("spec"), py::arg("fidelity"), py::arg("num_envs"), py::arg("task"),
+           py::arg("seed"), py::arg("options"))
+      .def("reset", &VecEnvCore::reset, py::arg("seed"))
+      .def("step", &VecEnvCore::step, py::arg("actions"))
+      .def("random_steps", &VecEnvCore::random_steps, py::arg("batches"), py::arg("seed") = 0)
+      // Views of the C++ buffers, valid for the core's life; their contents change at each
+      // step and reset.
+      .def("views",
+           [](py::object self) {
+             auto& c = self.cast<VecEnvCore&>();
+             env::VecEnv& v = c.vec();
+             const py::ssize_t n = v.num_envs(), d = v.obs_dim();
+             return py::make_tuple(
+                 view(v.observations().data(), n, d, self, py::dtype::of<float>()),
+                 view(v.rewards().data(), n, 0, self, py::dtype::of<float>()),
+                 view(v.terminated().data(), n, 0, self, py::dtype("bool")),
+                 view(v.truncated().data(), n, 0, self, py::dtype("bool")),
+                 view(v.final_observations().data(), n, d, self, py::dtype::of<float>()));
+           })
+      .def(
+          "finished",
+          [](VecEnvCore& c) {
+            py::list out;
+            for (const auto& s : c.vec().finished()) {
+              out.append(py::make_tuple(s.env_index, s.episode_return, s.length, s.success));
+            }
+            return out;
+          },
+          "Episodes that ended in the last step: (env_index, return, length, success).")
+      .def_property_readonly("observation_space",
+                             [](VecEnvCore& c) { return space_dict(c.vec().observation_space()); })
+      .def_property_readonly("action_space",
+                             [](VecEnvCore& c) { return space_dict(c.vec().action_space()); })
+      .def_property_readonly("info", [](const VecEnvCore& c) { return spec_env_dict(c.built()); })
+      .def_property_readonly("num_envs", [](VecEnvCore& c) { return c.vec().num_envs(); })
+      .def_property_readonly("max_episode_steps",
+                             [](VecEnvCore& c) { return c.vec().env(0).max_episode_steps(); })
+      .def_property_readonly("total_steps", [](VecEnvCore& c) { return c.vec().total_steps(); });
+}
+
+}  // namespace lfgen::python

@@ -1,0 +1,39 @@
+// _lfgen: the C++ half of the Python package `lfgen` (python/lfgen/ is the Gymnasium-shaped
+// half). Every lfgen::Error becomes lfgen.Error carrying the C++ message.
+#include <pybind11/pybind11.h>
+
+#include <cstdint>
+
+#include "base/error.h"
+#include "base/random.h"
+#include "bindings.h"
+#include "env/registry.h"
+
+namespace py = pybind11;
+
+PYBIND11_MODULE(_lfgen, m) {
+  m.doc() = "lfgen's C++ core; use the package `lfgen`, not this module.";
+  static py::exception<lfgen::Error> error(m, "Error");
+  error.doc() =
+      "A refused input (spec, task, option, action, ...): the message says what is wrong and how "
+      "to mend it. The only exception type lfgen raises for bad input.";
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const lfgen::Error& e) {
+      error(e.what());
+    }
+  });
+  m.def(
+      "derive_seed",
+      [](std::uint64_t seed, std::uint64_t stream) { return lfgen::derive_seed(seed, stream); },
+      py::arg("seed"), py::arg("stream"),
+      "lfgen's seed derivation (SplitMix64 of seed and stream): episode k of `lfgen rollout "
+      "--seed S` is seeded derive_seed(S, k).");
+  m.def(
+      "env_names", [] { return lfgen::env::Registry::global().names(); },
+      "The registered env names.");
+  lfgen::python::bind_values(m);
+  lfgen::python::bind_envs(m);
+  lfgen::python::bind_pipeline(m);
+}

@@ -1,0 +1,175 @@
+// lfgen.train, lfgen.optimize and lfgen.experiment: the pipeline's runs with the semantics of
+// `lfgen train`, `lfgen optimize` and `lfgen experiment` (the same library functions), the GIL
+// released while they run. Each returns the run's result document as a dict.
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "base/error.h"
+#include "bindings.h"
+#include "convert.h"
+#include "curriculum/curriculum.h"
+#include "experiment/runner.h"
+#include "experiment/spec_optimize.h"
+#include "experiment/spec_train.h"
+#include "oomdp/spec.h"
+
+namespace lfgen::python {
+namespace {
+
+// A curriculum given as {"tasks": [...]} (the file form), or a list of task dicts / Tasks.
+std::vector<oomdp::Task> curriculum_from_py(const py::handle& c) {
+  if (py::isinstance<py::dict>(c)) {
+    return curriculum::curriculum_from_json(from_py(c, "the curriculum")).tasks;
+  }
+  if (!py::isinstance<py::list>(c) && !py::isinstance<py::tuple>(c)) {
+    throw Error("curriculum must be a dict {\"tasks\": [...]} or a list of tasks");
+  }
+  std::vector<oomdp::Task> tasks;
+  int i = 0;
+  for (const auto& t : c) {
+    auto task = task_from_py(t, "curriculum[" + std::to_string(i++) + "]");
+    if (!task) throw Error("curriculum[" + std::to_string(i - 1) + "] is None; give a task");
+    tasks.push_back(std::move(*task));
+  }
+  return tasks;
+}
+
+// A log sink: False: none; True: stderr; a callable: called with each line (holding the GIL).
+std::function<void(const std::string&)> log_sink(const py::object& log) {
+  if (log.is_none() || (py::isinstance<py::bool_>(log) && !log.cast<bool>())) return {};
+  if (py::isinstance<py::bool_>(log)) {
+    return [](const std::string& line) { std::cerr << line << "\n"; };
+  }
+  if (!PyCallable_Check(log.ptr())) throw Error("log must be a bool or a callable taking a line");
+  return [log](const std::string& line) {
+    py::gil_scoped_acquire acquire;
+    try {
+      log(line);
+    } catch (py::error_already_set& e) {
+      e.discard_as_unraisable("lfgen log callback");
+    }
+  };
+}
+
+py::object train(const std::string& spec_path, const std::string& fidelity, const py::object& task,
+                 const py::object& curriculum, const std::string& algo, long long steps,
+                 std::uint64_t seed, const std::string& config, const std::string& out,
+                 long long eval_every, int eval_episodes, bool progress) {
+  experiment::SpecTrainRequest r;
+  r.spec_path = spec_path;
+  r.fidelity = fidelity_from_py(fidelity);
+  r.task = task_from_py(task, "task");
+  if (!curriculum.is_none()) {
+    r.curriculum = curriculum_from_py(curriculum);
+    r.tasks_name = "curriculum";
+  }
+  r.algo = algo;
+  r.steps = steps;
+  r.seed = seed;
+  r.config_path = config;
+  r.out = out;
+  r.eval_every = eval_every;
+  r.eval_episodes = eval_episodes;
+  r.progress = progress ? rl::Progress::kPlain : rl::Progress::kNone;
+  if (eval_episodes < 1 || eval_episodes > 4096) {
+    throw Error("eval_episodes must be 1..4096, got " + std::to_string(eval_episodes));
+  }
+  if (eval_every < 0) throw Error("eval_every must be >= 0 (0: never)");
+  Json doc;
+  {
+    py::gil_scoped_release release;
+    doc = experiment::train_on_spec(oomdp::load_spec(spec_path), r).to_json();
+  }
+  return to_py(doc);
+}
+
+py::object optimize(const std::string& spec_path, const std::string& out, std::uint64_t seed,
+                    int jobs, const std::string& config, const std::string& algo,
+                    std::optional<int> candidates, std::optional<int> width,
+                    std::optional<int> depth, std::optional<long long> source_steps,
+                    std::optional<long long> target_steps, bool baselines,
+                    const std::string& handcrafted, const py::object& log) {
+  experiment::SpecOptimizeRequest r;
+  r.spec_path = spec_path;
+  r.out = out;
+  r.seed = seed;
+  r.jobs = jobs;
+  r.config_path = config;
+  r.algo = algo;
+  r.candidates = candidates;
+  r.width = width;
+  r.depth = depth;
+  r.source_steps = source_steps;
+  r.target_steps = target_steps;
+  r.baselines = baselines;
+  r.handcrafted = handcrafted;
+  r.log = log_sink(log);
+  Json doc;
+  {
+    py::gil_scoped_release release;
+    doc = experiment::optimize_on_spec(oomdp::load_spec(spec_path), r).document;
+  }
+  return to_py(doc);
+}
+
+py::object run_experiment(const std::string& config, const std::string& out, int jobs, bool quiet) {
+  if (jobs < 1) throw Error("jobs must be at least 1, got " + std::to_string(jobs));
+  Json summary;
+  {
+    py::gil_scoped_release release;
+    experiment::Comm one_process;
+    summary = experiment::run_experiment_file(config, {out, jobs, quiet}, one_process).summary;
+  }
+  return to_py(summary);
+}
+
+}  // namespace
+
+void bind_pipeline(py::module_& m) {
+  m.def("train", &train, py::arg("spec"), py::arg("fidelity"), py::kw_only(),
+        py::arg("task") = py::none(), py::arg("curriculum") = py::none(), py::arg("algo") = "ppo",
+        py::arg("steps") = 0, py::arg("seed") = 0, py::arg("config") = "", py::arg("out") = "",
+        py::arg("eval_every") = 0, py::arg("eval_episodes") = 32, py::arg("progress") = false,
+        R"(Trains an agent as `lfgen train` does; returns result.json's document as a dict.
+
+spec: spec file (YAML). fidelity: "lf" or "hf".
+task: one task (dict or lfgen.Task); default the fidelity's target task.
+curriculum: {"tasks": [...]} or a list of tasks, the last one the target (not with task).
+algo: "ppo" or "reinforce". steps: step budget of each task; 0: LF the spec's curriculum
+  budgets (source_steps / target_steps), HF 20,000,000.
+seed: seeds the agent (derive_seed(seed, 1)) and the envs (derive_seed(seed, 2)); the same
+  seed gives the same result as `lfgen train --seed`.
+config: agent file (YAML: threads, ppo, reinforce, stop, checkpoint_every); "" the defaults.
+out: run directory (config.json, curve.csv, checkpoint.bin, result.json); "" writes nothing.
+  A finished directory is not trained again; a cut-off one resumes.
+eval_every, eval_episodes: evaluate the target's policy every N steps into out/eval.csv.
+progress: print progress lines on stderr.
+The GIL is released while training.)");
+  m.def("optimize", &optimize, py::arg("spec"), py::arg("out"), py::kw_only(), py::arg("seed") = 0,
+        py::arg("jobs") = 1, py::arg("config") = "", py::arg("algo") = "ppo",
+        py::arg("candidates") = py::none(), py::arg("width") = py::none(),
+        py::arg("depth") = py::none(), py::arg("source_steps") = py::none(),
+        py::arg("target_steps") = py::none(), py::arg("baselines") = false,
+        py::arg("handcrafted") = "", py::arg("log") = false,
+        R"(The LF curriculum search (ACuTE beam search) as `lfgen optimize` runs it.
+
+Writes out/curriculum.json and out/search.log and returns curriculum.json's document (the best
+LF curriculum under "tasks", its score, every node of the search) as a dict.
+candidates, width, depth, source_steps, target_steps: override the spec's curriculum section.
+jobs: candidates trained in parallel. baselines: also score the none, random and (with
+handcrafted, a curriculum file) handcrafted curricula. log: False, True (stderr) or a callable
+taking each line. The GIL is released while the search runs.)");
+  m.def("experiment", &run_experiment, py::arg("config"), py::arg("out"), py::kw_only(),
+        py::arg("jobs") = 1, py::arg("quiet") = true,
+        R"(The paper's experiment end to end, as `lfgen experiment CONFIG --out OUT` runs it
+(one process; no plot). Returns summary.json's document as a dict; out/summary.md holds the
+table. A finished experiment is not run again; a cut-off one resumes. jobs: runs trained in
+parallel. quiet: no progress lines. The GIL is released while it runs.)");
+}
+
+}  // namespace lfgen::python

@@ -1,0 +1,53 @@
+"""lfgen: low-fidelity environments and curriculum schema transfer for RL, from Python.
+
+Envs with the Gymnasium API (real gymnasium.Env objects where gymnasium is importable):
+  make(spec, fidelity="lf", task=None, seed=None, render_mode=None, **env_options) -> Env
+  VectorEnv(spec, fidelity, num_envs, task=None, seed=None, copy=True, **env_options)
+The spec's values and LF_Gen:
+  generate(spec) -> dict            the `lfgen generate` document
+  AffineMap(spec).to_hf(task) / .to_lf(task), Task(dict), to_hf(spec, lf_task)
+  transfer(spec, curriculum, noise=False, noise_scale=1.0, seed=0) -> dict
+The pipeline, with the CLI's semantics (GIL released while they run):
+  train(spec, fidelity, ...) -> dict          `lfgen train`'s result.json
+  optimize(spec, out, ...) -> dict            `lfgen optimize`'s curriculum.json
+  experiment(config, out, ...) -> dict        `lfgen experiment`'s summary.json
+Every refused input raises lfgen.Error with the C++ message.
+"""
+from ._lfgen import (
+    AffineMap,
+    Error,
+    Task,
+    derive_seed,
+    env_names,
+    experiment,
+    generate,
+    optimize,
+    to_hf,
+    train,
+    transfer,
+)
+from . import spaces
+from .envs import Env, EnvSpec, GoalEnv, make
+from .spaces import HAVE_GYMNASIUM
+from .vector import VectorEnv
+
+__all__ = [
+    "AffineMap",
+    "Env",
+    "EnvSpec",
+    "Error",
+    "GoalEnv",
+    "HAVE_GYMNASIUM",
+    "Task",
+    "VectorEnv",
+    "derive_seed",
+    "env_names",
+    "experiment",
+    "generate",
+    "make",
+    "optimize",
+    "spaces",
+    "to_hf",
+    "train",
+    "transfer",
+]

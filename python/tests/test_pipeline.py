@@ -1,0 +1,107 @@
+"""lfgen.train, lfgen.optimize and lfgen.experiment: the CLI's results for the same seeds."""
+import csv
+import json
+import os
+import threading
+import time
+
+import pytest
+
+import lfgen
+from conftest import CRAFTER, HANDCRAFTED, run_cli
+
+WALL = {"wall_seconds", "steps_per_second"}  # wall-clock fields; every other is seeded
+
+
+def without_wall(doc):
+    if isinstance(doc, dict):
+        return {k: without_wall(v) for k, v in doc.items() if k not in WALL}
+    if isinstance(doc, list):
+        return [without_wall(v) for v in doc]
+    return doc
+
+
+def curve(path):
+    with open(os.path.join(path, "curve.csv")) as f:
+        return [{k: v for k, v in row.items() if k not in WALL} for row in csv.DictReader(f)]
+
+
+@pytest.mark.parametrize("algo, steps", [("reinforce", 3000), ("ppo", 4096)])
+def test_a_tiny_train_equals_the_cli_run(tmp_path, algo, steps):
+    py_dir, cli_dir = tmp_path / "py", tmp_path / "cli"
+    result = lfgen.train(CRAFTER, "lf", algo=algo, steps=steps, seed=5, out=str(py_dir))
+    cli = json.loads(run_cli("train", "--spec", CRAFTER, "--fidelity", "lf", "--algo", algo,
+                             "--steps", steps, "--seed", 5, "--out", cli_dir))
+    assert result["total_steps"] >= steps
+    assert without_wall(result) == without_wall(cli)
+    assert curve(py_dir) == curve(cli_dir) and len(curve(py_dir)) > 0
+    with open(py_dir / "result.json") as f:
+        assert without_wall(json.load(f)) == without_wall(result)
+    # Without a directory: the same learning, nothing written.
+    assert without_wall(lfgen.train(CRAFTER, "lf", algo=algo, steps=steps, seed=5)) == without_wall(result)
+    assert without_wall(lfgen.train(CRAFTER, "lf", algo=algo, steps=steps, seed=6)) != without_wall(result)
+
+
+def test_train_along_a_curriculum_given_as_a_list(tmp_path):
+    with open(HANDCRAFTED) as f:
+        cur = json.load(f)
+    by_list = lfgen.train(CRAFTER, "lf", curriculum=cur["tasks"], algo="reinforce", steps=1000, seed=1)
+    by_dict = lfgen.train(CRAFTER, "lf", curriculum=cur, algo="reinforce", steps=1000, seed=1)
+    cli = json.loads(run_cli("train", "--spec", CRAFTER, "--fidelity", "lf", "--curriculum", HANDCRAFTED,
+                             "--algo", "reinforce", "--steps", 1000, "--seed", 1, "--out", tmp_path / "c"))
+    assert len(by_list["tasks"]) == len(cur["tasks"])
+    assert without_wall(by_list) == without_wall(by_dict) == without_wall(cli)
+
+
+def test_training_releases_the_gil():
+    out = []
+    t = threading.Thread(target=lambda: out.append(lfgen.train(CRAFTER, "lf", algo="reinforce", steps=20000, seed=2)))
+    start = time.perf_counter()
+    t.start()
+    last, longest = time.perf_counter(), 0.0
+    while t.is_alive():
+        now = time.perf_counter()
+        longest, last = max(longest, now - last), now
+    t.join()
+    took = time.perf_counter() - start
+    assert out and took > 0.05
+    assert longest < 0.5 * took, (longest, took)
+
+
+def test_a_tiny_search_equals_the_cli_search(tmp_path):
+    args = dict(candidates=2, width=1, depth=1, source_steps=2000, target_steps=4000, seed=3)
+    doc = lfgen.optimize(CRAFTER, str(tmp_path / "py"), **args)
+    run_cli("optimize", "--spec", CRAFTER, "--out", tmp_path / "cli", "--candidates", 2, "--width", 1,
+            "--depth", 1, "--source-steps", 2000, "--target-steps", 4000, "--seed", 3)
+    with open(tmp_path / "cli" / "curriculum.json") as f:
+        cli = json.load(f)
+    with open(tmp_path / "py" / "curriculum.json") as f:
+        assert json.load(f) == doc
+    assert without_wall(doc) == without_wall(cli)
+    assert doc["tasks"][-1] == lfgen.generate(CRAFTER)["lf"]["target"]
+    lines = []
+    lfgen.optimize(CRAFTER, str(tmp_path / "logged"), log=lines.append, **args)
+    assert any("candidates per node" in line for line in lines)
+    with pytest.raises(lfgen.Error, match="candidates"):
+        lfgen.optimize(CRAFTER, str(tmp_path / "bad"), candidates=10**6)
+
+
+def test_a_tiny_experiment_equals_the_cli_summary(tmp_path):
+    src = os.path.dirname(os.path.dirname(CRAFTER))
+    (tmp_path / "agent.yaml").write_text("stop: {threshold: 0.1, min_episodes: 5}\n")
+    config = tmp_path / "tiny.yaml"
+    config.write_text(
+        f"spec: {CRAFTER}\nseeds: 1\nconditions: [scratch, handcrafted]\n"
+        f"handcrafted: {HANDCRAFTED}\n"
+        "lf:\n  algo: reinforce\n  beam: {candidates: 1, width: 1, depth: 1}\n"
+        "  source_steps: 1000\n  target_steps: 2000\n"
+        "hf:\n  algo: reinforce\n  source_steps: 2000\n  target_steps: 4000\n  agent: agent.yaml\n"
+        "  eval: {every: 2000, episodes: 2}\n"
+    )
+    summary = lfgen.experiment(str(config), str(tmp_path / "py"))
+    run_cli("experiment", config, "--out", tmp_path / "cli", "--quiet", "--no-plot")
+    with open(tmp_path / "cli" / "summary.json") as f:
+        assert without_wall(summary) == without_wall(json.load(f))
+    assert (tmp_path / "py" / "summary.md").exists()
+    with pytest.raises(lfgen.Error, match="does not exist|cannot"):
+        lfgen.experiment(str(tmp_path / "none.yaml"), str(tmp_path / "x"))

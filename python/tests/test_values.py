@@ -1,0 +1,100 @@
+"""The spec's values from Python: LF_Gen, AffineMap, Task, transfer, and the error type."""
+import json
+import os
+
+import pytest
+
+import lfgen
+from conftest import CRAFTER, HANDCRAFTED, SRC, run_cli
+
+
+def test_generate_gives_the_lf_target_and_the_mapping():
+    doc = lfgen.generate(CRAFTER)
+    assert doc["lf"]["target"]["objects"]["arena"]["width"] == 12
+    assert doc["lf"]["classes"]["wall"]["width"]["range"] == [4, 12]
+    assert doc["mapping"]["arena"]["width"] == {"k": 0.25, "l": 0}
+    with open(os.path.join(SRC, "tests", "golden", "crafter_generate.json")) as f:
+        assert doc == json.load(f)
+
+
+def test_generate_equals_the_cli_document():
+    assert lfgen.generate(CRAFTER) == json.loads(run_cli("generate", CRAFTER))
+
+
+def test_affine_map_maps_both_ways_and_round_trips_the_target():
+    f = lfgen.AffineMap(CRAFTER)
+    assert f.get("arena", "width") == (0.25, 0.0)
+    lf_target = lfgen.Task(lfgen.generate(CRAFTER)["lf"]["target"])
+    hf = f.to_hf(lf_target)
+    assert isinstance(hf, lfgen.Task)
+    assert hf.to_dict()["objects"]["arena"]["width"] == 3.0
+    assert f.to_lf(hf) == lf_target
+    # to_lf rounds into the LF range: 2.1 m / 0.25 = 8.4 -> 8 cells.
+    d = hf.to_dict()
+    d["objects"]["arena"]["width"] = 2.1
+    assert f.to_lf(d).to_dict()["objects"]["arena"]["width"] == 8
+    plain = lfgen.AffineMap.from_dict(f.to_dict())
+    assert plain == f and plain.to_hf(lf_target) == hf
+    with pytest.raises(lfgen.Error, match="LF domain"):
+        plain.to_lf(hf)
+    with pytest.raises(lfgen.Error):
+        f.get("arena", "depth")
+
+
+def test_task_values_are_immutable_and_compare_by_value():
+    d = {"goal": "navigate", "objects": {"arena": {"class": "wall", "width": 6, "height": 6}}}
+    t = lfgen.Task(d)
+    d["goal"] = "craft"
+    assert t.goal == "navigate" and t == lfgen.Task(t.to_dict())
+    t.validate(CRAFTER, "lf")
+    with pytest.raises(lfgen.Error, match="width"):
+        lfgen.Task({"goal": "navigate", "objects": {"arena": {"class": "wall", "width": 40, "height": 6}}}).validate(CRAFTER, "lf")
+
+
+def test_transfer_and_to_hf_follow_the_mapping_and_equal_the_cli(tmp_path):
+    with open(HANDCRAFTED) as f:
+        lf_curriculum = json.load(f)
+    hf = lfgen.transfer(CRAFTER, lf_curriculum)
+    assert hf["fidelity"] == "hf"
+    assert hf["tasks"][0]["objects"]["arena"]["width"] == 1.5
+    assert lfgen.to_hf(CRAFTER, lf_curriculum["tasks"][1])["objects"]["arena"]["width"] == 2.0
+    noisy = lfgen.transfer(CRAFTER, lf_curriculum, noise=True, seed=2)
+    assert noisy == lfgen.transfer(CRAFTER, lf_curriculum, noise=True, seed=2)
+    assert noisy != hf
+    assert hf == json.loads(run_cli("transfer", "--spec", CRAFTER, "--curriculum", HANDCRAFTED))
+    assert noisy == json.loads(
+        run_cli("transfer", "--spec", CRAFTER, "--curriculum", HANDCRAFTED, "--noise", "--seed", 2)
+    )
+
+
+def test_every_refused_input_is_lfgen_error_with_the_cpp_message():
+    assert issubclass(lfgen.Error, Exception)
+    with pytest.raises(lfgen.Error, match="does not exist"):
+        lfgen.generate("/no/such/spec.yaml")
+    with pytest.raises(lfgen.Error, match="fidelity"):
+        lfgen.make(CRAFTER, "mf")
+    with pytest.raises(lfgen.Error, match="max_stepz"):  # the unknown option, named
+        lfgen.make(CRAFTER, "lf", max_stepz=3)
+    with pytest.raises(lfgen.Error, match="goal"):
+        lfgen.make(CRAFTER, "lf", task={"goal": "fly", "objects": {}})
+    with pytest.raises(lfgen.Error, match="must be a number"):
+        lfgen.make(CRAFTER, "lf", max_steps="ten")
+    with pytest.raises(lfgen.Error, match="task must be"):
+        lfgen.make(CRAFTER, "lf", task=42)
+    with pytest.raises(lfgen.Error, match="curriculum"):
+        lfgen.transfer(CRAFTER, {"fidelity": "lf"})
+    with pytest.raises(lfgen.Error, match="num_envs"):
+        lfgen.VectorEnv(CRAFTER, "lf", 0)
+    with pytest.raises(lfgen.Error, match="algo|ppo"):
+        lfgen.train(CRAFTER, "lf", algo="dqn", steps=10)
+    with pytest.raises(lfgen.Error, match="not both"):
+        lfgen.train(CRAFTER, "lf", task=lfgen.generate(CRAFTER)["lf"]["target"], curriculum=[], steps=10)
+
+
+def test_help_explains_make_and_the_pipeline():
+    doc = lfgen.make.__doc__
+    for arg in ("spec", "fidelity", "task", "seed", "render_mode", "env_options", "lfgen.Error"):
+        assert arg in doc
+    for fn in (lfgen.train, lfgen.optimize, lfgen.experiment, lfgen.generate, lfgen.transfer):
+        assert len(fn.__doc__) > 100
+    assert "same-step" in lfgen.vector.__doc__ and "autoreset" in lfgen.VectorEnv.__doc__.lower() + lfgen.vector.__doc__.lower()
