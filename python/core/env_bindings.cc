@@ -258,7 +258,7 @@ class VecEnvCore {
       const char kind = dt.kind();
       if (kind != 'i' && kind != 'u' && kind != 'f' && kind != 'b') {
         throw Error("actions must be a numeric numpy array, got dtype " +
-                    py::str(dt).cast<std::string>());
+                    py::repr(dt).cast<std::string>());
       }
       auto f = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(actions);
       std::copy(f.data(), f.data() + actions_.size(), actions_.begin());

@@ -58,7 +58,9 @@ void bind_values(py::module_& m) {
           },
           py::arg("spec"), py::arg("fidelity"),
           "Raises lfgen.Error unless the task lies in the spec's domain at that fidelity.")
-      .def("__eq__", [](const oomdp::Task& a, const oomdp::Task& b) { return a == b; })
+      .def(
+          "__eq__", [](const oomdp::Task& a, const oomdp::Task& b) { return a == b; },
+          py::is_operator())
       .def("__repr__", [](const oomdp::Task& t) { return "lfgen.Task(" + t.describe() + ")"; });
 
   py::class_<PyAffineMap>(
@@ -105,7 +107,9 @@ void bind_values(py::module_& m) {
       .def(
           "to_dict", [](const PyAffineMap& f) { return to_py(Json(f.map)); },
           "The JSON form, as `lfgen generate` writes it under \"mapping\".")
-      .def("__eq__", [](const PyAffineMap& a, const PyAffineMap& b) { return a.map == b.map; });
+      .def(
+          "__eq__", [](const PyAffineMap& a, const PyAffineMap& b) { return a.map == b.map; },
+          py::is_operator());
 
   m.def(
       "generate",

@@ -26,7 +26,7 @@ def curve(path):
         return [{k: v for k, v in row.items() if k not in WALL} for row in csv.DictReader(f)]
 
 
-@pytest.mark.parametrize("algo, steps", [("reinforce", 3000), ("ppo", 4096)])
+@pytest.mark.parametrize("algo, steps", [("reinforce", 3000), ("ppo", 20000)])
 def test_a_tiny_train_equals_the_cli_run(tmp_path, algo, steps):
     py_dir, cli_dir = tmp_path / "py", tmp_path / "cli"
     result = lfgen.train(CRAFTER, "lf", algo=algo, steps=steps, seed=5, out=str(py_dir))
@@ -39,7 +39,9 @@ def test_a_tiny_train_equals_the_cli_run(tmp_path, algo, steps):
         assert without_wall(json.load(f)) == without_wall(result)
     # Without a directory: the same learning, nothing written.
     assert without_wall(lfgen.train(CRAFTER, "lf", algo=algo, steps=steps, seed=5)) == without_wall(result)
-    assert without_wall(lfgen.train(CRAFTER, "lf", algo=algo, steps=steps, seed=6)) != without_wall(result)
+    # Another seed, other episodes (the result document is too coarse to tell at this budget).
+    lfgen.train(CRAFTER, "lf", algo=algo, steps=steps, seed=6, out=str(tmp_path / "seed6"))
+    assert curve(tmp_path / "seed6") != curve(py_dir)
 
 
 def test_train_along_a_curriculum_given_as_a_list(tmp_path):
