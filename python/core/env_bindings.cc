@@ -176,6 +176,10 @@ class VecEnvCore {
     built_ = std::move(first);
     vec_ = std::make_unique<env::VecEnv>(std::move(envs), seed);
     actions_.assign(std::size_t(num_envs) * vec_->action_dim(), 0.0F);
+    done_.assign(num_envs, 0);
+    ep_success_.assign(num_envs, 0);
+    ep_return_.assign(num_envs, 0.0);
+    ep_length_.assign(num_envs, 0);
   }
 
   env::VecEnv& vec() { return *vec_; }
@@ -186,13 +190,33 @@ class VecEnvCore {
     vec_->reset(seed);
   }
 
-  // Steps every env; returns how many episodes ended.
+  // Steps every env; returns how many episodes ended, whose statistics are then in the
+  // episode buffers (episode_views).
   int step(const py::array& actions) {
     read_actions(actions);
-    py::gil_scoped_release release;
-    vec_->step(actions_);
-    return static_cast<int>(vec_->finished().size());
+    {
+      py::gil_scoped_release release;
+      vec_->step(actions_);
+    }
+    const auto finished = vec_->finished();
+    if (!finished.empty() || any_done_) {
+      std::fill(done_.begin(), done_.end(), 0);
+      for (const auto& f : finished) {
+        done_[f.env_index] = 1;
+        ep_return_[f.env_index] = f.episode_return;
+        ep_length_[f.env_index] = f.length;
+        ep_success_[f.env_index] = f.success;
+      }
+      any_done_ = !finished.empty();
+    }
+    return static_cast<int>(finished.size());
   }
+
+  // Per env, for the episodes that ended in the last step (where done): return, length,
+  // success. Preallocated; rows of other envs hold stale values.
+  std::vector<std::uint8_t> done_, ep_success_;
+  std::vector<double> ep_return_;
+  std::vector<std::int64_t> ep_length_;
 
   // `batches` batch steps with uniformly random actions drawn in C++: the C++ rate that
   // bench/python_vec_env_bench.py compares Python's against. Returns seconds.
@@ -276,6 +300,7 @@ class VecEnvCore {
   env::SpecEnv built_;
   std::unique_ptr<env::VecEnv> vec_;
   std::vector<float> actions_;
+  bool any_done_ = false;
 };
 
 // A numpy view of `n` x `dim` elements owned by `owner` (kept alive by the array).

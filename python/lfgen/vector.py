@@ -72,9 +72,10 @@ class VectorEnv(_Base):
         self.spec = _env_spec(self.env_name, self._core.max_episode_steps,
                               dict(spec=path, fidelity=fidelity, task=task, **env_options))
         self._obs, self._rewards, self._terminated, self._truncated, self._final_obs = self._core.views()
-        for a in (self._obs, self._rewards, self._terminated, self._truncated, self._final_obs):
+        self._episode = self._core.episode_views()
+        for a in (self._obs, self._rewards, self._terminated, self._truncated, self._final_obs, *self._episode):
             a.flags.writeable = False
-        self._closed = False
+        self.closed = False
 
     def reset(self, *, seed=None, options=None):
         """Starts every env afresh; returns (observations, info). seed: the batch's new seed
@@ -92,29 +93,22 @@ class VectorEnv(_Base):
         if not isinstance(actions, np.ndarray):
             actions = np.asarray(actions)
         ended = self._core.step(actions)
+        c = self.copy
         info = {}
         if ended:
-            done = self._terminated | self._truncated
-            info["final_obs"] = self._final_obs.copy()
+            done, r, l, s = self._episode
+            done = done.copy()  # the mask is always copied: it is the one of this step
+            info["final_obs"] = self._final_obs.copy() if c else self._final_obs
             info["_final_obs"] = done
-            r = np.zeros(self.num_envs)
-            l = np.zeros(self.num_envs, dtype=np.int64)
-            s = np.zeros(self.num_envs, dtype=bool)
-            for i, ret, length, success in self._core.finished():
-                r[i], l[i], s[i] = ret, length, success
-            info["episode"] = {"r": r, "l": l, "success": s}
+            info["episode"] = {"r": r.copy(), "l": l.copy(), "success": s.copy()} if c else {"r": r, "l": l, "success": s}
             info["_episode"] = done
-        if self.copy:
+        if c:
             return self._obs.copy(), self._rewards.copy(), self._terminated.copy(), self._truncated.copy(), info
         return self._obs, self._rewards, self._terminated, self._truncated, info
 
     def close(self, **kwargs):
         """Releases nothing outside the process; safe to call twice."""
-        self._closed = True
-
-    @property
-    def closed(self):
-        return self._closed
+        self.closed = True
 
     @property
     def total_steps(self):

@@ -22,17 +22,15 @@ def test_shapes_and_dtypes_of_a_batch():
     obs, rew, term, trunc, info = vec.step(actions)
     assert obs.shape == (8, 35) and rew.shape == (8,) and rew.dtype == np.float32
     assert term.shape == trunc.shape == (8,) and term.dtype == trunc.dtype == np.bool_
-    box = lfgen.VectorEnv(PICK_PLACE, "lf", num_envs=3)
-    assert box.single_action_space.n == 7 or box.single_action_space.shape is not None
-    assert box.observation_space.shape[0] == 3
+    grid3d = lfgen.VectorEnv(PICK_PLACE, "lf", num_envs=3)
+    assert grid3d.single_action_space.n == 7 and grid3d.observation_space.shape == (3, 11)
 
 
 def test_rows_are_single_envs_seeded_by_derive_seed_with_same_step_autoreset():
     n, seed, max_steps = 4, 21, 7
     vec = lfgen.VectorEnv(CRAFTER, "lf", num_envs=n, seed=seed, max_steps=max_steps)
-    assert lfgen.vector.VectorEnv.metadata["autoreset_mode"] in ("same-step",) or "SAME" in str(
-        vec.metadata["autoreset_mode"]
-    )
+    if not lfgen.HAVE_GYMNASIUM:
+        assert vec.metadata["autoreset_mode"] == "same-step"
     singles = [lfgen.make(CRAFTER, "lf", max_steps=max_steps) for _ in range(n)]
     episode = [0] * n
     ref = []
@@ -144,3 +142,13 @@ def test_stepping_releases_the_gil():
     t.join()
     assert seconds[0] > 0.05
     assert longest < 0.5 * seconds[0], (longest, seconds[0])
+
+
+def test_a_gymnasium_vector_env_in_same_step_mode_where_gymnasium_is_installed():
+    gym = pytest.importorskip("gymnasium")
+    vec = lfgen.VectorEnv(CRAFTER, "lf", num_envs=2)
+    assert isinstance(vec, gym.vector.VectorEnv)
+    assert vec.metadata["autoreset_mode"] == gym.vector.AutoresetMode.SAME_STEP
+    assert vec.single_observation_space == gym.spaces.Box(
+        vec.single_observation_space.low, vec.single_observation_space.high, dtype=np.float32
+    )
