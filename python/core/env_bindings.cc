@@ -387,6 +387,16 @@ void bind_envs(py::module_& m) {
                  view(v.truncated().data(), n, 0, self, py::dtype("bool")),
                  view(v.final_observations().data(), n, d, self, py::dtype::of<float>()));
            })
+      .def("episode_views",
+           [](py::object self) {
+             auto& c = self.cast<VecEnvCore&>();
+             const py::ssize_t n = c.vec().num_envs();
+             return py::make_tuple(
+                 view(c.done_.data(), n, 0, self, py::dtype("bool")),
+                 view(c.ep_return_.data(), n, 0, self, py::dtype::of<double>()),
+                 view(c.ep_length_.data(), n, 0, self, py::dtype::of<std::int64_t>()),
+                 view(c.ep_success_.data(), n, 0, self, py::dtype("bool")));
+           })
       .def(
           "finished",
           [](VecEnvCore& c) {

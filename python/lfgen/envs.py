@@ -51,11 +51,12 @@ def _env_spec(name, max_steps, kwargs):
 
 
 def _check_options(options):
-    if options not in (None, {}) and not (isinstance(options, dict) and not options):
-        raise Error(
-            f"reset options {sorted(options) if isinstance(options, dict) else options!r} are not "
-            "used by lfgen envs; pass None (choose the task with lfgen.make(task=...))"
-        )
+    """reset()'s options: lfgen envs take none (the task is chosen at make())."""
+    if options is None or (isinstance(options, dict) and not options):
+        return
+    keys = sorted(options) if isinstance(options, dict) else options
+    raise Error(f"reset options {keys!r} are not used by lfgen envs; pass None "
+                "(choose the task with lfgen.make(task=...) and the layout with layout=...)")
 
 
 class Env(_Base):
