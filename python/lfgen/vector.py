@@ -46,8 +46,9 @@ class VectorEnv(_Base):
     step(actions) takes an int array of shape (num_envs,) (Discrete) or a float array
     (num_envs, action size) (Box), and returns (obs (num_envs, obs size) float32, rewards
     (num_envs,) float32, terminated (num_envs,) bool, truncated (num_envs,) bool, info). The
-    GIL is released while the envs step. An action outside the action space raises lfgen.Error
-    before any env steps.
+    GIL is released while the envs step, so other Python threads run meanwhile; one
+    VectorEnv must not be stepped from two threads at once. An action outside the action space
+    raises lfgen.Error before any env steps.
     """
 
     metadata = {"autoreset_mode": _SAME_STEP, "render_modes": []}

@@ -1,5 +1,7 @@
 """lfgen.make: the Gymnasium API contract, seeding, rendering, the goal-conditioned env, and a
 rollout equal step by step to `lfgen rollout --trace`."""
+import json
+
 import numpy as np
 import pytest
 
@@ -92,7 +94,7 @@ def test_render_returns_an_rgb_picture_of_the_state():
     assert not np.array_equal(env.render(), pic)  # another layout, another picture
 
 
-def test_task_and_layout_options_choose_the_scenario():
+def test_task_and_layout_options_choose_the_scenario(tmp_path):
     task = {
         "goal": "navigate",
         "objects": {
@@ -102,6 +104,10 @@ def test_task_and_layout_options_choose_the_scenario():
     }
     env = lfgen.make(CRAFTER, "lf", task=task)
     assert env.task == lfgen.Task(task) and env.source_task
+    (tmp_path / "task.json").write_text(json.dumps(task))
+    from_file = lfgen.make(CRAFTER, "lf", task=str(tmp_path / "task.json"))
+    assert from_file.task == env.task
+    assert np.array_equal(from_file.reset(seed=3)[0], env.reset(seed=3)[0])
     env.reset(seed=0)
     layout = env.layout()
     fixed = lfgen.make(CRAFTER, "lf", task=task, layout=layout)
