@@ -176,6 +176,12 @@ class GoalEnv(Env):
             }
         )
 
+    @property
+    def goal_layout(self):
+        """(achieved_offset, desired_offset, size): where the goals sit in the flat observation
+        (the layout of lfgen.VectorEnv's rows for this env)."""
+        return self._core.goal_layout
+
     def _observation(self, flat):
         return {
             "observation": flat[self._rest],

@@ -43,6 +43,9 @@ class VectorEnv(_Base):
         change at the next step or reset (copy what you keep).
       **env_options: env options by name on top of the spec's (see lfgen.make), and layout=.
 
+    Observations are the envs' flat float32 vectors, for goal-conditioned envs too (their goals
+    sit where lfgen.GoalEnv.goal_layout says; lfgen.make builds the dict-observation GoalEnv).
+
     step(actions) takes an int array of shape (num_envs,) (Discrete) or a float array
     (num_envs, action size) (Box), and returns (obs (num_envs, obs size) float32, rewards
     (num_envs,) float32, terminated (num_envs,) bool, truncated (num_envs,) bool, info). The

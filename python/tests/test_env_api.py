@@ -163,6 +163,13 @@ def test_pick_place_hf_is_a_goal_env_with_gymnasium_robotics_conventions():
     assert env.compute_terminated(ag, dg).tolist() == [terminated, True, terminated, True]
     with pytest.raises(lfgen.Error, match="shape"):
         env.compute_reward(ag[:, :2], dg)
+    # A VectorEnv of it has the flat rows, the goals where goal_layout says.
+    achieved, desired, size = env.goal_layout
+    vec = lfgen.VectorEnv(PICK_PLACE, "hf", num_envs=1, seed=0)
+    flat, _ = vec.reset()
+    first, _ = env.reset(seed=lfgen.derive_seed(0, 0))
+    np.testing.assert_array_equal(flat[0, desired:desired + size], first["desired_goal"])
+    np.testing.assert_array_equal(flat[0, achieved:achieved + size], first["achieved_goal"])
     # The LF pick-and-place env is a plain Box-observation env.
     assert not isinstance(lfgen.make(PICK_PLACE, "lf"), lfgen.GoalEnv)
 
