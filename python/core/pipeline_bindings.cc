@@ -4,8 +4,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <chrono>
 #include <functional>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -57,6 +59,26 @@ std::function<void(const std::string&)> log_sink(const py::object& log) {
   };
 }
 
+// Thrown by the interrupt check to unwind a run; the KeyboardInterrupt it saw stays set.
+struct Interrupted {};
+
+// A per-episode hook that lets Ctrl-C stop a run: at most every 0.2 s it takes the GIL and runs
+// Python's signal handlers. Only on the main thread (where Python handles signals); elsewhere
+// no hook, so that the run never waits for the GIL.
+std::function<void(const rl::EpisodeRecord&)> interrupt_check() {
+  const py::object threading = py::module_::import("threading");
+  if (!threading.attr("current_thread")().is(threading.attr("main_thread")())) return {};
+  auto last =
+      std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+  return [last](const rl::EpisodeRecord&) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - *last < std::chrono::milliseconds(200)) return;
+    *last = now;
+    py::gil_scoped_acquire acquire;
+    if (PyErr_CheckSignals() != 0) throw Interrupted{};
+  };
+}
+
 py::object train(const std::string& spec_path, const std::string& fidelity, const py::object& task,
                  const py::object& curriculum, const std::string& algo, long long steps,
                  std::uint64_t seed, const std::string& config, const std::string& out,
@@ -81,10 +103,13 @@ py::object train(const std::string& spec_path, const std::string& fidelity, cons
     throw Error("eval_episodes must be 1..4096, got " + std::to_string(eval_episodes));
   }
   if (eval_every < 0) throw Error("eval_every must be >= 0 (0: never)");
+  r.on_episode = interrupt_check();
   Json doc;
-  {
+  try {
     py::gil_scoped_release release;
     doc = experiment::train_on_spec(oomdp::load_spec(spec_path), r).to_json();
+  } catch (const Interrupted&) {
+    throw py::error_already_set();  // the KeyboardInterrupt (or the handler's exception)
   }
   return to_py(doc);
 }
@@ -150,7 +175,8 @@ out: run directory (config.json, curve.csv, checkpoint.bin, result.json); "" wri
   A finished directory is not trained again; a cut-off one resumes.
 eval_every, eval_episodes: evaluate the target's policy every N steps into out/eval.csv.
 progress: print progress lines on stderr.
-The GIL is released while training.)");
+The GIL is released while training; Ctrl-C (on the main thread) stops the run within about
+0.2 s of an episode end, as a kill would: run again on the same out, it resumes.)");
   m.def("optimize", &optimize, py::arg("spec"), py::arg("out"), py::kw_only(), py::arg("seed") = 0,
         py::arg("jobs") = 1, py::arg("config") = "", py::arg("algo") = "ppo",
         py::arg("candidates") = py::none(), py::arg("width") = py::none(),

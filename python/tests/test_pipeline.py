@@ -2,6 +2,9 @@
 import csv
 import json
 import os
+import signal
+import subprocess
+import sys
 import threading
 import time
 
@@ -107,3 +110,28 @@ def test_a_tiny_experiment_equals_the_cli_summary(tmp_path):
     assert (tmp_path / "py" / "summary.md").exists()
     with pytest.raises(lfgen.Error, match="does not exist|cannot"):
         lfgen.experiment(str(tmp_path / "none.yaml"), str(tmp_path / "x"))
+
+
+def test_ctrl_c_stops_a_training_run(tmp_path):
+    # A run of a minute or more, interrupted after a second: KeyboardInterrupt within a second
+    # or two, and the run directory left resumable (a checkpoint-free cut, as a kill).
+    code = (
+        "import lfgen, sys\n"
+        "print('started', flush=True)\n"
+        f"lfgen.train({CRAFTER!r}, 'lf', algo='reinforce', steps=50_000_000, seed=1, out={str(tmp_path / 'run')!r})\n"
+    )
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True, env=os.environ.copy())
+    assert p.stdout.readline().strip() == "started"
+    time.sleep(1.5)
+    p.send_signal(signal.SIGINT)
+    start = time.perf_counter()
+    try:
+        _, err = p.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        p.communicate()
+        pytest.fail("Ctrl-C did not stop the run within 30 s")
+    assert time.perf_counter() - start < 5, "the run did not stop soon after Ctrl-C"
+    assert p.returncode != 0 and "KeyboardInterrupt" in err, err
+    assert not (tmp_path / "run" / "result.json").exists()

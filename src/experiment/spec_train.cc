@@ -82,6 +82,7 @@ rl::TrainResult train_on_spec(const oomdp::Spec& spec, const SpecTrainRequest& r
   run.eval.every = request.eval_every;
   run.eval.episodes = request.eval_episodes;
   run.progress = request.progress;
+  run.on_episode = request.on_episode;
   run.extra = Json{{"spec", std::filesystem::absolute(request.spec_path).string()},
                    {"fidelity", oomdp::fidelity_name(fidelity)},
                    {"seed", request.seed},

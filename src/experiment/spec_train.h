@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,6 +37,9 @@ struct SpecTrainRequest {
   long long eval_every = 0;
   int eval_episodes = 32;
   rl::Progress progress = rl::Progress::kNone;
+  // Called for each episode the stop criterion sees (rl::RunOptions::on_episode); an exception
+  // from it stops the run as a kill would (the run directory resumes).
+  std::function<void(const rl::EpisodeRecord&)> on_episode;
 };
 
 // Source tasks (all but a curriculum's last, or a task other than the target) get the env's
