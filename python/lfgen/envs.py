@@ -71,7 +71,10 @@ class Env(_Base):
 
     metadata = {"render_modes": RENDER_MODES, "render_fps": 10}
 
-    def __init__(self, core, spec_path, kwargs, render_mode=None, seed=None):
+    def __init__(self, core, spec_path=None, kwargs=None, render_mode=None, seed=None):
+        if not isinstance(core, _lfgen._EnvCore):
+            raise Error("build envs with lfgen.make(spec, fidelity, task=None, seed=None, ...), "
+                        "not lfgen.Env(...)")
         if render_mode not in (None, *RENDER_MODES):
             raise Error(f"render_mode {render_mode!r} is not supported; use None or 'rgb_array'")
         self._core = core
@@ -157,7 +160,7 @@ class GoalEnv(Env):
     batched over leading dimensions; the env's own step reward equals it.
     """
 
-    def __init__(self, core, spec_path, kwargs, render_mode=None, seed=None):
+    def __init__(self, core, spec_path=None, kwargs=None, render_mode=None, seed=None):
         super().__init__(core, spec_path, kwargs, render_mode, seed)
         achieved, desired, size = core.goal_layout
         flat = core.observation_space

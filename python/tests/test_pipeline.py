@@ -113,17 +113,17 @@ def test_a_tiny_experiment_equals_the_cli_summary(tmp_path):
 
 
 def test_ctrl_c_stops_a_training_run(tmp_path):
-    # A run of a minute or more, interrupted after a second: KeyboardInterrupt within a second
-    # or two, and the run directory left resumable (a checkpoint-free cut, as a kill).
+    # A run of several seconds, interrupted after one: KeyboardInterrupt within a
+    # second or two, and the run directory left as a kill leaves it: run again, it finishes.
     code = (
         "import lfgen, sys\n"
         "print('started', flush=True)\n"
-        f"lfgen.train({CRAFTER!r}, 'lf', algo='reinforce', steps=50_000_000, seed=1, out={str(tmp_path / 'run')!r})\n"
+        f"lfgen.train({CRAFTER!r}, 'lf', algo='reinforce', steps=2_000_000, seed=1, out={str(tmp_path / 'run')!r})\n"
     )
     p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          text=True, env=os.environ.copy())
     assert p.stdout.readline().strip() == "started"
-    time.sleep(1.5)
+    time.sleep(1.0)
     p.send_signal(signal.SIGINT)
     start = time.perf_counter()
     try:
@@ -135,3 +135,5 @@ def test_ctrl_c_stops_a_training_run(tmp_path):
     assert time.perf_counter() - start < 5, "the run did not stop soon after Ctrl-C"
     assert p.returncode != 0 and "KeyboardInterrupt" in err, err
     assert not (tmp_path / "run" / "result.json").exists()
+    again = lfgen.train(CRAFTER, "lf", algo="reinforce", steps=2_000_000, seed=1, out=str(tmp_path / "run"))
+    assert again["total_steps"] >= 2_000_000 and (tmp_path / "run" / "result.json").exists()

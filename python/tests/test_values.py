@@ -83,6 +83,8 @@ def test_every_refused_input_is_lfgen_error_with_the_cpp_message():
         lfgen.make(CRAFTER, "lf", task=42)
     with pytest.raises(lfgen.Error, match="curriculum"):
         lfgen.transfer(CRAFTER, {"fidelity": "lf"})
+    with pytest.raises(lfgen.Error, match="lfgen.make"):
+        lfgen.Env(CRAFTER, "lf")  # the module's old constructor points to make
     with pytest.raises(lfgen.Error, match="num_envs"):
         lfgen.VectorEnv(CRAFTER, "lf", 0)
     with pytest.raises(lfgen.Error, match="algo|ppo"):
