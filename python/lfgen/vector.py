@@ -7,7 +7,8 @@ already resets it: row i of the returned observations is the first observation o
 episode, ``terminated[i]`` / ``truncated[i]`` say why the old one ended, and its last
 observation is ``info["final_obs"][i]`` (valid where ``info["_final_obs"][i]``). The ended
 episode's return, length and success are in ``info["episode"]`` ({"r", "l", "success"}, valid
-where ``info["_episode"]``). No step is spent on a reset, and the next action goes to the new
+where ``info["_episode"]``); ``info["final_info"]`` holds the ended episode's step info
+(``{"success", "_success"}``), as Gymnasium's same-step vector envs give it. No step is spent on a reset, and the next action goes to the new
 episode.
 
 Seeding: env i's k-th episode is seeded derive_seed(derive_seed(seed, i), k), as the trainer's
@@ -106,6 +107,8 @@ class VectorEnv(_Base):
             info["_final_obs"] = done
             info["episode"] = {"r": r.copy(), "l": l.copy(), "success": s.copy()} if c else {"r": r, "l": l, "success": s}
             info["_episode"] = done
+            info["final_info"] = {"success": info["episode"]["success"], "_success": done}
+            info["_final_info"] = done
         if c:
             return self._obs.copy(), self._rewards.copy(), self._terminated.copy(), self._truncated.copy(), info
         return self._obs, self._rewards, self._terminated, self._truncated, info

@@ -52,7 +52,8 @@ def test_rows_are_single_envs_seeded_by_derive_seed_with_same_step_autoreset():
             if te or tr:
                 # Same step: the row already holds the next episode's first observation, the
                 # last one of the ended episode is in final_obs.
-                assert info["_final_obs"][i] and info["_episode"][i]
+                assert info["_final_obs"][i] and info["_episode"][i] and info["_final_info"][i]
+                assert info["final_info"]["success"][i] == inf["success"]
                 np.testing.assert_array_equal(info["final_obs"][i], o)
                 assert info["episode"]["l"][i] == ref[i].episode_steps
                 o, _ = ref[i].reset()  # continues the derive_seed(S_i, k) sequence
@@ -148,7 +149,8 @@ def test_a_gymnasium_vector_env_in_same_step_mode_where_gymnasium_is_installed()
     gym = pytest.importorskip("gymnasium")
     vec = lfgen.VectorEnv(CRAFTER, "lf", num_envs=2)
     assert isinstance(vec, gym.vector.VectorEnv)
-    assert vec.metadata["autoreset_mode"] == gym.vector.AutoresetMode.SAME_STEP
+    if hasattr(gym.vector, "AutoresetMode"):  # gymnasium >= 1.1
+        assert vec.metadata["autoreset_mode"] == gym.vector.AutoresetMode.SAME_STEP
     assert vec.single_observation_space == gym.spaces.Box(
         vec.single_observation_space.low, vec.single_observation_space.high, dtype=np.float32
     )
