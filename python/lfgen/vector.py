@@ -40,8 +40,8 @@ class VectorEnv(_Base):
       task: dict, lfgen.Task or task file path; default the fidelity's target task.
       seed: the batch's seed (default 0); see the module doc for the episode seeds.
       copy: True (default, as Gymnasium's vector envs): step() and reset() return fresh arrays.
-        False: they return read-only views of the C++ buffers, without a copy; a view's contents
-        change at the next step or reset (copy what you keep).
+        False: they return read-only views of the C++ buffers, without a copy (info's arrays
+        too); a view's contents change at the next step or reset (copy what you keep).
       **env_options: env options by name on top of the spec's (see lfgen.make), and layout=.
 
     Observations are the envs' flat float32 vectors, for goal-conditioned envs too (their goals
@@ -102,12 +102,15 @@ class VectorEnv(_Base):
         info = {}
         if ended:
             done, r, l, s = self._episode
-            done = done.copy()  # the mask is always copied: it is the one of this step
-            info["final_obs"] = self._final_obs.copy() if c else self._final_obs
+            if c:
+                done, r, l, s, final = done.copy(), r.copy(), l.copy(), s.copy(), self._final_obs.copy()
+            else:
+                final = self._final_obs
+            info["final_obs"] = final
             info["_final_obs"] = done
-            info["episode"] = {"r": r.copy(), "l": l.copy(), "success": s.copy()} if c else {"r": r, "l": l, "success": s}
+            info["episode"] = {"r": r, "l": l, "success": s}
             info["_episode"] = done
-            info["final_info"] = {"success": info["episode"]["success"], "_success": done}
+            info["final_info"] = {"success": s, "_success": done}
             info["_final_info"] = done
         if c:
             return self._obs.copy(), self._rewards.copy(), self._terminated.copy(), self._truncated.copy(), info
