@@ -93,6 +93,24 @@ def test_every_refused_input_is_lfgen_error_with_the_cpp_message():
         lfgen.train(CRAFTER, "lf", task=lfgen.generate(CRAFTER)["lf"]["target"], curriculum=[], steps=10)
 
 
+def test_refused_values_and_pipeline_inputs_name_the_problem(tmp_path):
+    with pytest.raises(lfgen.Error, match="k"):
+        lfgen.AffineMap.from_dict({"arena": {"width": {"k": 0, "l": 0}}})  # k = 0 has no inverse
+    with pytest.raises(lfgen.Error, match="goal"):
+        lfgen.Task({"objects": {}})
+    with pytest.raises(lfgen.Error, match="JSON"):
+        lfgen.transfer(CRAFTER, {"fidelity": "lf", "tasks": [float("nan")]})
+    with pytest.raises(lfgen.Error, match="no_such.yaml"):
+        lfgen.train(CRAFTER, "lf", algo="reinforce", steps=10, config=str(tmp_path / "no_such.yaml"))
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(lfgen.Error, match="cannot create"):
+        lfgen.train(CRAFTER, "lf", algo="reinforce", steps=1000, out=str(tmp_path / "file" / "run"))
+    with pytest.raises(lfgen.Error, match="steps"):
+        lfgen.train(CRAFTER, "lf", steps=10**17)
+    with pytest.raises(lfgen.Error, match="jobs"):
+        lfgen.experiment(os.path.join(SRC, "configs", "crafter.yaml"), str(tmp_path / "x"), jobs=0)
+
+
 def test_help_explains_make_and_the_pipeline():
     doc = lfgen.make.__doc__
     for arg in ("spec", "fidelity", "task", "seed", "render_mode", "env_options", "lfgen.Error"):
