@@ -30,7 +30,7 @@ class CMakeBuild(build_ext):
         dest = os.path.dirname(os.path.abspath(self.get_ext_fullpath(ext.name)))
         os.makedirs(dest, exist_ok=True)
         for name in os.listdir(built):
-            if name.endswith((".so", ".py")):
+            if name.endswith((".so", ".py", ".pyi")) or name == "py.typed":
                 shutil.copy2(os.path.join(built, name), os.path.join(dest, name))
 
 
@@ -40,6 +40,7 @@ setup(
     description="Low-fidelity environments and curriculum schema transfer for RL (Gymnasium API)",
     packages=["lfgen"],
     package_dir={"lfgen": "python/lfgen"},
+    package_data={"lfgen": ["*.pyi", "py.typed"]},
     ext_modules=[Extension("lfgen._lfgen", sources=[])],
     cmdclass={"build_ext": CMakeBuild},
     install_requires=["numpy"],

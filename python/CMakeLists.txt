@@ -19,8 +19,10 @@ else()
                       "or LFGEN_BUILD_PYTHON=OFF")
 endif()
 
-# The pure-Python files, copied next to the extension at every build.
-file(GLOB py_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lfgen/*.py)
+# The pure-Python files (and the extension's type stubs), copied next to the extension at every
+# build.
+file(GLOB py_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lfgen/*.py
+     ${CMAKE_CURRENT_SOURCE_DIR}/lfgen/*.pyi ${CMAKE_CURRENT_SOURCE_DIR}/lfgen/py.typed)
 set(py_outs)
 foreach(src ${py_srcs})
   get_filename_component(name ${src} NAME)

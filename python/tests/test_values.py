@@ -118,3 +118,14 @@ def test_help_explains_make_and_the_pipeline():
     for fn in (lfgen.train, lfgen.optimize, lfgen.experiment, lfgen.generate, lfgen.transfer):
         assert len(fn.__doc__) > 100
     assert "same-step" in lfgen.vector.__doc__ and "autoreset" in lfgen.VectorEnv.__doc__.lower() + lfgen.vector.__doc__.lower()
+
+
+def test_the_type_stubs_name_exactly_what_the_extension_defines():
+    import ast
+
+    stub = os.path.join(os.path.dirname(lfgen.__file__), "_lfgen.pyi")
+    with open(stub) as f:
+        tree = ast.parse(f.read())
+    stubbed = {n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
+    defined = {n for n in dir(lfgen._lfgen) if not n.startswith("__")}
+    assert stubbed == defined
