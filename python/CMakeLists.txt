@@ -13,10 +13,9 @@ pybind11_add_module(lfgen_python ${core_srcs})
 set_target_properties(lfgen_python PROPERTIES OUTPUT_NAME _lfgen LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 target_link_libraries(lfgen_python PRIVATE lfgen)
 if(TARGET lfgen_rl)
+  # train, optimize and experiment need the RL agents; without them they raise lfgen.Error.
   target_link_libraries(lfgen_python PRIVATE lfgen_rl)
-else()
-  message(FATAL_ERROR "the Python module needs the RL agents: configure with LFGEN_WITH_TORCH=ON "
-                      "or LFGEN_BUILD_PYTHON=OFF")
+  target_compile_definitions(lfgen_python PRIVATE LFGEN_WITH_TORCH=1)
 endif()
 
 # The pure-Python files (and the extension's type stubs), copied next to the extension at every

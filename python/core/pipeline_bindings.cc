@@ -16,13 +16,17 @@
 #include "bindings.h"
 #include "convert.h"
 #include "curriculum/curriculum.h"
+#ifdef LFGEN_WITH_TORCH
 #include "experiment/runner.h"
 #include "experiment/spec_optimize.h"
 #include "experiment/spec_train.h"
+#endif
 #include "oomdp/spec.h"
 
 namespace lfgen::python {
 namespace {
+
+#ifdef LFGEN_WITH_TORCH
 
 // A curriculum given as {"tasks": [...]} (the file form), or a list of task dicts / Tasks.
 std::vector<oomdp::Task> curriculum_from_py(const py::handle& c) {
@@ -153,6 +157,29 @@ py::object run_experiment(const std::string& config, const std::string& out, int
   }
   return to_py(summary);
 }
+
+#else
+// Built without libtorch (LFGEN_WITH_TORCH=OFF): the runs that train agents are refused.
+[[noreturn]] void no_torch() {
+  throw Error(
+      "this lfgen was built without the RL agents (LFGEN_WITH_TORCH=OFF); rebuild with "
+      "-DLFGEN_WITH_TORCH=ON to train, optimize or run experiments");
+}
+py::object train(const std::string&, const std::string&, const py::object&, const py::object&,
+                 const std::string&, long long, std::uint64_t, const std::string&,
+                 const std::string&, long long, int, bool) {
+  no_torch();
+}
+py::object optimize(const std::string&, const std::string&, std::uint64_t, int, const std::string&,
+                    const std::string&, std::optional<int>, std::optional<int>, std::optional<int>,
+                    std::optional<long long>, std::optional<long long>, bool, const std::string&,
+                    const py::object&) {
+  no_torch();
+}
+py::object run_experiment(const std::string&, const std::string&, int, bool) {
+  no_torch();
+}
+#endif
 
 }  // namespace
 
