@@ -11,6 +11,7 @@ packages=(
   libtbb-dev libopenmpi-dev openmpi-bin
   libcairo2-dev
   pybind11-dev python3-dev python3-numpy python3-matplotlib python3-pytest
+  python3-venv python3-pip python3-setuptools python3-wheel
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 
