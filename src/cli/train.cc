@@ -1,5 +1,5 @@
 // lfgen train --spec SPEC --fidelity lf|hf [--task T.json | --curriculum C.json]
-//             --algo ppo|reinforce [--steps N] [--seed S] [--config AGENT.yaml] --out DIR
+//             --algo ppo|reinforce|her [--steps N] [--seed S] [--config AGENT.yaml] --out DIR
 // Trains an agent on one task (default: the fidelity's target task) or along a curriculum
 // ({"tasks": [TASK, ...]}, the last one the target), writing the run directory DIR (config.json,
 // curve.csv, checkpoint.bin, result.json; see rl/train.h). Run again on a finished DIR it does
@@ -146,14 +146,15 @@ void setup_train(CLI::App& app) {
                   "task file (JSON); default: the target task of that fidelity");
   cmd->add_option("--curriculum", args->curriculum_path,
                   "curriculum file (JSON {\"tasks\": [TASK, ...]}, the last one the target)");
-  cmd->add_option("--algo", args->algo, "ppo or reinforce")
-      ->check(CLI::IsMember({"ppo", "reinforce"}));
+  cmd->add_option("--algo", args->algo,
+                  "ppo, reinforce or her (DDPG/TD3/SAC + HER: Box actions, goal envs)")
+      ->check(CLI::IsMember({"ppo", "reinforce", "her"}));
   cmd->add_option("--steps", args->steps,
                   "step budget per task (default: LF the spec's curriculum budgets, HF 2e7)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--seed", args->seed, "seed of the agent and the envs");
   cmd->add_option("--config", args->config_path,
-                  "agent settings (YAML: threads, ppo, reinforce, stop, checkpoint_every)");
+                  "agent settings (YAML: threads, ppo, reinforce, her, stop, checkpoint_every)");
   cmd->add_option("--eval-every", args->eval_every,
                   "evaluate the last task's policy every N steps (and at its start and end) "
                   "into OUT/eval.csv; 0: never")

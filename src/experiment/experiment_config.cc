@@ -101,8 +101,9 @@ StageConfig read_stage(const std::string& file, const YAML::Node& n, const std::
   }
   if (n["algo"]) {
     s.algo = text(file, n["algo"], where + ".algo");
-    if (s.algo != "ppo" && s.algo != "reinforce")
-      fail(file, n["algo"], where + ".algo", quote(s.algo) + " is unknown: use ppo or reinforce");
+    if (s.algo != "ppo" && s.algo != "reinforce" && s.algo != "her")
+      fail(file, n["algo"], where + ".algo",
+           quote(s.algo) + " is unknown: use ppo, reinforce or her");
   }
   if (n["agent"]) s.agent_file = resolve(file, text(file, n["agent"], where + ".agent"));
   if (n["source_steps"]) {

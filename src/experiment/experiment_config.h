@@ -8,7 +8,8 @@
 //   handcrafted: ../src/domains/crafter/handcrafted.json   # LF curriculum file
 //   noise_scale: 1.0              # multiplies the noisy mapping's sigma
 //   lf:                           # the curriculum search in LF
-//     algo: ppo                   # ppo | reinforce
+//     algo: ppo                   # ppo | reinforce | her (her: Box actions and a goal env,
+//                                 # e.g. pick-and-place's HF; its LF grid is Discrete: ppo)
 //     agent: lf_agent.yaml        # optional agent file (rl/config.h); else the defaults
 //     beam: {candidates: 15, width: 4, depth: 3}   # default: the spec's curriculum.beam
 //     source_steps: 200000        # budget per source task; default: the spec's

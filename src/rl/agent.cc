@@ -40,6 +40,9 @@ std::unique_ptr<Agent> make_agent(const AgentConfig& config, const env::Space& o
   if (config.algo == Algo::kPpo) {
     return make_ppo_agent(config, observation_space, action_space, seed);
   }
+  if (config.algo == Algo::kHer) {
+    return make_her_agent(config, observation_space, action_space, seed);
+  }
   return make_reinforce_agent(config, observation_space, action_space, seed);
 }
 

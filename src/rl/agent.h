@@ -1,4 +1,4 @@
-// Agent: an RL learner (PPO or REINFORCE) behind a small interface with no libtorch in sight,
+// Agent: an RL learner (PPO, REINFORCE or HER) behind a small interface with no libtorch in sight,
 // so that the curriculum search and the experiment runner can hold, copy and train policies
 // without compiling torch.
 //
@@ -86,8 +86,9 @@ class Agent {
   virtual std::vector<float> flat_parameters() const = 0;
 };
 
-// Builds an agent for these spaces. PPO takes Discrete or Box actions; REINFORCE Discrete only
-// (else lfgen::Error). The observation space must be a Box.
+// Builds an agent for these spaces. PPO takes Discrete or Box actions; REINFORCE Discrete only;
+// HER (rl/her.h) bounded one-dimensional Box actions, and goal-conditioned envs (else
+// lfgen::Error). The observation space must be a Box.
 std::unique_ptr<Agent> make_agent(const AgentConfig& config, const env::Space& observation_space,
                                   const env::Space& action_space, std::uint64_t seed);
 

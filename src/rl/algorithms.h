@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "rl/agent.h"
+#include "rl/her.h"  // make_her_agent
 
 namespace lfgen::rl {
 

@@ -17,13 +17,41 @@
 namespace lfgen::rl {
 
 const char* algo_name(Algo a) {
-  return a == Algo::kPpo ? "ppo" : "reinforce";
+  switch (a) {
+    case Algo::kPpo:
+      return "ppo";
+    case Algo::kReinforce:
+      return "reinforce";
+    case Algo::kHer:
+      return "her";
+  }
+  return "?";
 }
 
 Algo parse_algo(const std::string& s) {
   if (s == "ppo") return Algo::kPpo;
   if (s == "reinforce") return Algo::kReinforce;
-  throw Error("unknown algorithm " + quote(s) + ": valid ones are ppo, reinforce");
+  if (s == "her") return Algo::kHer;
+  throw Error("unknown algorithm " + quote(s) + ": valid ones are ppo, reinforce, her");
+}
+
+const char* variant_name(OffPolicyVariant v) {
+  switch (v) {
+    case OffPolicyVariant::kDdpg:
+      return "ddpg";
+    case OffPolicyVariant::kTd3:
+      return "td3";
+    case OffPolicyVariant::kSac:
+      return "sac";
+  }
+  return "?";
+}
+
+OffPolicyVariant parse_variant(const std::string& s) {
+  if (s == "ddpg") return OffPolicyVariant::kDdpg;
+  if (s == "td3") return OffPolicyVariant::kTd3;
+  if (s == "sac") return OffPolicyVariant::kSac;
+  throw Error("unknown off-policy variant " + quote(s) + ": valid ones are ddpg, td3, sac");
 }
 
 const char* activation_name(Activation a) {
@@ -125,6 +153,37 @@ void reinforce_fields(ReinforceConfig& c, F&& f) {
 }
 
 template <class F>
+void her_fields(HerConfig& c, F&& f) {
+  f("variant", c.variant);
+  f("num_envs", c.num_envs);
+  f("buffer_size", c.buffer_size);
+  f("batch_size", c.batch_size);
+  f("update_every", c.update_every);
+  f("gradient_steps", c.gradient_steps);
+  f("target_update_every", c.target_update_every);
+  f("actor_lr", c.actor_lr);
+  f("critic_lr", c.critic_lr);
+  f("gamma", c.gamma);
+  f("tau", c.tau);
+  f("hidden", c.hidden);
+  f("replay_k", c.replay_k);
+  f("noise_eps", c.noise_eps);
+  f("random_eps", c.random_eps);
+  f("action_l2", c.action_l2);
+  f("obs_clip", c.obs_clip);
+  f("norm_clip", c.norm_clip);
+  f("norm_eps", c.norm_eps);
+  f("clip_target", c.clip_target);
+  f("keep_replay", c.keep_replay);
+  f("policy_delay", c.policy_delay);
+  f("target_noise", c.target_noise);
+  f("target_noise_clip", c.target_noise_clip);
+  f("init_alpha", c.init_alpha);
+  f("alpha_lr", c.alpha_lr);
+  f("target_entropy", c.target_entropy);
+}
+
+template <class F>
 void stop_fields(StopCriterion& c, F&& f) {
   f("min_episodes", c.min_episodes);
   f("windows", c.windows);
@@ -145,6 +204,9 @@ std::string valid_keys(Fields fields, C& c) {
 void put(Json& j, const char* k, const Activation& a) {
   j[k] = activation_name(a);
 }
+void put(Json& j, const char* k, const OffPolicyVariant& v) {
+  j[k] = variant_name(v);
+}
 void put(Json& j, const char* k, const std::optional<double>& v) {
   if (v) {
     j[k] = *v;
@@ -159,6 +221,9 @@ void put(Json& j, const char* k, const T& v) {
 
 void get(const Json& j, Activation& a) {
   a = parse_activation(j.get<std::string>());
+}
+void get(const Json& j, OffPolicyVariant& v) {
+  v = parse_variant(j.get<std::string>());
 }
 void get(const Json& j, std::optional<double>& v) {
   if (j.is_null()) {
@@ -242,6 +307,13 @@ void yget(const YAML::Node& n, Activation& v, const std::string& w) {
     throw Error(w + ": " + e.what());
   }
 }
+void yget(const YAML::Node& n, OffPolicyVariant& v, const std::string& w) {
+  try {
+    v = parse_variant(scalar<std::string>(n, w, "ddpg, td3 or sac"));
+  } catch (const Error& e) {
+    throw Error(w + ": " + e.what());
+  }
+}
 void yget(const YAML::Node& n, std::optional<double>& v, const std::string& w) {
   if (n.IsNull()) {
     v.reset();
@@ -278,6 +350,7 @@ void fields_from_yaml(Fields fields, C& c, const YAML::Node& node, const std::st
 
 auto ppo_table = [](PpoConfig& c, auto&& f) { ppo_fields(c, f); };
 auto reinforce_table = [](ReinforceConfig& c, auto&& f) { reinforce_fields(c, f); };
+auto her_table = [](HerConfig& c, auto&& f) { her_fields(c, f); };
 auto stop_table = [](StopCriterion& c, auto&& f) { stop_fields(c, f); };
 
 void check_positive(long long v, const std::string& what) {
@@ -328,6 +401,35 @@ void check_limits(const AgentFile& f, const std::string& name) {  // `name` esca
   in(r.rmsprop_alpha, 0, 1, "reinforce.rmsprop_alpha");
   in(r.rmsprop_epsilon, 0, 1, "reinforce.rmsprop_epsilon", true);
   in(r.gamma, 0, 1, "reinforce.gamma");
+  const auto& h = f.agent.her;
+  at_most(h.num_envs, kMaxEnvs, "her.num_envs");
+  at_most(h.buffer_size, kMaxReplay, "her.buffer_size");
+  at_most(h.batch_size, kMaxBatch, "her.batch_size");
+  at_most(h.update_every, kMaxGradientSteps, "her.update_every");
+  at_most(h.gradient_steps, kMaxGradientSteps, "her.gradient_steps");
+  at_most(h.target_update_every, kMaxGradientSteps, "her.target_update_every");
+  at_most(h.policy_delay, kMaxGradientSteps, "her.policy_delay");
+  at_most(h.replay_k, 1000, "her.replay_k");
+  net(h.hidden, "her.hidden");
+  in(h.actor_lr, 0, 1, "her.actor_lr", true);
+  in(h.critic_lr, 0, 1, "her.critic_lr", true);
+  in(h.gamma, 0, 1, "her.gamma");
+  if (h.gamma >= 1)
+    throw Error(name +
+                ": her.gamma must be below 1 (the targets are clipped "
+                "to r / (1 - gamma))");
+  in(h.tau, 0, 1, "her.tau", true);
+  in(h.noise_eps, 0, 100, "her.noise_eps");
+  in(h.random_eps, 0, 1, "her.random_eps");
+  in(h.action_l2, 0, 1e6, "her.action_l2");
+  in(h.obs_clip, 0, 1e9, "her.obs_clip", true);
+  in(h.norm_clip, 0, 1e9, "her.norm_clip", true);
+  in(h.norm_eps, 0, 1e3, "her.norm_eps", true);
+  in(h.target_noise, 0, 100, "her.target_noise");
+  in(h.target_noise_clip, 0, 100, "her.target_noise_clip");
+  in(h.init_alpha, 0, 1e3, "her.init_alpha", true);
+  in(h.alpha_lr, 0, 1, "her.alpha_lr");
+  in(h.target_entropy, -100, 100, "her.target_entropy");
   at_most(f.agent.threads, kMaxThreads, "threads");
   at_most(f.stop.min_episodes, kMaxWindow, "stop.min_episodes");
   if (f.stop.min_episodes < 0) throw Error(name + ": stop.min_episodes must be >= 0");
@@ -359,6 +461,16 @@ void validate(const AgentFile& f, const std::string& file) {
   check_positive(r.batch_episodes, name + ": reinforce.batch_episodes");
   for (int h : r.hidden) check_positive(h, name + ": reinforce.hidden");
   if (r.epsilon < 0 || r.epsilon > 1) throw Error(name + ": reinforce.epsilon must be in [0, 1]");
+  const auto& h = f.agent.her;
+  check_positive(h.num_envs, name + ": her.num_envs");
+  check_positive(h.buffer_size, name + ": her.buffer_size");
+  check_positive(h.batch_size, name + ": her.batch_size");
+  check_positive(h.update_every, name + ": her.update_every");
+  check_positive(h.gradient_steps, name + ": her.gradient_steps");
+  check_positive(h.target_update_every, name + ": her.target_update_every");
+  check_positive(h.policy_delay, name + ": her.policy_delay");
+  if (h.replay_k < 0) throw Error(name + ": her.replay_k must be >= 0");
+  for (int w : h.hidden) check_positive(w, name + ": her.hidden");
   check_positive(f.agent.threads, name + ": threads");
   if (f.stop.windows.empty()) throw Error(name + ": stop.windows must not be empty");
   for (int w : f.stop.windows) check_positive(w, name + ": stop.windows");
@@ -374,6 +486,8 @@ void read_agent_yaml(const YAML::Node& root, AgentFile& base, const std::string&
       fields_from_yaml(ppo_table, base.agent.ppo, kv.second, name, "ppo");
     } else if (key == "reinforce") {
       fields_from_yaml(reinforce_table, base.agent.reinforce, kv.second, name, "reinforce");
+    } else if (key == "her") {
+      fields_from_yaml(her_table, base.agent.her, kv.second, name, "her");
     } else if (key == "stop") {
       fields_from_yaml(stop_table, base.stop, kv.second, name, "stop");
     } else if (key == "threads") {
@@ -384,7 +498,7 @@ void read_agent_yaml(const YAML::Node& root, AgentFile& base, const std::string&
       base.checkpoint_every = v;
     } else {
       throw Error(at(name, kv.first) + ": unknown key " + quote(key) +
-                  "; valid keys: threads, ppo, reinforce, stop, checkpoint_every");
+                  "; valid keys: threads, ppo, reinforce, her, stop, checkpoint_every");
     }
   }
 }
@@ -430,6 +544,9 @@ void to_json(Json& j, const PpoConfig& c) {
 void to_json(Json& j, const ReinforceConfig& c) {
   j = fields_to_json(reinforce_table, c);
 }
+void to_json(Json& j, const HerConfig& c) {
+  j = fields_to_json(her_table, c);
+}
 void to_json(Json& j, const StopCriterion& c) {
   j = fields_to_json(stop_table, c);
 }
@@ -440,6 +557,9 @@ void to_json(Json& j, const AgentConfig& c) {
   j["threads"] = c.threads;
   j["ppo"] = c.ppo;
   j["reinforce"] = c.reinforce;
+  // Only for her runs: the config.json of ppo and reinforce runs stays as it was (a used run
+  // directory compares its config.json with the run's).
+  if (c.algo == Algo::kHer) j["her"] = c.her;
 }
 
 AgentConfig agent_config_from_json(const Json& j) {
@@ -456,9 +576,11 @@ AgentConfig agent_config_from_json(const Json& j) {
       fields_from_json(ppo_table, c.ppo, it.value(), "agent config: ppo");
     } else if (it.key() == "reinforce") {
       fields_from_json(reinforce_table, c.reinforce, it.value(), "agent config: reinforce");
+    } else if (it.key() == "her") {
+      fields_from_json(her_table, c.her, it.value(), "agent config: her");
     } else {
       throw Error("agent config: unknown key " + quote(it.key()) +
-                  "; valid keys: algo, threads, ppo, reinforce");
+                  "; valid keys: algo, threads, ppo, reinforce, her");
     }
   }
   return c;

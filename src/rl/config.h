@@ -2,7 +2,7 @@
 // defaults, readable from YAML (every key checked, an unknown key refused with the valid ones)
 // and written as JSON next to every run (config.json), so that a run says how it was made.
 //
-// Two algorithms:
+// Three algorithms:
 //   PPO        clipped surrogate, GAE(lambda), optional value clipping, entropy bonus,
 //              advantage normalisation, minibatch epochs, gradient-norm clipping, optional
 //              linear learning-rate decay; Categorical policy for Discrete actions, diagonal
@@ -10,6 +10,10 @@
 //   REINFORCE  as the paper's reference implementation had it (DOMAINS.md): one hidden layer
 //              (10 units LF, 16 HF), RMSProp lr 1e-3 decay 0.99, epsilon-greedy 0.1,
 //              gamma 0.95 LF / 0.995 HF; Monte-Carlo returns, standardised per batch.
+//   HER        off-policy actor-critic on a replay of whole episodes with hindsight
+//              relabelling (Andrychowicz et al. 2017), for goal-conditioned envs
+//              (env/goal_env.h) with Box actions: DDPG as the paper trained its Panda tasks,
+//              TD3 or SAC as variants of the same agent (rl/her.h).
 //
 // No libtorch here: non-RL code may include this header.
 #pragma once
@@ -23,8 +27,8 @@
 
 namespace lfgen::rl {
 
-enum class Algo { kPpo, kReinforce };
-// "ppo" / "reinforce"; parse_algo throws lfgen::Error naming the valid ones.
+enum class Algo { kPpo, kReinforce, kHer };
+// "ppo" / "reinforce" / "her"; parse_algo throws lfgen::Error naming the valid ones.
 const char* algo_name(Algo a);
 Algo parse_algo(const std::string& s);
 
@@ -78,10 +82,58 @@ struct ReinforceConfig {
   bool operator==(const ReinforceConfig&) const = default;
 };
 
+// The actor-critic learner behind `her`: DDPG (deterministic actor, one critic), TD3 (twin
+// critics, target policy smoothing, delayed actor updates) or SAC (squashed Gaussian actor,
+// twin critics, entropy temperature tuned towards a target entropy).
+enum class OffPolicyVariant { kDdpg, kTd3, kSac };
+const char* variant_name(OffPolicyVariant v);
+OffPolicyVariant parse_variant(const std::string& s);
+
+// DDPG + HER with the defaults of the paper's Panda runs and of the HER paper's code (OpenAI
+// baselines): actor and critic 3 x 256 ReLU, Adam 1e-3, gamma 0.98, polyak tau 0.05, batch 256,
+// 'future' relabelling with k = 4, Gaussian action noise 0.2 and random actions with
+// probability 0.3, observations clipped to +-200 then normalised and clipped to +-5. One
+// "update round" every update_every batch steps does gradient_steps gradient steps; the
+// defaults (2 envs, a round every 50 steps, 40 gradient steps, the target nets updated once
+// per round) are baselines' cycle: 0.4 gradient steps per collected transition.
+struct HerConfig {
+  OffPolicyVariant variant = OffPolicyVariant::kDdpg;
+  int num_envs = 2;                   // envs stepped as one batch
+  long long buffer_size = 1'000'000;  // transitions the replay holds (whole episodes)
+  int batch_size = 256;               // transitions per gradient step
+  int update_every = 50;              // batch steps between update rounds
+  int gradient_steps = 40;            // gradient steps per update round
+  int target_update_every = 40;       // gradient steps between polyak updates of the targets
+  double actor_lr = 1e-3;             // Adam
+  double critic_lr = 1e-3;            // Adam
+  double gamma = 0.98;                // discount
+  double tau = 0.05;                  // target <- (1 - tau) target + tau online
+  std::vector<int> hidden = {256, 256, 256};  // actor's and critics' hidden widths (ReLU)
+  int replay_k = 4;                           // 'future' relabelling: a sampled transition gets a
+                                              // future achieved goal with probability 1 - 1/(1 + k)
+  double noise_eps = 0.2;          // DDPG/TD3 exploration: N(0, noise_eps^2) per action dim
+  double random_eps = 0.3;         // DDPG/TD3: a uniform random action with this probability
+  double action_l2 = 1.0;          // DDPG/TD3: weight of the actor's mean squared action
+  double obs_clip = 200.0;         // raw observations clipped to +-obs_clip before normalising
+  double norm_clip = 5.0;          // normalised inputs clipped to +-norm_clip
+  double norm_eps = 0.01;          // the normaliser's smallest standard deviation
+  bool clip_target = true;         // clip TD targets to [r_min, r_max] / (1 - gamma)
+  bool keep_replay = false;        // true: the replay carries over to the next task
+  int policy_delay = 2;            // TD3: critic steps per actor step
+  double target_noise = 0.2;       // TD3: target policy smoothing noise std
+  double target_noise_clip = 0.5;  // TD3: ... clipped to +-this
+  double init_alpha = 0.1;         // SAC: initial entropy temperature
+  double alpha_lr = 1e-3;          // SAC: temperature learning rate (0: fixed temperature)
+  double target_entropy = -1.0;    // SAC: target entropy per action dim
+
+  bool operator==(const HerConfig&) const = default;
+};
+
 struct AgentConfig {
   Algo algo = Algo::kPpo;
   PpoConfig ppo;
   ReinforceConfig reinforce;
+  HerConfig her;
   int threads = 1;  // libtorch's (and OpenBLAS's) threads; runs are parallel at a higher level
 
   // The defaults for an algorithm at a fidelity: REINFORCE gets the paper's per-fidelity
@@ -122,13 +174,16 @@ inline constexpr int kMaxLayers = 8;     // hidden layers
 inline constexpr int kMaxWidth = 2048;   // units per hidden layer
 inline constexpr int kMaxThreads = 256;  // threads
 inline constexpr int kMaxBatchEpisodes = 1000;
-inline constexpr int kMaxWindow = 100000;  // stop.windows, stop.min_episodes
+inline constexpr int kMaxWindow = 100000;             // stop.windows, stop.min_episodes
+inline constexpr long long kMaxReplay = 100'000'000;  // her.buffer_size (transitions)
+inline constexpr int kMaxGradientSteps = 100000;      // her.gradient_steps, update_every
 inline constexpr long long kMaxCheckpointEvery = 1'000'000'000'000'000;  // steps
 
 // Everything an agent file (YAML) may set. Keys (all optional):
 //   threads: 1
 //   ppo: {num_envs: 64, rollout_steps: 128, ..., hidden: [64, 64], activation: relu}
 //   reinforce: {num_envs: 8, ..., hidden: [10]}
+//   her: {variant: ddpg, num_envs: 2, buffer_size: 1000000, ..., hidden: [256, 256, 256]}
 //   stop: {min_episodes: 30, windows: [10, 40], threshold: 0.85, min_mean_return: 0}
 //   checkpoint_every: 1000000   (steps; see RunOptions)
 struct AgentFile {
@@ -146,6 +201,7 @@ AgentFile parse_agent_file(const std::string& yaml_text, AgentFile base,
 
 void to_json(Json& j, const PpoConfig& c);
 void to_json(Json& j, const ReinforceConfig& c);
+void to_json(Json& j, const HerConfig& c);
 void to_json(Json& j, const AgentConfig& c);
 void to_json(Json& j, const StopCriterion& c);
 AgentConfig agent_config_from_json(const Json& j);

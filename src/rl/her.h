@@ -1,0 +1,57 @@
+// The HER agent (`--algo her`): an off-policy actor-critic learning from a replay of whole
+// episodes with hindsight relabelling, for goal-conditioned envs (env/goal_env.h) with a
+// one-dimensional Box action space. No libtorch here; the agent is built by make_agent()
+// (rl/agent.h) with AgentConfig::algo = Algo::kHer and configured by HerConfig (rl/config.h).
+//
+// Variants (HerConfig::variant), one agent:
+//   ddpg  the paper's and the HER paper's learner: a deterministic tanh actor trained to
+//         maximise Q(s, pi(s)) - action_l2 * |pi(s)|^2, one critic trained on the TD target
+//         r + gamma * Q'(s', pi'(s')) of the target networks.
+//   td3   twin critics (the target takes the smaller), target policy smoothing (clipped
+//         Gaussian noise on pi'(s')), the actor updated every policy_delay critic steps.
+//   sac   a tanh-squashed Gaussian actor, twin critics, the target r + gamma * (min Q'(s', a')
+//         - alpha * log pi(a'|s')) with a' drawn from the current actor, the temperature alpha
+//         tuned towards target_entropy * action dims (alpha_lr = 0: fixed at init_alpha).
+// Targets are clipped (clip_target) to [r_min, r_max] / (1 - gamma), r_min and r_max the
+// smallest and largest reward seen so far (real or relabelled); episodes are treated as
+// never terminating (every transition bootstraps), as in the HER paper: a relabelled goal
+// does not share the real one's termination.
+//
+// Acting (step()): the networks see the observation normalised (rl/normalizer.h). DDPG and
+// TD3 explore as the HER paper's code: with probability random_eps a uniform random action,
+// else clip(pi(s) + N(0, noise_eps^2), -1, 1); SAC samples its policy. The actor's [-1, 1]
+// maps affinely onto the action space's bounds (which must be finite).
+//
+// Collection: every env of the batch writes its episode into a staging area; an episode that
+// ends (terminated or truncated) goes into the replay (rl/replay_buffer.h) whole, and the
+// normaliser is updated with its max_steps transitions drawn with 'future' relabelling from it
+// (as baselines does). Episodes still running when a segment ends (end_segment()) are dropped.
+// Every update_every batch steps (as soon as an episode is stored) comes an update round of
+// gradient_steps gradient steps on batches of batch_size relabelled transitions; the target
+// networks move by polyak averaging (tau) every target_update_every gradient steps. step()
+// returns true after a round.
+//
+// Curriculum: begin_task() resets the optimisers and clears the replay (the paper's choice;
+// keep_replay: true keeps it, whose old episodes are then rewarded by the new task's
+// compute_reward); the networks and the normaliser carry over.
+//
+// State (save_state): networks, targets, optimisers, normaliser, the replay's episodes (so a
+// resumed run samples the same batches: bit for bit the uninterrupted run), the random stream
+// and the counters. A checkpoint of a run with R stored transitions is about
+// R * (obs + action floats) * 4 bytes (25 + 4 floats a transition in panda_pick_place).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "env/space.h"
+#include "rl/agent.h"
+
+namespace lfgen::rl {
+
+// Throws lfgen::Error for a Discrete or multi-dimensional action space, or unbounded actions.
+std::unique_ptr<Agent> make_her_agent(const AgentConfig& config,
+                                      const env::Space& observation_space,
+                                      const env::Space& action_space, std::uint64_t seed);
+
+}  // namespace lfgen::rl

@@ -1,0 +1,214 @@
+// The HER agent: its config keys, the spaces and envs it refuses, determinism of each variant,
+// kill-and-resume equal to an uninterrupted run (replay included), and learning HF `reach`.
+#include "rl/her.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "base/error.h"
+#include "env/registry.h"
+#include "oomdp/task.h"
+#include "rl/config.h"
+#include "rl/evaluate.h"
+#include "rl/test_envs_test.h"
+#include "rl/train.h"
+
+namespace lfgen::rl {
+namespace {
+
+namespace fs = std::filesystem;
+
+oomdp::Task panda_task(const std::string& goal) {
+  return oomdp::Task(goal,
+                     {{"workspace", "wall", {{"length", 0.3}, {"width", 0.3}, {"height", 0.2}}},
+                      {"cubes", "object", {{"count", 1.0}}}});
+}
+
+std::unique_ptr<Agent> panda_agent(const AgentConfig& c, std::uint64_t seed) {
+  auto e = env::make_env("panda_pick_place", panda_task("reach"));
+  return make_agent(c, e->observation_space(), e->action_space(), seed);
+}
+
+AgentConfig small_her(OffPolicyVariant v) {
+  AgentConfig c;
+  c.algo = Algo::kHer;
+  c.her.variant = v;
+  c.her.hidden = {32, 32};
+  c.her.batch_size = 32;
+  c.her.update_every = 25;
+  c.her.gradient_steps = 4;
+  c.her.target_update_every = 2;
+  return c;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// curve.csv without its wall-clock columns (wall_seconds, steps_per_second).
+std::string curve_without_wall(const fs::path& p) {
+  std::istringstream in(read(p));
+  std::string line, out;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::string c;
+    for (int i = 0; std::getline(ls, c, ','); ++i) {
+      if (i != 9 && i != 10) out += c + ",";
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() /
+                     ("lfgen_her_" + name + "_" + std::to_string(static_cast<long>(getpid())));
+  fs::remove_all(p);
+  return p;
+}
+
+TEST(HerConfig, KeysAreCheckedAndRoundTrip) {
+  AgentFile base;
+  base.agent.algo = Algo::kHer;
+  const auto f = parse_agent_file(
+      "her: {variant: td3, batch_size: 128, hidden: [64, 64], replay_k: 8, keep_replay: true}",
+      base);
+  EXPECT_EQ(f.agent.her.variant, OffPolicyVariant::kTd3);
+  EXPECT_EQ(f.agent.her.batch_size, 128);
+  EXPECT_EQ(f.agent.her.replay_k, 8);
+  EXPECT_TRUE(f.agent.her.keep_replay);
+  EXPECT_EQ(f.agent.her.gamma, 0.98);
+  EXPECT_EQ(agent_config_from_json(Json(f.agent)), f.agent);
+  auto refused = [&](const std::string& yaml) {
+    try {
+      parse_agent_file(yaml, base);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(refused("her: {batchsize: 3}").find("valid keys: variant, num_envs"),
+            std::string::npos);
+  EXPECT_NE(refused("her: {variant: ppo}").find("ddpg, td3, sac"), std::string::npos);
+  EXPECT_NE(refused("her: {gamma: 1.0}").find("her.gamma"), std::string::npos);
+  EXPECT_NE(refused("her: {buffer_size: 0}").find("her.buffer_size"), std::string::npos);
+  EXPECT_NE(refused("her: {tau: 0}").find("her.tau"), std::string::npos);
+  EXPECT_EQ(parse_algo("her"), Algo::kHer);
+  // PPO's config.json has no her section (old run directories stay valid).
+  EXPECT_FALSE(Json(AgentConfig{}).contains("her"));
+}
+
+TEST(HerAgent, RefusesDiscreteActionsAndEnvsWithoutGoals) {
+  testing::register_test_envs();
+  AgentConfig c = small_her(OffPolicyVariant::kDdpg);
+  EXPECT_THROW(make_agent(c, env::Space::box({4}, -1, 1), env::Space::discrete(7), 1), Error);
+  EXPECT_THROW(make_agent(c, env::Space::box({4}, -1, 1),
+                          env::Space::box({2}, -std::numeric_limits<float>::infinity(),
+                                          std::numeric_limits<float>::infinity()),
+                          1)
+                   .get(),
+               Error);
+  auto e = env::make_env("rl_point", oomdp::Task{});
+  auto agent = make_agent(c, e->observation_space(), e->action_space(), 1);
+  try {
+    train(*agent, {{"rl_point", oomdp::Task{}, {}}}, StopCriterion{}, 1000);
+    FAIL() << "trained on an env without goals";
+  } catch (const Error& err) {
+    EXPECT_NE(std::string(err.what()).find("goal-conditioned"), std::string::npos);
+  }
+}
+
+TEST(HerAgent, EachVariantIsDeterministicAndFinite) {
+  for (auto v : {OffPolicyVariant::kDdpg, OffPolicyVariant::kTd3, OffPolicyVariant::kSac}) {
+    std::vector<float> params[2];
+    for (int k = 0; k < 2; ++k) {
+      auto agent = panda_agent(small_her(v), 7);
+      RunOptions run;
+      run.seed = 3;
+      const auto r =
+          train(*agent, {{"panda_pick_place", panda_task("reach"), {}}}, StopCriterion{}, 400, run);
+      EXPECT_EQ(r.total_steps, 400);
+      EXPECT_GE(agent->updates(), 7) << variant_name(v);
+      EXPECT_TRUE(agent->last_update().finite);
+      EXPECT_TRUE(std::isfinite(agent->last_update().value_loss));
+      EXPECT_TRUE(std::isfinite(agent->last_update().policy_loss));
+      params[k] = agent->flat_parameters();
+      // A clone acts as the original.
+      auto copy = agent->clone();
+      std::vector<float> obs(25, 0.1F), a1(4), a2(4);
+      agent->act(obs, a1, true);
+      copy->act(obs, a2, true);
+      EXPECT_EQ(a1, a2);
+    }
+    EXPECT_EQ(params[0], params[1]) << variant_name(v);
+  }
+}
+
+TEST(HerAgent, KilledAndResumedEqualsUninterrupted) {
+  // Two tasks (reach, then pick): the replay is cleared between them, the normaliser kept;
+  // segments of 200 steps, so checkpoints hold a replay and the staging is dropped at each.
+  for (auto v : {OffPolicyVariant::kDdpg, OffPolicyVariant::kSac}) {
+    const std::vector<TrainTask> tasks = {{"panda_pick_place", panda_task("reach"), {}, 600},
+                                          {"panda_pick_place", panda_task("pick"), {}, 500}};
+    RunOptions run;
+    run.seed = 4;
+    run.checkpoint_every = 200;
+    const auto full = fresh_dir(std::string("full_") + variant_name(v));
+    run.dir = full.string();
+    auto a = panda_agent(small_her(v), 2);
+    ASSERT_TRUE(train(*a, tasks, StopCriterion{}, 600, run).finished);
+
+    const auto cut = fresh_dir(std::string("cut_") + variant_name(v));
+    run.dir = cut.string();
+    int sessions = 0;
+    TrainResult rb;
+    std::unique_ptr<Agent> b;
+    do {
+      b = panda_agent(small_her(v), 2);
+      run.stop_after_updates = 3 + sessions % 3;
+      rb = train(*b, tasks, StopCriterion{}, 600, run);
+      ++sessions;
+      ASSERT_LT(sessions, 200);
+    } while (!rb.finished);
+    EXPECT_GT(sessions, 3);
+    EXPECT_EQ(curve_without_wall(full / "curve.csv"), curve_without_wall(cut / "curve.csv"))
+        << variant_name(v);
+    EXPECT_EQ(a->flat_parameters(), b->flat_parameters()) << variant_name(v);
+    fs::remove_all(full);
+    fs::remove_all(cut);
+  }
+}
+
+// DDPG + HER with the paper's settings learns HF reach (the effector within 5 cm of the cube).
+TEST(HerLearn, DdpgReachesTheCube) {
+  AgentConfig c;
+  c.algo = Algo::kHer;
+  auto agent = panda_agent(c, 1);
+  StopCriterion stop;
+  stop.threshold = 1.0;  // never holds: train the whole budget
+  RunOptions run;
+  run.seed = 1;
+  const auto t0 = std::chrono::steady_clock::now();
+  const long long budget = 6000;
+  train(*agent, {{"panda_pick_place", panda_task("reach"), {}}}, stop, budget, run);
+  EvalOptions eval;
+  eval.episodes = 50;
+  const auto r = evaluate_policy(
+      *agent, [] { return env::make_env("panda_pick_place", panda_task("reach")); }, eval);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("reach: %lld steps, %.1f s, greedy success %.2f, stochastic %.2f\n", budget, s,
+              r.greedy.success_rate, r.stochastic.success_rate);
+  EXPECT_GE(r.greedy.success_rate, 0.9);
+}
+
+}  // namespace
+}  // namespace lfgen::rl
