@@ -5,6 +5,7 @@
 //   BM_HerTrainHF    env steps per second, updates included (the real training rate)
 //   BM_HerCollectHF  the same without updates (acting, stepping, storing, normalising)
 //   BM_PandaBatchHF  the two envs stepped with random actions alone (simulation)
+//   BM_HerTrainHFSmall  BM_HerTrainHF with 3 x 64 hidden units (configs/pick_place_hf_agent.yaml)
 // Shares of training time: simulation = rate(Train) / rate(Panda), updates = 1 - rate(Train) /
 // rate(Collect), the rest acting and the replay.
 #include <benchmark/benchmark.h>
@@ -31,9 +32,10 @@ std::unique_ptr<env::VecEnv> batch(int n) {
   return std::make_unique<env::VecEnv>(std::move(envs), 1);
 }
 
-void her_throughput(benchmark::State& state, bool updates) {
+void her_throughput(benchmark::State& state, bool updates, int width = 256) {
   rl::AgentConfig config;
   config.algo = rl::Algo::kHer;
+  config.her.hidden = {width, width, width};
   if (!updates) config.her.update_every = 1 << 30;
   auto vec = batch(config.her.num_envs);
   auto agent = rl::make_agent(config, vec->observation_space(), vec->action_space(), 1);
@@ -51,6 +53,9 @@ void her_throughput(benchmark::State& state, bool updates) {
 
 void BM_HerTrainHF(benchmark::State& s) {
   her_throughput(s, true);
+}
+void BM_HerTrainHFSmall(benchmark::State& s) {
+  her_throughput(s, true, 64);
 }
 void BM_HerCollectHF(benchmark::State& s) {
   her_throughput(s, false);
@@ -73,6 +78,7 @@ void BM_PandaBatchHF(benchmark::State& state) {
 }
 
 BENCHMARK(BM_HerTrainHF)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_HerTrainHFSmall)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_HerCollectHF)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_PandaBatchHF)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 

@@ -322,6 +322,7 @@ class HerAgent final : public Agent {
     if (twin_) {
       for (auto& p : nets_->critic2->parameters()) critic_params.push_back(p);
     }
+    critic_params_ = critic_params;
     critic_opt_ = std::make_unique<torch::optim::Adam>(critic_params,
                                                        torch::optim::AdamOptions(c_.critic_lr));
     alpha_opt_ = std::make_unique<torch::optim::Adam>(
@@ -475,6 +476,17 @@ class HerAgent final : public Agent {
     if (twin_) HerNetsImpl::polyak(*n.critic2_target, *n.critic2, c_.tau);
   }
 
+  // Turns requires_grad off for the critics' weights while it lives.
+  struct CriticsFrozen {
+    explicit CriticsFrozen(std::vector<torch::Tensor>& p) : params(p) {
+      for (auto& t : params) t.set_requires_grad(false);
+    }
+    ~CriticsFrozen() {
+      for (auto& t : params) t.set_requires_grad(true);
+    }
+    std::vector<torch::Tensor>& params;
+  };
+
   struct StepLosses {
     double q_loss, pi_loss, entropy;
     bool actor_stepped;
@@ -534,6 +546,9 @@ class HerAgent final : public Agent {
     const bool actor_step =
         c_.variant != OffPolicyVariant::kTd3 || (gradient_steps_ + 1) % c_.policy_delay == 0;
     if (!actor_step) return out;
+    // The actor's loss backpropagates through the critics to the action only: their weights'
+    // gradients would be thrown away (the next critic step zeroes them), so none are computed.
+    CriticsFrozen frozen(critic_params_);
     torch::Tensor pi_loss;
     if (sac_) {
       auto [a, logp] = sac_sample(obs_t_, noise2_t_);
@@ -574,6 +589,7 @@ class HerAgent final : public Agent {
   HerNets nets_{nullptr};
   torch::Tensor log_alpha_;
   std::unique_ptr<torch::optim::Adam> actor_opt_, critic_opt_, alpha_opt_;
+  std::vector<torch::Tensor> critic_params_;  // both critics' (not the targets')
 
   // The batch's env (compute_reward) and episode limit, bound by prepare().
   const env::GoalEnv* goal_env_ = nullptr;
