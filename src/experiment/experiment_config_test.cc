@@ -47,6 +47,17 @@ TEST(ExperimentConfig, ReadsAndResolvesPaths) {
   EXPECT_EQ(*c.hf.target_steps, 2000000);
 }
 
+TEST(ExperimentConfig, AcceptsHerAndTheShippedPickPlaceConfig) {
+  const auto c = parse_experiment_config(with("hf:\n", "hf:\n  algo: her\n"), "configs/x.yaml");
+  EXPECT_EQ(c.hf.algo, "her");
+  EXPECT_NE(refusal(with("algo: ppo", "algo: ddpg")).find("use ppo, reinforce or her"),
+            std::string::npos);
+  const auto pp =
+      load_experiment_config(std::string(LFGEN_SOURCE_DIR) + "/configs/pick_place.yaml");
+  EXPECT_EQ(pp.hf.algo, "her");
+  EXPECT_EQ(pp.lf.algo, "ppo");
+}
+
 TEST(ExperimentConfig, RefusesPastItsLimits) {
   EXPECT_NE(refusal(with("seeds: 3", "seeds: 1000000000000"))
                 .find("seeds: must be an integer in 1..10000"),
