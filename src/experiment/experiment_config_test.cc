@@ -56,6 +56,9 @@ TEST(ExperimentConfig, AcceptsHerAndTheShippedPickPlaceConfig) {
       load_experiment_config(std::string(LFGEN_SOURCE_DIR) + "/configs/pick_place.yaml");
   EXPECT_EQ(pp.hf.algo, "her");
   EXPECT_EQ(pp.lf.algo, "ppo");
+  const auto smoke =
+      load_experiment_config(std::string(LFGEN_SOURCE_DIR) + "/configs/pick_place_smoke.yaml");
+  EXPECT_EQ(smoke.hf.agent_file, pp.hf.agent_file);
 }
 
 TEST(ExperimentConfig, RefusesPastItsLimits) {

@@ -325,6 +325,31 @@ TEST(CliTrainTest, TrainsWritesARunAndDoesNothingTheSecondTime) {
   EXPECT_GE(rows, 1 + 3);
 }
 
+TEST(CliTrainTest, HerTrainsInHfAndIsRefusedOnTheDiscreteLfGrid) {
+  const std::string dir = temp_dir("train_her");
+  std::ofstream(dir + "/her.yaml")
+      << "her: {hidden: [16, 16], batch_size: 16, gradient_steps: 2}\n";
+  const auto r = run_cli(
+      "train --spec src/domains/pick_place/pick_place.yaml --fidelity hf --algo her --steps 300 "
+      "--config " +
+      dir + "/her.yaml --eval-every 200 --eval-episodes 2 --out " + dir + "/run");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("\"total_steps\": 300"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/run/eval.csv"));
+  const auto lf = run_cli(
+      "train --spec src/domains/pick_place/pick_place.yaml --fidelity lf --algo her --steps 300 "
+      "--out " +
+      dir + "/lf");
+  EXPECT_EQ(lf.status, 2);
+  EXPECT_NE(lf.err.find("Box action space"), std::string::npos) << lf.err;
+  std::ofstream(dir + "/bad.yaml") << "her: {replay: 3}\n";
+  const auto bad = run_cli(
+      "train --spec src/domains/pick_place/pick_place.yaml --fidelity hf --algo her --config " +
+      dir + "/bad.yaml --out " + dir + "/bad");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("replay_k"), std::string::npos) << bad.err;
+}
+
 TEST(CliExperimentTest, MissingConfigExitsTwo) {
   const auto r = run_cli("experiment /no/config.yaml --out /tmp/x");
   EXPECT_EQ(r.status, 2);
