@@ -34,6 +34,34 @@ reinforce:
   epsilon: 0.1
   gamma: 0.95
   normalize_returns: true
+her:
+  variant: td3
+  num_envs: 2
+  buffer_size: 100000
+  batch_size: 256
+  update_every: 50
+  gradient_steps: 40
+  target_update_every: 40
+  actor_lr: 0.001
+  critic_lr: 0.001
+  gamma: 0.98
+  tau: 0.05
+  hidden: [256, 256, 256]
+  replay_k: 4
+  noise_eps: 0.2
+  random_eps: 0.3
+  action_l2: 1.0
+  obs_clip: 200.0
+  norm_clip: 5.0
+  norm_eps: 0.01
+  clip_target: true
+  keep_replay: false
+  policy_delay: 2
+  target_noise: 0.2
+  target_noise_clip: 0.5
+  init_alpha: 0.1
+  alpha_lr: 0.001
+  target_entropy: -1.0
 stop:
   min_episodes: 30
   windows: [10, 40]
