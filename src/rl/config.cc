@@ -557,9 +557,10 @@ void to_json(Json& j, const AgentConfig& c) {
   j["threads"] = c.threads;
   j["ppo"] = c.ppo;
   j["reinforce"] = c.reinforce;
-  // Only for her runs: the config.json of ppo and reinforce runs stays as it was (a used run
-  // directory compares its config.json with the run's).
-  if (c.algo == Algo::kHer) j["her"] = c.her;
+  // For her runs, and wherever the her section is not the default: the config.json of earlier
+  // ppo and reinforce runs stays as it was (a used run directory compares its config.json with
+  // the run's), and every config still round-trips through JSON.
+  if (c.algo == Algo::kHer || !(c.her == HerConfig{})) j["her"] = c.her;
 }
 
 AgentConfig agent_config_from_json(const Json& j) {
