@@ -195,7 +195,7 @@ TEST(Normalizer, MeanStdClipAndState) {
   n.update(x);
   EXPECT_DOUBLE_EQ(n.mean()[0], (1 + 3 + 5 + 200) / 4.0);
   EXPECT_DOUBLE_EQ(n.stddev()[1], 0.01);  // constant: the smallest std
-  std::vector<float> y = {n.mean()[0], 10.02F}, out(2);
+  std::vector<float> y = {static_cast<float>(n.mean()[0]), 10.02F}, out(2);
   n.normalize(y, out);
   EXPECT_NEAR(out[0], 0.0, 1e-5);
   EXPECT_NEAR(out[1], 2.0, 1e-3);
