@@ -117,7 +117,7 @@ struct HerConfig {
   double obs_clip = 200.0;         // raw observations clipped to +-obs_clip before normalising
   double norm_clip = 5.0;          // normalised inputs clipped to +-norm_clip
   double norm_eps = 0.01;          // the normaliser's smallest standard deviation
-  bool clip_target = true;         // clip TD targets to [r_min, r_max] / (1 - gamma)
+  bool clip_target = true;         // clip TD targets to the return's range (rl/her.h)
   bool keep_replay = false;        // true: the replay carries over to the next task
   int policy_delay = 2;            // TD3: critic steps per actor step
   double target_noise = 0.2;       // TD3: target policy smoothing noise std

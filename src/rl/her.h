@@ -12,8 +12,9 @@
 //   sac   a tanh-squashed Gaussian actor, twin critics, the target r + gamma * (min Q'(s', a')
 //         - alpha * log pi(a'|s')) with a' drawn from the current actor, the temperature alpha
 //         tuned towards target_entropy * action dims (alpha_lr = 0: fixed at init_alpha).
-// Targets are clipped (clip_target) to [r_min, r_max] / (1 - gamma), r_min and r_max the
-// smallest and largest reward seen so far (real or relabelled); episodes are treated as
+// Targets are clipped (clip_target) to [min(r_min, 0), max(r_max, 0)] / (1 - gamma), r_min and
+// r_max the smallest and largest reward seen so far (real or relabelled; the range of the
+// discounted return); episodes are treated as
 // never terminating (every transition bootstraps), as in the HER paper: a relabelled goal
 // does not share the real one's termination.
 //
