@@ -14,9 +14,9 @@
 //         tuned towards target_entropy * action dims (alpha_lr = 0: fixed at init_alpha).
 // Targets are clipped (clip_target) to [min(r_min, 0), max(r_max, 0)] / (1 - gamma), r_min and
 // r_max the smallest and largest reward seen so far (real or relabelled; the range of the
-// discounted return); episodes are treated as
-// never terminating (every transition bootstraps), as in the HER paper: a relabelled goal
-// does not share the real one's termination.
+// discounted return). Episodes are treated as never terminating (every transition
+// bootstraps), as in the HER paper: a relabelled goal does not share the real one's
+// termination.
 //
 // Acting (step()): the networks see the observation normalised (rl/normalizer.h). DDPG and
 // TD3 explore as the HER paper's code: with probability random_eps a uniform random action,
