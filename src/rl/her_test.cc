@@ -188,6 +188,26 @@ TEST(HerAgent, KilledAndResumedEqualsUninterrupted) {
   }
 }
 
+TEST(HerAgent, NewTaskClearsTheReplayUnlessKeptAndKeepsTheNetworks) {
+  std::size_t state_bytes[2];
+  for (int keep = 0; keep < 2; ++keep) {
+    AgentConfig c = small_her(OffPolicyVariant::kDdpg);
+    c.her.keep_replay = keep == 1;
+    auto agent = panda_agent(c, 5);
+    train(*agent, {{"panda_pick_place", panda_task("reach"), {}}}, StopCriterion{}, 400);
+    const auto before = agent->flat_parameters();
+    std::vector<float> obs(25, 0.05F), a1(4), a2(4);
+    agent->act(obs, a1, true);
+    agent->begin_task(1000);
+    EXPECT_EQ(agent->flat_parameters(), before);  // the networks carry over
+    agent->act(obs, a2, true);
+    EXPECT_EQ(a1, a2);  // and the normaliser
+    state_bytes[keep] = agent->save_state().size();
+  }
+  // 400 stored transitions of 25 + 4 floats (and the 8 final observations) are kept or not.
+  EXPECT_GT(state_bytes[1], state_bytes[0] + 400 * 29 * 4);
+}
+
 // DDPG + HER with the paper's settings learns HF reach (the effector within 5 cm of the cube).
 TEST(HerLearn, DdpgReachesTheCube) {
   AgentConfig c;
