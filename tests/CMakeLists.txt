@@ -24,6 +24,11 @@ if(LFGEN_WITH_TORCH)
     add_test(NAME pipeline_${check}
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/pipeline_check.sh $<TARGET_FILE:lfgen_cli>
                      ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/pipeline_${check} ${check})
-    set_tests_properties(pipeline_${check} PROPERTIES TIMEOUT 900 LABELS pipeline)
+    # Under ThreadSanitizer (make test-tsan) the CLI runs 5-10 times slower.
+    if(LFGEN_TSAN)
+      set_tests_properties(pipeline_${check} PROPERTIES TIMEOUT 3600 LABELS pipeline)
+    else()
+      set_tests_properties(pipeline_${check} PROPERTIES TIMEOUT 900 LABELS pipeline)
+    endif()
   endforeach()
 endif()
