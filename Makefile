@@ -27,12 +27,19 @@ test: build
 # library), and the Python tests (not built: Debian's python3 is not instrumented and would need
 # libasan preloaded). ASAN_CTEST_ARGS= runs everything that is built.
 ASAN_BUILD ?= build-asan
+# alloc_dealloc_mismatch=0: Mesa's software OpenGL (llvmpipe, through libLLVM-15), which MuJoCo's
+# offscreen view of the Panda uses, frees with free() memory it allocated with operator new. GCC
+# 12's ASan cannot suppress that check for one library (LLVM 20's can), so it is off; every other
+# check stays on. tests/sanitizers/lsan.supp: leaks of libraries that keep memory on purpose.
+ASAN_RUN_OPTIONS ?= alloc_dealloc_mismatch=0
 ASAN_CTEST_ARGS ?= -LE pipeline -E install_and_find_package
 test-asan: deps
 	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLFGEN_SANITIZE=ON \
 	  -DLFGEN_BUILD_BENCH=OFF -DLFGEN_BUILD_PYTHON=OFF $(CMAKE_FLAGS) > /dev/null
 	@cmake --build $(ASAN_BUILD) -j $(JOBS)
-	cd $(ASAN_BUILD) && ctest --output-on-failure -j $(JOBS) $(ASAN_CTEST_ARGS)
+	cd $(ASAN_BUILD) && ASAN_OPTIONS=$(ASAN_RUN_OPTIONS) \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizers/lsan.supp \
+	  ctest --output-on-failure -j $(JOBS) $(ASAN_CTEST_ARGS)
 
 # ThreadSanitizer over the tests that run threads: parallel_for, the beam search with two jobs
 # (unit test and `lfgen optimize --jobs 2`) and the experiment with two jobs. Only what they need

@@ -446,14 +446,15 @@ void validate(const AgentFile& f, const std::string& file) {
   check_positive(p.rollout_steps, name + ": ppo.rollout_steps");
   check_positive(p.epochs, name + ": ppo.epochs");
   check_positive(p.minibatches, name + ": ppo.minibatches");
-  if (static_cast<long long>(p.num_envs) * p.rollout_steps < p.minibatches) {
+  const long long batch = static_cast<long long>(p.num_envs) * p.rollout_steps;
+  if (batch < p.minibatches) {
     throw Error(name + ": ppo.minibatches must be at most num_envs * rollout_steps");
   }
-  if ((p.num_envs * p.rollout_steps) % p.minibatches != 0) {
+  if (batch % p.minibatches != 0) {
     // Otherwise batch % minibatches samples would be left out of every epoch.
     throw Error(fmt::format(
         "{}: ppo.minibatches ({}) must divide the batch, num_envs * rollout_steps = {} * {} = {}",
-        name, p.minibatches, p.num_envs, p.rollout_steps, p.num_envs * p.rollout_steps));
+        name, p.minibatches, p.num_envs, p.rollout_steps, batch));
   }
   for (int h : p.hidden) check_positive(h, name + ": ppo.hidden");
   const auto& r = f.agent.reinforce;
