@@ -16,6 +16,7 @@
 #include "oomdp/task.h"
 #include "rl/config.h"
 #include "rl/evaluate.h"
+#include "rl/run_files_test.h"
 #include "rl/test_envs_test.h"
 #include "rl/train.h"
 
@@ -47,34 +48,9 @@ AgentConfig small_her(OffPolicyVariant v) {
   return c;
 }
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// curve.csv without its wall-clock columns (wall_seconds, steps_per_second).
-std::string curve_without_wall(const fs::path& p) {
-  std::istringstream in(read(p));
-  std::string line, out;
-  while (std::getline(in, line)) {
-    std::stringstream ls(line);
-    std::string c;
-    for (int i = 0; std::getline(ls, c, ','); ++i) {
-      if (i != 9 && i != 10) out += c + ",";
-    }
-    out += "\n";
-  }
-  return out;
-}
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() /
-                     ("lfgen_her_" + name + "_" + std::to_string(static_cast<long>(getpid())));
-  fs::remove_all(p);
-  return p;
-}
+using run_files::curve_without_wall;
+using run_files::fresh_dir;
+using run_files::read;
 
 TEST(HerConfig, KeysAreCheckedAndRoundTrip) {
   AgentFile base;

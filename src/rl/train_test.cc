@@ -12,6 +12,7 @@
 
 #include "base/error.h"
 #include "env/registry.h"
+#include "rl/run_files_test.h"
 #include "rl/test_envs_test.h"
 
 namespace lfgen::rl {
@@ -19,38 +20,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() /
-                     ("lfgen_rl_" + name + "_" + std::to_string(static_cast<long>(getpid())));
-  fs::remove_all(p);
-  return p;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// curve.csv without its wall-clock columns (wall_seconds, steps_per_second).
-std::string curve_without_wall(const fs::path& p) {
-  std::istringstream in(read(p));
-  std::string line, out;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cols;
-    std::stringstream ls(line);
-    std::string c;
-    while (std::getline(ls, c, ',')) cols.push_back(c);
-    EXPECT_EQ(cols.size(), 15U) << line;
-    for (std::size_t i = 0; i < cols.size(); ++i) {
-      if (i == 9 || i == 10) continue;
-      out += cols[i] + ",";
-    }
-    out += "\n";
-  }
-  return out;
-}
+using run_files::curve_without_wall;
+using run_files::fresh_dir;
+using run_files::read;
 
 Json result_without_wall(const fs::path& p) {
   Json j = Json::parse(read(p));
