@@ -60,15 +60,52 @@ find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
-# The core library: everything that does not need libtorch.
-add_library(lfgen)
-add_library(lfgen::lfgen ALIAS lfgen)
-target_include_directories(lfgen PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/lfgen>)
-target_link_libraries(lfgen PUBLIC nlohmann_json::nlohmann_json
-                            PRIVATE yaml-cpp fmt::fmt PkgConfig::CAIRO)
-target_compile_options(lfgen PRIVATE -Wall -Wextra)
+# One static library per layer, each linking only the layers below it, so that the linker
+# refuses a call that runs back up (README, "Layers"; tests/layering also checks the includes):
+#   lfgen::core        base, oomdp, lfgen (spec model, LF_Gen, mappings)
+#   lfgen::env         env interface, spaces, VecEnv, registry, canvas         -> core
+#   lfgen::domains     the built-in domains, registered at static init (MuJoCo) -> env
+#   lfgen::curriculum  task space, beam search, schema transfer, baselines       -> env
+#   lfgen::rl          agents, trainer, evaluation (libtorch)                   -> env
+#   lfgen::experiment  the trainer behind the search, the experiment, metrics  -> rl, curriculum,
+#                                                                                 domains
+# The CLI and the Python module link lfgen::experiment; lfgen::lfgen is every layer built.
+function(lfgen_layer_defaults target)
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/lfgen>)
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
+  set_property(GLOBAL APPEND PROPERTY LFGEN_LAYER_TARGETS ${target})
+endfunction()
+
+# lfgen_layer(<name> DEPS <targets>...): the static library lfgen_<name>, exported as
+# lfgen::<name>; the folder's sources are added by lfgen_folder(TARGET lfgen_<name>).
+function(lfgen_layer name)
+  cmake_parse_arguments(L "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(lfgen_${name} STATIC)
+  add_library(lfgen::${name} ALIAS lfgen_${name})
+  set_target_properties(lfgen_${name} PROPERTIES EXPORT_NAME ${name})
+  lfgen_layer_defaults(lfgen_${name})
+  target_link_libraries(lfgen_${name} PUBLIC ${L_DEPS} PRIVATE ${L_PRIVATE_DEPS})
+endfunction()
+
+# lfgen_domain(<folder> [NAMESPACE ns]): a domain's library lfgen_domain_<folder> over lfgen::env,
+# built from src/domains/<folder>; its register_envs(env::Registry&) lives in
+# lfgen::domains::<ns> (default: the folder's name).
+function(lfgen_domain folder)
+  cmake_parse_arguments(D "" "NAMESPACE" "" ${ARGN})
+  if(NOT D_NAMESPACE)
+    set(D_NAMESPACE ${folder})
+  endif()
+  lfgen_layer(domain_${folder} DEPS lfgen_env PRIVATE_DEPS fmt::fmt)
+  set_property(GLOBAL APPEND PROPERTY LFGEN_DOMAINS "${folder}:${D_NAMESPACE}")
+  add_subdirectory(${folder})
+endfunction()
+
+lfgen_layer(core DEPS nlohmann_json::nlohmann_json PRIVATE_DEPS yaml-cpp fmt::fmt)
+lfgen_layer(env DEPS lfgen_core PRIVATE_DEPS fmt::fmt PkgConfig::CAIRO)
+lfgen_layer(curriculum DEPS lfgen_env PRIVATE_DEPS fmt::fmt)
 
 if(LFGEN_BUILD_TESTS)
   enable_testing()
@@ -83,19 +120,17 @@ function(lfgen_test name)
   endif()
   cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
-  target_link_libraries(${name} PRIVATE lfgen ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE LFGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
                        PROPERTIES ENVIRONMENT "LFGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 
-# lfgen_folder([TARGET lib] [TEST_LIBS ...]): the folder's *.cc (not *_test.cc) go into `lib`
-# (default lfgen); its *_test.cc form one test binary named after the folder.
+# lfgen_folder(TARGET lib [TEST_LIBS ...]): the folder's *.cc (not *_test.cc) go into the layer
+# library `lib`; its *_test.cc form one test binary named after the folder, linking `lib` and
+# TEST_LIBS (tests may use the layers above their own: the env tests run the domains' envs).
 function(lfgen_folder)
   cmake_parse_arguments(F "" "TARGET" "TEST_LIBS" ${ARGN})
-  if(NOT F_TARGET)
-    set(F_TARGET lfgen)
-  endif()
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
   file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
   if(tests)
@@ -119,8 +154,20 @@ add_subdirectory(src/domains)
 add_subdirectory(src/curriculum)
 if(LFGEN_WITH_TORCH)
   add_subdirectory(src/rl)
+  add_subdirectory(src/experiment)
 endif()
-add_subdirectory(src/experiment)
+
+# lfgen::lfgen: every layer that is built (a consumer that wants it all links this).
+add_library(lfgen INTERFACE)
+add_library(lfgen::lfgen ALIAS lfgen)
+set_target_properties(lfgen PROPERTIES EXPORT_NAME lfgen)
+if(TARGET lfgen_experiment)
+  target_link_libraries(lfgen INTERFACE lfgen_experiment)
+else()
+  target_link_libraries(lfgen INTERFACE lfgen_domains lfgen_curriculum)
+endif()
+set_property(GLOBAL APPEND PROPERTY LFGEN_LAYER_TARGETS lfgen)
+add_subdirectory(tests/layering)
 add_subdirectory(src/cli)
 option(LFGEN_BUILD_PYTHON "Build the Python module (pybind11)" ON)
 if(LFGEN_BUILD_PYTHON)
@@ -136,15 +183,27 @@ if(LFGEN_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-# Install: library, public headers, CLI, specs and an exported CMake package.
-install(TARGETS lfgen EXPORT lfgenTargets
+# Install: every layer's library (exported as lfgen::<layer>), the public headers as
+# <lfgen/<layer folder>/...> (also reachable as "<layer folder>/..."), the CLI, the specs and a
+# CMake package. Not installed: tests' helpers, the CLI's sources, and rl/nets.h (libtorch's
+# modules; no installed header includes libtorch).
+get_property(layer_targets GLOBAL PROPERTY LFGEN_LAYER_TARGETS)
+install(TARGETS ${layer_targets} EXPORT lfgenTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY src/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lfgen
-        FILES_MATCHING PATTERN "*.h" PATTERN "cli" EXCLUDE PATTERN "*_test*" EXCLUDE)
+set(lfgen_installed_layers base oomdp lfgen env domains curriculum)
+if(LFGEN_WITH_TORCH)
+  list(APPEND lfgen_installed_layers rl experiment)
+endif()
+foreach(folder ${lfgen_installed_layers})
+  install(DIRECTORY src/${folder}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lfgen/${folder}
+          FILES_MATCHING PATTERN "*.h" PATTERN "*_test*" EXCLUDE PATTERN "test_util.h" EXCLUDE
+          PATTERN "suite_cases.h" EXCLUDE PATTERN "nets.h" EXCLUDE)
+endforeach()
 install(DIRECTORY src/domains/ DESTINATION ${CMAKE_INSTALL_DATADIR}/lfgen/specs
         FILES_MATCHING PATTERN "*.yaml" PATTERN "*.xml")
 install(EXPORT lfgenTargets NAMESPACE lfgen:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lfgen)
+set(LFGEN_CONFIG_WITH_TORCH ${LFGEN_WITH_TORCH})
 configure_package_config_file(cmake/lfgenConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/lfgenConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lfgen)

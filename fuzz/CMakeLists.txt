@@ -1,12 +1,14 @@
-# Fuzz targets (fuzz/README.md). One file per target, *_fuzz.cc. rl's two torch-free readers
-# (agent configs, checkpoint framing) are compiled here once, so that no target needs libtorch.
+# Fuzz targets (fuzz/README.md). One file per target, *_fuzz.cc. The torch-free readers of the
+# layers above the domains (rl's agent configs and checkpoint framing, the experiment config) are
+# compiled here once, so that no target needs libtorch (the fuzz build has no rl layer).
 file(GLOB fuzz_targets CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_fuzz.cc)
 if(NOT LFGEN_FUZZ AND NOT LFGEN_BUILD_TESTS)
   return()
 endif()
 add_library(lfgen_fuzz_rl OBJECT ${PROJECT_SOURCE_DIR}/src/rl/config.cc
-                                 ${PROJECT_SOURCE_DIR}/src/rl/checkpoint.cc)
-target_link_libraries(lfgen_fuzz_rl PUBLIC lfgen yaml-cpp fmt::fmt)
+                                 ${PROJECT_SOURCE_DIR}/src/rl/checkpoint.cc
+                                 ${PROJECT_SOURCE_DIR}/src/experiment/experiment_config.cc)
+target_link_libraries(lfgen_fuzz_rl PUBLIC lfgen_domains lfgen_curriculum yaml-cpp fmt::fmt)
 
 if(LFGEN_FUZZ)
   # One libFuzzer binary per target: fuzz_spec, fuzz_task, ...; `fuzz_all` builds them all.
@@ -18,7 +20,7 @@ if(LFGEN_FUZZ)
     target_include_directories(fuzz_${target} PRIVATE ${PROJECT_SOURCE_DIR})
     target_compile_definitions(fuzz_${target} PRIVATE LFGEN_LIBFUZZER=1
                                LFGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    target_link_libraries(fuzz_${target} PRIVATE lfgen_fuzz_rl lfgen yaml-cpp fmt::fmt)
+    target_link_libraries(fuzz_${target} PRIVATE lfgen_fuzz_rl yaml-cpp fmt::fmt)
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
     add_dependencies(fuzz_all fuzz_${target})
   endforeach()

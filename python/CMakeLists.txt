@@ -11,10 +11,10 @@ set(package_dir ${PROJECT_BINARY_DIR}/python/lfgen)
 file(GLOB core_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cc)
 pybind11_add_module(lfgen_python ${core_srcs})
 set_target_properties(lfgen_python PROPERTIES OUTPUT_NAME _lfgen LIBRARY_OUTPUT_DIRECTORY ${package_dir})
+# The top of the layers (lfgen::experiment and everything below it).
 target_link_libraries(lfgen_python PRIVATE lfgen)
 if(TARGET lfgen_rl)
   # train, optimize and experiment need the RL agents; without them they raise lfgen.Error.
-  target_link_libraries(lfgen_python PRIVATE lfgen_rl)
   target_compile_definitions(lfgen_python PRIVATE LFGEN_WITH_TORCH=1)
 endif()
 

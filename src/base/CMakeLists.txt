@@ -1,1 +1,1 @@
-lfgen_folder()
+lfgen_folder(TARGET lfgen_core)

@@ -30,7 +30,8 @@ struct ExperimentArgs {
 void setup_experiment(CLI::App& app) {
   auto* cmd = app.add_subcommand("experiment", "the paper's experiment end to end");
   auto a = std::make_shared<ExperimentArgs>();
-  cmd->add_option("config", a->config, "experiment config (YAML), e.g. configs/crafter.yaml")
+  cmd->add_option("--config,config", a->config,
+                  "experiment config (YAML), e.g. configs/crafter.yaml; also as the first argument")
       ->required();
   cmd->add_option("--out", a->out, "output folder")->required();
   cmd->add_option("--jobs", a->jobs, "runs trained in parallel on this machine")

@@ -1,5 +1,5 @@
-// lfgen generate SPEC [-o OUT.json]: LF_Gen on a spec; prints the LF domain, the LF target task
-// and the mapping as one JSON document (format: lfgen::generate_document).
+// lfgen generate [--spec] SPEC [-o OUT.json]: LF_Gen on a spec; prints the LF domain, the LF target
+// task and the mapping as one JSON document (format: lfgen::generate_document).
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -17,8 +17,9 @@ void setup_generate(CLI::App& app) {
       app.add_subcommand("generate", "LF_Gen: the LF domain, LF target task and mapping of a spec");
   auto spec_path = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
-  cmd->add_option("spec", *spec_path, "spec file (YAML)")->required();
-  cmd->add_option("-o,--out", *out, "write the JSON here instead of printing it");
+  cmd->add_option("--spec,spec", *spec_path, "spec file (YAML); also as the first argument")
+      ->required();
+  cmd->add_option("-o,--output,--out", *out, "write the JSON here instead of printing it");
   cmd->callback([spec_path, out] {
     const auto spec = oomdp::load_spec(*spec_path);
     const auto result = lf_gen(spec);

@@ -1,5 +1,9 @@
 // lfgen: the command-line tool. Each subcommand lives in its own file (see command.h).
 // Any lfgen::Error (bad spec, bad option, missing file) prints one message and exits 2.
+//
+// One convention for every subcommand: the spec is --spec FILE (generate also takes it as its
+// first argument, as it always has); a file written is -o/--output FILE (--out is kept as an
+// alias), a folder written is --out DIR; --help lists every option with its default.
 #include <algorithm>
 #include <cstdio>
 #include <exception>
@@ -30,6 +34,8 @@ int main(int argc, char** argv) {
   CLI::App app{"lfgen: low-fidelity environments and curriculum schema transfer for RL"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "lfgen 0.1.0");
+  // Subcommands inherit this: every option's help shows its default value.
+  app.option_defaults()->always_capture_default();
   auto& cmds = lfgen::cli::commands();
   std::sort(cmds.begin(), cmds.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
   for (auto& c : cmds) c.setup(app);

@@ -62,8 +62,8 @@ void setup_plot(CLI::App& app) {
   auto* cmd = app.add_subcommand("plot", "redraw an experiment's learning curves");
   auto dir = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
-  cmd->add_option("dir", *dir, "experiment folder")->required();
-  cmd->add_option("-o,--out", *out, "PNG to write")->required();
+  cmd->add_option("--dir,dir", *dir, "experiment folder; also as the first argument")->required();
+  cmd->add_option("-o,--output,--out", *out, "PNG to write")->required();
   cmd->callback([dir, out] { draw_curves(*dir, *out); });
 }
 

@@ -1,1 +1,1 @@
-lfgen_folder()
+lfgen_folder(TARGET lfgen_env TEST_LIBS lfgen_domains)

@@ -4,7 +4,6 @@
 
 #include "base/error.h"
 #include "base/quote.h"
-#include "domains/register.h"
 
 namespace lfgen::env {
 namespace {
@@ -19,11 +18,8 @@ std::string join(const std::vector<std::string>& names) {
 
 Registry& Registry::global() {
   // Built on first use (thread-safe static initialisation), never torn down before its users.
-  static Registry* registry = [] {
-    auto* r = new Registry;
-    domains::register_builtin_envs(*r);
-    return r;
-  }();
+  // Domains add their envs from their own static initialisers (src/domains/CMakeLists.txt).
+  static auto* registry = new Registry;
   return *registry;
 }
 
@@ -95,14 +91,22 @@ std::map<std::string, double> resolve_options(const EnvInfo& info, const EnvOpti
   return out;
 }
 
-EnvOptions with_source_task(const EnvInfo& info, EnvOptions options, bool source) {
-  for (const auto& o : info.options) {
-    if (o.name == kSourceTaskOption) {
-      options.values.emplace(kSourceTaskOption, source ? 1.0 : 0.0);
-      break;
-    }
-  }
-  return options;
+Json options_json(const EnvInfo& info, const EnvOptions& options) {
+  Json out = Json::object();
+  for (const auto& [k, v] : options.values) out[k] = v;
+  if (info.role_shapes_rewards) out["source_task"] = options.role == TaskRole::kSource ? 1.0 : 0.0;
+  return out;
+}
+
+std::unique_ptr<Env> EnvRequest::make() const {
+  return make_env(env, task, options);
+}
+
+Json EnvRequest::to_json() const {
+  return Json{{"env", env},
+              {"task", task},
+              {"options", options_json(Registry::global().get(env), options)},
+              {"layout", options.layout}};
 }
 
 EnvOptions spec_env_options(const oomdp::Spec& spec, oomdp::Fidelity f) {

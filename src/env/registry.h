@@ -1,7 +1,8 @@
 // The env registry: envs register by name ("crafter_grid", "crafter_turtlebot", ...) and are
-// built from (task, options). A spec's `envs:` names which env serves each fidelity. Adding a
-// domain means writing an env class and a spec, and one register call in
-// src/domains/register.cc; nothing else changes.
+// built from (task, options). A spec's `envs:` names which env serves each fidelity. The env
+// layer knows no domain: each domain adds its envs to Registry::global() itself, at static
+// initialisation, when the domains layer (lfgen::domains) is linked; adding a domain is one
+// folder and one line in src/domains/CMakeLists.txt (see src/domains/template/).
 #pragma once
 
 #include <functional>
@@ -19,12 +20,18 @@
 
 namespace lfgen::env {
 
+// What a task is to the run that trains on it. Some envs shape rewards only in a curriculum's
+// source tasks (the crafter envs give a break bonus there, none in the target); an env built for
+// one task alone is the target (the paper's rewards).
+enum class TaskRole { kTarget, kSource };
+
 // Options for building an env: numeric options by name (the spec's `env: {lf: {...}}` section,
-// e.g. max_steps), and an optional fixed layout (JSON, the form of Env::layout_json()) that
-// replaces random placement in every episode.
+// e.g. max_steps), an optional fixed layout (JSON, the form of Env::layout_json()) that
+// replaces random placement in every episode, and the task's role.
 struct EnvOptions {
   std::map<std::string, double> values;
   Json layout;  // null: random placement
+  TaskRole role = TaskRole::kTarget;
 };
 
 struct OptionInfo {
@@ -51,6 +58,10 @@ struct EnvInfo {
   // A step costs a physics engine's time (about 1e-4 s or more, not 1e-7): the shared env tests
   // take 10x fewer steps of such an env, to stay fast.
   bool expensive_steps = false;
+  // The env's rewards depend on EnvOptions::role. Such an env's options are recorded (by
+  // options_json) with the role as a 0/1 entry "source_task", the form run directories have
+  // held since lfgen 0.1.
+  bool role_shapes_rewards = false;
 };
 
 class Registry {
@@ -80,15 +91,23 @@ bool goal_holds_at_reset(const std::string& name, const oomdp::Task& task,
 // ones. Fills in defaults: the result has a value for every declared option.
 std::map<std::string, double> resolve_options(const EnvInfo& info, const EnvOptions& options);
 
-// Source tasks and the target. Some envs shape rewards only in a curriculum's source tasks (the
-// crafter envs give a break bonus there, none in the target task). By convention such an env
-// declares a 0/1 option named "source_task" (default 0: the task is treated as the target, so an
-// env built for one task alone has the paper's target rewards). Code that builds envs for a
-// curriculum calls with_source_task, which sets the option for every env that declares it and
-// leaves the others alone; a value already in `options` (e.g. from the spec) is kept.
-inline constexpr const char* kSourceTaskOption = "source_task";
 // The spec's options (its `env:` section) for the env of fidelity f.
 EnvOptions spec_env_options(const oomdp::Spec& spec, oomdp::Fidelity f);
-EnvOptions with_source_task(const EnvInfo& info, EnvOptions options, bool source);
+// `options.values` as a JSON object, with "source_task" (the role, 0/1) for an env whose rewards
+// depend on it: what run directories record.
+Json options_json(const EnvInfo& info, const EnvOptions& options);
+
+// One env build request: which registered env, for which task, with which options. What the
+// experiment layers hand the trainer (as a factory of envs, rl::TrainTask) and record.
+struct EnvRequest {
+  std::string env;
+  oomdp::Task task;
+  EnvOptions options;
+
+  // Builds the env (see make_env).
+  std::unique_ptr<Env> make() const;
+  // {"env", "task", "options" (options_json), "layout"}.
+  Json to_json() const;
+};
 
 }  // namespace lfgen::env

@@ -38,7 +38,7 @@ TEST(Registry, OptionsAreCheckedAndDefaulted) {
   EnvOptions o;
   auto resolved = resolve_options(info, o);
   EXPECT_EQ(resolved.at("max_steps"), 100);
-  EXPECT_EQ(resolved.at("source_task"), 0);
+  EXPECT_EQ(resolved.count("source_task"), 0u);  // the role is EnvOptions::role, not an option
   EXPECT_EQ(resolved.size(), info.options.size());
   o.values["max_steps"] = 7;
   EXPECT_EQ(resolve_options(info, o).at("max_steps"), 7);
@@ -51,15 +51,27 @@ TEST(Registry, OptionsAreCheckedAndDefaulted) {
   }
 }
 
-TEST(Registry, WithSourceTaskSetsTheOptionWhereDeclared) {
+TEST(Registry, TheRoleIsRecordedWhereItShapesRewards) {
+  // Run directories hold the role as options.source_task for the envs whose rewards it shapes
+  // (the form of lfgen 0.1's config.json), and not at all for the others.
   const EnvInfo& grid = Registry::global().get("crafter_grid");
   const EnvInfo& line = Registry::global().get("template_line");
-  EXPECT_EQ(with_source_task(grid, {}, true).values.at("source_task"), 1.0);
-  EXPECT_EQ(with_source_task(grid, {}, false).values.at("source_task"), 0.0);
-  EXPECT_TRUE(with_source_task(line, {}, true).values.empty());
-  EnvOptions given;
-  given.values["source_task"] = 0;  // set by the user: kept
-  EXPECT_EQ(with_source_task(grid, given, true).values.at("source_task"), 0.0);
+  EnvOptions o;
+  o.values["max_steps"] = 7;
+  o.role = TaskRole::kSource;
+  EXPECT_EQ(options_json(grid, o), (Json{{"max_steps", 7.0}, {"source_task", 1.0}}));
+  EXPECT_EQ(options_json(line, o), (Json{{"max_steps", 7.0}}));
+  o.role = TaskRole::kTarget;
+  EXPECT_EQ(options_json(grid, o), (Json{{"max_steps", 7.0}, {"source_task", 0.0}}));
+  o.values.clear();
+  EXPECT_EQ(options_json(line, o), Json::object());
+}
+
+TEST(Registry, ARequestBuildsItsEnvAndRecordsItself) {
+  EnvRequest r{"template_line", oomdp::Task(), {}};
+  EXPECT_THROW(r.make(), Error);  // an empty task is not a template_line task
+  EXPECT_EQ(r.to_json().at("env"), "template_line");
+  EXPECT_TRUE(r.to_json().at("layout").is_null());
 }
 
 TEST(Space, DiscreteAndBox) {

@@ -17,13 +17,14 @@ SpecEnv make_spec_env(const oomdp::Spec& spec, const SpecEnvRequest& request) {
   } else {
     out.task = target;
   }
-  out.source_task = !(out.task == target);
 
   const EnvInfo& info = Registry::global().get(out.env_name);
   EnvOptions options = spec_env_options(spec, out.fidelity);
   for (const auto& [name, value] : request.overrides.values) options.values[name] = value;
   options.layout = request.overrides.layout;
-  out.options = with_source_task(info, std::move(options), out.source_task);
+  options.role = request.role.value_or(out.task == target ? TaskRole::kTarget : TaskRole::kSource);
+  out.source_task = options.role == TaskRole::kSource;
+  out.options = std::move(options);
   out.env = info.make(out.task, out.options);
   return out;
 }

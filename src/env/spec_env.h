@@ -23,13 +23,16 @@ struct SpecEnvRequest {
   // Options on top of the spec's `env:` section for this fidelity (a value here wins), and an
   // optional fixed layout (null: random placement).
   EnvOptions overrides;
+  // nullopt: kSource when the task differs from the fidelity's target, else kTarget
+  // (overrides.role is not read).
+  std::optional<TaskRole> role;
 };
 
 struct SpecEnv {
   std::string env_name;
   oomdp::Fidelity fidelity = oomdp::Fidelity::kLow;
   oomdp::Task task;
-  bool source_task = false;  // the task differs from the fidelity's target
+  bool source_task = false;  // options.role == kSource
   EnvOptions options;        // the options the env was built with
   std::unique_ptr<Env> env;
 };

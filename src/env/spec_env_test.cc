@@ -21,7 +21,7 @@ TEST(SpecEnv, DefaultsToTheFidelitysTargetWithTheTargetRewards) {
   EXPECT_EQ(lf.env_name, "crafter_grid");
   EXPECT_EQ(lf.task, lf_gen(spec).lf_target);
   EXPECT_FALSE(lf.source_task);
-  EXPECT_EQ(lf.options.values.at(kSourceTaskOption), 0.0);
+  EXPECT_EQ(lf.options.role, TaskRole::kTarget);
   const SpecEnv hf = make_spec_env(spec, {oomdp::Fidelity::kHigh, std::nullopt, "task", {}});
   EXPECT_EQ(hf.env_name, "crafter_turtlebot");
   EXPECT_EQ(hf.task, spec.target);
@@ -34,10 +34,11 @@ TEST(SpecEnv, AnotherTaskIsASourceTaskAndOverridesWin) {
   r.overrides.values["max_steps"] = 7;
   const SpecEnv e = make_spec_env(spec, r);
   EXPECT_TRUE(e.source_task);
-  EXPECT_EQ(e.options.values.at(kSourceTaskOption), 1.0);
+  EXPECT_EQ(e.options.role, TaskRole::kSource);
   EXPECT_EQ(e.env->max_episode_steps(), 7);
-  r.overrides.values[kSourceTaskOption] = 0;  // a value the caller gives is kept
-  EXPECT_EQ(make_spec_env(spec, r).options.values.at(kSourceTaskOption), 0.0);
+  r.role = TaskRole::kTarget;  // a role the caller gives is kept
+  EXPECT_EQ(make_spec_env(spec, r).options.role, TaskRole::kTarget);
+  EXPECT_FALSE(make_spec_env(spec, r).source_task);
 }
 
 TEST(SpecEnv, RefusesATaskOutsideTheDomainAndUnknownOptionsNamingThem) {

@@ -23,10 +23,11 @@
 #include "curriculum/baselines.h"
 #include "curriculum/beam_search.h"
 #include "curriculum/schema_transfer.h"
+#include "experiment/curriculum_trainer.h"
+#include "experiment/spec_optimize.h"
 #include "lfgen/lf_gen.h"
 #include "rl/agent.h"
 #include "rl/config.h"
-#include "rl/curriculum_trainer.h"
 #include "rl/train.h"
 
 namespace lfgen::experiment {
@@ -55,13 +56,7 @@ Json search_file(const fs::path& p) {
 }
 
 rl::AgentFile agent_file(const StageConfig& s, oomdp::Fidelity f) {
-  const rl::Algo algo = rl::parse_algo(s.algo);
-  rl::AgentFile base{rl::AgentConfig::defaults(algo, f), rl::StopCriterion::defaults(f),
-                     std::nullopt};
-  if (s.agent_file.empty()) return base;
-  rl::AgentFile file = rl::load_agent_file(s.agent_file, base);
-  file.agent.algo = algo;
-  return file;
+  return rl::agent_file_for(rl::parse_algo(s.algo), f, s.agent_file);
 }
 
 // One HF run's target-task data, as it crosses between ranks.
@@ -255,13 +250,11 @@ ExperimentResult run_experiment(const ExperimentConfig& cfg, const RunnerOptions
   const auto space = curriculum::TaskSpace::for_spec(spec, lf);
 
   // 1. LF curriculum searches, spread over ranks.
-  curriculum::BeamSearchConfig bcfg;
-  bcfg.candidates = cfg.lf.candidates.value_or(spec.curriculum.candidates);
-  bcfg.beam_width = cfg.lf.beam_width.value_or(spec.curriculum.beam_width);
-  bcfg.depth = cfg.lf.depth.value_or(spec.curriculum.depth);
-  bcfg.source_budget = cfg.lf.source_steps.value_or(spec.curriculum.source_steps);
-  bcfg.target_budget = cfg.lf.target_steps.value_or(spec.curriculum.target_steps);
-  bcfg.jobs = opts.jobs;
+  const curriculum::BeamSearchConfig bcfg =
+      beam_search_config(spec,
+                         {cfg.lf.candidates, cfg.lf.beam_width, cfg.lf.depth, cfg.lf.source_steps,
+                          cfg.lf.target_steps},
+                         opts.jobs);
   const bool needs_search =
       std::any_of(cfg.conditions.begin(), cfg.conditions.end(), [](Condition c) {
         return c == Condition::kLfCurriculum || c == Condition::kLfCurriculumNoisy ||
@@ -284,14 +277,14 @@ ExperimentResult run_experiment(const ExperimentConfig& cfg, const RunnerOptions
     if (!fs::exists(dir / "curriculum.json")) {
       say(fmt::format("LF curriculum search, seed {} ({} candidates, width {}, depth {})", seed,
                       bcfg.candidates, bcfg.beam_width, bcfg.depth));
-      auto trainer = rl::make_curriculum_trainer(rl::curriculum_trainer_config(
-          spec, oomdp::Fidelity::kLow, lf_agent.agent, lf_agent.stop));
+      auto trainer = make_curriculum_trainer(
+          curriculum_trainer_config(spec, oomdp::Fidelity::kLow, lf_agent.agent, lf_agent.stop));
       std::string log;
       std::mutex log_mu;
       auto b = bcfg;
       b.seed = seed;
       b.dir = (dir / "nodes").string();
-      b.fingerprint = Json{{"agent", lf_agent.agent}, {"stop", lf_agent.stop}, {"spec", cfg.spec}};
+      b.fingerprint = search_fingerprint(lf_agent, cfg.spec);
       b.log = [&](const std::string& line) {
         std::lock_guard<std::mutex> lock(log_mu);
         log += line + "\n";
@@ -379,9 +372,9 @@ ExperimentResult run_experiment(const ExperimentConfig& cfg, const RunnerOptions
     std::vector<rl::TrainTask> tasks;
     for (std::size_t i = 0; i < hf_c.tasks.size(); ++i) {
       const bool source = i + 1 < hf_c.tasks.size();
-      rl::TrainTask t{hf_env, hf_c.tasks[i],
-                      env::with_source_task(env::Registry::global().get(hf_env), hf_opts, source),
-                      source ? hf_source : hf_target};
+      env::EnvRequest r{hf_env, hf_c.tasks[i], hf_opts};
+      r.options.role = source ? env::TaskRole::kSource : env::TaskRole::kTarget;
+      rl::TrainTask t = rl::train_task(std::move(r), source ? hf_source : hf_target);
       if (!source) {
         // Every condition's run covers hf_target HF steps, its source steps included.
         t.until_total_steps = hf_target;

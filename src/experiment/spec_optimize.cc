@@ -10,40 +10,22 @@
 #include "base/random.h"
 #include "curriculum/baselines.h"
 #include "curriculum/beam_search.h"
+#include "experiment/curriculum_trainer.h"
 #include "lfgen/lf_gen.h"
 #include "rl/config.h"
-#include "rl/curriculum_trainer.h"
 
 namespace lfgen::experiment {
 
-SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeRequest& a) {
-  namespace fs = std::filesystem;
-  if (a.out.empty()) throw Error("the search needs an output folder (out)");
-  const auto lf = lf_gen(spec);
-  const rl::Algo algo = rl::parse_algo(a.algo);
-  rl::AgentFile agent{rl::AgentConfig::defaults(algo, oomdp::Fidelity::kLow),
-                      rl::StopCriterion::defaults(oomdp::Fidelity::kLow), std::nullopt};
-  if (!a.config_path.empty()) agent = rl::load_agent_file(a.config_path, agent);
-  agent.agent.algo = algo;
-
-  const auto space = curriculum::TaskSpace::for_spec(spec, lf);
-
+curriculum::BeamSearchConfig beam_search_config(const oomdp::Spec& spec, const SearchShape& shape,
+                                                int jobs) {
   curriculum::BeamSearchConfig cfg;
-  cfg.candidates = a.candidates.value_or(spec.curriculum.candidates);
-  cfg.beam_width = a.width.value_or(spec.curriculum.beam_width);
-  cfg.depth = a.depth.value_or(spec.curriculum.depth);
-  cfg.source_budget = a.source_steps.value_or(spec.curriculum.source_steps);
-  cfg.target_budget = a.target_steps.value_or(spec.curriculum.target_steps);
-  cfg.jobs = a.jobs;
-  cfg.seed = a.seed;
+  cfg.candidates = shape.candidates.value_or(spec.curriculum.candidates);
+  cfg.beam_width = shape.width.value_or(spec.curriculum.beam_width);
+  cfg.depth = shape.depth.value_or(spec.curriculum.depth);
+  cfg.source_budget = shape.source_steps.value_or(spec.curriculum.source_steps);
+  cfg.target_budget = shape.target_steps.value_or(spec.curriculum.target_steps);
+  cfg.jobs = jobs;
   if (cfg.jobs < 1) throw Error("jobs must be at least 1, got " + std::to_string(cfg.jobs));
-  std::string log;
-  std::mutex mu;
-  cfg.log = [&](const std::string& line) {
-    std::lock_guard<std::mutex> lock(mu);
-    log += line + "\n";
-    if (a.log) a.log(line);
-  };
   if (const std::string why =
           oomdp::search_limits_problem(cfg.candidates, cfg.beam_width, cfg.depth);
       !why.empty()) {
@@ -54,16 +36,42 @@ SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeR
       throw Error("the search's step budget: " + why);
     }
   }
+  return cfg;
+}
+
+Json search_fingerprint(const rl::AgentFile& agent, const std::string& spec_path) {
+  return Json{{"agent", agent.agent}, {"stop", agent.stop}, {"spec", spec_path}};
+}
+
+SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeRequest& a) {
+  namespace fs = std::filesystem;
+  if (a.out.empty()) throw Error("the search needs an output folder (out)");
+  const auto lf = lf_gen(spec);
+  const rl::Algo algo = rl::parse_algo(a.algo);
+  const rl::AgentFile agent = rl::agent_file_for(algo, oomdp::Fidelity::kLow, a.config_path);
+
+  const auto space = curriculum::TaskSpace::for_spec(spec, lf);
+
+  curriculum::BeamSearchConfig cfg = beam_search_config(
+      spec, {a.candidates, a.width, a.depth, a.source_steps, a.target_steps}, a.jobs);
+  cfg.seed = a.seed;
+  std::string log;
+  std::mutex mu;
+  cfg.log = [&](const std::string& line) {
+    std::lock_guard<std::mutex> lock(mu);
+    log += line + "\n";
+    if (a.log) a.log(line);
+  };
   const fs::path out(a.out);
   prepare_output_dir(a.out);
   cfg.dir = (out / "nodes").string();
-  cfg.fingerprint = Json{{"agent", agent.agent}, {"stop", agent.stop}, {"spec", a.spec_path}};
+  cfg.fingerprint = search_fingerprint(agent, a.spec_path);
   if (a.log) {
     a.log(fmt::format("lfgen optimize: {} candidates per node, width {}, depth {}, {} jobs",
                       cfg.candidates, cfg.beam_width, cfg.depth, cfg.jobs));
   }
-  const auto trainer = rl::make_curriculum_trainer(
-      rl::curriculum_trainer_config(spec, oomdp::Fidelity::kLow, agent.agent, agent.stop));
+  const auto trainer = make_curriculum_trainer(
+      curriculum_trainer_config(spec, oomdp::Fidelity::kLow, agent.agent, agent.stop));
   const auto result = curriculum::beam_search(space, trainer, cfg);
   Json doc = curriculum::search_json(result, lf.lf_target);
   log += fmt::format("search: {} nodes, {} LF steps, {:.1f} s wall\n", result.history.size(),

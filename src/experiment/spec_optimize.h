@@ -13,7 +13,9 @@
 #include <nlohmann/json.hpp>  // SpecOptimizeResult holds a Json
 
 #include "base/json.h"
+#include "curriculum/beam_search.h"
 #include "oomdp/spec.h"
+#include "rl/config.h"
 
 namespace lfgen::experiment {
 
@@ -39,6 +41,19 @@ struct SpecOptimizeResult {
   std::string report;   // what `lfgen optimize` prints: the best curriculum and the search cost
   std::string written;  // path of curriculum.json
 };
+
+// The beam search's shape and budgets, as lfgen optimize and lfgen experiment both set them:
+// each value given, else the spec's `curriculum:` section; refused (lfgen::Error) past the
+// search's limits or the step budgets, or with jobs < 1.
+struct SearchShape {
+  std::optional<int> candidates, width, depth;
+  std::optional<long long> source_steps, target_steps;
+};
+curriculum::BeamSearchConfig beam_search_config(const oomdp::Spec& spec, const SearchShape& shape,
+                                                int jobs);
+// What a search's stored nodes were made with (BeamSearchConfig::fingerprint): a resumed search
+// with another agent, stop criterion or spec is refused.
+Json search_fingerprint(const rl::AgentFile& agent, const std::string& spec_path);
 
 // Throws lfgen::Error for bad settings, an agent file or an output folder that cannot be used.
 SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeRequest& request);

@@ -24,7 +24,6 @@ rl::TrainResult train_on_spec(const oomdp::Spec& spec, const SpecTrainRequest& r
   const oomdp::Domain& domain = lf ? gen.lf_domain : spec.domain;
   const oomdp::Task& target = lf ? gen.lf_target : spec.target;
   const std::string env_name = spec.domain.env_name(fidelity);
-  const env::EnvInfo& info = env::Registry::global().get(env_name);
 
   std::vector<oomdp::Task> tasks;
   std::vector<bool> source;
@@ -47,32 +46,24 @@ rl::TrainResult train_on_spec(const oomdp::Spec& spec, const SpecTrainRequest& r
   const env::EnvOptions base = env::spec_env_options(spec, fidelity);
   std::vector<rl::TrainTask> train_tasks;
   for (std::size_t i = 0; i < tasks.size(); ++i) {
-    rl::TrainTask tt;
-    tt.env_name = env_name;
-    tt.task = tasks[i];
-    tt.options = env::with_source_task(info, base, source[i]);
+    env::EnvRequest r{env_name, tasks[i], base};
+    r.options.role = source[i] ? env::TaskRole::kSource : env::TaskRole::kTarget;
+    long long budget = kHfDefaultSteps;
     if (request.steps > 0) {
-      tt.budget = request.steps;
+      budget = request.steps;
     } else if (lf) {
-      tt.budget = source[i] ? spec.curriculum.source_steps : spec.curriculum.target_steps;
-    } else {
-      tt.budget = kHfDefaultSteps;
+      budget = source[i] ? spec.curriculum.source_steps : spec.curriculum.target_steps;
     }
     std::string why;
-    if (!env::can_build(env_name, tt.task, tt.options, &why)) {
-      throw Error("task " + std::to_string(i + 1) + " (" + tt.task.describe() +
+    if (!env::can_build(env_name, r.task, r.options, &why)) {
+      throw Error("task " + std::to_string(i + 1) + " (" + r.task.describe() +
                   ") cannot be built by " + env_name + ": " + why);
     }
-    train_tasks.push_back(std::move(tt));
+    train_tasks.push_back(rl::train_task(std::move(r), budget));
   }
 
-  rl::AgentFile file;
-  file.agent = rl::AgentConfig::defaults(algo, fidelity);
-  file.stop = rl::StopCriterion::defaults(fidelity);
-  if (!request.config_path.empty()) file = rl::load_agent_file(request.config_path, file);
-  file.agent.algo = algo;
-
-  auto probe = env::make_env(env_name, train_tasks.front().task, train_tasks.front().options);
+  const rl::AgentFile file = rl::agent_file_for(algo, fidelity, request.config_path);
+  auto probe = train_tasks.front().make_env();
   auto agent = rl::make_agent(file.agent, probe->observation_space(), probe->action_space(),
                               derive_seed(request.seed, 1));
   rl::RunOptions run;

@@ -1,7 +1,5 @@
-# The RL agents need libtorch; they live in their own library so that the core builds quickly.
+# The rl layer: agents, trainer, evaluation, over lfgen::env. The only layer that sees libtorch
+# (privately: no installed header includes it). Its tests train on the domains' envs.
 find_package(Torch REQUIRED)
-add_library(lfgen_rl)
-add_library(lfgen::rl ALIAS lfgen_rl)
-target_link_libraries(lfgen_rl PUBLIC lfgen PRIVATE ${TORCH_LIBRARIES} fmt::fmt yaml-cpp)
-target_compile_options(lfgen_rl PRIVATE -Wall -Wextra)
-lfgen_folder(TARGET lfgen_rl)
+lfgen_layer(rl DEPS lfgen_env PRIVATE_DEPS ${TORCH_LIBRARIES} fmt::fmt yaml-cpp)
+lfgen_folder(TARGET lfgen_rl TEST_LIBS lfgen_domains)

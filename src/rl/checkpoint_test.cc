@@ -72,7 +72,7 @@ TEST(Checkpoint, TrainRefusesCountersOutOfRange) {
   c.ppo.num_envs = 4;
   c.ppo.rollout_steps = 32;
   const auto task = testing::small_navigate_task();
-  const std::vector<TrainTask> tasks = {{"crafter_grid", task, {}, 0}};
+  const std::vector<TrainTask> tasks = {train_task({"crafter_grid", task, {}})};
   auto make = [&] {
     auto e = env::make_env("crafter_grid", task);
     return make_agent(c, e->observation_space(), e->action_space(), 1);

@@ -594,4 +594,11 @@ StopCriterion stop_criterion_from_json(const Json& j) {
   return s;
 }
 
+AgentFile agent_file_for(Algo algo, oomdp::Fidelity f, const std::string& path) {
+  AgentFile file{AgentConfig::defaults(algo, f), StopCriterion::defaults(f), std::nullopt};
+  if (!path.empty()) file = load_agent_file(path, file);
+  file.agent.algo = algo;
+  return file;
+}
+
 }  // namespace lfgen::rl

@@ -198,6 +198,10 @@ AgentFile load_agent_file(const std::string& path, AgentFile base);
 // fuzz/agent_config_fuzz.cc calls this.
 AgentFile parse_agent_file(const std::string& yaml_text, AgentFile base,
                            const std::string& name = "<string>");
+// A run's agent file: `algo`'s defaults at fidelity f (AgentConfig::defaults,
+// StopCriterion::defaults) with the YAML file at `path` on top (empty: none); the algorithm stays
+// `algo` whatever the file says. What lfgen train, optimize and experiment each start from.
+AgentFile agent_file_for(Algo algo, oomdp::Fidelity f, const std::string& path);
 
 void to_json(Json& j, const PpoConfig& c);
 void to_json(Json& j, const ReinforceConfig& c);

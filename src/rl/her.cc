@@ -16,6 +16,7 @@
 #include "base/error.h"
 #include "env/goal_env.h"
 #include "env/vec_env.h"
+#include "rl/agent_base.h"
 #include "rl/nets.h"
 #include "rl/normalizer.h"
 #include "rl/replay_buffer.h"
@@ -85,21 +86,17 @@ class HerNetsImpl : public torch::nn::Module {
 };
 TORCH_MODULE(HerNets);
 
-class HerAgent final : public Agent {
+class HerAgent final : public AgentBase<HerAgent> {
  public:
   HerAgent(AgentConfig config, const env::Space& obs_space, const env::Space& act_space,
            std::uint64_t seed)
-      : config_(std::move(config)),
+      : AgentBase(std::move(config), obs_space, act_space, seed),
         c_(config_.her),
-        obs_space_(obs_space),
-        act_space_(act_space),
-        n_(c_.num_envs),
         obs_dim_(obs_space.flat_size()),
         act_dim_(act_space.flat_size()),
         sac_(c_.variant == OffPolicyVariant::kSac),
         twin_(c_.variant != OffPolicyVariant::kDdpg),
         future_p_(1.0 - 1.0 / (1.0 + c_.replay_k)),
-        rng_(seed),
         normalizer_(obs_dim_, c_.obs_clip, c_.norm_clip, c_.norm_eps),
         replay_(obs_dim_, act_dim_, c_.buffer_size) {
     if (act_space.is_discrete() || act_space.shape().size() != 1) {
@@ -130,19 +127,6 @@ class HerAgent final : public Agent {
     env_actions_.assign(actions_.size(), 0.0F);
     make_optimizers();
     begin_task(0);
-  }
-
-  const AgentConfig& config() const override { return config_; }
-  const env::Space& observation_space() const override { return obs_space_; }
-  const env::Space& action_space() const override { return act_space_; }
-  int num_envs() const override { return n_; }
-  const UpdateStats& last_update() const override { return last_; }
-  long long updates() const override { return updates_; }
-
-  std::unique_ptr<Agent> clone() const override {
-    auto copy = std::make_unique<HerAgent>(config_, obs_space_, act_space_, 0);
-    copy->load_state(save_state());
-    return copy;
   }
 
   void begin_task(long long budget) override {
@@ -220,7 +204,7 @@ class HerAgent final : public Agent {
 
   std::string save_state() const override {
     torch::serialize::OutputArchive ar;
-    ar.write("identity", c10::IValue(identity()));
+    write_identity(ar, identity());
     nets_->save(ar);
     ar.write("log_alpha", log_alpha_.detach());
     auto save_opt = [&ar](const char* key, const torch::optim::Optimizer& opt) {
@@ -231,8 +215,7 @@ class HerAgent final : public Agent {
     save_opt("actor_optimizer", *actor_opt_);
     save_opt("critic_optimizer", *critic_opt_);
     save_opt("alpha_optimizer", *alpha_opt_);
-    ar.write("rng", rng_to_tensor(rng_));
-    ar.write("last_update", stats_to_tensor(last_));
+    write_rng_and_stats(ar, rng_, last_);
     const auto norm = normalizer_.to_doubles();
     ar.write("normalizer",
              torch::from_blob(const_cast<double*>(norm.data()),
@@ -252,21 +235,9 @@ class HerAgent final : public Agent {
   }
 
   void load_state(const std::string& bytes) override {
-    torch::serialize::InputArchive ar;
-    archive_from_bytes(ar, bytes);
-    try {
-      c10::IValue id;
-      ar.read("identity", id);
-      if (!id.isString() || id.toStringRef() != identity()) {
-        throw Error("agent state is of another agent (config or spaces differ): " +
-                    (id.isString() ? id.toStringRef() : std::string("?")));
-      }
+    read_agent_state(bytes, identity(), [&](torch::serialize::InputArchive& ar) {
       nets_->load(ar);
-      auto read = [&ar](const char* key) {
-        torch::Tensor t;
-        ar.read(key, t);
-        return t;
-      };
+      auto read = [&ar](const char* key) { return read_tensor(ar, key); };
       {
         torch::NoGradGuard no_grad;
         log_alpha_.copy_(read("log_alpha"));
@@ -280,8 +251,7 @@ class HerAgent final : public Agent {
       load_opt("actor_optimizer", *actor_opt_);
       load_opt("critic_optimizer", *critic_opt_);
       load_opt("alpha_optimizer", *alpha_opt_);
-      rng_from_tensor(rng_, read("rng"));
-      last_ = stats_from_tensor(read("last_update"));
+      read_rng_and_stats(ar, rng_, last_);
       auto norm = read("normalizer").contiguous();
       normalizer_.from_doubles({norm.data_ptr<double>(), static_cast<std::size_t>(norm.numel())});
       auto rr = read("reward_range");
@@ -295,25 +265,14 @@ class HerAgent final : public Agent {
       auto replay = read("replay").contiguous();
       replay_.from_bytes({reinterpret_cast<const char*>(replay.data_ptr<std::uint8_t>()),
                           static_cast<std::size_t>(replay.numel())});
-    } catch (const c10::Error& e) {
-      throw Error(std::string("cannot read agent state: ") + e.what_without_backtrace());
-    }
+    });
     end_segment();
   }
-
-  void reseed(std::uint64_t seed) override { rng_ = Rng(seed); }
 
   std::vector<float> flat_parameters() const override { return flatten_parameters(*nets_); }
 
  private:
-  std::string identity() const {
-    Json j;
-    j["algo"] = "her";
-    j["her"] = c_;
-    j["observation_space"] = obs_space_;
-    j["action_space"] = act_space_;
-    return j.dump();
-  }
+  std::string identity() const { return agent_identity("her", c_, obs_space_, act_space_); }
 
   void make_optimizers() {
     actor_opt_ = std::make_unique<torch::optim::Adam>(nets_->actor->parameters(),
@@ -576,13 +535,10 @@ class HerAgent final : public Agent {
     return out;
   }
 
-  AgentConfig config_;
   const HerConfig& c_;
-  env::Space obs_space_, act_space_;
-  int n_, obs_dim_, act_dim_;
+  int obs_dim_, act_dim_;
   bool sac_, twin_;
   double future_p_;
-  Rng rng_;
   Normalizer normalizer_;
   EpisodeReplay replay_;
   std::vector<float> act_mid_, act_half_;
@@ -606,9 +562,8 @@ class HerAgent final : public Agent {
 
   double r_min_ = std::numeric_limits<double>::infinity();
   double r_max_ = -std::numeric_limits<double>::infinity();
-  long long budget_ = 0, task_steps_ = 0, updates_ = 0, gradient_steps_ = 0;
+  long long budget_ = 0, task_steps_ = 0, gradient_steps_ = 0;
   int since_update_ = 0;
-  UpdateStats last_;
 };
 
 }  // namespace

@@ -96,7 +96,7 @@ TEST(HerAgent, RefusesDiscreteActionsAndEnvsWithoutGoals) {
   auto e = env::make_env("rl_point", oomdp::Task{});
   auto agent = make_agent(c, e->observation_space(), e->action_space(), 1);
   try {
-    train(*agent, {{"rl_point", oomdp::Task{}, {}}}, StopCriterion{}, 1000);
+    train(*agent, {train_task({"rl_point", oomdp::Task{}, {}})}, StopCriterion{}, 1000);
     FAIL() << "trained on an env without goals";
   } catch (const Error& err) {
     EXPECT_NE(std::string(err.what()).find("goal-conditioned"), std::string::npos);
@@ -110,8 +110,8 @@ TEST(HerAgent, EachVariantIsDeterministicAndFinite) {
       auto agent = panda_agent(small_her(v), 7);
       RunOptions run;
       run.seed = 3;
-      const auto r =
-          train(*agent, {{"panda_pick_place", panda_task("reach"), {}}}, StopCriterion{}, 400, run);
+      const auto r = train(*agent, {train_task({"panda_pick_place", panda_task("reach"), {}})},
+                           StopCriterion{}, 400, run);
       EXPECT_EQ(r.total_steps, 400);
       EXPECT_GE(agent->updates(), 7) << variant_name(v);
       EXPECT_TRUE(agent->last_update().finite);
@@ -133,8 +133,9 @@ TEST(HerAgent, KilledAndResumedEqualsUninterrupted) {
   // Two tasks (reach, then pick): the replay is cleared between them, the normaliser kept;
   // segments of 200 steps, so checkpoints hold a replay and the staging is dropped at each.
   for (auto v : {OffPolicyVariant::kDdpg, OffPolicyVariant::kSac}) {
-    const std::vector<TrainTask> tasks = {{"panda_pick_place", panda_task("reach"), {}, 600},
-                                          {"panda_pick_place", panda_task("pick"), {}, 500}};
+    const std::vector<TrainTask> tasks = {
+        train_task({"panda_pick_place", panda_task("reach"), {}}, 600),
+        train_task({"panda_pick_place", panda_task("pick"), {}}, 500)};
     RunOptions run;
     run.seed = 4;
     run.checkpoint_every = 200;
@@ -170,7 +171,8 @@ TEST(HerAgent, NewTaskClearsTheReplayUnlessKeptAndKeepsTheNetworks) {
     AgentConfig c = small_her(OffPolicyVariant::kDdpg);
     c.her.keep_replay = keep == 1;
     auto agent = panda_agent(c, 5);
-    train(*agent, {{"panda_pick_place", panda_task("reach"), {}}}, StopCriterion{}, 400);
+    train(*agent, {train_task({"panda_pick_place", panda_task("reach"), {}})}, StopCriterion{},
+          400);
     const auto before = agent->flat_parameters();
     std::vector<float> obs(25, 0.05F), a1(4), a2(4);
     agent->act(obs, a1, true);
@@ -195,7 +197,7 @@ TEST(HerLearn, DdpgReachesTheCube) {
   run.seed = 1;
   const auto t0 = std::chrono::steady_clock::now();
   const long long budget = 6000;
-  train(*agent, {{"panda_pick_place", panda_task("reach"), {}}}, stop, budget, run);
+  train(*agent, {train_task({"panda_pick_place", panda_task("reach"), {}})}, stop, budget, run);
   EvalOptions eval;
   eval.episodes = 50;
   const auto r = evaluate_policy(

@@ -41,7 +41,7 @@ TEST(Learn, PpoContinuousPointReachesGoal) {
     if (first_90 < 0 && wins_in_row >= 40) first_90 = e.global_step;
   };
   const auto t0 = std::chrono::steady_clock::now();
-  const auto r = train(*agent, {{"rl_point", oomdp::Task{}, {}}}, stop, 150'000, run);
+  const auto r = train(*agent, {train_task({"rl_point", oomdp::Task{}, {}})}, stop, 150'000, run);
   std::printf("point: 40 successes in a row after %lld steps, %.1f s\n", first_90,
               seconds_since(t0));
   EXPECT_GT(first_90, 0);
@@ -71,7 +71,8 @@ TEST(Learn, PpoLearnsSmallCrafterNavigate) {
   StopCriterion stop;
   stop.threshold = 0.9;
   const auto t0 = std::chrono::steady_clock::now();
-  const auto r = train(*agent, {{"crafter_grid", task, {}}}, stop, 300'000, {.seed = 3});
+  const auto r =
+      train(*agent, {train_task({"crafter_grid", task, {}})}, stop, 300'000, {.seed = 3});
   std::printf("ppo navigate 6x6: steps to threshold %lld, %.1f s\n",
               r.tasks[0].steps_to_threshold.value_or(-1), seconds_since(t0));
   ASSERT_TRUE(r.tasks[0].steps_to_threshold.has_value());
@@ -89,7 +90,8 @@ TEST(Learn, PpoSharedTrunkTanhValueClipLearnsSmallCrafterNavigate) {
   auto agent = agent_for(c, "crafter_grid", task, 8);
   StopCriterion stop;
   stop.threshold = 0.9;
-  const auto r = train(*agent, {{"crafter_grid", task, {}}}, stop, 300'000, {.seed = 4});
+  const auto r =
+      train(*agent, {train_task({"crafter_grid", task, {}})}, stop, 300'000, {.seed = 4});
   std::printf("ppo (shared, tanh, value clip) navigate 6x6: steps to threshold %lld\n",
               r.tasks[0].steps_to_threshold.value_or(-1));
   ASSERT_TRUE(r.tasks[0].steps_to_threshold.has_value());
@@ -100,8 +102,8 @@ TEST(Learn, ReinforceLearnsSmallCrafterNavigate) {
   auto c = AgentConfig::defaults(Algo::kReinforce, oomdp::Fidelity::kLow);
   auto agent = agent_for(c, "crafter_grid", task, 7);
   const auto t0 = std::chrono::steady_clock::now();
-  const auto r =
-      train(*agent, {{"crafter_grid", task, {}}}, StopCriterion{}, 3'000'000, {.seed = 3});
+  const auto r = train(*agent, {train_task({"crafter_grid", task, {}})}, StopCriterion{}, 3'000'000,
+                       {.seed = 3});
   std::printf("reinforce navigate 6x6: steps to threshold %lld, %.1f s\n",
               r.tasks[0].steps_to_threshold.value_or(-1), seconds_since(t0));
   ASSERT_TRUE(r.tasks[0].steps_to_threshold.has_value());

@@ -7,7 +7,10 @@
 #include <sstream>
 #include <type_traits>
 
+#include <nlohmann/json.hpp>
+
 #include "base/error.h"
+#include "env/space.h"
 
 namespace lfgen::rl {
 
@@ -174,6 +177,37 @@ void archive_from_bytes(torch::serialize::InputArchive& archive, const std::stri
     throw Error(std::string("cannot read agent state: the checkpoint is damaged (") +
                 e.what_without_backtrace() + ")");
   }
+}
+
+std::string agent_identity(const char* algo, const Json& algo_config, const env::Space& obs,
+                           const env::Space& act) {
+  Json j;
+  j["algo"] = algo;
+  j[algo] = algo_config;
+  j["observation_space"] = obs;
+  j["action_space"] = act;
+  return j.dump();
+}
+
+void write_identity(torch::serialize::OutputArchive& archive, const std::string& identity) {
+  archive.write("identity", c10::IValue(identity));
+}
+
+void write_rng_and_stats(torch::serialize::OutputArchive& archive, const Rng& rng,
+                         const UpdateStats& last) {
+  archive.write("rng", rng_to_tensor(rng));
+  archive.write("last_update", stats_to_tensor(last));
+}
+
+void read_rng_and_stats(torch::serialize::InputArchive& archive, Rng& rng, UpdateStats& last) {
+  rng_from_tensor(rng, read_tensor(archive, "rng"));
+  last = stats_from_tensor(read_tensor(archive, "last_update"));
+}
+
+torch::Tensor read_tensor(torch::serialize::InputArchive& archive, const char* key) {
+  torch::Tensor t;
+  archive.read(key, t);
+  return t;
 }
 
 }  // namespace lfgen::rl

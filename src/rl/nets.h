@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "base/error.h"
+#include "base/json.h"
 #include "base/random.h"
 #include "rl/agent.h"
 #include "rl/config.h"
@@ -72,5 +74,37 @@ UpdateStats stats_from_tensor(const torch::Tensor& t);
 // Archive <-> bytes.
 std::string archive_bytes(torch::serialize::OutputArchive& archive);
 void archive_from_bytes(torch::serialize::InputArchive& archive, const std::string& bytes);
+
+// The frame every agent's state bytes share. "identity" (first): what made the agent, the JSON
+// of its algorithm, that algorithm's config and the spaces; a state loads only into an agent
+// with the same. "rng" and "last_update": its random stream and last update's statistics. Each
+// agent adds its own entries (networks, optimisers, counters) around them.
+std::string agent_identity(const char* algo, const Json& algo_config, const env::Space& obs,
+                           const env::Space& act);
+void write_identity(torch::serialize::OutputArchive& archive, const std::string& identity);
+void write_rng_and_stats(torch::serialize::OutputArchive& archive, const Rng& rng,
+                         const UpdateStats& last);
+void read_rng_and_stats(torch::serialize::InputArchive& archive, Rng& rng, UpdateStats& last);
+// A tensor entry, read into a fresh tensor (read() into a defined one keeps its dtype).
+torch::Tensor read_tensor(torch::serialize::InputArchive& archive, const char* key);
+
+// Opens `bytes` as an archive, checks its identity and calls read(archive) for the agent's own
+// entries; libtorch's errors become lfgen::Error ("cannot read agent state: ...").
+template <class Read>
+void read_agent_state(const std::string& bytes, const std::string& identity, Read&& read) {
+  torch::serialize::InputArchive archive;
+  archive_from_bytes(archive, bytes);
+  try {
+    c10::IValue id;
+    archive.read("identity", id);
+    if (!id.isString() || id.toStringRef() != identity) {
+      throw Error("agent state is of another agent (config or spaces differ): " +
+                  (id.isString() ? id.toStringRef() : std::string("?")));
+    }
+    read(archive);
+  } catch (const c10::Error& e) {
+    throw Error(std::string("cannot read agent state: ") + e.what_without_backtrace());
+  }
+}
 
 }  // namespace lfgen::rl

@@ -13,7 +13,9 @@
 
 #include "base/error.h"
 #include "env/vec_env.h"
+#include "rl/agent_base.h"
 #include "rl/algorithms.h"
+#include "rl/categorical.h"
 #include "rl/nets.h"
 
 namespace lfgen::rl {
@@ -39,21 +41,17 @@ struct RunningStat {
   }
 };
 
-class PpoAgent final : public Agent {
+class PpoAgent final : public AgentBase<PpoAgent> {
  public:
   PpoAgent(AgentConfig config, const env::Space& obs_space, const env::Space& act_space,
            std::uint64_t seed)
-      : config_(std::move(config)),
+      : AgentBase(std::move(config), obs_space, act_space, seed),
         c_(config_.ppo),
-        obs_space_(obs_space),
-        act_space_(act_space),
-        n_(c_.num_envs),
         t_max_(c_.rollout_steps),
         obs_dim_(obs_space.flat_size()),
         act_dim_(act_space.flat_size()),
         gaussian_(!act_space.is_discrete()),
-        head_dim_(gaussian_ ? act_dim_ : act_space.n()),
-        rng_(seed) {
+        head_dim_(gaussian_ ? act_dim_ : act_space.n()) {
     if (c_.minibatches < 1 || (n_ * t_max_) % c_.minibatches != 0) {
       throw Error(fmt::format("PPO: minibatches ({}) must divide num_envs * rollout_steps ({})",
                               c_.minibatches, n_ * t_max_));
@@ -78,19 +76,6 @@ class PpoAgent final : public Agent {
     truncated_rows_.reserve(n_);
     perm_.resize(static_cast<std::size_t>(t_max_) * n_);
     begin_task(0);
-  }
-
-  const AgentConfig& config() const override { return config_; }
-  const env::Space& observation_space() const override { return obs_space_; }
-  const env::Space& action_space() const override { return act_space_; }
-  int num_envs() const override { return n_; }
-  const UpdateStats& last_update() const override { return last_; }
-  long long updates() const override { return updates_; }
-
-  std::unique_ptr<Agent> clone() const override {
-    auto copy = std::make_unique<PpoAgent>(config_, obs_space_, act_space_, 0);
-    copy->load_state(save_state());
-    return copy;
   }
 
   void begin_task(long long budget) override {
@@ -149,13 +134,12 @@ class PpoAgent final : public Agent {
 
   std::string save_state() const override {
     torch::serialize::OutputArchive ar;
-    ar.write("identity", c10::IValue(identity()));
+    write_identity(ar, identity());
     net_->save(ar);
     torch::serialize::OutputArchive opt_ar;
     opt_->save(opt_ar);
     ar.write("optimizer", opt_ar);
-    ar.write("rng", rng_to_tensor(rng_));
-    ar.write("last_update", stats_to_tensor(last_));
+    write_rng_and_stats(ar, rng_, last_);
     ar.write("reward_stat", torch::tensor({reward_stat_.mean, reward_stat_.var, reward_stat_.count},
                                           torch::kFloat64));
     ar.write("counters", torch::tensor({static_cast<std::int64_t>(budget_),
@@ -166,15 +150,7 @@ class PpoAgent final : public Agent {
   }
 
   void load_state(const std::string& bytes) override {
-    torch::serialize::InputArchive ar;
-    archive_from_bytes(ar, bytes);
-    try {
-      c10::IValue id;
-      ar.read("identity", id);
-      if (!id.isString() || id.toStringRef() != identity()) {
-        throw Error("agent state is of another agent (config or spaces differ): " +
-                    (id.isString() ? id.toStringRef() : std::string("?")));
-      }
+    read_agent_state(bytes, identity(), [&](torch::serialize::InputArchive& ar) {
       net_->load(ar);
       params_ = net_->parameters();
       opt_ = std::make_unique<torch::optim::Adam>(
@@ -182,41 +158,23 @@ class PpoAgent final : public Agent {
       torch::serialize::InputArchive opt_ar;
       ar.read("optimizer", opt_ar);
       opt_->load(opt_ar);
-      // A fresh tensor for each read: read() into a defined tensor keeps its dtype.
-      auto read = [&ar](const char* key) {
-        torch::Tensor t;
-        ar.read(key, t);
-        return t;
-      };
-      rng_from_tensor(rng_, read("rng"));
-      last_ = stats_from_tensor(read("last_update"));
-      auto t = read("reward_stat");
+      read_rng_and_stats(ar, rng_, last_);
+      auto t = read_tensor(ar, "reward_stat");
       reward_stat_.mean = t[0].item<double>();
       reward_stat_.var = t[1].item<double>();
       reward_stat_.count = t[2].item<double>();
-      t = read("counters");
+      t = read_tensor(ar, "counters");
       budget_ = t[0].item<std::int64_t>();
       task_steps_ = t[1].item<std::int64_t>();
       updates_ = t[2].item<std::int64_t>();
-    } catch (const c10::Error& e) {
-      throw Error(std::string("cannot read agent state: ") + e.what_without_backtrace());
-    }
+    });
     end_segment();
   }
-
-  void reseed(std::uint64_t seed) override { rng_ = Rng(seed); }
 
   std::vector<float> flat_parameters() const override { return flatten_parameters(*net_); }
 
  private:
-  std::string identity() const {
-    Json j;
-    j["algo"] = "ppo";
-    j["ppo"] = c_;
-    j["observation_space"] = obs_space_;
-    j["action_space"] = act_space_;
-    return j.dump();
-  }
+  std::string identity() const { return agent_identity("ppo", c_, obs_space_, act_space_); }
 
   // Chooses actions from the head's output (logits or means) for every row. t >= 0: also
   // stores them in the rollout at step t.
@@ -230,21 +188,8 @@ class PpoAgent final : public Agent {
                  : nullptr;
       for (int i = 0; i < rows; ++i) {
         const float* row = p + static_cast<std::ptrdiff_t>(i) * head_dim_;
-        int a = 0;
-        if (deterministic) {
-          for (int k = 1; k < head_dim_; ++k) a = row[k] > row[a] ? k : a;
-        } else {
-          const double u = rng_.uniform();
-          double cum = 0.0;
-          a = head_dim_ - 1;
-          for (int k = 0; k < head_dim_; ++k) {
-            cum += std::exp(static_cast<double>(row[k]));
-            if (u < cum) {
-              a = k;
-              break;
-            }
-          }
-        }
+        const int a = deterministic ? argmax_action(row, head_dim_)
+                                    : sample_action(row, head_dim_, rng_.uniform());
         out[i] = static_cast<float>(a);
         logp_out[i] = row[a];
         if (stored != nullptr) stored[i] = a;
@@ -432,13 +377,10 @@ class PpoAgent final : public Agent {
     last_.finite = finite && parameters_finite(*net_);
   }
 
-  AgentConfig config_;
   const PpoConfig& c_;
-  env::Space obs_space_, act_space_;
-  int n_, t_max_, obs_dim_, act_dim_;
+  int t_max_, obs_dim_, act_dim_;
   bool gaussian_;
   int head_dim_;
-  Rng rng_;
   ActorCritic net_{nullptr};
   std::vector<torch::Tensor> params_;
   std::unique_ptr<torch::optim::Adam> opt_;
@@ -452,8 +394,7 @@ class PpoAgent final : public Agent {
   std::vector<int> truncated_rows_;
   std::vector<std::int64_t> perm_;
   int t_ = 0;
-  long long budget_ = 0, task_steps_ = 0, updates_ = 0;
-  UpdateStats last_;
+  long long budget_ = 0, task_steps_ = 0;
 };
 
 }  // namespace

@@ -16,23 +16,21 @@
 
 #include "base/error.h"
 #include "env/vec_env.h"
+#include "rl/agent_base.h"
 #include "rl/algorithms.h"
+#include "rl/categorical.h"
 #include "rl/nets.h"
 
 namespace lfgen::rl {
 namespace {
 
-class ReinforceAgent final : public Agent {
+class ReinforceAgent final : public AgentBase<ReinforceAgent> {
  public:
   ReinforceAgent(AgentConfig config, const env::Space& obs_space, const env::Space& act_space,
                  std::uint64_t seed)
-      : config_(std::move(config)),
+      : AgentBase(std::move(config), obs_space, act_space, seed),
         c_(config_.reinforce),
-        obs_space_(obs_space),
-        act_space_(act_space),
-        n_(c_.num_envs),
-        obs_dim_(obs_space.flat_size()),
-        rng_(seed) {
+        obs_dim_(obs_space.flat_size()) {
     if (!act_space.is_discrete()) {
       throw Error("REINFORCE (the paper's) takes Discrete actions only, got " +
                   act_space.describe() + "; use ppo for Box actions");
@@ -46,19 +44,6 @@ class ReinforceAgent final : public Agent {
     ep_act_.resize(n_);
     ep_rew_.resize(n_);
     begin_task(0);
-  }
-
-  const AgentConfig& config() const override { return config_; }
-  const env::Space& observation_space() const override { return obs_space_; }
-  const env::Space& action_space() const override { return act_space_; }
-  int num_envs() const override { return n_; }
-  const UpdateStats& last_update() const override { return last_; }
-  long long updates() const override { return updates_; }
-
-  std::unique_ptr<Agent> clone() const override {
-    auto copy = std::make_unique<ReinforceAgent>(config_, obs_space_, act_space_, 0);
-    copy->load_state(save_state());
-    return copy;
   }
 
   void begin_task(long long /*budget*/) override {
@@ -117,49 +102,29 @@ class ReinforceAgent final : public Agent {
 
   std::string save_state() const override {
     torch::serialize::OutputArchive ar;
-    ar.write("identity", c10::IValue(identity()));
+    write_identity(ar, identity());
     net_->save(ar);
     torch::serialize::OutputArchive opt_ar;
     opt_->save(opt_ar);
     ar.write("optimizer", opt_ar);
-    ar.write("rng", rng_to_tensor(rng_));
-    ar.write("last_update", stats_to_tensor(last_));
+    write_rng_and_stats(ar, rng_, last_);
     ar.write("counters", torch::tensor({static_cast<std::int64_t>(updates_)}, torch::kInt64));
     return archive_bytes(ar);
   }
 
   void load_state(const std::string& bytes) override {
-    torch::serialize::InputArchive ar;
-    archive_from_bytes(ar, bytes);
-    try {
-      c10::IValue id;
-      ar.read("identity", id);
-      if (!id.isString() || id.toStringRef() != identity()) {
-        throw Error("agent state is of another agent (config or spaces differ)");
-      }
+    read_agent_state(bytes, identity(), [&](torch::serialize::InputArchive& ar) {
       net_->load(ar);
       params_ = net_->parameters();
       opt_ = make_optimizer();
       torch::serialize::InputArchive opt_ar;
       ar.read("optimizer", opt_ar);
       opt_->load(opt_ar);
-      // A fresh tensor for each read: read() into a defined tensor keeps its dtype.
-      auto read = [&ar](const char* key) {
-        torch::Tensor t;
-        ar.read(key, t);
-        return t;
-      };
-      rng_from_tensor(rng_, read("rng"));
-      last_ = stats_from_tensor(read("last_update"));
-      auto t = read("counters");
-      updates_ = t[0].item<std::int64_t>();
-    } catch (const c10::Error& e) {
-      throw Error(std::string("cannot read agent state: ") + e.what_without_backtrace());
-    }
+      read_rng_and_stats(ar, rng_, last_);
+      updates_ = read_tensor(ar, "counters")[0].item<std::int64_t>();
+    });
     end_segment();
   }
-
-  void reseed(std::uint64_t seed) override { rng_ = Rng(seed); }
 
   std::vector<float> flat_parameters() const override { return flatten_parameters(*net_); }
 
@@ -171,14 +136,7 @@ class ReinforceAgent final : public Agent {
                                                        .eps(c_.rmsprop_epsilon));
   }
 
-  std::string identity() const {
-    Json j;
-    j["algo"] = "reinforce";
-    j["reinforce"] = c_;
-    j["observation_space"] = obs_space_;
-    j["action_space"] = act_space_;
-    return j.dump();
-  }
+  std::string identity() const { return agent_identity("reinforce", c_, obs_space_, act_space_); }
 
   // Epsilon-greedy over the softmax policy: with probability epsilon a uniform action, else a
   // sample from the policy (deterministic: the most likely action, no epsilon).
@@ -187,20 +145,11 @@ class ReinforceAgent final : public Agent {
       const float* row = lp + static_cast<std::ptrdiff_t>(i) * actions_;
       int a = 0;
       if (deterministic) {
-        for (int k = 1; k < actions_; ++k) a = row[k] > row[a] ? k : a;
+        a = argmax_action(row, actions_);
       } else if (rng_.uniform() < c_.epsilon) {
         a = static_cast<int>(rng_.below(actions_));
       } else {
-        const double u = rng_.uniform();
-        double cum = 0.0;
-        a = actions_ - 1;
-        for (int k = 0; k < actions_; ++k) {
-          cum += std::exp(static_cast<double>(row[k]));
-          if (u < cum) {
-            a = k;
-            break;
-          }
-        }
+        a = sample_action(row, actions_, rng_.uniform());
       }
       out[i] = static_cast<float>(a);
     }
@@ -256,11 +205,8 @@ class ReinforceAgent final : public Agent {
     batch_episodes_ = 0;
   }
 
-  AgentConfig config_;
   const ReinforceConfig& c_;
-  env::Space obs_space_, act_space_;
-  int n_, obs_dim_, actions_ = 0;
-  Rng rng_;
+  int obs_dim_, actions_ = 0;
   Mlp net_{nullptr};
   std::vector<torch::Tensor> params_;
   std::unique_ptr<torch::optim::RMSprop> opt_;
@@ -272,8 +218,6 @@ class ReinforceAgent final : public Agent {
   std::vector<float> batch_obs_, batch_ret_;  // finished episodes since the last update
   std::vector<std::int64_t> batch_act_;
   int batch_episodes_ = 0;
-  long long updates_ = 0;
-  UpdateStats last_;
 };
 
 }  // namespace

@@ -249,13 +249,7 @@ Json config_json(const Agent& agent, const std::vector<TrainTask>& tasks, const 
   j["checkpoint_every"] = run.checkpoint_every;
   Json ts = Json::array();
   for (const auto& t : tasks) {
-    Json e = Json::object();
-    e["env"] = t.env_name;
-    e["task"] = t.task;
-    Json opts = Json::object();
-    for (const auto& [k, v] : t.options.values) opts[k] = v;
-    e["options"] = std::move(opts);
-    e["layout"] = t.options.layout;
+    Json e = t.record.is_object() ? t.record : Json::object();
     e["budget"] = t.budget;
     e["until_total_steps"] = t.until_total_steps;
     e["stop_at_threshold"] = t.stop_at_threshold;
@@ -280,12 +274,12 @@ std::unique_ptr<env::VecEnv> make_batch(const TrainTask& t, const Agent& agent,
   std::vector<std::unique_ptr<env::Env>> envs;
   envs.reserve(agent.num_envs());
   for (int i = 0; i < agent.num_envs(); ++i) {
-    envs.push_back(env::make_env(t.env_name, t.task, t.options));
+    envs.push_back(t.make_env());
   }
   auto batch = std::make_unique<env::VecEnv>(std::move(envs), seed);
   if (!(batch->observation_space() == agent.observation_space()) ||
       !(batch->action_space() == agent.action_space())) {
-    throw Error("env '" + t.env_name + "' for task '" + t.task.describe() + "' has spaces " +
+    throw Error("env '" + t.env + "' for task '" + t.name + "' has spaces " +
                 batch->observation_space().describe() + " / " + batch->action_space().describe() +
                 ", the agent's are " + agent.observation_space().describe() + " / " +
                 agent.action_space().describe() +
@@ -342,9 +336,20 @@ class RowFile {
 
 }  // namespace
 
+TrainTask train_task(env::EnvRequest request, long long budget) {
+  TrainTask t;
+  t.env = request.env;
+  t.name = request.task.describe();
+  t.record = request.to_json();
+  t.budget = budget;
+  t.make_env = [r = std::move(request)] { return r.make(); };
+  return t;
+}
+
 TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopCriterion& stop,
                   long long budget, const RunOptions& run) {
   if (tasks.empty()) throw Error("train: no tasks to train on");
+  for (const auto& t : tasks) LFGEN_CHECK(t.make_env);
   if (budget <= 0) throw Error("train: the step budget must be positive");
   if (run.checkpoint_every <= 0) throw Error("train: checkpoint_every must be positive");
   if (run.eval.every < 0 || (run.eval.every > 0 && run.eval.episodes < 1)) {
@@ -426,7 +431,7 @@ TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopC
   // Evaluates the policy on the evaluated task (the last one) and writes its eval.csv row.
   auto evaluate = [&](const TrainTask& tt) {
     const EvalResult r = evaluate_policy(
-        agent, [&tt] { return env::make_env(tt.env_name, tt.task, tt.options); }, run.eval);
+        agent, [&tt] { return tt.make_env(); }, run.eval);
     st.last_eval = st.task_steps;
     evals.write(fmt::format("{},{},{},{},{},{},{},{},{}\n", st.task, st.task_steps, st.total_steps,
                             r.stochastic.success_rate, r.stochastic.mean_return,
@@ -538,7 +543,7 @@ TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopC
     }
     if (evaluated && st.last_eval != st.task_steps) evaluate(tt);  // the final policy
     TaskResult tr;
-    tr.task = tt.task.describe();
+    tr.task = tt.name;
     tr.steps = st.task_steps;
     tr.episodes = st.task_episodes;
     tr.steps_to_threshold = st.reached;

@@ -51,19 +51,25 @@
 #include <vector>
 
 #include "base/json.h"
+#include "env/env.h"
 #include "env/registry.h"
-#include "oomdp/task.h"
 #include "rl/agent.h"
 #include "rl/config.h"
 #include "rl/evaluate.h"
 
 namespace lfgen::rl {
 
-// One task of a sequence: the registered env that serves it, the task and the env's options.
+// Makes one env of a task. The trainer calls it num_envs times per segment and once per
+// evaluation episode; every env it makes must have the agent's spaces.
+using EnvFactory = std::function<std::unique_ptr<env::Env>()>;
+
+// One task of a sequence: what makes its envs, and how it is named and recorded. The trainer
+// knows nothing else of a task (train_task() below makes one for a registered env).
 struct TrainTask {
-  std::string env_name;
-  oomdp::Task task;
-  env::EnvOptions options;
+  std::string env;   // the env's name, for messages
+  std::string name;  // the task, for people: TaskResult::task, messages
+  Json record;       // what config.json records of the task (with the fields below)
+  EnvFactory make_env;
   long long budget = 0;  // steps on this task; 0: train()'s budget
   // > 0: the task's budget is this many steps of the whole run, less the steps of the tasks
   // before it (at least one batch): every run of a comparison then covers the same steps.
@@ -133,6 +139,10 @@ struct TrainResult {
   Json to_json() const;
   static TrainResult from_json(const Json& j);
 };
+
+// A registered env's task: name = task.describe(), record = request.to_json() (env, task,
+// options with the role, layout), envs from request.make().
+TrainTask train_task(env::EnvRequest request, long long budget = 0);
 
 // Trains `agent` along `tasks` (at least one). `budget`: steps per task unless the task names
 // its own. Throws lfgen::Error for an env that cannot be built, spaces that differ from the

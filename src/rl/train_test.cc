@@ -55,7 +55,7 @@ AgentConfig small_ppo() {
 std::vector<TrainTask> two_crafter_tasks() {
   const auto a = testing::small_navigate_task();
   const auto b = a.with_value("arena", "width", 7).with_value("arena", "height", 7);
-  return {{"crafter_grid", a, {}, 20'000}, {"crafter_grid", b, {}, 0}};
+  return {train_task({"crafter_grid", a, {}}, 20'000), train_task({"crafter_grid", b, {}})};
 }
 
 std::unique_ptr<Agent> crafter_agent(const AgentConfig& c, std::uint64_t seed) {
@@ -227,7 +227,9 @@ TEST(Train, PolicyCarriesAcrossTasks) {
   };
   AgentConfig c;  // default PPO
   auto carried = crafter_agent(c, 7);
-  std::vector<TrainTask> seq = {{tasks[0].env_name, tasks[0].task, {}, 300'000}, tasks[1]};
+  TrainTask first = tasks[0];
+  first.budget = 300'000;
+  std::vector<TrainTask> seq = {first, tasks[1]};
   const Start a = start_of(*carried, seq, "carried");
   ASSERT_TRUE(a.result.tasks[0].steps_to_threshold.has_value());
   auto fresh = crafter_agent(c, 7);
@@ -311,7 +313,7 @@ TEST(Train, EpisodesAreReleasedInStartOrder) {
   auto agent = fixed_agent(4);
   env::EnvOptions opts;
   opts.values["length"] = 7;
-  TrainTask t{"rl_fixed", oomdp::Task{}, opts, 640};
+  TrainTask t = train_task({"rl_fixed", oomdp::Task{}, opts}, 640);
   t.stop_at_threshold = false;
   RunOptions run;
   run.dir = dir.string();
@@ -348,7 +350,7 @@ TEST(Train, EveryEpisodeThatEndsIsSeenEvenWhenItsBatchGoes) {
   env::EnvOptions opts;
   opts.values["length"] = 5;
   opts.values["jitter"] = 7;
-  TrainTask t{"rl_fixed", oomdp::Task{}, opts, 128 * 20};
+  TrainTask t = train_task({"rl_fixed", oomdp::Task{}, opts}, 128 * 20);
   t.stop_at_threshold = false;
   RunOptions run;
   run.dir = dir.string();
@@ -372,8 +374,8 @@ TEST(Train, EveryEpisodeThatEndsIsSeenEvenWhenItsBatchGoes) {
 
 TEST(Train, TargetGoesOnAfterTheThresholdUntilItsShareOfTheTotal) {
   auto agent = fixed_agent(4);
-  TrainTask source{"rl_fixed", oomdp::Task{}, {}, 1'000};
-  TrainTask target{"rl_fixed", oomdp::Task{}, {}, 0};
+  TrainTask source = train_task({"rl_fixed", oomdp::Task{}, {}}, 1'000);
+  TrainTask target = train_task({"rl_fixed", oomdp::Task{}, {}});
   target.until_total_steps = 2'000;
   target.stop_at_threshold = false;
   const auto r = train(*agent, {source, target}, StopCriterion{}, 5'000, {});
@@ -448,8 +450,8 @@ TEST(Train, DivergenceStopsWithClearErrorAndKeepsLastCheckpoint) {
   auto agent = make_agent(c, e->observation_space(), e->action_space(), 1);
   env::EnvOptions bad;
   bad.values["nan_after"] = 5;
-  std::vector<TrainTask> tasks = {{"rl_point", oomdp::Task{}, {}, 2'048},
-                                  {"rl_point", oomdp::Task{}, bad, 0}};
+  std::vector<TrainTask> tasks = {train_task({"rl_point", oomdp::Task{}, {}}, 2'048),
+                                  train_task({"rl_point", oomdp::Task{}, bad})};
   RunOptions run;
   run.dir = dir.string();
   try {

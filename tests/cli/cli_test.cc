@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iterator>
 #include <sstream>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -157,6 +158,59 @@ TEST(CliErrorsTest, UnknownSubcommandOrOptionExitsTwo) {
   EXPECT_EQ(run_cli("frobnicate").status, 2);
   EXPECT_EQ(run_cli("generate src/domains/crafter/crafter.yaml --colour red").status, 2);
   EXPECT_EQ(run_cli("--help").status, 0);
+}
+
+TEST(CliConventionTest, TheSpecIsGivenTheSameWayEverywhere) {
+  // generate takes --spec like every other subcommand (its positional form stays).
+  const auto positional = run_cli("generate src/domains/crafter/crafter.yaml");
+  const auto named = run_cli("generate --spec src/domains/crafter/crafter.yaml");
+  ASSERT_EQ(named.status, 0) << named.err;
+  EXPECT_EQ(named.out, positional.out);
+  EXPECT_EQ(run_cli("generate").status, 2);  // no spec at all
+}
+
+TEST(CliConventionTest, EveryFileOutputIsDashOOrOutput) {
+  // -o, --output and the old --out write the same file, for each command that writes one.
+  const std::string dir = temp_dir("output_flags");
+  const std::string spec = " --spec src/domains/crafter/crafter.yaml ";
+  const std::vector<std::string> commands = {
+      "generate" + spec, "transfer" + spec + "--curriculum src/domains/crafter/handcrafted.json",
+      "render" + spec + "--fidelity lf"};
+  for (std::size_t i = 0; i < commands.size(); ++i) {
+    std::string first;
+    for (const char* flag : {"-o", "--output", "--out"}) {
+      const std::string file = dir + "/" + std::to_string(i) + flag + ".out";
+      const auto r = run_cli(commands[i] + " " + flag + " " + file);
+      ASSERT_EQ(r.status, 0) << commands[i] << " " << flag << ": " << r.err;
+      std::ifstream in(file, std::ios::binary);
+      const std::string got((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      EXPECT_FALSE(got.empty()) << commands[i] << " " << flag;
+      if (first.empty()) first = got;
+      EXPECT_EQ(got, first) << commands[i] << " " << flag;
+    }
+  }
+}
+
+TEST(CliConventionTest, HelpListsEveryOptionWithItsDefault) {
+  const auto top = run_cli("--help");
+  ASSERT_EQ(top.status, 0);
+  for (const char* cmd : {"generate", "rollout", "render", "transfer", "plot"}) {
+    EXPECT_NE(top.out.find(cmd), std::string::npos) << cmd;
+  }
+  // Each option's default follows its type: "--seed UINT=0".
+  auto line_of = [](const std::string& help, const std::string& option) {
+    const auto at = help.find(option + " ");
+    return at == std::string::npos ? std::string() : help.substr(at, help.find('\n', at) - at);
+  };
+  const auto rollout = run_cli("rollout --help");
+  ASSERT_EQ(rollout.status, 0);
+  EXPECT_NE(line_of(rollout.out, "--seed").find("=0"), std::string::npos) << rollout.out;
+  const auto transfer = run_cli("transfer --help");
+  EXPECT_NE(line_of(transfer.out, "--noise-scale").find("=1"), std::string::npos) << transfer.out;
+#ifdef LFGEN_WITH_TORCH
+  const auto train = run_cli("train --help");
+  EXPECT_NE(line_of(train.out, "--algo").find("=ppo"), std::string::npos) << train.out;
+#endif
 }
 
 TEST(CliRolloutTest, PrintsASummaryWithStepsPerSecond) {

@@ -1,1 +1,1 @@
-lfgen_folder()
+lfgen_folder(TARGET lfgen_domain_crafter TEST_LIBS lfgen_domains)

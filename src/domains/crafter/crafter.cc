@@ -140,7 +140,6 @@ std::vector<env::OptionInfo> shared_options(int max_steps) {
       {"break_bonus", 50.0,
        "reward of a useful break (first min(2, trees) trees, first min(1, rocks) rocks), in "
        "source tasks only"},
-      {"source_task", 0.0, "1: the task is a curriculum source task (break bonus), 0: target"},
   };
 }
 
@@ -163,7 +162,8 @@ int read_max_steps(const std::map<std::string, double>& options, const std::stri
   return static_cast<int>(v);
 }
 
-Rewards read_rewards(const std::map<std::string, double>& options, const std::string& env) {
+Rewards read_rewards(const std::map<std::string, double>& options, env::TaskRole role,
+                     const std::string& env) {
   Rewards r;
   for (const char* k : {"step_reward", "goal_reward", "break_bonus", "wall_penalty"}) {
     auto it = options.find(k);
@@ -179,12 +179,7 @@ Rewards read_rewards(const std::map<std::string, double>& options, const std::st
   if (auto it = options.find("wall_penalty"); it != options.end()) {
     r.wall = static_cast<float>(it->second);
   }
-  const double s = options.at("source_task");
-  if (s != 0.0 && s != 1.0) {
-    throw Error(
-        fmt::format("{}: option source_task = {} must be 0 (target) or 1 (source)", env, s));
-  }
-  r.source_task = s == 1.0;
+  r.source_task = role == env::TaskRole::kSource;
   return r;
 }
 
@@ -199,6 +194,7 @@ void register_envs(env::Registry& registry) {
       const CrafterTask t = read_task(task, {0.0, 1e9, false, "units"}, name);
       return t.goal == Goal::kBreak && t.wood >= t.wood_needed() && t.stone >= t.stone_needed();
     };
+    info.role_shapes_rewards = true;  // the break bonus of source tasks
     registry.add(std::move(info));
   }
 }

@@ -18,12 +18,12 @@
 //
 // Rewards. Each step's reward is exactly one of (first that applies):
 //   goal_reward  (+1000)  the step reached the task's goal (the episode terminates)
-//   break_bonus  (+50)    a useful break in a source task (source_task = 1): one of the first
+//   break_bonus  (+50)    a useful break in a source task (EnvOptions::role): one of the first
 //                         min(2, trees) trees or the first min(1, rocks) rocks broken
 //   wall_penalty (-10)    HF only: a forward move into the arena's wall (it does not happen)
 //   step_reward  (-1)     otherwise
-// Whether a task is a source task is the env option `source_task` (0/1, default 0 = the target
-// task: +1000 and -1 only, as in the paper); see env::with_source_task in env/registry.h.
+// Whether a task is a source task is EnvOptions::role (default kTarget: +1000 and -1 only, as
+// in the paper); run directories record it as options.source_task (env::options_json).
 //
 // Goals (checked after every step):
 //   navigate  the agent faces a non-wall object ("in front", per fidelity)
@@ -39,7 +39,6 @@
 //   | step_reward  | -1  | -1  | reward of an ordinary step                 |
 //   | goal_reward  | 1000| 1000| reward of the step that reaches the goal   |
 //   | break_bonus  | 50  | 50  | reward of a useful break, source tasks only|
-//   | source_task  | 0   | 0   | 1: a curriculum source task (break bonus)  |
 // HF only: wall_penalty (-10), reach (0.45 m). An option not in the table is refused.
 //
 // Fixed layouts (EnvOptions.layout, the form of Env::layout_json()):
@@ -122,7 +121,8 @@ struct Rewards {
   bool source_task = false;
 };
 // Reads the shared reward options (and wall_penalty where present) from resolved options.
-Rewards read_rewards(const std::map<std::string, double>& options, const std::string& env);
+Rewards read_rewards(const std::map<std::string, double>& options, env::TaskRole role,
+                     const std::string& env);
 // max_steps, checked to be an integer >= 1.
 int read_max_steps(const std::map<std::string, double>& options, const std::string& env);
 // step()'s preconditions, shared by both envs: the episode is running and `action` is one

@@ -48,19 +48,20 @@ env::EnvInfo GridEnv::info() {
   i.name = kName;
   i.doc = "crafter LF: gridworld, 8 beams (35 floats), 5 actions; see grid_env.h";
   i.options = shared_options(100);
-  env::EnvInfo meta{i.name, i.doc, i.options, {}, {}};
+  const env::EnvInfo meta = i;  // name and options, for resolve_options
   i.make = [meta](const oomdp::Task& task,
                   const env::EnvOptions& options) -> std::unique_ptr<env::Env> {
     const auto resolved = env::resolve_options(meta, options);
-    return std::make_unique<GridEnv>(read_task(task, kSizeLimits, kName), resolved, options.layout);
+    return std::make_unique<GridEnv>(read_task(task, kSizeLimits, kName), resolved, options.layout,
+                                     options.role);
   };
   return i;
 }
 
 GridEnv::GridEnv(const CrafterTask& task, const std::map<std::string, double>& options,
-                 const Json& layout)
+                 const Json& layout, env::TaskRole role)
     : task_(task),
-      rewards_(read_rewards(options, kName)),
+      rewards_(read_rewards(options, role, kName)),
       max_steps_(read_max_steps(options, kName)),
       w_(static_cast<int>(task.width)),
       h_(static_cast<int>(task.height)),

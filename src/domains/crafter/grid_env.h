@@ -55,8 +55,8 @@ class GridEnv final : public env::Env {
 
   // `options` resolved (every declared option present). Throws lfgen::Error when the task's
   // items do not fit or the layout is invalid.
-  GridEnv(const CrafterTask& task, const std::map<std::string, double>& options,
-          const Json& layout);
+  GridEnv(const CrafterTask& task, const std::map<std::string, double>& options, const Json& layout,
+          env::TaskRole role = env::TaskRole::kTarget);
 
   const env::Space& observation_space() const override { return obs_space_; }
   const env::Space& action_space() const override { return act_space_; }

@@ -105,7 +105,8 @@ TEST(GridEnv, BreakGivesItemAndBonusOnlyInSourceTasks) {
                        {"tables", Json::array()}};
   const auto task = crafter_task("craft", 5, 5, 3, 1, 0);
   for (int source = 0; source <= 1; ++source) {
-    auto e = make(kGrid, task, layout, {{"source_task", source}});
+    auto e =
+        make(kGrid, task, layout, {}, source ? env::TaskRole::kSource : env::TaskRole::kTarget);
     std::vector<float> obs(35);
     e->reset(0, obs);
     const float bonus = source ? 50.0F : -1.0F;
@@ -264,7 +265,8 @@ TEST(GridEnv, RefusesTasksItCannotBuild) {
   EXPECT_THROW(make(kGrid, crafter_task("craft", 6, 6, -1, 1, 1)), Error);   // negative count
   EXPECT_THROW(make(kGrid, crafter_task("craft", 6, 6, 1, 1, 1), nullptr, {{"max_step", 5}}),
                Error);  // misspelt option
-  EXPECT_THROW(make(kGrid, crafter_task("craft", 6, 6, 1, 1, 1), nullptr, {{"source_task", 2}}),
+  // The role is EnvOptions::role; the numeric option of lfgen 0.1 is gone.
+  EXPECT_THROW(make(kGrid, crafter_task("craft", 6, 6, 1, 1, 1), nullptr, {{"source_task", 1}}),
                Error);
   // A task without an arena, or with an object of a class the env does not know.
   EXPECT_THROW(make(kGrid, oomdp::Task("craft", {{"t", "tree", {{"count", 1.0}}}})), Error);

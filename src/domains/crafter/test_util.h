@@ -26,10 +26,12 @@ inline oomdp::Task crafter_task(const std::string& goal, double width, double he
 
 inline std::unique_ptr<env::Env> make(const std::string& name, const oomdp::Task& task,
                                       const Json& layout = nullptr,
-                                      std::map<std::string, double> values = {}) {
+                                      std::map<std::string, double> values = {},
+                                      env::TaskRole role = env::TaskRole::kTarget) {
   env::EnvOptions o;
   o.values = std::move(values);
   o.layout = layout;
+  o.role = role;
   return env::make_env(name, task, o);
 }
 

@@ -48,20 +48,20 @@ env::EnvInfo TurtlebotEnv::info() {
   i.options = shared_options(600);
   i.options.push_back({"wall_penalty", -10.0, "reward of a forward move into the wall"});
   i.options.push_back({"reach", 0.45, "m: how far an item may be to be in front"});
-  env::EnvInfo meta{i.name, i.doc, i.options, {}, {}};
+  const env::EnvInfo meta = i;  // name and options, for resolve_options
   i.make = [meta](const oomdp::Task& task,
                   const env::EnvOptions& options) -> std::unique_ptr<env::Env> {
     const auto resolved = env::resolve_options(meta, options);
     return std::make_unique<TurtlebotEnv>(read_task(task, kSizeLimits, kName), resolved,
-                                          options.layout);
+                                          options.layout, options.role);
   };
   return i;
 }
 
 TurtlebotEnv::TurtlebotEnv(const CrafterTask& task, const std::map<std::string, double>& options,
-                           const Json& layout)
+                           const Json& layout, env::TaskRole role)
     : task_(task),
-      rewards_(read_rewards(options, kName)),
+      rewards_(read_rewards(options, role, kName)),
       max_steps_(read_max_steps(options, kName)),
       w_(task.width),
       h_(task.height),

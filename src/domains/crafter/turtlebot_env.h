@@ -61,7 +61,7 @@ class TurtlebotEnv final : public env::Env {
   static env::EnvInfo info();
 
   TurtlebotEnv(const CrafterTask& task, const std::map<std::string, double>& options,
-               const Json& layout);
+               const Json& layout, env::TaskRole role = env::TaskRole::kTarget);
 
   const env::Space& observation_space() const override { return obs_space_; }
   const env::Space& action_space() const override { return act_space_; }

@@ -159,7 +159,7 @@ TEST(TurtlebotEnv, BreakBonusOnlyInSourceTasks) {
                        {"rocks", {{1.5, 1.1}}},
                        {"tables", {{2.6, 2.6}}}};
   for (int source = 0; source <= 1; ++source) {
-    auto e = make(kBot, task, layout, {{"source_task", source}});
+    auto e = make(kBot, task, layout, {}, source ? env::TaskRole::kSource : env::TaskRole::kTarget);
     std::vector<float> obs(83);
     e->reset(0, obs);
     const float bonus = source ? 50.0F : -1.0F;

@@ -25,7 +25,7 @@ env::EnvInfo GridEnv::info() {
   i.options = {{"max_steps", 50.0, "episode limit in steps (truncation)"},
                {"step_reward", -1.0, "reward of a step that does not reach the goal"},
                {"goal_reward", 1000.0, "reward of the step that reaches the goal (terminates)"}};
-  env::EnvInfo meta{i.name, i.doc, i.options, {}, {}};
+  const env::EnvInfo meta = i;  // name and options, for resolve_options
   i.make = [meta](const oomdp::Task& task,
                   const env::EnvOptions& options) -> std::unique_ptr<env::Env> {
     const auto resolved = env::resolve_options(meta, options);

@@ -69,8 +69,8 @@ env::EnvInfo PandaEnv::info() {
   i.options = {{"max_steps", 50.0, "episode limit in steps of 0.04 s (truncation)"},
                {"step_reward", -1.0, "reward of a step where the goal does not hold"},
                {"goal_reward", 1.0, "reward of a step where the goal holds"}};
-  i.expensive_steps = true;  // 20 MuJoCo steps an action
-  env::EnvInfo meta{i.name, i.doc, i.options, {}, {}};
+  i.expensive_steps = true;     // 20 MuJoCo steps an action
+  const env::EnvInfo meta = i;  // name and options, for resolve_options
   i.make = [meta](const oomdp::Task& task,
                   const env::EnvOptions& options) -> std::unique_ptr<env::Env> {
     const auto resolved = env::resolve_options(meta, options);

@@ -1,1 +1,1 @@
-lfgen_folder()
+lfgen_folder(TARGET lfgen_domain_template TEST_LIBS lfgen_domains)

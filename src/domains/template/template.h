@@ -7,8 +7,9 @@
 //   2. template.cc     one env per fidelity, each an env::Env (spaces, reset, step, state, draw)
 //                      built from an immutable oomdp::Task, plus an env::EnvInfo per env (name,
 //                      options with defaults, make, can_build).
-//   3. register.cc     one call, template_domain::register_envs(registry), in
-//                      domains::register_builtin_envs.
+//   3. CMakeLists.txt  `lfgen_domain(template NAMESPACE template_domain)` in
+//                      src/domains/CMakeLists.txt: the domain's library, and a call of its
+//                      register_envs(Registry::global()) at static initialisation.
 // Nothing else changes: `lfgen generate/rollout/render`, the curriculum search and the shared
 // env test suite (src/env/env_suite_test.cc, which runs every registered env on the tasks of
 // every spec under src/domains/) pick the new domain up by name.

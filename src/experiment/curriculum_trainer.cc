@@ -1,11 +1,15 @@
-#include "rl/curriculum_trainer.h"
+#include "experiment/curriculum_trainer.h"
 
 #include "base/random.h"
 #include "lfgen/lf_gen.h"
 #include "rl/agent.h"
 #include "rl/train.h"
 
-namespace lfgen::rl {
+namespace lfgen::experiment {
+
+using rl::RunOptions;
+using rl::TaskResult;
+using rl::TrainResult;
 
 curriculum::Trainer make_curriculum_trainer(const CurriculumTrainerConfig& config) {
   // Read the spaces once; every env of a fidelity has the same ones.
@@ -14,7 +18,7 @@ curriculum::Trainer make_curriculum_trainer(const CurriculumTrainerConfig& confi
   const env::Space act = probe->action_space();
   return [config, obs, act](const curriculum::PolicyBlob& start, const oomdp::Task& task,
                             long long budget, std::uint64_t seed) {
-    auto agent = make_agent(config.agent, obs, act, derive_seed(seed, 1));
+    auto agent = rl::make_agent(config.agent, obs, act, derive_seed(seed, 1));
     if (!start.empty()) {
       agent->load_state(start);
       // load_state brings the parent's random stream: each child samples from its own seed.
@@ -23,11 +27,11 @@ curriculum::Trainer make_curriculum_trainer(const CurriculumTrainerConfig& confi
     RunOptions run;
     run.seed = derive_seed(seed, 2);
     // Source tasks get the env's source-task rewards (crafter: the break bonus); the target not.
-    const env::EnvOptions options =
-        env::with_source_task(env::Registry::global().get(config.env_name), config.options,
-                              !(task == config.reference_task));
-    const TrainResult r =
-        train(*agent, {{config.env_name, task, options, budget}}, config.stop, budget, run);
+    env::EnvRequest request{config.env_name, task, config.options};
+    request.options.role =
+        task == config.reference_task ? env::TaskRole::kTarget : env::TaskRole::kSource;
+    const TrainResult r = rl::train(*agent, {rl::train_task(std::move(request), budget)},
+                                    config.stop, budget, run);
     curriculum::TrainOutcome out;
     const TaskResult& t = r.tasks.front();
     out.reached = t.steps_to_threshold.has_value();
@@ -39,8 +43,8 @@ curriculum::Trainer make_curriculum_trainer(const CurriculumTrainerConfig& confi
 }
 
 CurriculumTrainerConfig curriculum_trainer_config(const oomdp::Spec& spec, oomdp::Fidelity fidelity,
-                                                  const AgentConfig& agent,
-                                                  const StopCriterion& stop) {
+                                                  const rl::AgentConfig& agent,
+                                                  const rl::StopCriterion& stop) {
   CurriculumTrainerConfig c;
   c.agent = agent;
   c.stop = stop;
@@ -50,4 +54,4 @@ CurriculumTrainerConfig curriculum_trainer_config(const oomdp::Spec& spec, oomdp
   return c;
 }
 
-}  // namespace lfgen::rl
+}  // namespace lfgen::experiment
