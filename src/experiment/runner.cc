@@ -221,81 +221,116 @@ std::string curves_csv(const std::vector<std::string>& names,
   return out;
 }
 
-}  // namespace
+// One call of run_experiment, in its three stages: the LF curriculum searches, the HF runs
+// (one per condition and seed) and the metrics over seeds. Searches and runs are spread over
+// the ranks (and runs over threads); rank 0 writes the summary.
+class Experiment {
+ public:
+  Experiment(const ExperimentConfig& cfg, const RunnerOptions& opts, Comm& comm)
+      : cfg_(cfg),
+        opts_(opts),
+        comm_(comm),
+        spec_(oomdp::load_spec(cfg.spec)),
+        lf_(lf_gen(spec_)),
+        out_(opts.out_dir),
+        lf_agent_(agent_file(cfg.lf, oomdp::Fidelity::kLow)),
+        hf_agent_(agent_file(cfg.hf, oomdp::Fidelity::kHigh)),
+        hf_env_(spec_.domain.env_name(oomdp::Fidelity::kHigh)),
+        hf_opts_(env::spec_env_options(spec_, oomdp::Fidelity::kHigh)),
+        space_(curriculum::TaskSpace::for_spec(spec_, lf_)),
+        hf_source_(cfg.hf.source_steps.value_or(2'000'000)),
+        hf_target_(cfg.hf.target_steps.value_or(5'000'000)) {}
 
-ExperimentResult run_experiment(const ExperimentConfig& cfg, const RunnerOptions& opts,
-                                Comm& comm) {
-  const auto spec = oomdp::load_spec(cfg.spec);
-  const auto lf = lf_gen(spec);
-  const fs::path out(opts.out_dir);
-  fs::create_directories(out);
-  auto say = [&](const std::string& s) {
-    if (!opts.quiet) std::cerr << fmt::format("[rank {}] {}\n", comm.rank(), s);
+  ExperimentResult run() {
+    fs::create_directories(out_);
+    check_folder();
+    lf_searches();
+    const auto gathered = comm_.all_gather(hf_runs());
+    if (comm_.rank() != 0) return {};
+    return write_summary(gathered);
+  }
+
+ private:
+  struct RunSpec {
+    Condition condition;
+    std::uint64_t seed;
   };
 
-  // The config a folder was made with; another config in the same folder is refused.
-  const std::string config_text = cfg.to_json().dump(2) + "\n";
-  if (fs::exists(out / "config.json") && slurp(out / "config.json") != config_text) {
-    throw Error(
-        fmt::format("'{}' holds an experiment made with another config: use a new --out folder, or "
-                    "delete it to start again",
-                    out.string()));
+  void say(const std::string& s) const {
+    if (!opts_.quiet) std::cerr << fmt::format("[rank {}] {}\n", comm_.rank(), s);
   }
-  if (comm.rank() == 0) write_atomic(out / "config.json", config_text);
 
-  const auto lf_agent = agent_file(cfg.lf, oomdp::Fidelity::kLow);
-  const auto hf_agent = agent_file(cfg.hf, oomdp::Fidelity::kHigh);
-  const std::string hf_env = spec.domain.env_name(oomdp::Fidelity::kHigh);
-  const env::EnvOptions hf_opts = env::spec_env_options(spec, oomdp::Fidelity::kHigh);
-  const auto space = curriculum::TaskSpace::for_spec(spec, lf);
+  // The config a folder was made with; another config in the same folder is refused.
+  void check_folder() {
+    const std::string config_text = cfg_.to_json().dump(2) + "\n";
+    if (fs::exists(out_ / "config.json") && slurp(out_ / "config.json") != config_text) {
+      throw Error(fmt::format(
+          "'{}' holds an experiment made with another config: use a new --out folder, or "
+          "delete it to start again",
+          out_.string()));
+    }
+    if (comm_.rank() == 0) write_atomic(out_ / "config.json", config_text);
+  }
 
-  // 1. LF curriculum searches, spread over ranks.
-  const curriculum::BeamSearchConfig bcfg =
-      beam_search_config(spec,
-                         {cfg.lf.candidates, cfg.lf.beam_width, cfg.lf.depth, cfg.lf.source_steps,
-                          cfg.lf.target_steps},
-                         opts.jobs);
-  const bool needs_search =
-      std::any_of(cfg.conditions.begin(), cfg.conditions.end(), [](Condition c) {
-        return c == Condition::kLfCurriculum || c == Condition::kLfCurriculumNoisy ||
-               c == Condition::kRandom;
-      });
-  std::vector<std::uint64_t> search_seeds;
-  if (needs_search) {
-    if (cfg.optimize_once) {
-      search_seeds = {cfg.seeds.front()};
-    } else {
-      search_seeds = cfg.seeds;
+  // 1. The LF curriculum searches (one, or one per seed), each kept in lf/seed_S/; every rank
+  // ends with all of them in searches_.
+  void lf_searches() {
+    const curriculum::BeamSearchConfig bcfg =
+        beam_search_config(spec_,
+                           {cfg_.lf.candidates, cfg_.lf.beam_width, cfg_.lf.depth,
+                            cfg_.lf.source_steps, cfg_.lf.target_steps},
+                           opts_.jobs);
+    const bool needs_search =
+        std::any_of(cfg_.conditions.begin(), cfg_.conditions.end(), [](Condition c) {
+          return c == Condition::kLfCurriculum || c == Condition::kLfCurriculumNoisy ||
+                 c == Condition::kRandom;
+        });
+    std::vector<std::uint64_t> search_seeds;
+    if (needs_search) {
+      if (cfg_.optimize_once) {
+        search_seeds = {cfg_.seeds.front()};
+      } else {
+        search_seeds = cfg_.seeds;
+      }
+    }
+    std::vector<std::string> mine;
+    for (std::size_t i = 0; i < search_seeds.size(); ++i) {
+      if (static_cast<int>(i % comm_.size()) != comm_.rank()) continue;
+      mine.push_back(lf_search(search_seeds[i], bcfg).dump());
+    }
+    for (const auto& s : comm_.all_gather(mine)) {
+      Json j = Json::parse(s);
+      searches_[j.at("seed").get<std::uint64_t>()] = j;
     }
   }
-  std::vector<std::string> mine;
-  for (std::size_t i = 0; i < search_seeds.size(); ++i) {
-    if (static_cast<int>(i % comm.size()) != comm.rank()) continue;
-    const std::uint64_t seed = search_seeds[i];
-    const fs::path dir = out / "lf" / fmt::format("seed_{}", seed);
-    Json cost;
+
+  // One search (skipped when its curriculum.json exists): its curriculum.json with its seed and
+  // cost.
+  Json lf_search(std::uint64_t seed, const curriculum::BeamSearchConfig& bcfg) {
+    const fs::path dir = out_ / "lf" / fmt::format("seed_{}", seed);
     if (!fs::exists(dir / "curriculum.json")) {
       say(fmt::format("LF curriculum search, seed {} ({} candidates, width {}, depth {})", seed,
                       bcfg.candidates, bcfg.beam_width, bcfg.depth));
       auto trainer = make_curriculum_trainer(
-          curriculum_trainer_config(spec, oomdp::Fidelity::kLow, lf_agent.agent, lf_agent.stop));
+          curriculum_trainer_config(spec_, oomdp::Fidelity::kLow, lf_agent_.agent, lf_agent_.stop));
       std::string log;
       std::mutex log_mu;
       auto b = bcfg;
       b.seed = seed;
       b.dir = (dir / "nodes").string();
-      b.fingerprint = search_fingerprint(lf_agent, cfg.spec);
+      b.fingerprint = search_fingerprint(lf_agent_, cfg_.spec);
       b.log = [&](const std::string& line) {
         std::lock_guard<std::mutex> lock(log_mu);
         log += line + "\n";
         say(line);
       };
-      const auto result = curriculum::beam_search(space, trainer, b);
-      cost = Json{{"lf_steps", result.total_steps}, {"wall_seconds", result.wall_seconds}};
+      const auto result = curriculum::beam_search(space_, trainer, b);
+      const Json cost =
+          Json{{"lf_steps", result.total_steps}, {"wall_seconds", result.wall_seconds}};
       write_atomic(dir / "search.log", log);
       write_atomic(dir / "cost.json", cost.dump(2) + "\n");
       write_atomic(dir / "curriculum.json",
-                   curriculum::search_json(result, lf.lf_target).dump(2) + "\n");
+                   curriculum::search_json(result, lf_.lf_target).dump(2) + "\n");
     }
     Json item = search_file(dir / "curriculum.json");
     try {
@@ -306,92 +341,104 @@ ExperimentResult run_experiment(const ExperimentConfig& cfg, const RunnerOptions
     }
     item["seed"] = seed;
     item["cost"] = fs::exists(dir / "cost.json") ? search_file(dir / "cost.json") : Json(nullptr);
-    mine.push_back(item.dump());
+    return item;
   }
-  std::map<std::uint64_t, Json> searches;
-  for (const auto& s : comm.all_gather(mine)) {
-    Json j = Json::parse(s);
-    searches[j.at("seed").get<std::uint64_t>()] = j;
-  }
-  auto lf_curriculum_of = [&](std::uint64_t seed) {
-    const Json& j = searches.at(cfg.optimize_once ? cfg.seeds.front() : seed);
-    return curriculum::curriculum_from_json(j);
-  };
 
-  // 2. HF runs, one per (condition, seed), spread over ranks and threads.
-  struct RunSpec {
-    Condition condition;
-    std::uint64_t seed;
-  };
-  std::vector<RunSpec> all_runs;
-  for (Condition c : cfg.conditions) {
-    for (std::uint64_t s : cfg.seeds) all_runs.push_back({c, s});
+  curriculum::Curriculum lf_curriculum_of(std::uint64_t seed) const {
+    const Json& j = searches_.at(cfg_.optimize_once ? cfg_.seeds.front() : seed);
+    return curriculum::curriculum_from_json(j);
   }
-  std::vector<int> my_runs;
-  for (std::size_t i = 0; i < all_runs.size(); ++i) {
-    if (static_cast<int>(i % comm.size()) == comm.rank()) my_runs.push_back(static_cast<int>(i));
+
+  // 2. This rank's HF runs, one per (condition, seed), on opts.jobs threads: each run's data
+  // (RunData as JSON).
+  std::vector<std::string> hf_runs() {
+    std::vector<RunSpec> all_runs;
+    for (Condition c : cfg_.conditions) {
+      for (std::uint64_t s : cfg_.seeds) all_runs.push_back({c, s});
+    }
+    std::vector<int> my_runs;
+    for (std::size_t i = 0; i < all_runs.size(); ++i) {
+      if (static_cast<int>(i % comm_.size()) == comm_.rank())
+        my_runs.push_back(static_cast<int>(i));
+    }
+    const auto probe = env::make_env(hf_env_, spec_.target, hf_opts_);
+    const env::Space obs_space = probe->observation_space();
+    const env::Space act_space = probe->action_space();
+    std::vector<std::string> run_items(my_runs.size());
+    std::mutex say_mu;
+    int finished = 0;
+    parallel_for(static_cast<int>(my_runs.size()), opts_.jobs, [&](int k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const RunData d = hf_run(all_runs[my_runs[k]], obs_space, act_space);
+      run_items[k] = run_data_json(d).dump();
+      std::lock_guard<std::mutex> lock(say_mu);
+      ++finished;
+      const rl::TrainResult r = rl::TrainResult::from_json(d.train_result);
+      const auto& last = r.tasks.back();
+      say(fmt::format(
+          "[{}/{}] {} seed {}: source steps {}, target {} ({:.0f} s)", finished, my_runs.size(),
+          d.condition, d.seed, d.offset,
+          last.steps_to_threshold ? fmt::format("reached in {} steps", *last.steps_to_threshold)
+                                  : fmt::format("not reached in {} steps", last.steps),
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()));
+    });
+    return run_items;
   }
-  const long long hf_source = cfg.hf.source_steps.value_or(2'000'000);
-  const long long hf_target = cfg.hf.target_steps.value_or(5'000'000);
-  const auto probe = env::make_env(hf_env, spec.target, hf_opts);
-  const env::Space obs_space = probe->observation_space();
-  const env::Space act_space = probe->action_space();
-  std::vector<std::string> run_items(my_runs.size());
-  std::mutex say_mu;
-  int finished = 0;
-  parallel_for(static_cast<int>(my_runs.size()), opts.jobs, [&](int k) {
-    const RunSpec& rs = all_runs[my_runs[k]];
-    const std::string cname = condition_name(rs.condition);
-    curriculum::Curriculum lf_c;
-    curriculum::NoiseConfig noise;
+
+  // The LF curriculum of a condition for a seed.
+  curriculum::Curriculum lf_curriculum_for(const RunSpec& rs,
+                                           curriculum::NoiseConfig* noise) const {
     switch (rs.condition) {
       case Condition::kScratch:
-        lf_c = curriculum::none_curriculum(space);
-        break;
+        return curriculum::none_curriculum(space_);
       case Condition::kLfCurriculum:
-        lf_c = lf_curriculum_of(rs.seed);
-        break;
+        return lf_curriculum_of(rs.seed);
       case Condition::kLfCurriculumNoisy:
-        lf_c = lf_curriculum_of(rs.seed);
-        noise = {true, cfg.noise_scale, derive_seed(rs.seed, 77)};
-        break;
+        *noise = {true, cfg_.noise_scale, derive_seed(rs.seed, 77)};
+        return lf_curriculum_of(rs.seed);
       case Condition::kHandcrafted:
-        lf_c = curriculum::handcrafted_curriculum(space, cfg.handcrafted);
-        break;
+        return curriculum::handcrafted_curriculum(space_, cfg_.handcrafted);
       case Condition::kRandom:
-        lf_c = curriculum::random_curriculum(
-            space, static_cast<int>(lf_curriculum_of(rs.seed).tasks.size()) - 1,
+        return curriculum::random_curriculum(
+            space_, static_cast<int>(lf_curriculum_of(rs.seed).tasks.size()) - 1,
             derive_seed(rs.seed, 55));
-        break;
     }
-    const auto hf_c = curriculum::transfer(lf_c, spec, lf, noise, [&](const oomdp::Task& t) {
-      return env::can_build(hf_env, t, hf_opts);
+    return {};
+  }
+
+  // One HF run (runs/CONDITION/seed_S/): the condition's curriculum mapped to HF, trained with a
+  // fresh agent along it; resumed or read back when it is already there.
+  RunData hf_run(const RunSpec& rs, const env::Space& obs_space, const env::Space& act_space) {
+    const std::string cname = condition_name(rs.condition);
+    curriculum::NoiseConfig noise;
+    const curriculum::Curriculum lf_c = lf_curriculum_for(rs, &noise);
+    const auto hf_c = curriculum::transfer(lf_c, spec_, lf_, noise, [&](const oomdp::Task& t) {
+      return env::can_build(hf_env_, t, hf_opts_);
     });
-    const fs::path dir = out / "runs" / cname / fmt::format("seed_{}", rs.seed);
+    const fs::path dir = out_ / "runs" / cname / fmt::format("seed_{}", rs.seed);
     write_atomic(dir / "hf_curriculum.json", curriculum::curriculum_json(hf_c).dump(2) + "\n");
     std::vector<rl::TrainTask> tasks;
     for (std::size_t i = 0; i < hf_c.tasks.size(); ++i) {
       const bool source = i + 1 < hf_c.tasks.size();
-      env::EnvRequest r{hf_env, hf_c.tasks[i], hf_opts};
+      env::EnvRequest r{hf_env_, hf_c.tasks[i], hf_opts_};
       r.options.role = source ? env::TaskRole::kSource : env::TaskRole::kTarget;
-      rl::TrainTask t = rl::train_task(std::move(r), source ? hf_source : hf_target);
+      rl::TrainTask t = rl::train_task(std::move(r), source ? hf_source_ : hf_target_);
       if (!source) {
         // Every condition's run covers hf_target HF steps, its source steps included.
-        t.until_total_steps = hf_target;
-        t.stop_at_threshold = cfg.hf.stop_at_threshold;
+        t.until_total_steps = hf_target_;
+        t.stop_at_threshold = cfg_.hf.stop_at_threshold;
       }
       tasks.push_back(std::move(t));
     }
-    auto agent = rl::make_agent(hf_agent.agent, obs_space, act_space, derive_seed(rs.seed, 1));
+    auto agent = rl::make_agent(hf_agent_.agent, obs_space, act_space, derive_seed(rs.seed, 1));
     rl::RunOptions run;
     run.seed = derive_seed(rs.seed, 2);
     run.dir = dir.string();
-    if (hf_agent.checkpoint_every) run.checkpoint_every = *hf_agent.checkpoint_every;
+    if (hf_agent_.checkpoint_every) run.checkpoint_every = *hf_agent_.checkpoint_every;
     run.extra = Json{{"condition", cname}, {"experiment_seed", rs.seed}};
-    run.eval.every = cfg.hf.eval_every.value_or(std::max<long long>(1, hf_target / 40));
-    run.eval.episodes = cfg.hf.eval_episodes.value_or(32);
-    const auto t0 = std::chrono::steady_clock::now();
-    const rl::TrainResult r = rl::train(*agent, tasks, hf_agent.stop, hf_target, run);
+    run.eval.every = cfg_.hf.eval_every.value_or(std::max<long long>(1, hf_target_ / 40));
+    run.eval.episodes = cfg_.hf.eval_episodes.value_or(32);
+    const rl::TrainResult r = rl::train(*agent, tasks, hf_agent_.stop, hf_target_, run);
     long long offset = 0;
     for (std::size_t i = 0; i + 1 < r.tasks.size(); ++i) offset += r.tasks[i].steps;
     RunData d;
@@ -403,102 +450,114 @@ ExperimentResult run_experiment(const ExperimentConfig& cfg, const RunnerOptions
     d.evals = target_evals(dir / "eval.csv", static_cast<int>(tasks.size()) - 1);
     d.hf_curriculum = curriculum::curriculum_json(hf_c);
     d.train_result = r.to_json();
-    run_items[k] = run_data_json(d).dump();
-    std::lock_guard<std::mutex> lock(say_mu);
-    ++finished;
-    const auto& last = r.tasks.back();
-    say(fmt::format("[{}/{}] {} seed {}: source steps {}, target {} ({:.0f} s)", finished,
-                    my_runs.size(), cname, rs.seed, offset,
-                    last.steps_to_threshold
-                        ? fmt::format("reached in {} steps", *last.steps_to_threshold)
-                        : fmt::format("not reached in {} steps", last.steps),
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()));
-  });
-  const auto gathered = comm.all_gather(run_items);
+    return d;
+  }
 
-  ExperimentResult result;
-  if (comm.rank() != 0) return result;
+  // 3. Metrics over seeds, in the config's order of conditions and seeds (rank 0): summary.json,
+  // summary.md, timing.json, curves.csv.
+  ExperimentResult write_summary(const std::vector<std::string>& gathered) {
+    ExperimentResult result;
+    MetricsConfig mcfg;
+    mcfg.stop = hf_agent_.stop;
+    std::map<std::pair<std::string, std::uint64_t>, RunData> by_key;
+    std::map<std::pair<std::string, std::uint64_t>, Json> trainer_ttt;
+    for (const auto& s : gathered) {
+      RunData d = run_data_from_json(Json::parse(s));
+      trainer_ttt[{d.condition, d.seed}] = d.train_result.at("total_steps_to_threshold");
+      by_key[{d.condition, d.seed}] = std::move(d);
+    }
+    std::vector<std::string> names;
+    std::vector<std::vector<RunMetrics>> metrics;
+    for (Condition c : cfg_.conditions) {
+      names.emplace_back(condition_name(c));
+      std::vector<RunMetrics> rs;
+      for (std::uint64_t s : cfg_.seeds) {
+        const RunData& d = by_key.at({names.back(), s});
+        rs.push_back(run_metrics(d.curve, d.evals, d.offset, d.budget, mcfg));
+      }
+      metrics.push_back(std::move(rs));
+    }
+    const auto summaries = summarize(names, metrics, "scratch", mcfg);
+    Json summary = summary_json(summaries, mcfg);
+    // The LF search's cost: its LF steps in summary.json (a function of the seeds), its wall time
+    // in timing.json and summary.md (not reproducible).
+    Json lf_cost = Json::object();
+    Json timing = Json::object();
+    double lf_wall = 0.0;
+    long long lf_steps = 0;
+    for (const auto& [seed, j] : searches_) {
+      const Json cost = j.value("cost", Json(nullptr));
+      const long long steps = j.at("search").value("total_steps", 0LL);
+      lf_steps += steps;
+      lf_cost[fmt::format("seed_{}", seed)] =
+          Json{{"score", j.value("score", 0LL)}, {"lf_steps", steps}, {"tasks", j.at("tasks")}};
+      if (cost.is_object()) {
+        lf_wall += cost.value("wall_seconds", 0.0);
+        timing[fmt::format("lf_search_seed_{}", seed)] = cost;
+      }
+    }
+    summary["lf_optimization"] = lf_cost;
+    Json runs_json = Json::object();
+    for (std::size_t c = 0; c < names.size(); ++c) {
+      Json per_seed = Json::array();
+      for (std::size_t s = 0; s < cfg_.seeds.size(); ++s) {
+        const auto& m = metrics[c][s];
+        per_seed.push_back(
+            Json{{"seed", cfg_.seeds[s]},
+                 {"source_steps", m.offset},
+                 {"time_to_threshold", m.time_to_threshold},
+                 {"time_to_threshold_with_offset", m.time_to_threshold_with_offset()},
+                 {"trainer_steps_to_threshold", trainer_ttt.at({names[c], cfg_.seeds[s]})},
+                 {"censored", m.censored},
+                 {"jumpstart_success", m.jumpstart_success},
+                 {"final_success", m.final_success},
+                 {"final_greedy", m.final_greedy},
+                 {"area", m.area}});
+      }
+      runs_json[names[c]] = per_seed;
+    }
+    summary["runs"] = runs_json;
+    std::string md =
+        "# lfgen experiment: " + spec_.domain.name() + "\n\n" + summary_markdown(summaries, mcfg);
+    md += fmt::format(
+        "\nLF curriculum search: {} search(es), {} LF steps in all, {:.0f} s wall ({}). HF "
+        "budgets: "
+        "{} steps per source task (each until the threshold); every run covers {} HF steps, its "
+        "source steps included ({}); {} seeds.\n",
+        searches_.size(), lf_steps, lf_wall,
+        cfg_.optimize_once ? "once for all seeds" : "one per seed", hf_source_, hf_target_,
+        cfg_.hf.stop_at_threshold ? "the target stops at the threshold"
+                                  : "the target trains on after the threshold",
+        cfg_.seeds.size());
+    write_atomic(out_ / "summary.json", summary.dump(2) + "\n");
+    write_atomic(out_ / "timing.json", timing.dump(2) + "\n");
+    write_atomic(out_ / "summary.md", md);
+    write_atomic(out_ / "curves.csv", curves_csv(names, metrics));
+    result.summary = summary;
+    result.markdown = md;
+    result.summary_path = (out_ / "summary.md").string();
+    return result;
+  }
 
-  // 3. Metrics over seeds, in the config's order of conditions and seeds.
-  MetricsConfig mcfg;
-  mcfg.stop = hf_agent.stop;
-  std::map<std::pair<std::string, std::uint64_t>, RunData> by_key;
-  std::map<std::pair<std::string, std::uint64_t>, Json> trainer_ttt;
-  for (const auto& s : gathered) {
-    RunData d = run_data_from_json(Json::parse(s));
-    trainer_ttt[{d.condition, d.seed}] = d.train_result.at("total_steps_to_threshold");
-    by_key[{d.condition, d.seed}] = std::move(d);
-  }
-  std::vector<std::string> names;
-  std::vector<std::vector<RunMetrics>> metrics;
-  for (Condition c : cfg.conditions) {
-    names.emplace_back(condition_name(c));
-    std::vector<RunMetrics> rs;
-    for (std::uint64_t s : cfg.seeds) {
-      const RunData& d = by_key.at({names.back(), s});
-      rs.push_back(run_metrics(d.curve, d.evals, d.offset, d.budget, mcfg));
-    }
-    metrics.push_back(std::move(rs));
-  }
-  const auto summaries = summarize(names, metrics, "scratch", mcfg);
-  Json summary = summary_json(summaries, mcfg);
-  // The LF search's cost: its LF steps in summary.json (a function of the seeds), its wall time
-  // in timing.json and summary.md (not reproducible).
-  Json lf_cost = Json::object();
-  Json timing = Json::object();
-  double lf_wall = 0.0;
-  long long lf_steps = 0;
-  for (const auto& [seed, j] : searches) {
-    const Json cost = j.value("cost", Json(nullptr));
-    const long long steps = j.at("search").value("total_steps", 0LL);
-    lf_steps += steps;
-    lf_cost[fmt::format("seed_{}", seed)] =
-        Json{{"score", j.value("score", 0LL)}, {"lf_steps", steps}, {"tasks", j.at("tasks")}};
-    if (cost.is_object()) {
-      lf_wall += cost.value("wall_seconds", 0.0);
-      timing[fmt::format("lf_search_seed_{}", seed)] = cost;
-    }
-  }
-  summary["lf_optimization"] = lf_cost;
-  Json runs_json = Json::object();
-  for (std::size_t c = 0; c < names.size(); ++c) {
-    Json per_seed = Json::array();
-    for (std::size_t s = 0; s < cfg.seeds.size(); ++s) {
-      const auto& m = metrics[c][s];
-      per_seed.push_back(
-          Json{{"seed", cfg.seeds[s]},
-               {"source_steps", m.offset},
-               {"time_to_threshold", m.time_to_threshold},
-               {"time_to_threshold_with_offset", m.time_to_threshold_with_offset()},
-               {"trainer_steps_to_threshold", trainer_ttt.at({names[c], cfg.seeds[s]})},
-               {"censored", m.censored},
-               {"jumpstart_success", m.jumpstart_success},
-               {"final_success", m.final_success},
-               {"final_greedy", m.final_greedy},
-               {"area", m.area}});
-    }
-    runs_json[names[c]] = per_seed;
-  }
-  summary["runs"] = runs_json;
-  std::string md =
-      "# lfgen experiment: " + spec.domain.name() + "\n\n" + summary_markdown(summaries, mcfg);
-  md += fmt::format(
-      "\nLF curriculum search: {} search(es), {} LF steps in all, {:.0f} s wall ({}). HF budgets: "
-      "{} steps per source task (each until the threshold); every run covers {} HF steps, its "
-      "source steps included ({}); {} seeds.\n",
-      searches.size(), lf_steps, lf_wall, cfg.optimize_once ? "once for all seeds" : "one per seed",
-      hf_source, hf_target,
-      cfg.hf.stop_at_threshold ? "the target stops at the threshold"
-                               : "the target trains on after the threshold",
-      cfg.seeds.size());
-  write_atomic(out / "summary.json", summary.dump(2) + "\n");
-  write_atomic(out / "timing.json", timing.dump(2) + "\n");
-  write_atomic(out / "summary.md", md);
-  write_atomic(out / "curves.csv", curves_csv(names, metrics));
-  result.summary = summary;
-  result.markdown = md;
-  result.summary_path = (out / "summary.md").string();
-  return result;
+  const ExperimentConfig& cfg_;
+  const RunnerOptions& opts_;
+  Comm& comm_;
+  const oomdp::Spec spec_;
+  const LfGenResult lf_;
+  const fs::path out_;
+  const rl::AgentFile lf_agent_, hf_agent_;
+  const std::string hf_env_;
+  const env::EnvOptions hf_opts_;
+  const curriculum::TaskSpace space_;
+  const long long hf_source_, hf_target_;
+  std::map<std::uint64_t, Json> searches_;  // by seed: curriculum.json, seed and cost
+};
+
+}  // namespace
+
+ExperimentResult run_experiment(const ExperimentConfig& cfg, const RunnerOptions& opts,
+                                Comm& comm) {
+  return Experiment(cfg, opts, comm).run();
 }
 
 ExperimentResult run_experiment_file(const std::string& config_path, const RunnerOptions& options,

@@ -284,22 +284,17 @@ class PpoAgent final : public AgentBase<PpoAgent> {
     }
   }
 
+  // The rollout's minibatch losses, before the gradient step: total (what is minimised), the
+  // clipped surrogate, the value loss, the entropy, and the ratios (for the diagnostics).
+  struct Losses {
+    torch::Tensor total, policy, value, entropy, ratio, log_ratio;
+  };
+
+  // One PPO update over the stored rollout: epochs x minibatches of Adam steps.
   void update() {
     const int batch = t_max_ * n_;
     const int mb = batch / c_.minibatches;
-    double lr = c_.learning_rate;
-    if (c_.linear_lr_decay && budget_ > 0) {
-      lr *= std::max(0.0, 1.0 - static_cast<double>(task_steps_ - batch) / budget_);
-    }
-    for (auto& group : opt_->param_groups()) {
-      static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
-    }
-    auto obs = obs_buf_.view({batch, obs_dim_});
-    auto act = gaussian_ ? act_buf_.view({batch, act_dim_}) : act_buf_.view({batch});
-    auto old_logp = logp_buf_.view({batch});
-    auto old_v = value_buf_.view({batch});
-    auto adv_all = adv_buf_.view({batch});
-    auto ret_all = ret_buf_.view({batch});
+    const double lr = set_learning_rate(batch);
     std::iota(perm_.begin(), perm_.end(), 0);
     double s_pg = 0, s_v = 0, s_ent = 0, s_kl = 0, s_clip = 0, s_gn = 0;
     int count = 0;
@@ -311,55 +306,15 @@ class PpoAgent final : public AgentBase<PpoAgent> {
       for (int k = 0; k < c_.minibatches; ++k) {
         auto idx = torch::from_blob(perm_.data() + static_cast<std::ptrdiff_t>(k) * mb, {mb},
                                     torch::kInt64);
-        auto o = obs.index_select(0, idx);
-        auto a = act.index_select(0, idx);
-        auto lp_old = old_logp.index_select(0, idx);
-        auto v_old = old_v.index_select(0, idx);
-        auto adv = adv_all.index_select(0, idx);
-        auto ret = ret_all.index_select(0, idx);
-        auto [head, v] = net_->forward(o);
-        torch::Tensor logp, entropy;
-        if (!gaussian_) {
-          auto lp_all = torch::log_softmax(head, 1);
-          logp = lp_all.gather(1, a.unsqueeze(1)).squeeze(1);
-          entropy = -(lp_all.exp() * lp_all).sum(1).mean();
-        } else {
-          const auto& ls = net_->log_std;
-          auto z = (a - head) * torch::exp(-ls);
-          logp = (-0.5 * z * z - ls - 0.5 * kLog2Pi).sum(1);
-          entropy = (ls + 0.5 + 0.5 * kLog2Pi).sum();
-        }
-        if (c_.normalize_advantages && mb > 1) adv = (adv - adv.mean()) / (adv.std() + 1e-8);
-        auto log_ratio = logp - lp_old;
-        auto ratio = log_ratio.exp();
-        auto pg = -torch::min(ratio * adv,
-                              torch::clamp(ratio, 1.0 - c_.clip_range, 1.0 + c_.clip_range) * adv)
-                       .mean();
-        torch::Tensor vloss;
-        if (c_.value_clip > 0) {
-          auto v_clipped = v_old + torch::clamp(v - v_old, -c_.value_clip, c_.value_clip);
-          vloss = torch::max((v - ret).pow(2), (v_clipped - ret).pow(2)).mean();
-        } else {
-          vloss = (v - ret).pow(2).mean();
-        }
-        auto loss = pg + c_.value_coef * vloss - c_.entropy_coef * entropy;
-        opt_->zero_grad();
-        loss.backward();
-        double gn = 0.0;
-        if (c_.max_grad_norm > 0) {
-          gn = torch::nn::utils::clip_grad_norm_(params_, c_.max_grad_norm);
-        } else {
-          gn = torch::nn::utils::clip_grad_norm_(params_, std::numeric_limits<double>::infinity());
-        }
-        opt_->step();
+        const Losses l = minibatch_losses(idx, batch, mb);
+        const double gn = gradient_step(l.total);
         torch::NoGradGuard no_grad;
-        const double l = loss.item<double>();
-        finite = finite && std::isfinite(l) && std::isfinite(gn);
-        s_pg += pg.item<double>();
-        s_v += vloss.item<double>();
-        s_ent += entropy.item<double>();
-        s_kl += ((ratio - 1.0) - log_ratio).mean().item<double>();
-        s_clip += ((ratio - 1.0).abs() > c_.clip_range).to(torch::kFloat32).mean().item<double>();
+        finite = finite && std::isfinite(l.total.item<double>()) && std::isfinite(gn);
+        s_pg += l.policy.item<double>();
+        s_v += l.value.item<double>();
+        s_ent += l.entropy.item<double>();
+        s_kl += ((l.ratio - 1.0) - l.log_ratio).mean().item<double>();
+        s_clip += ((l.ratio - 1.0).abs() > c_.clip_range).to(torch::kFloat32).mean().item<double>();
         s_gn += gn;
         ++count;
       }
@@ -375,6 +330,68 @@ class PpoAgent final : public AgentBase<PpoAgent> {
     last_.grad_norm = s_gn / count;
     last_.learning_rate = lr;
     last_.finite = finite && parameters_finite(*net_);
+  }
+
+  // Adam's learning rate for this update (linearly decayed over the task's budget when asked).
+  double set_learning_rate(int batch) {
+    double lr = c_.learning_rate;
+    if (c_.linear_lr_decay && budget_ > 0) {
+      lr *= std::max(0.0, 1.0 - static_cast<double>(task_steps_ - batch) / budget_);
+    }
+    for (auto& group : opt_->param_groups()) {
+      static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+    }
+    return lr;
+  }
+
+  // The losses on rows `idx` (mb of the rollout's `batch`).
+  Losses minibatch_losses(const torch::Tensor& idx, int batch, int mb) {
+    auto o = obs_buf_.view({batch, obs_dim_}).index_select(0, idx);
+    auto a = (gaussian_ ? act_buf_.view({batch, act_dim_}) : act_buf_.view({batch}))
+                 .index_select(0, idx);
+    auto lp_old = logp_buf_.view({batch}).index_select(0, idx);
+    auto v_old = value_buf_.view({batch}).index_select(0, idx);
+    auto adv = adv_buf_.view({batch}).index_select(0, idx);
+    auto ret = ret_buf_.view({batch}).index_select(0, idx);
+    auto [head, v] = net_->forward(o);
+    Losses l;
+    torch::Tensor logp;
+    if (!gaussian_) {
+      auto lp_all = torch::log_softmax(head, 1);
+      logp = lp_all.gather(1, a.unsqueeze(1)).squeeze(1);
+      l.entropy = -(lp_all.exp() * lp_all).sum(1).mean();
+    } else {
+      const auto& ls = net_->log_std;
+      auto z = (a - head) * torch::exp(-ls);
+      logp = (-0.5 * z * z - ls - 0.5 * kLog2Pi).sum(1);
+      l.entropy = (ls + 0.5 + 0.5 * kLog2Pi).sum();
+    }
+    if (c_.normalize_advantages && mb > 1) adv = (adv - adv.mean()) / (adv.std() + 1e-8);
+    l.log_ratio = logp - lp_old;
+    l.ratio = l.log_ratio.exp();
+    l.policy = -torch::min(l.ratio * adv,
+                           torch::clamp(l.ratio, 1.0 - c_.clip_range, 1.0 + c_.clip_range) * adv)
+                    .mean();
+    if (c_.value_clip > 0) {
+      auto v_clipped = v_old + torch::clamp(v - v_old, -c_.value_clip, c_.value_clip);
+      l.value = torch::max((v - ret).pow(2), (v_clipped - ret).pow(2)).mean();
+    } else {
+      l.value = (v - ret).pow(2).mean();
+    }
+    l.total = l.policy + c_.value_coef * l.value - c_.entropy_coef * l.entropy;
+    return l;
+  }
+
+  // Backpropagates `loss`, clips the gradient (max_grad_norm > 0) and steps Adam; returns the
+  // gradient's norm before clipping.
+  double gradient_step(const torch::Tensor& loss) {
+    opt_->zero_grad();
+    loss.backward();
+    const double max_norm =
+        c_.max_grad_norm > 0 ? c_.max_grad_norm : std::numeric_limits<double>::infinity();
+    const double gn = torch::nn::utils::clip_grad_norm_(params_, max_norm);
+    opt_->step();
+    return gn;
   }
 
   const PpoConfig& c_;

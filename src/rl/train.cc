@@ -346,6 +346,294 @@ TrainTask train_task(env::EnvRequest request, long long budget) {
   return t;
 }
 
+namespace {
+
+// One call of train(): the run directory, the task loop, the segments of a task, the release of
+// episodes to the stop criterion, evaluation and checkpoints, each a method over the shared
+// state (State st_ is what a checkpoint holds besides the agent).
+class Training {
+ public:
+  Training(Agent& agent, const std::vector<TrainTask>& tasks, const StopCriterion& stop,
+           long long budget, const RunOptions& run)
+      : agent_(agent),
+        tasks_(tasks),
+        stop_(stop),
+        budget_(budget),
+        run_(run),
+        ntasks_(static_cast<int>(tasks.size())),
+        has_dir_(!run.dir.empty()),
+        dir_(run.dir),
+        ckpt_path_(dir_ / "checkpoint.bin"),
+        result_path_(dir_ / "result.json"),
+        tracker_(stop),
+        progress_(run.progress, run.log_every_seconds) {}
+
+  TrainResult run() {
+    if (has_dir_) {
+      if (auto finished = open_run_dir()) return *finished;
+    }
+    session_start_ = Clock::now();
+    session_start_steps_ = st_.total_steps;
+    while (st_.task < ntasks_) {
+      if (!train_task(tasks_[st_.task])) return cut_result();
+    }
+    return final_result();
+  }
+
+ private:
+  // Creates or checks the run directory and resumes from its checkpoint; the stored result
+  // when the run had finished.
+  std::optional<TrainResult> open_run_dir() {
+    std::error_code ec;
+    fs::create_directories(dir_, ec);
+    if (ec) throw Error("cannot create run directory '" + run_.dir + "': " + ec.message());
+    const Json config = config_json(agent_, tasks_, stop_, budget_, run_);
+    const fs::path config_path = dir_ / "config.json";
+    if (fs::exists(config_path)) {
+      if (parse_json_file(config_path) != config) {
+        throw Error("run directory '" + run_.dir +
+                    "' holds a run made with another config (see its config.json): choose "
+                    "another --out or delete that directory");
+      }
+    } else {
+      write_atomic(config_path, config.dump(2) + "\n");
+    }
+    if (fs::exists(ckpt_path_)) {
+      const CheckpointParts parts = decode_checkpoint(read_file(ckpt_path_), ckpt_path_.string());
+      try {
+        st_ = State::from_json(parts.state);
+      } catch (const nlohmann::json::exception& e) {
+        throw Error("'" + ckpt_path_.string() + "' is damaged: " + e.what());
+      }
+      if (st_.task < 0 || st_.task > ntasks_ || st_.task_steps < 0 || st_.total_steps < 0) {
+        throw Error("'" + ckpt_path_.string() + "' is damaged: its counters are out of range");
+      }
+      agent_.load_state(parts.agent);
+    }
+    if (fs::exists(result_path_) && fs::exists(ckpt_path_)) {
+      try {
+        return TrainResult::from_json(parse_json_file(result_path_));  // finished: nothing to do
+      } catch (const Error& e) {
+        throw Error("'" + result_path_.string() + "' is damaged (" + e.what() +
+                    "): delete it and run again to write it from the final checkpoint");
+      }
+    }
+    curve_.open(dir_ / "curve.csv", kCurveHeader, &st_.curve_bytes);
+    if (run_.eval.every > 0) evals_.open(dir_ / "eval.csv", kEvalHeader, &st_.eval_bytes);
+    return std::nullopt;
+  }
+
+  // Trains the current task to its end (criterion or budget) and records it; false when the
+  // run was cut (RunOptions::stop_after_updates).
+  bool train_task(const TrainTask& tt) {
+    evaluated_ = run_.eval.every > 0 && st_.task + 1 == ntasks_;
+    if (!st_.started) {
+      st_.reset_task();
+      st_.task_budget = tt.until_total_steps > 0
+                            ? std::max<long long>(tt.until_total_steps - st_.total_steps, 1)
+                            : (tt.budget > 0 ? tt.budget : budget_);
+      agent_.begin_task(st_.task_budget);
+      st_.started = true;
+    }
+    tracker_ = CriterionTracker(stop_);
+    if (!st_.criterion.is_null()) tracker_.load_json(st_.criterion);
+    if (evaluated_ && st_.last_eval < 0) {
+      evaluate(tt);  // the policy the task starts from (jumpstart)
+      st_.next_eval = run_.eval.every;
+    }
+    over_ = st_.reached && tt.stop_at_threshold;
+    while (!over_ && st_.task_steps < st_.task_budget) {
+      if (!train_segment(tt)) return false;
+    }
+    if (evaluated_ && st_.last_eval != st_.task_steps) evaluate(tt);  // the final policy
+    finish_task(tt);
+    return true;
+  }
+
+  // One segment: a fresh batch of envs, stepped until the task ends or, at an update, the
+  // segment is long enough; then its episodes are released and a checkpoint is taken. False
+  // when the run was cut.
+  bool train_segment(const TrainTask& tt) {
+    const std::uint64_t seed =
+        derive_seed(derive_seed(run_.seed, static_cast<std::uint64_t>(st_.task)),
+                    static_cast<std::uint64_t>(st_.segment));
+    auto envs = make_batch(tt, agent_, seed);
+    const int n = envs->num_envs();
+    long long segment_steps = 0;
+    EpisodeOrder order;
+    order.begin_batch(n, st_.task_steps);
+    FinishedEpisode ep;
+    double sps = 0.0;
+    while (true) {
+      const bool updated = agent_.step(*envs);
+      st_.task_steps += n;
+      st_.total_steps += n;
+      segment_steps += n;
+      if (updated && !agent_.last_update().finite) throw_diverged();
+      sps = session_sps();
+      for (const auto& f : envs->finished()) {
+        order.finish(f.env_index, st_.task_steps, f.success, f.episode_return, f.length);
+      }
+      while (!over_ && order.pop_released(&ep)) over_ = release(ep, tt, sps);
+      progress_.tick(st_, ntasks_, st_.task_budget, sps, tracker_.success_rate(), false);
+      if (evaluated_ && st_.task_steps >= st_.next_eval) {
+        evaluate(tt);
+        while (st_.next_eval <= st_.task_steps) st_.next_eval += run_.eval.every;
+      }
+      if (updated) {
+        ++updates_this_call_;
+        kill_point("train_update");
+        if (run_.stop_after_updates > 0 && updates_this_call_ >= run_.stop_after_updates) {
+          return false;
+        }
+      }
+      if (over_ || st_.task_steps >= st_.task_budget) break;
+      if (updated && segment_steps >= run_.checkpoint_every) break;
+    }
+    // The batch goes: its running episodes are dropped, its finished ones all released.
+    while (!over_ && order.pop_any(&ep)) over_ = release(ep, tt, sps);
+    agent_.end_segment();
+    ++st_.segment;
+    if (!over_ && st_.task_steps < st_.task_budget) checkpoint();
+    return true;
+  }
+
+  // The criterion sees an episode: a curve.csv row, the tracker, maybe the threshold. True:
+  // the task is over.
+  bool release(const FinishedEpisode& ep, const TrainTask& tt, double sps) {
+    ++st_.task_episodes;
+    const long long task_start = st_.total_steps - st_.task_steps;
+    EpisodeRecord rec;
+    rec.global_step = task_start + ep.end_step;
+    rec.start_step = task_start + ep.start_step;
+    rec.release_step = st_.total_steps;
+    rec.env = ep.env;
+    rec.task = st_.task;
+    rec.episode = st_.task_episodes;
+    rec.episode_return = ep.episode_return;
+    rec.length = ep.length;
+    rec.success = ep.success;
+    rec.wall_seconds = wall();
+    rec.steps_per_second = sps;
+    rec.update = agent_.last_update();
+    if (has_dir_) {
+      row_ = fmt::format("{},{},{},{},{},{},{},{},{},{:.3f},{:.0f},{},{},{},{}\n", rec.global_step,
+                         rec.task, rec.episode, rec.start_step, rec.release_step, rec.env,
+                         rec.episode_return, rec.length, rec.success ? 1 : 0, rec.wall_seconds,
+                         rec.steps_per_second, rec.update.policy_loss, rec.update.value_loss,
+                         rec.update.entropy, rec.update.approx_kl);
+      curve_.write(row_);
+    }
+    if (run_.on_episode) run_.on_episode(rec);
+    if (tracker_.add(ep.success, ep.episode_return) && !st_.reached) st_.reached = st_.task_steps;
+    return st_.reached && tt.stop_at_threshold;
+  }
+
+  // Evaluates the policy on the evaluated task (the last one) and writes its eval.csv row.
+  void evaluate(const TrainTask& tt) {
+    const EvalResult r = evaluate_policy(agent_, tt.make_env, run_.eval);
+    st_.last_eval = st_.task_steps;
+    evals_.write(fmt::format("{},{},{},{},{},{},{},{},{}\n", st_.task, st_.task_steps,
+                             st_.total_steps, r.stochastic.success_rate, r.stochastic.mean_return,
+                             r.stochastic.mean_length, r.greedy.success_rate, r.greedy.mean_return,
+                             r.greedy.mean_length));
+  }
+
+  void checkpoint() {
+    if (!has_dir_) return;
+    st_.curve_bytes = curve_.flush();
+    if (run_.eval.every > 0) st_.eval_bytes = evals_.flush();
+    State saved = st_;
+    saved.wall_before = wall();
+    saved.criterion = tracker_.to_json();
+    write_atomic(ckpt_path_, encode_checkpoint(saved.to_json().dump(), agent_.save_state()));
+  }
+
+  // Records the task's result and moves on to the next one.
+  void finish_task(const TrainTask& tt) {
+    TaskResult tr;
+    tr.task = tt.name;
+    tr.steps = st_.task_steps;
+    tr.episodes = st_.task_episodes;
+    tr.steps_to_threshold = st_.reached;
+    tr.final_success_rate = tracker_.success_rate();
+    progress_.message(fmt::format("task {}/{} ({}): {} after {} steps, {} episodes, success {:.2f}",
+                                  st_.task + 1, ntasks_, tr.task,
+                                  st_.reached
+                                      ? fmt::format("threshold reached at {} steps", *st_.reached)
+                                      : std::string("threshold not reached"),
+                                  tr.steps, tr.episodes, tr.final_success_rate));
+    st_.done.push_back(tr);
+    ++st_.task;
+    st_.started = false;
+    st_.reset_task();
+    tracker_ = CriterionTracker(stop_);
+    checkpoint();
+  }
+
+  [[noreturn]] void throw_diverged() const {
+    throw Error(
+        fmt::format("training diverged: a NaN or infinity in a loss or a parameter at update {} "
+                    "(task {}, step {}){}; try a lower learning rate or reward scale",
+                    agent_.last_update().update, st_.task + 1, st_.task_steps,
+                    has_dir_ ? "; the last good checkpoint stays in " + ckpt_path_.string() : ""));
+  }
+
+  TrainResult cut_result() const {
+    TrainResult cut;
+    cut.tasks = st_.done;
+    cut.total_steps = st_.total_steps;
+    cut.wall_seconds = wall();
+    cut.finished = false;
+    return cut;
+  }
+
+  TrainResult final_result() const {
+    TrainResult result;
+    result.tasks = st_.done;
+    result.total_steps = st_.total_steps;
+    if (result.tasks.back().steps_to_threshold) {
+      long long before = 0;
+      for (std::size_t i = 0; i + 1 < result.tasks.size(); ++i) before += result.tasks[i].steps;
+      result.total_steps_to_threshold = before + *result.tasks.back().steps_to_threshold;
+    }
+    result.final_success_rate = result.tasks.back().final_success_rate;
+    result.wall_seconds = wall();
+    result.finished = true;
+    if (has_dir_) write_atomic(result_path_, result.to_json().dump(2) + "\n");
+    return result;
+  }
+
+  double wall() const {
+    return st_.wall_before + std::chrono::duration<double>(Clock::now() - session_start_).count();
+  }
+  double session_sps() const {
+    const double s = std::chrono::duration<double>(Clock::now() - session_start_).count();
+    return s > 0 ? static_cast<double>(st_.total_steps - session_start_steps_) / s : 0.0;
+  }
+
+  Agent& agent_;
+  const std::vector<TrainTask>& tasks_;
+  const StopCriterion& stop_;
+  const long long budget_;
+  const RunOptions& run_;
+  const int ntasks_;
+  const bool has_dir_;
+  const fs::path dir_, ckpt_path_, result_path_;
+  State st_;
+  RowFile curve_, evals_;
+  CriterionTracker tracker_;
+  ProgressPrinter progress_;
+  Clock::time_point session_start_ = Clock::now();
+  long long session_start_steps_ = 0;
+  long long updates_this_call_ = 0;
+  bool evaluated_ = false;  // the current task is the evaluated one
+  bool over_ = false;       // the current task's criterion held and it stops there
+  std::string row_;         // curve.csv row buffer, reused
+};
+
+}  // namespace
+
 TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopCriterion& stop,
                   long long budget, const RunOptions& run) {
   if (tasks.empty()) throw Error("train: no tasks to train on");
@@ -356,225 +644,7 @@ TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopC
     throw Error("train: evaluation needs every >= 0 steps and at least one episode");
   }
   configure_runtime(agent.config().threads);
-  const auto ntasks = static_cast<int>(tasks.size());
-  const bool has_dir = !run.dir.empty();
-  const fs::path dir(run.dir);
-  const fs::path ckpt_path = dir / "checkpoint.bin";
-  const fs::path result_path = dir / "result.json";
-
-  State st;
-  RowFile curve, evals;
-  if (has_dir) {
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec) throw Error("cannot create run directory '" + run.dir + "': " + ec.message());
-    const Json config = config_json(agent, tasks, stop, budget, run);
-    const fs::path config_path = dir / "config.json";
-    if (fs::exists(config_path)) {
-      if (parse_json_file(config_path) != config) {
-        throw Error("run directory '" + run.dir +
-                    "' holds a run made with another config (see its config.json): choose "
-                    "another --out or delete that directory");
-      }
-    } else {
-      write_atomic(config_path, config.dump(2) + "\n");
-    }
-    if (fs::exists(ckpt_path)) {
-      const CheckpointParts parts = decode_checkpoint(read_file(ckpt_path), ckpt_path.string());
-      try {
-        st = State::from_json(parts.state);
-      } catch (const nlohmann::json::exception& e) {
-        throw Error("'" + ckpt_path.string() + "' is damaged: " + e.what());
-      }
-      if (st.task < 0 || st.task > ntasks || st.task_steps < 0 || st.total_steps < 0) {
-        throw Error("'" + ckpt_path.string() + "' is damaged: its counters are out of range");
-      }
-      agent.load_state(parts.agent);
-    }
-    if (fs::exists(result_path) && fs::exists(ckpt_path)) {
-      try {
-        return TrainResult::from_json(parse_json_file(result_path));  // finished: nothing to do
-      } catch (const Error& e) {
-        throw Error("'" + result_path.string() + "' is damaged (" + e.what() +
-                    "): delete it and run again to write it from the final checkpoint");
-      }
-    }
-    curve.open(dir / "curve.csv", kCurveHeader, &st.curve_bytes);
-    if (run.eval.every > 0) evals.open(dir / "eval.csv", kEvalHeader, &st.eval_bytes);
-  }
-
-  const auto session_start = Clock::now();
-  const long long session_start_steps = st.total_steps;
-  auto wall = [&] {
-    return st.wall_before + std::chrono::duration<double>(Clock::now() - session_start).count();
-  };
-  auto session_sps = [&] {
-    const double s = std::chrono::duration<double>(Clock::now() - session_start).count();
-    return s > 0 ? static_cast<double>(st.total_steps - session_start_steps) / s : 0.0;
-  };
-
-  CriterionTracker tracker(stop);
-  auto checkpoint = [&] {
-    if (!has_dir) return;
-    st.curve_bytes = curve.flush();
-    if (run.eval.every > 0) st.eval_bytes = evals.flush();
-    State saved = st;
-    saved.wall_before = wall();
-    saved.criterion = tracker.to_json();
-    write_atomic(ckpt_path, encode_checkpoint(saved.to_json().dump(), agent.save_state()));
-  };
-
-  ProgressPrinter progress(run.progress, run.log_every_seconds);
-  long long updates_this_call = 0;
-  std::string row;
-
-  // Evaluates the policy on the evaluated task (the last one) and writes its eval.csv row.
-  auto evaluate = [&](const TrainTask& tt) {
-    const EvalResult r = evaluate_policy(
-        agent, [&tt] { return tt.make_env(); }, run.eval);
-    st.last_eval = st.task_steps;
-    evals.write(fmt::format("{},{},{},{},{},{},{},{},{}\n", st.task, st.task_steps, st.total_steps,
-                            r.stochastic.success_rate, r.stochastic.mean_return,
-                            r.stochastic.mean_length, r.greedy.success_rate, r.greedy.mean_return,
-                            r.greedy.mean_length));
-  };
-
-  // The criterion sees an episode: a curve.csv row, the tracker, maybe the threshold.
-  auto release = [&](const FinishedEpisode& ep, const TrainTask& tt, double sps) {
-    ++st.task_episodes;
-    const long long task_start = st.total_steps - st.task_steps;
-    EpisodeRecord rec;
-    rec.global_step = task_start + ep.end_step;
-    rec.start_step = task_start + ep.start_step;
-    rec.release_step = st.total_steps;
-    rec.env = ep.env;
-    rec.task = st.task;
-    rec.episode = st.task_episodes;
-    rec.episode_return = ep.episode_return;
-    rec.length = ep.length;
-    rec.success = ep.success;
-    rec.wall_seconds = wall();
-    rec.steps_per_second = sps;
-    rec.update = agent.last_update();
-    if (has_dir) {
-      row = fmt::format("{},{},{},{},{},{},{},{},{},{:.3f},{:.0f},{},{},{},{}\n", rec.global_step,
-                        rec.task, rec.episode, rec.start_step, rec.release_step, rec.env,
-                        rec.episode_return, rec.length, rec.success ? 1 : 0, rec.wall_seconds,
-                        rec.steps_per_second, rec.update.policy_loss, rec.update.value_loss,
-                        rec.update.entropy, rec.update.approx_kl);
-      curve.write(row);
-    }
-    if (run.on_episode) run.on_episode(rec);
-    if (tracker.add(ep.success, ep.episode_return) && !st.reached) st.reached = st.task_steps;
-    return st.reached && tt.stop_at_threshold;  // true: the task is over
-  };
-
-  while (st.task < ntasks) {
-    const TrainTask& tt = tasks[st.task];
-    const bool evaluated = run.eval.every > 0 && st.task + 1 == ntasks;
-    if (!st.started) {
-      st.reset_task();
-      st.task_budget = tt.until_total_steps > 0
-                           ? std::max<long long>(tt.until_total_steps - st.total_steps, 1)
-                           : (tt.budget > 0 ? tt.budget : budget);
-      agent.begin_task(st.task_budget);
-      st.started = true;
-    }
-    tracker = CriterionTracker(stop);
-    if (!st.criterion.is_null()) tracker.load_json(st.criterion);
-    if (evaluated && st.last_eval < 0) {
-      evaluate(tt);  // the policy the task starts from (jumpstart)
-      st.next_eval = run.eval.every;
-    }
-    bool over = st.reached && tt.stop_at_threshold;
-    while (!over && st.task_steps < st.task_budget) {
-      const std::uint64_t seed =
-          derive_seed(derive_seed(run.seed, static_cast<std::uint64_t>(st.task)),
-                      static_cast<std::uint64_t>(st.segment));
-      auto envs = make_batch(tt, agent, seed);
-      const int n = envs->num_envs();
-      long long segment_steps = 0;
-      EpisodeOrder order;
-      order.begin_batch(n, st.task_steps);
-      FinishedEpisode ep;
-      double sps = 0.0;
-      while (true) {
-        const bool updated = agent.step(*envs);
-        st.task_steps += n;
-        st.total_steps += n;
-        segment_steps += n;
-        if (updated && !agent.last_update().finite) {
-          throw Error(fmt::format(
-              "training diverged: a NaN or infinity in a loss or a parameter at update {} "
-              "(task {}, step {}){}; try a lower learning rate or reward scale",
-              agent.last_update().update, st.task + 1, st.task_steps,
-              has_dir ? "; the last good checkpoint stays in " + ckpt_path.string() : ""));
-        }
-        sps = session_sps();
-        for (const auto& f : envs->finished()) {
-          order.finish(f.env_index, st.task_steps, f.success, f.episode_return, f.length);
-        }
-        while (!over && order.pop_released(&ep)) over = release(ep, tt, sps);
-        progress.tick(st, ntasks, st.task_budget, sps, tracker.success_rate(), false);
-        if (evaluated && st.task_steps >= st.next_eval) {
-          evaluate(tt);
-          while (st.next_eval <= st.task_steps) st.next_eval += run.eval.every;
-        }
-        if (updated) {
-          ++updates_this_call;
-          kill_point("train_update");
-          if (run.stop_after_updates > 0 && updates_this_call >= run.stop_after_updates) {
-            TrainResult cut;
-            cut.tasks = st.done;
-            cut.total_steps = st.total_steps;
-            cut.wall_seconds = wall();
-            cut.finished = false;
-            return cut;
-          }
-        }
-        if (over || st.task_steps >= st.task_budget) break;
-        if (updated && segment_steps >= run.checkpoint_every) break;
-      }
-      // The batch goes: its running episodes are dropped, its finished ones all released.
-      while (!over && order.pop_any(&ep)) over = release(ep, tt, sps);
-      agent.end_segment();
-      ++st.segment;
-      if (!over && st.task_steps < st.task_budget) checkpoint();
-    }
-    if (evaluated && st.last_eval != st.task_steps) evaluate(tt);  // the final policy
-    TaskResult tr;
-    tr.task = tt.name;
-    tr.steps = st.task_steps;
-    tr.episodes = st.task_episodes;
-    tr.steps_to_threshold = st.reached;
-    tr.final_success_rate = tracker.success_rate();
-    progress.message(fmt::format("task {}/{} ({}): {} after {} steps, {} episodes, success {:.2f}",
-                                 st.task + 1, ntasks, tr.task,
-                                 st.reached
-                                     ? fmt::format("threshold reached at {} steps", *st.reached)
-                                     : std::string("threshold not reached"),
-                                 tr.steps, tr.episodes, tr.final_success_rate));
-    st.done.push_back(tr);
-    ++st.task;
-    st.started = false;
-    st.reset_task();
-    tracker = CriterionTracker(stop);
-    checkpoint();
-  }
-
-  TrainResult result;
-  result.tasks = st.done;
-  result.total_steps = st.total_steps;
-  if (result.tasks.back().steps_to_threshold) {
-    long long before = 0;
-    for (std::size_t i = 0; i + 1 < result.tasks.size(); ++i) before += result.tasks[i].steps;
-    result.total_steps_to_threshold = before + *result.tasks.back().steps_to_threshold;
-  }
-  result.final_success_rate = result.tasks.back().final_success_rate;
-  result.wall_seconds = wall();
-  result.finished = true;
-  if (has_dir) write_atomic(result_path, result.to_json().dump(2) + "\n");
-  return result;
+  return Training(agent, tasks, stop, budget, run).run();
 }
 
 }  // namespace lfgen::rl

@@ -59,17 +59,15 @@
 
 namespace lfgen::rl {
 
-// Makes one env of a task. The trainer calls it num_envs times per segment and once per
-// evaluation episode; every env it makes must have the agent's spaces.
-using EnvFactory = std::function<std::unique_ptr<env::Env>()>;
-
 // One task of a sequence: what makes its envs, and how it is named and recorded. The trainer
 // knows nothing else of a task (train_task() below makes one for a registered env).
 struct TrainTask {
   std::string env;   // the env's name, for messages
   std::string name;  // the task, for people: TaskResult::task, messages
   Json record;       // what config.json records of the task (with the fields below)
-  EnvFactory make_env;
+  // Makes one env of the task (rl/evaluate.h): called num_envs times per segment and once per
+  // evaluation episode; every env it makes must have the agent's spaces.
+  EnvMaker make_env;
   long long budget = 0;  // steps on this task; 0: train()'s budget
   // > 0: the task's budget is this many steps of the whole run, less the steps of the tasks
   // before it (at least one batch): every run of a comparison then covers the same steps.
