@@ -98,6 +98,17 @@ Json options_json(const EnvInfo& info, const EnvOptions& options) {
   return out;
 }
 
+std::vector<EnvRequest> curriculum_requests(const std::string& env,
+                                            const std::vector<oomdp::Task>& tasks,
+                                            const EnvOptions& options) {
+  std::vector<EnvRequest> out;
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    out.push_back({env, tasks[i], options});
+    out.back().options.role = i + 1 < tasks.size() ? TaskRole::kSource : TaskRole::kTarget;
+  }
+  return out;
+}
+
 std::unique_ptr<Env> EnvRequest::make() const {
   return make_env(env, task, options);
 }

@@ -110,4 +110,10 @@ struct EnvRequest {
   Json to_json() const;
 };
 
+// A curriculum's build requests on one env: every task but the last is a source task, the last
+// the target (what lfgen train --curriculum and the experiment's HF runs both train along).
+std::vector<EnvRequest> curriculum_requests(const std::string& env,
+                                            const std::vector<oomdp::Task>& tasks,
+                                            const EnvOptions& options);
+
 }  // namespace lfgen::env

@@ -67,6 +67,21 @@ TEST(Registry, TheRoleIsRecordedWhereItShapesRewards) {
   EXPECT_EQ(options_json(line, o), Json::object());
 }
 
+TEST(Registry, ACurriculumsLastTaskIsItsTarget) {
+  const std::vector<oomdp::Task> tasks(3);
+  EnvOptions o;
+  o.values["max_steps"] = 9;
+  const auto rs = curriculum_requests("template_line", tasks, o);
+  ASSERT_EQ(rs.size(), 3u);
+  EXPECT_EQ(rs[0].options.role, TaskRole::kSource);
+  EXPECT_EQ(rs[1].options.role, TaskRole::kSource);
+  EXPECT_EQ(rs[2].options.role, TaskRole::kTarget);
+  EXPECT_EQ(rs[2].options.values.at("max_steps"), 9);
+  EXPECT_EQ(rs[0].env, "template_line");
+  EXPECT_EQ(curriculum_requests("template_line", {oomdp::Task()}, {})[0].options.role,
+            TaskRole::kTarget);
+}
+
 TEST(Registry, ARequestBuildsItsEnvAndRecordsItself) {
   EnvRequest r{"template_line", oomdp::Task(), {}};
   EXPECT_THROW(r.make(), Error);  // an empty task is not a template_line task

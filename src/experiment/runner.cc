@@ -418,10 +418,8 @@ class Experiment {
     const fs::path dir = out_ / "runs" / cname / fmt::format("seed_{}", rs.seed);
     write_atomic(dir / "hf_curriculum.json", curriculum::curriculum_json(hf_c).dump(2) + "\n");
     std::vector<rl::TrainTask> tasks;
-    for (std::size_t i = 0; i < hf_c.tasks.size(); ++i) {
-      const bool source = i + 1 < hf_c.tasks.size();
-      env::EnvRequest r{hf_env_, hf_c.tasks[i], hf_opts_};
-      r.options.role = source ? env::TaskRole::kSource : env::TaskRole::kTarget;
+    for (auto& r : env::curriculum_requests(hf_env_, hf_c.tasks, hf_opts_)) {
+      const bool source = r.options.role == env::TaskRole::kSource;
       rl::TrainTask t = rl::train_task(std::move(r), source ? hf_source_ : hf_target_);
       if (!source) {
         // Every condition's run covers hf_target HF steps, its source steps included.

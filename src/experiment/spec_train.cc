@@ -25,34 +25,31 @@ rl::TrainResult train_on_spec(const oomdp::Spec& spec, const SpecTrainRequest& r
   const oomdp::Task& target = lf ? gen.lf_target : spec.target;
   const std::string env_name = spec.domain.env_name(fidelity);
 
-  std::vector<oomdp::Task> tasks;
-  std::vector<bool> source;
+  const env::EnvOptions base = env::spec_env_options(spec, fidelity);
+  std::vector<env::EnvRequest> requests;
   if (request.curriculum) {
-    tasks = *request.curriculum;
+    const auto& tasks = *request.curriculum;
     if (tasks.empty()) throw Error(request.tasks_name + ": the curriculum has no tasks");
     for (std::size_t i = 0; i < tasks.size(); ++i) {
       tasks[i].validate(domain, request.tasks_name + ": tasks[" + std::to_string(i) + "]");
-      source.push_back(i + 1 < tasks.size());
     }
-  } else if (request.task) {
-    request.task->validate(domain, request.tasks_name);
-    tasks.push_back(*request.task);
-    source.push_back(!(*request.task == target));
+    requests = env::curriculum_requests(env_name, tasks, base);
   } else {
-    tasks.push_back(target);
-    source.push_back(false);
+    if (request.task) request.task->validate(domain, request.tasks_name);
+    env::EnvRequest r{env_name, request.task.value_or(target), base};
+    r.options.role = r.task == target ? env::TaskRole::kTarget : env::TaskRole::kSource;
+    requests.push_back(std::move(r));
   }
 
-  const env::EnvOptions base = env::spec_env_options(spec, fidelity);
   std::vector<rl::TrainTask> train_tasks;
-  for (std::size_t i = 0; i < tasks.size(); ++i) {
-    env::EnvRequest r{env_name, tasks[i], base};
-    r.options.role = source[i] ? env::TaskRole::kSource : env::TaskRole::kTarget;
+  for (std::size_t i = 0; i < requests.size(); ++i) {
+    env::EnvRequest& r = requests[i];
+    const bool source = r.options.role == env::TaskRole::kSource;
     long long budget = kHfDefaultSteps;
     if (request.steps > 0) {
       budget = request.steps;
     } else if (lf) {
-      budget = source[i] ? spec.curriculum.source_steps : spec.curriculum.target_steps;
+      budget = source ? spec.curriculum.source_steps : spec.curriculum.target_steps;
     }
     std::string why;
     if (!env::can_build(env_name, r.task, r.options, &why)) {

@@ -42,8 +42,8 @@ struct SpecTrainRequest {
   std::function<void(const rl::EpisodeRecord&)> on_episode;
 };
 
-// Source tasks (all but a curriculum's last, or a task other than the target) get the env's
-// source_task option. Throws lfgen::Error for a bad request, spec, task or agent file.
+// Source tasks (all but a curriculum's last, or a task other than the target) have the source
+// role (env::TaskRole). Throws lfgen::Error for a bad request, spec, task or agent file.
 rl::TrainResult train_on_spec(const oomdp::Spec& spec, const SpecTrainRequest& request);
 
 }  // namespace lfgen::experiment
