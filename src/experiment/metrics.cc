@@ -145,7 +145,10 @@ Ratio mean_ratio(const std::vector<double>& num, const std::vector<double>& den,
     for (std::size_t i = 0; i < den.size(); ++i) sd += den[rng.below(den.size())];
     if (sd != 0.0) samples.push_back((sn / num.size()) / (sd / den.size()));
   }
-  if (samples.empty()) return r;
+  if (static_cast<double>(resamples - static_cast<int>(samples.size())) > 0.025 * resamples) {
+    r.ci_low = r.ci_high = std::nan("");
+    return r;
+  }
   std::sort(samples.begin(), samples.end());
   r.ci_low = samples[static_cast<std::size_t>(0.025 * (samples.size() - 1))];
   r.ci_high = samples[static_cast<std::size_t>(0.975 * (samples.size() - 1))];
@@ -261,8 +264,10 @@ std::string summary_markdown(const std::vector<ConditionSummary>& summaries,
       "steps | jumpstart success | final success (greedy) | area ratio (95% CI) | censored |\n";
   md += "|---|---|---|---|---|---|---|---|---|\n";
   auto ratio = [](const std::optional<Ratio>& r) {
-    return r ? fmt::format("{:.2f} [{:.2f}, {:.2f}]", r->value, r->ci_low, r->ci_high)
-             : std::string("—");
+    if (!r) return std::string("—");
+    const std::string value = std::isnan(r->value) ? "undefined" : fmt::format("{:.2f}", r->value);
+    if (std::isnan(r->ci_low)) return value + " [undefined]";
+    return fmt::format("{} [{:.2f}, {:.2f}]", value, r->ci_low, r->ci_high);
   };
   for (const auto& s : summaries) {
     const auto& t = s.time_to_threshold_with_offset;

@@ -80,7 +80,10 @@ struct Stat {
 };
 Stat describe(const std::vector<double>& values);
 
-// A ratio of two means with a 95% bootstrap interval (seeds resampled, fixed seed).
+// A ratio of two means with a 95% bootstrap interval (seeds resampled, fixed seed). Undefined
+// (NaN: null in summary.json, "undefined" in summary.md) where the denominator's mean is 0; the
+// interval is undefined too when more than 2.5% of the resamples have a zero denominator (their
+// ratio has no value, and leaving them out would shift the interval).
 struct Ratio {
   double value = 0.0;
   double ci_low = 0.0;

@@ -129,6 +129,21 @@ TEST(MetricsTest, RatioHasABootstrapInterval) {
   EXPECT_EQ(r.ci_low, again.ci_low);  // seeded
 }
 
+TEST(MetricsTest, ARatioToAZeroMeanIsUndefined) {
+  // Scratch never succeeded: no ratio of areas exists.
+  const Ratio none = mean_ratio({0.1, 0.0, 0.2}, {0.0, 0.0, 0.0});
+  EXPECT_TRUE(std::isnan(none.value));
+  EXPECT_TRUE(std::isnan(none.ci_low) && std::isnan(none.ci_high));
+  // One of three scratch runs succeeded once: the ratio of means exists, but a third of the
+  // seeds' resamples (2/3)^3 have a zero denominator, so the interval does not.
+  const Ratio rare = mean_ratio({0.0, 0.0, 0.0}, {0.0, 0.0025, 0.0});
+  EXPECT_DOUBLE_EQ(rare.value, 0.0);
+  EXPECT_TRUE(std::isnan(rare.ci_low) && std::isnan(rare.ci_high));
+  // A zero denominator in fewer than 2.5% of the resamples leaves the interval defined.
+  const Ratio most = mean_ratio({1, 1, 1, 1, 1, 1, 1, 1, 1, 1}, {0, 1, 1, 1, 1, 1, 1, 1, 1, 1});
+  EXPECT_FALSE(std::isnan(most.ci_low));
+}
+
 TEST(MetricsTest, SummarizeComparesWithScratch) {
   std::vector<std::vector<RunMetrics>> runs = {
       {run_metrics(curve(100, 50), evals(1000, 10000, 6000), 0, 10000, cfg()),
