@@ -289,12 +289,22 @@ class PpoAgent final : public AgentBase<PpoAgent> {
   struct Losses {
     torch::Tensor total, policy, value, entropy, ratio, log_ratio;
   };
+  // The rollout's buffers flattened to [batch, ...] rows, made once per update.
+  struct Rollout {
+    torch::Tensor obs, act, logp, value, adv, ret;
+  };
 
   // One PPO update over the stored rollout: epochs x minibatches of Adam steps.
   void update() {
     const int batch = t_max_ * n_;
     const int mb = batch / c_.minibatches;
     const double lr = set_learning_rate(batch);
+    const Rollout rollout{obs_buf_.view({batch, obs_dim_}),
+                          gaussian_ ? act_buf_.view({batch, act_dim_}) : act_buf_.view({batch}),
+                          logp_buf_.view({batch}),
+                          value_buf_.view({batch}),
+                          adv_buf_.view({batch}),
+                          ret_buf_.view({batch})};
     std::iota(perm_.begin(), perm_.end(), 0);
     double s_pg = 0, s_v = 0, s_ent = 0, s_kl = 0, s_clip = 0, s_gn = 0;
     int count = 0;
@@ -306,7 +316,7 @@ class PpoAgent final : public AgentBase<PpoAgent> {
       for (int k = 0; k < c_.minibatches; ++k) {
         auto idx = torch::from_blob(perm_.data() + static_cast<std::ptrdiff_t>(k) * mb, {mb},
                                     torch::kInt64);
-        const Losses l = minibatch_losses(idx, batch, mb);
+        const Losses l = minibatch_losses(rollout, idx, mb);
         const double gn = gradient_step(l.total);
         torch::NoGradGuard no_grad;
         finite = finite && std::isfinite(l.total.item<double>()) && std::isfinite(gn);
@@ -344,15 +354,14 @@ class PpoAgent final : public AgentBase<PpoAgent> {
     return lr;
   }
 
-  // The losses on rows `idx` (mb of the rollout's `batch`).
-  Losses minibatch_losses(const torch::Tensor& idx, int batch, int mb) {
-    auto o = obs_buf_.view({batch, obs_dim_}).index_select(0, idx);
-    auto a = (gaussian_ ? act_buf_.view({batch, act_dim_}) : act_buf_.view({batch}))
-                 .index_select(0, idx);
-    auto lp_old = logp_buf_.view({batch}).index_select(0, idx);
-    auto v_old = value_buf_.view({batch}).index_select(0, idx);
-    auto adv = adv_buf_.view({batch}).index_select(0, idx);
-    auto ret = ret_buf_.view({batch}).index_select(0, idx);
+  // The losses on the rollout's rows `idx` (mb of them).
+  Losses minibatch_losses(const Rollout& rollout, const torch::Tensor& idx, int mb) {
+    auto o = rollout.obs.index_select(0, idx);
+    auto a = rollout.act.index_select(0, idx);
+    auto lp_old = rollout.logp.index_select(0, idx);
+    auto v_old = rollout.value.index_select(0, idx);
+    auto adv = rollout.adv.index_select(0, idx);
+    auto ret = rollout.ret.index_select(0, idx);
     auto [head, v] = net_->forward(o);
     Losses l;
     torch::Tensor logp;
