@@ -369,12 +369,11 @@ class Experiment {
     int finished = 0;
     parallel_for(static_cast<int>(my_runs.size()), opts_.jobs, [&](int k) {
       const auto t0 = std::chrono::steady_clock::now();
-      const RunData d = hf_run(all_runs[my_runs[k]], obs_space, act_space);
+      rl::TaskResult last;  // the target's
+      const RunData d = hf_run(all_runs[my_runs[k]], obs_space, act_space, &last);
       run_items[k] = run_data_json(d).dump();
       std::lock_guard<std::mutex> lock(say_mu);
       ++finished;
-      const rl::TrainResult r = rl::TrainResult::from_json(d.train_result);
-      const auto& last = r.tasks.back();
       say(fmt::format(
           "[{}/{}] {} seed {}: source steps {}, target {} ({:.0f} s)", finished, my_runs.size(),
           d.condition, d.seed, d.offset,
@@ -407,8 +406,10 @@ class Experiment {
   }
 
   // One HF run (runs/CONDITION/seed_S/): the condition's curriculum mapped to HF, trained with a
-  // fresh agent along it; resumed or read back when it is already there.
-  RunData hf_run(const RunSpec& rs, const env::Space& obs_space, const env::Space& act_space) {
+  // fresh agent along it; resumed or read back when it is already there. *target: the target
+  // task's result (for the progress line).
+  RunData hf_run(const RunSpec& rs, const env::Space& obs_space, const env::Space& act_space,
+                 rl::TaskResult* target) {
     const std::string cname = condition_name(rs.condition);
     curriculum::NoiseConfig noise;
     const curriculum::Curriculum lf_c = lf_curriculum_for(rs, &noise);
@@ -448,6 +449,7 @@ class Experiment {
     d.evals = target_evals(dir / "eval.csv", static_cast<int>(tasks.size()) - 1);
     d.hf_curriculum = curriculum::curriculum_json(hf_c);
     d.train_result = r.to_json();
+    *target = r.tasks.back();
     return d;
   }
 
