@@ -7,6 +7,7 @@
 
 #include "base/error.h"
 #include "curriculum/baselines.h"
+#include "curriculum/curriculum.h"
 
 namespace lfgen::curriculum {
 namespace {
@@ -34,6 +35,39 @@ TEST(SchemaTransferTest, ExactTransferAppliesTheMapping) {
   EXPECT_EQ(hf.tasks[0].goal(), "navigate");
   EXPECT_EQ(hf.tasks.back(), spec.target);
   for (const auto& t : hf.tasks) EXPECT_NO_THROW(t.validate(spec.domain));
+}
+
+// The pick-and-place curriculum README trains in HF: the LF file maps exactly (0.05 m a cell)
+// onto a push task (targets no higher than 5 cm) and then the HF target. Its first task lies
+// below the spec's curriculum requirement for pick_and_place (2 cells of height), so the task
+// space, which the search and the experiment's handcrafted condition use, refuses it.
+TEST(SchemaTransferTest, PickPlaceHandcraftedMapsToAPushTaskThenTheTarget) {
+  const auto spec =
+      oomdp::load_spec(std::string(LFGEN_SOURCE_DIR) + "/src/domains/pick_place/pick_place.yaml");
+  const auto lf = lf_gen(spec);
+  const std::string file =
+      std::string(LFGEN_SOURCE_DIR) + "/src/domains/pick_place/handcrafted.json";
+  const Curriculum hf = transfer(load_curriculum(file), spec, lf);
+  ASSERT_EQ(hf.tasks.size(), 2U);
+  EXPECT_EQ(hf.tasks[0].goal(), "pick_and_place");
+  EXPECT_DOUBLE_EQ(hf.tasks[0].value("workspace", "length"), 0.2);
+  EXPECT_DOUBLE_EQ(hf.tasks[0].value("workspace", "width"), 0.2);
+  EXPECT_DOUBLE_EQ(hf.tasks[0].value("workspace", "height"), 0.05);
+  EXPECT_EQ(hf.tasks[0].value("cubes", "count"), 1);
+  EXPECT_EQ(hf.tasks.back(), spec.target);
+  for (const auto& t : hf.tasks) EXPECT_NO_THROW(t.validate(spec.domain));
+  const TaskSpace space(spec, lf);
+  EXPECT_THROW(
+      {
+        try {
+          handcrafted_curriculum(space, file);
+        } catch (const Error& e) {
+          EXPECT_NE(std::string(e.what()).find("lacks its minimum requirements"), std::string::npos)
+              << e.what();
+          throw;
+        }
+      },
+      Error);
 }
 
 // A spec whose ranges are wide enough that clipping hardly matters: sigma = range / 6.
