@@ -68,7 +68,7 @@ struct RunData {
   std::vector<CurvePoint> curve;
   std::vector<EvalPoint> evals;
   Json hf_curriculum;
-  Json train_result;  // the trainer's result.json
+  rl::TrainResult train_result;  // the trainer's (its result.json)
 };
 
 Json run_data_json(const RunData& d) {
@@ -87,7 +87,7 @@ Json run_data_json(const RunData& d) {
               {"curve", curve},
               {"evals", evals},
               {"hf_curriculum", d.hf_curriculum},
-              {"train_result", d.train_result}};
+              {"train_result", d.train_result.to_json()}};
 }
 
 RunData run_data_from_json(const Json& j) {
@@ -104,7 +104,7 @@ RunData run_data_from_json(const Json& j) {
                        e[3].get<double>(), e[4].get<double>()});
   }
   d.hf_curriculum = j.at("hf_curriculum");
-  d.train_result = j.at("train_result");
+  d.train_result = rl::TrainResult::from_json(j.at("train_result"));
   return d;
 }
 
@@ -369,8 +369,8 @@ class Experiment {
     int finished = 0;
     parallel_for(static_cast<int>(my_runs.size()), opts_.jobs, [&](int k) {
       const auto t0 = std::chrono::steady_clock::now();
-      rl::TaskResult last;  // the target's
-      const RunData d = hf_run(all_runs[my_runs[k]], obs_space, act_space, &last);
+      const RunData d = hf_run(all_runs[my_runs[k]], obs_space, act_space);
+      const rl::TaskResult& last = d.train_result.tasks.back();  // the target's
       run_items[k] = run_data_json(d).dump();
       std::lock_guard<std::mutex> lock(say_mu);
       ++finished;
@@ -406,10 +406,8 @@ class Experiment {
   }
 
   // One HF run (runs/CONDITION/seed_S/): the condition's curriculum mapped to HF, trained with a
-  // fresh agent along it; resumed or read back when it is already there. *target: the target
-  // task's result (for the progress line).
-  RunData hf_run(const RunSpec& rs, const env::Space& obs_space, const env::Space& act_space,
-                 rl::TaskResult* target) {
+  // fresh agent along it; resumed or read back when it is already there.
+  RunData hf_run(const RunSpec& rs, const env::Space& obs_space, const env::Space& act_space) {
     const std::string cname = condition_name(rs.condition);
     curriculum::NoiseConfig noise;
     const curriculum::Curriculum lf_c = lf_curriculum_for(rs, &noise);
@@ -448,8 +446,7 @@ class Experiment {
     d.curve = target_curve(dir / "curve.csv", static_cast<int>(tasks.size()) - 1, offset);
     d.evals = target_evals(dir / "eval.csv", static_cast<int>(tasks.size()) - 1);
     d.hf_curriculum = curriculum::curriculum_json(hf_c);
-    d.train_result = r.to_json();
-    *target = r.tasks.back();
+    d.train_result = r;
     return d;
   }
 
@@ -460,10 +457,8 @@ class Experiment {
     MetricsConfig mcfg;
     mcfg.stop = hf_agent_.stop;
     std::map<std::pair<std::string, std::uint64_t>, RunData> by_key;
-    std::map<std::pair<std::string, std::uint64_t>, Json> trainer_ttt;
     for (const auto& s : gathered) {
       RunData d = run_data_from_json(Json::parse(s));
-      trainer_ttt[{d.condition, d.seed}] = d.train_result.at("total_steps_to_threshold");
       by_key[{d.condition, d.seed}] = std::move(d);
     }
     std::vector<std::string> names;
@@ -502,12 +497,14 @@ class Experiment {
       Json per_seed = Json::array();
       for (std::size_t s = 0; s < cfg_.seeds.size(); ++s) {
         const auto& m = metrics[c][s];
+        const auto& trainer_ttt =
+            by_key.at({names[c], cfg_.seeds[s]}).train_result.total_steps_to_threshold;
         per_seed.push_back(
             Json{{"seed", cfg_.seeds[s]},
                  {"source_steps", m.offset},
                  {"time_to_threshold", m.time_to_threshold},
                  {"time_to_threshold_with_offset", m.time_to_threshold_with_offset()},
-                 {"trainer_steps_to_threshold", trainer_ttt.at({names[c], cfg_.seeds[s]})},
+                 {"trainer_steps_to_threshold", trainer_ttt ? Json(*trainer_ttt) : Json(nullptr)},
                  {"censored", m.censored},
                  {"jumpstart_success", m.jumpstart_success},
                  {"final_success", m.final_success},
