@@ -60,7 +60,7 @@ def test_train_along_a_curriculum_given_as_a_list(tmp_path):
 
 def test_training_releases_the_gil():
     out = []
-    t = threading.Thread(target=lambda: out.append(lfgen.train(CRAFTER, "lf", algo="reinforce", steps=20000, seed=2)))
+    t = threading.Thread(target=lambda: out.append(lfgen.train(CRAFTER, "lf", algo="reinforce", steps=200000, seed=2)))
     start = time.perf_counter()
     t.start()
     last, longest = time.perf_counter(), 0.0
