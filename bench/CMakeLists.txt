@@ -7,6 +7,10 @@ foreach(src ${bench_srcs})
   if(name MATCHES "^rl_|^train_" AND TARGET lfgen_rl)
     target_link_libraries(${name} PRIVATE lfgen)
   endif()
+  if(name STREQUAL "rl_gemm_bench")
+    find_package(Torch REQUIRED)  # it calls libtorch itself
+    target_link_libraries(${name} PRIVATE ${TORCH_LIBRARIES})
+  endif()
   if(name MATCHES "^pick_place_")
     # The bare mj_step loop calls MuJoCo itself (found by src/domains/pick_place).
     target_include_directories(${name} SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})

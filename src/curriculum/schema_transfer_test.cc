@@ -38,9 +38,8 @@ TEST(SchemaTransferTest, ExactTransferAppliesTheMapping) {
 }
 
 // The pick-and-place curriculum README trains in HF: the LF file maps exactly (0.05 m a cell)
-// onto a push task (targets no higher than 5 cm) and then the HF target. Its first task lies
-// below the spec's curriculum requirement for pick_and_place (2 cells of height), so the task
-// space, which the search and the experiment's handcrafted condition use, refuses it.
+// onto a push task (targets no higher than 5 cm) and then the HF target. Its first task is in
+// the task space, which the search and the experiment's handcrafted condition use.
 TEST(SchemaTransferTest, PickPlaceHandcraftedMapsToAPushTaskThenTheTarget) {
   const auto spec =
       oomdp::load_spec(std::string(LFGEN_SOURCE_DIR) + "/src/domains/pick_place/pick_place.yaml");
@@ -56,18 +55,17 @@ TEST(SchemaTransferTest, PickPlaceHandcraftedMapsToAPushTaskThenTheTarget) {
   EXPECT_EQ(hf.tasks[0].value("cubes", "count"), 1);
   EXPECT_EQ(hf.tasks.back(), spec.target);
   for (const auto& t : hf.tasks) EXPECT_NO_THROW(t.validate(spec.domain));
+  // A floor task is inside the search space (issue 20): the experiment's handcrafted condition
+  // and the LF search take it; `pick` keeps its two cells of height.
   const TaskSpace space(spec, lf);
-  EXPECT_THROW(
-      {
-        try {
-          handcrafted_curriculum(space, file);
-        } catch (const Error& e) {
-          EXPECT_NE(std::string(e.what()).find("lacks its minimum requirements"), std::string::npos)
-              << e.what();
-          throw;
-        }
-      },
-      Error);
+  const Curriculum lf_c = handcrafted_curriculum(space, file);
+  ASSERT_EQ(lf_c.tasks.size(), 2U);
+  EXPECT_DOUBLE_EQ(lf_c.tasks[0].value("workspace", "height"), 1);
+  const oomdp::Task floor_pick = lf_c.tasks[0].with_goal("pick");
+  const std::string why = space.why_invalid(floor_pick, {});
+  EXPECT_FALSE(why.empty()) << "a one-cell-high pick was accepted";
+  EXPECT_NE(why.find("'pick' lacks its minimum requirements"), std::string::npos) << why;
+  EXPECT_EQ(space.why_invalid(lf_c.tasks[0], {}), "");
 }
 
 // A spec whose ranges are wide enough that clipping hardly matters: sigma = range / 6.

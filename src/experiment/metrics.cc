@@ -46,12 +46,23 @@ RunMetrics run_metrics(const std::vector<CurvePoint>& curve, const std::vector<E
   m.evals = evals;
   m.censored = true;
   m.time_to_threshold = budget;
-  rl::CriterionTracker tracker(cfg.stop);
-  for (const auto& p : curve) {
-    if (tracker.add(p.success, p.episode_return)) {
-      m.time_to_threshold = p.step;
-      m.censored = false;
-      break;
+  if (cfg.stop.on_evaluation()) {
+    // The trainer's evaluation criterion, read off the same evaluations (rl/config.h).
+    for (const auto& e : evals) {
+      if (cfg.stop.holds_for_evaluation(e.success, e.greedy_success)) {
+        m.time_to_threshold = e.step;
+        m.censored = false;
+        break;
+      }
+    }
+  } else {
+    rl::CriterionTracker tracker(cfg.stop);
+    for (const auto& p : curve) {
+      if (tracker.add(p.success, p.episode_return)) {
+        m.time_to_threshold = p.step;
+        m.censored = false;
+        break;
+      }
     }
   }
   if (!evals.empty()) {

@@ -4,7 +4,10 @@
 // A run gives two series on the target task:
 //   - its training episodes in the order the stop criterion saw them (curve.csv, rl/train.h);
 //     time-to-threshold replays them through the trainer's own CriterionTracker
-//     (rl/criterion.h), so it is the trainer's steps_to_threshold, not a second opinion;
+//     (rl/criterion.h), so it is the trainer's steps_to_threshold, not a second opinion; with
+//     an evaluation criterion (StopCriterion::source, rl/config.h) it is the step of the first
+//     evaluation that passes StopCriterion::holds_for_evaluation, the trainer's test, so the
+//     evaluation cadence is its resolution;
 //   - evaluations of its policy at fixed step intervals on fixed seeds (eval.csv, rl/evaluate.h),
 //     stochastic and greedy; jumpstart (at target step 0), asymptote, final success and area come
 //     from them, so that a run that stops early or ends many short episodes is not favoured.

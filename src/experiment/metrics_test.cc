@@ -66,6 +66,40 @@ TEST(MetricsTest, TimeToThresholdUsesTheStopCriterionAsTheTrainerDoes) {
   EXPECT_GT(run_metrics(c, {}, 0, 10000, k).time_to_threshold, expected);
 }
 
+TEST(MetricsTest, AnEvaluationCriterionReadsTheEvaluationsNotTheEpisodes) {
+  // Evaluations every 1000 steps: success 1 from step 3000 on, greedy success half of it.
+  auto k = cfg();
+  k.stop.source = rl::CriterionSource::kEvaluation;
+  k.stop.eval_every = 1000;
+  k.stop.threshold = 0.4;
+  const auto e = evals(1000, 10000, 3000);
+  // The episodes alone would reach the threshold at 2900; the evaluations decide: greedy 0.5 >
+  // 0.4 at the evaluation of step 3000.
+  auto m = run_metrics(curve(60, 20), e, 200, 10000, k);
+  EXPECT_FALSE(m.censored);
+  EXPECT_EQ(m.time_to_threshold, 3000);
+  EXPECT_EQ(m.time_to_threshold_with_offset(), 3200);
+  // The same test as the trainer's, evaluation by evaluation.
+  long long expected = -1;
+  for (const auto& p : e) {
+    if (k.stop.holds_for_evaluation(p.success, p.greedy_success)) {
+      expected = p.step;
+      break;
+    }
+  }
+  EXPECT_EQ(m.time_to_threshold, expected);
+  // Greedy success never exceeds 0.5: above 0.5 the greedy criterion is censored, the
+  // stochastic one (success 1) is not.
+  k.stop.threshold = 0.5;
+  m = run_metrics(curve(60, 20), e, 0, 10000, k);
+  EXPECT_TRUE(m.censored);
+  EXPECT_EQ(m.time_to_threshold, 10000);
+  k.stop.eval_policy = rl::EvalPolicy::kStochastic;
+  EXPECT_EQ(run_metrics(curve(60, 20), e, 0, 10000, k).time_to_threshold, 3000);
+  // A policy that passes at its first evaluation has learnt the task in 0 steps.
+  EXPECT_EQ(run_metrics({}, evals(1000, 5000, 0), 0, 5000, k).time_to_threshold, 0);
+}
+
 TEST(MetricsTest, NoThresholdBeforeMinEpisodes) {
   auto c = cfg();
   c.stop.min_episodes = 30;

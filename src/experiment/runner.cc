@@ -239,7 +239,9 @@ class Experiment {
         hf_opts_(env::spec_env_options(spec_, oomdp::Fidelity::kHigh)),
         space_(curriculum::TaskSpace::for_spec(spec_, lf_)),
         hf_source_(cfg.hf.source_steps.value_or(2'000'000)),
-        hf_target_(cfg.hf.target_steps.value_or(5'000'000)) {}
+        hf_target_(cfg.hf.target_steps.value_or(5'000'000)) {
+    check_eval_schedule();
+  }
 
   ExperimentResult run() {
     fs::create_directories(out_);
@@ -258,6 +260,24 @@ class Experiment {
 
   void say(const std::string& s) const {
     if (!opts_.quiet) std::cerr << fmt::format("[rank {}] {}\n", comm_.rank(), s);
+  }
+
+  // With an evaluation criterion the HF target's evaluations are the criterion's: hf.eval may
+  // only repeat them. Checked before any work.
+  void check_eval_schedule() const {
+    const rl::StopCriterion& stop = hf_agent_.stop;
+    if (!stop.on_evaluation()) return;
+    const bool every_differs = cfg_.hf.eval_every && *cfg_.hf.eval_every != stop.eval_every;
+    const bool episodes_differ =
+        cfg_.hf.eval_episodes && *cfg_.hf.eval_episodes != stop.eval_episodes;
+    if (every_differs || episodes_differ) {
+      throw Error(fmt::format(
+          "{}: hf.eval asks every {} steps on {} episodes, but the HF agent's stop criterion "
+          "evaluates every {} on {} (stop.eval_every, stop.eval_episodes) and its evaluations are "
+          "the target's: drop hf.eval or make the two the same",
+          cfg_.path, cfg_.hf.eval_every.value_or(stop.eval_every),
+          cfg_.hf.eval_episodes.value_or(stop.eval_episodes), stop.eval_every, stop.eval_episodes));
+    }
   }
 
   // The config a folder was made with; another config in the same folder is refused.
@@ -433,8 +453,13 @@ class Experiment {
     run.dir = dir.string();
     if (hf_agent_.checkpoint_every) run.checkpoint_every = *hf_agent_.checkpoint_every;
     run.extra = Json{{"condition", cname}, {"experiment_seed", rs.seed}};
-    run.eval.every = cfg_.hf.eval_every.value_or(std::max<long long>(1, hf_target_ / 40));
-    run.eval.episodes = cfg_.hf.eval_episodes.value_or(32);
+    if (hf_agent_.stop.on_evaluation()) {
+      run.eval.every = hf_agent_.stop.eval_every;
+      run.eval.episodes = hf_agent_.stop.eval_episodes;
+    } else {
+      run.eval.every = cfg_.hf.eval_every.value_or(std::max<long long>(1, hf_target_ / 40));
+      run.eval.episodes = cfg_.hf.eval_episodes.value_or(32);
+    }
     const rl::TrainResult r = rl::train(*agent, tasks, hf_agent_.stop, hf_target_, run);
     long long offset = 0;
     for (std::size_t i = 0; i + 1 < r.tasks.size(); ++i) offset += r.tasks[i].steps;

@@ -54,6 +54,27 @@ OffPolicyVariant parse_variant(const std::string& s) {
   throw Error("unknown off-policy variant " + quote(s) + ": valid ones are ddpg, td3, sac");
 }
 
+const char* criterion_source_name(CriterionSource s) {
+  return s == CriterionSource::kEpisodes ? "episodes" : "evaluation";
+}
+
+CriterionSource parse_criterion_source(const std::string& s) {
+  if (s == "episodes") return CriterionSource::kEpisodes;
+  if (s == "evaluation") return CriterionSource::kEvaluation;
+  throw Error("unknown stop criterion source " + quote(s) +
+              ": valid ones are episodes, evaluation");
+}
+
+const char* eval_policy_name(EvalPolicy p) {
+  return p == EvalPolicy::kGreedy ? "greedy" : "stochastic";
+}
+
+EvalPolicy parse_eval_policy(const std::string& s) {
+  if (s == "greedy") return EvalPolicy::kGreedy;
+  if (s == "stochastic") return EvalPolicy::kStochastic;
+  throw Error("unknown evaluation policy " + quote(s) + ": valid ones are greedy, stochastic");
+}
+
 const char* activation_name(Activation a) {
   return a == Activation::kRelu ? "relu" : "tanh";
 }
@@ -85,6 +106,10 @@ int StopCriterion::history() const {
   int h = 0;
   for (int w : windows) h = std::max(h, w);
   return h;
+}
+
+bool StopCriterion::holds_for_evaluation(double stochastic_success, double greedy_success) const {
+  return (eval_policy == EvalPolicy::kGreedy ? greedy_success : stochastic_success) > threshold;
 }
 
 bool StopCriterion::holds(long long episodes, const std::vector<unsigned char>& successes,
@@ -189,7 +214,15 @@ void stop_fields(StopCriterion& c, F&& f) {
   f("windows", c.windows);
   f("threshold", c.threshold);
   f("min_mean_return", c.min_mean_return);
+  f("source", c.source);
+  f("eval_every", c.eval_every);
+  f("eval_episodes", c.eval_episodes);
+  f("eval_policy", c.eval_policy);
 }
+
+// The evaluation source's keys: left out of the JSON of an episode criterion, so that the
+// config.json and summary.json of runs made before the source existed stay as they were.
+constexpr const char* kEvaluationKeys[] = {"source", "eval_every", "eval_episodes", "eval_policy"};
 
 template <class Fields, class C>
 std::string valid_keys(Fields fields, C& c) {
@@ -206,6 +239,12 @@ void put(Json& j, const char* k, const Activation& a) {
 }
 void put(Json& j, const char* k, const OffPolicyVariant& v) {
   j[k] = variant_name(v);
+}
+void put(Json& j, const char* k, const CriterionSource& v) {
+  j[k] = criterion_source_name(v);
+}
+void put(Json& j, const char* k, const EvalPolicy& v) {
+  j[k] = eval_policy_name(v);
 }
 void put(Json& j, const char* k, const std::optional<double>& v) {
   if (v) {
@@ -224,6 +263,12 @@ void get(const Json& j, Activation& a) {
 }
 void get(const Json& j, OffPolicyVariant& v) {
   v = parse_variant(j.get<std::string>());
+}
+void get(const Json& j, CriterionSource& v) {
+  v = parse_criterion_source(j.get<std::string>());
+}
+void get(const Json& j, EvalPolicy& v) {
+  v = parse_eval_policy(j.get<std::string>());
 }
 void get(const Json& j, std::optional<double>& v) {
   if (j.is_null()) {
@@ -310,6 +355,20 @@ void yget(const YAML::Node& n, Activation& v, const std::string& w) {
 void yget(const YAML::Node& n, OffPolicyVariant& v, const std::string& w) {
   try {
     v = parse_variant(scalar<std::string>(n, w, "ddpg, td3 or sac"));
+  } catch (const Error& e) {
+    throw Error(w + ": " + e.what());
+  }
+}
+void yget(const YAML::Node& n, CriterionSource& v, const std::string& w) {
+  try {
+    v = parse_criterion_source(scalar<std::string>(n, w, "episodes or evaluation"));
+  } catch (const Error& e) {
+    throw Error(w + ": " + e.what());
+  }
+}
+void yget(const YAML::Node& n, EvalPolicy& v, const std::string& w) {
+  try {
+    v = parse_eval_policy(scalar<std::string>(n, w, "greedy or stochastic"));
   } catch (const Error& e) {
     throw Error(w + ": " + e.what());
   }
@@ -436,6 +495,8 @@ void check_limits(const AgentFile& f, const std::string& name) {  // `name` esca
   at_most(static_cast<long long>(f.stop.windows.size()), 16, "stop.windows (count)");
   for (int w : f.stop.windows) at_most(w, kMaxWindow, "stop.windows");
   in(f.stop.threshold, 0, 1, "stop.threshold");
+  at_most(f.stop.eval_every, kMaxCheckpointEvery, "stop.eval_every");
+  at_most(f.stop.eval_episodes, kMaxWindow, "stop.eval_episodes");
   if (f.checkpoint_every) at_most(*f.checkpoint_every, kMaxCheckpointEvery, "checkpoint_every");
 }
 
@@ -475,6 +536,8 @@ void validate(const AgentFile& f, const std::string& file) {
   check_positive(f.agent.threads, name + ": threads");
   if (f.stop.windows.empty()) throw Error(name + ": stop.windows must not be empty");
   for (int w : f.stop.windows) check_positive(w, name + ": stop.windows");
+  check_positive(f.stop.eval_every, name + ": stop.eval_every");
+  check_positive(f.stop.eval_episodes, name + ": stop.eval_episodes");
   if (f.checkpoint_every) check_positive(*f.checkpoint_every, name + ": checkpoint_every");
   check_limits(f, name);
 }
@@ -550,6 +613,9 @@ void to_json(Json& j, const HerConfig& c) {
 }
 void to_json(Json& j, const StopCriterion& c) {
   j = fields_to_json(stop_table, c);
+  if (!c.on_evaluation()) {
+    for (const char* k : kEvaluationKeys) j.erase(k);
+  }
 }
 
 void to_json(Json& j, const AgentConfig& c) {

@@ -142,15 +142,45 @@ struct AgentConfig {
   bool operator==(const AgentConfig&) const = default;
 };
 
-// When a task counts as learnt (the reference's criterion by default): at least min_episodes
-// episodes on the task, and over each window of the last w episodes (fewer while there are
-// fewer), a success rate strictly above threshold; optionally also a mean return over the
-// largest window of at least min_mean_return.
+// What the stop criterion counts.
+enum class CriterionSource {
+  kEpisodes,    // the training episodes (the reference's criterion)
+  kEvaluation,  // evaluations of the policy apart from training (rl/evaluate.h)
+};
+const char* criterion_source_name(CriterionSource s);  // "episodes" / "evaluation"
+CriterionSource parse_criterion_source(const std::string& s);
+// Which policy an evaluation criterion reads.
+enum class EvalPolicy { kGreedy, kStochastic };
+const char* eval_policy_name(EvalPolicy p);  // "greedy" / "stochastic"
+EvalPolicy parse_eval_policy(const std::string& s);
+
+// When a task counts as learnt. Two sources (`source`):
+// - episodes (default, the reference's criterion): at least min_episodes episodes on the task,
+//   and over each window of the last w episodes (fewer while there are fewer), a success rate
+//   strictly above threshold; optionally also a mean return over the largest window of at
+//   least min_mean_return. Training episodes are exploring episodes: for an agent whose
+//   exploration spoils them (HER's random actions), this can stay false after the policy has
+//   learnt.
+// - evaluation: every task is evaluated (rl/evaluate.h, fixed seeds, apart from training) at
+//   its step 0 and then every eval_every steps (at the first batch step at or past each
+//   multiple) on eval_episodes episodes; the criterion holds at the first evaluation whose
+//   success rate of eval_policy (greedy by default) is strictly above threshold, and the task's
+//   steps to threshold is that evaluation's step. The cadence is the measure's resolution:
+//   the threshold was crossed somewhere in the eval_every steps before. min_episodes, windows
+//   and min_mean_return are not read.
 struct StopCriterion {
   int min_episodes = 30;  // paper: 30 (LF), 40 (HF)
   std::vector<int> windows = {10, 40};
   double threshold = 0.85;
   std::optional<double> min_mean_return;
+  CriterionSource source = CriterionSource::kEpisodes;
+  long long eval_every = 10000;  // evaluation source: task steps between evaluations
+  int eval_episodes = 20;        // ... episodes per evaluation (and per policy)
+  EvalPolicy eval_policy = EvalPolicy::kGreedy;
+
+  bool on_evaluation() const { return source == CriterionSource::kEvaluation; }
+  // The evaluation source: whether an evaluation with these success rates passes.
+  bool holds_for_evaluation(double stochastic_success, double greedy_success) const;
 
   // The reference's criterion at a fidelity.
   static StopCriterion defaults(oomdp::Fidelity fidelity);
@@ -174,7 +204,8 @@ inline constexpr int kMaxLayers = 8;     // hidden layers
 inline constexpr int kMaxWidth = 2048;   // units per hidden layer
 inline constexpr int kMaxThreads = 256;  // threads
 inline constexpr int kMaxBatchEpisodes = 1000;
-inline constexpr int kMaxWindow = 100000;             // stop.windows, stop.min_episodes
+inline constexpr int kMaxWindow = 100000;             // stop.windows, stop.min_episodes,
+                                                      // stop.eval_episodes
 inline constexpr long long kMaxReplay = 100'000'000;  // her.buffer_size (transitions)
 inline constexpr int kMaxGradientSteps = 100000;      // her.gradient_steps, update_every
 inline constexpr long long kMaxCheckpointEvery = 1'000'000'000'000'000;  // steps
@@ -184,7 +215,8 @@ inline constexpr long long kMaxCheckpointEvery = 1'000'000'000'000'000;  // step
 //   ppo: {num_envs: 64, rollout_steps: 128, ..., hidden: [64, 64], activation: relu}
 //   reinforce: {num_envs: 8, ..., hidden: [10]}
 //   her: {variant: ddpg, num_envs: 2, buffer_size: 1000000, ..., hidden: [256, 256, 256]}
-//   stop: {min_episodes: 30, windows: [10, 40], threshold: 0.85, min_mean_return: 0}
+//   stop: {min_episodes: 30, windows: [10, 40], threshold: 0.85, min_mean_return: 0,
+//          source: episodes, eval_every: 10000, eval_episodes: 20, eval_policy: greedy}
 //   checkpoint_every: 1000000   (steps; see RunOptions)
 struct AgentFile {
   AgentConfig agent;

@@ -144,5 +144,43 @@ TEST(StopCriterion, ReferenceRule) {
   EXPECT_TRUE(s.holds(40, all, std::vector<double>(40, 2.0)));
 }
 
+TEST(StopCriterion, AnEvaluationSourceIsReadCheckedAndWrittenOnlyWhenUsed) {
+  const auto f = parse_agent_file(
+      "stop: {source: evaluation, eval_every: 5000, eval_episodes: 16, eval_policy: stochastic, "
+      "threshold: 0.5}\n",
+      AgentFile{});
+  EXPECT_TRUE(f.stop.on_evaluation());
+  EXPECT_EQ(f.stop.eval_every, 5000);
+  EXPECT_EQ(f.stop.eval_episodes, 16);
+  EXPECT_EQ(f.stop.eval_policy, EvalPolicy::kStochastic);
+  EXPECT_TRUE(f.stop.holds_for_evaluation(0.6, 0.0));   // reads the stochastic policy
+  EXPECT_FALSE(f.stop.holds_for_evaluation(0.5, 1.0));  // strictly above
+  EXPECT_EQ(stop_criterion_from_json(Json(f.stop)), f.stop);
+  StopCriterion greedy = f.stop;
+  greedy.eval_policy = EvalPolicy::kGreedy;
+  EXPECT_TRUE(greedy.holds_for_evaluation(0.0, 0.6));
+  EXPECT_FALSE(greedy.holds_for_evaluation(0.9, 0.5));
+  // An episode criterion's JSON is what it was before the source existed (run folders and
+  // summaries of earlier runs compare equal).
+  EXPECT_EQ(Json(StopCriterion{}).dump(),
+            R"({"min_episodes":30,"windows":[10,40],"threshold":0.85,"min_mean_return":null})");
+  auto refusal = [](const std::string& text) {
+    try {
+      parse_agent_file(text, AgentFile{}, "agent.yaml");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_NE(refusal("stop: {source: evaluations}\n").find("valid ones are episodes, evaluation"),
+            std::string::npos);
+  EXPECT_NE(refusal("stop: {eval_policy: best}\n").find("valid ones are greedy, stochastic"),
+            std::string::npos);
+  EXPECT_NE(refusal("stop: {eval_every: 0}\n").find("stop.eval_every must be positive"),
+            std::string::npos);
+  EXPECT_NE(refusal("stop: {eval_episodes: 1000000}\n").find("stop.eval_episodes"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace lfgen::rl

@@ -110,6 +110,7 @@ struct State {
   std::optional<long long> reached;  // the task's steps to threshold, once the criterion held
   long long next_eval = 0;           // task step of the next evaluation (evaluated task only)
   long long last_eval = -1;          // task step of the last evaluation
+  double eval_success = 0.0;         // its success rate (the criterion's policy)
   double wall_before = 0.0;          // wall seconds of earlier sessions
   std::vector<TaskResult> done;      // finished tasks
   std::uintmax_t curve_bytes = 0;
@@ -125,6 +126,7 @@ struct State {
     reached.reset();
     next_eval = 0;
     last_eval = -1;
+    eval_success = 0.0;
     criterion = Json(nullptr);
   }
 
@@ -140,6 +142,7 @@ struct State {
     j["reached"] = reached ? Json(*reached) : Json(nullptr);
     j["next_eval"] = next_eval;
     j["last_eval"] = last_eval;
+    j["eval_success"] = eval_success;
     j["wall_before"] = wall_before;
     TrainResult r;
     r.tasks = done;
@@ -162,6 +165,8 @@ struct State {
     if (!j.at("reached").is_null()) s.reached = j.at("reached").get<long long>();
     s.next_eval = j.at("next_eval").get<long long>();
     s.last_eval = j.at("last_eval").get<long long>();
+    // Absent from checkpoints written before the evaluation criterion existed.
+    s.eval_success = j.value("eval_success", 0.0);
     s.wall_before = j.at("wall_before").get<double>();
     Json r = Json::object();
     r["tasks"] = j.at("done");
@@ -419,14 +424,15 @@ class Training {
       }
     }
     curve_.open(dir_ / "curve.csv", kCurveHeader, &st_.curve_bytes);
-    if (run_.eval.every > 0) evals_.open(dir_ / "eval.csv", kEvalHeader, &st_.eval_bytes);
+    if (writes_evals()) evals_.open(dir_ / "eval.csv", kEvalHeader, &st_.eval_bytes);
     return std::nullopt;
   }
 
   // Trains the current task to its end (criterion or budget) and records it; false when the
   // run was cut (RunOptions::stop_after_updates).
   bool train_task(const TrainTask& tt) {
-    evaluated_ = run_.eval.every > 0 && st_.task + 1 == ntasks_;
+    eval_ = task_eval(st_.task);
+    evaluated_ = eval_.every > 0;
     if (!st_.started) {
       st_.reset_task();
       st_.task_budget = tt.until_total_steps > 0
@@ -439,7 +445,7 @@ class Training {
     if (!st_.criterion.is_null()) tracker_.load_json(st_.criterion);
     if (evaluated_ && st_.last_eval < 0) {
       evaluate(tt);  // the policy the task starts from (jumpstart)
-      st_.next_eval = run_.eval.every;
+      st_.next_eval = eval_.every;
     }
     over_ = st_.reached && tt.stop_at_threshold;
     while (!over_ && st_.task_steps < st_.task_budget) {
@@ -478,7 +484,7 @@ class Training {
       progress_.tick(st_, ntasks_, st_.task_budget, sps, tracker_.success_rate(), false);
       if (evaluated_ && st_.task_steps >= st_.next_eval) {
         evaluate(tt);
-        while (st_.next_eval <= st_.task_steps) st_.next_eval += run_.eval.every;
+        while (st_.next_eval <= st_.task_steps) st_.next_eval += eval_.every;
       }
       if (updated) {
         ++updates_this_call_;
@@ -525,14 +531,38 @@ class Training {
       curve_.write(row_);
     }
     if (run_.on_episode) run_.on_episode(rec);
-    if (tracker_.add(ep.success, ep.episode_return) && !st_.reached) st_.reached = st_.task_steps;
+    const bool holds = tracker_.add(ep.success, ep.episode_return);
+    if (holds && !stop_.on_evaluation() && !st_.reached) st_.reached = st_.task_steps;
     return st_.reached && tt.stop_at_threshold;
   }
 
-  // Evaluates the policy on the evaluated task (the last one) and writes its eval.csv row.
+  // The evaluations of task `index`: the criterion's on every task when it reads evaluations,
+  // else RunOptions::eval on the last task only (every = 0: none).
+  EvalOptions task_eval(int index) const {
+    if (stop_.on_evaluation()) {
+      EvalOptions e = run_.eval;
+      e.every = stop_.eval_every;
+      e.episodes = stop_.eval_episodes;
+      return e;
+    }
+    return index + 1 == ntasks_ ? run_.eval : EvalOptions{0, run_.eval.episodes, run_.eval.seed};
+  }
+  bool writes_evals() const { return run_.eval.every > 0 || stop_.on_evaluation(); }
+
+  // Evaluates the policy on the current task and writes its eval.csv row; with the evaluation
+  // criterion, the criterion may hold here (and the task then ends, if it stops there).
   void evaluate(const TrainTask& tt) {
-    const EvalResult r = evaluate_policy(agent_, tt.make_env, run_.eval);
+    const EvalResult r = evaluate_policy(agent_, tt.make_env, eval_);
     st_.last_eval = st_.task_steps;
+    if (stop_.on_evaluation()) {
+      st_.eval_success = stop_.eval_policy == EvalPolicy::kGreedy ? r.greedy.success_rate
+                                                                  : r.stochastic.success_rate;
+      if (!st_.reached &&
+          stop_.holds_for_evaluation(r.stochastic.success_rate, r.greedy.success_rate)) {
+        st_.reached = st_.task_steps;
+      }
+      over_ = over_ || (st_.reached && tt.stop_at_threshold);
+    }
     evals_.write(fmt::format("{},{},{},{},{},{},{},{},{}\n", st_.task, st_.task_steps,
                              st_.total_steps, r.stochastic.success_rate, r.stochastic.mean_return,
                              r.stochastic.mean_length, r.greedy.success_rate, r.greedy.mean_return,
@@ -542,7 +572,7 @@ class Training {
   void checkpoint() {
     if (!has_dir_) return;
     st_.curve_bytes = curve_.flush();
-    if (run_.eval.every > 0) st_.eval_bytes = evals_.flush();
+    if (writes_evals()) st_.eval_bytes = evals_.flush();
     State saved = st_;
     saved.wall_before = wall();
     saved.criterion = tracker_.to_json();
@@ -556,7 +586,7 @@ class Training {
     tr.steps = st_.task_steps;
     tr.episodes = st_.task_episodes;
     tr.steps_to_threshold = st_.reached;
-    tr.final_success_rate = tracker_.success_rate();
+    tr.final_success_rate = stop_.on_evaluation() ? st_.eval_success : tracker_.success_rate();
     progress_.message(fmt::format("task {}/{} ({}): {} after {} steps, {} episodes, success {:.2f}",
                                   st_.task + 1, ntasks_, tr.task,
                                   st_.reached
@@ -627,7 +657,8 @@ class Training {
   Clock::time_point session_start_ = Clock::now();
   long long session_start_steps_ = 0;
   long long updates_this_call_ = 0;
-  bool evaluated_ = false;  // the current task is the evaluated one
+  EvalOptions eval_;        // the current task's evaluations
+  bool evaluated_ = false;  // the current task is evaluated (eval_.every > 0)
   bool over_ = false;       // the current task's criterion held and it stops there
   std::string row_;         // curve.csv row buffer, reused
 };
@@ -642,6 +673,21 @@ TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopC
   if (run.checkpoint_every <= 0) throw Error("train: checkpoint_every must be positive");
   if (run.eval.every < 0 || (run.eval.every > 0 && run.eval.episodes < 1)) {
     throw Error("train: evaluation needs every >= 0 steps and at least one episode");
+  }
+  if (stop.on_evaluation() && stop.eval_every < 1) {
+    throw Error("train: the evaluation criterion needs stop.eval_every >= 1 step");
+  }
+  if (stop.on_evaluation() && stop.eval_episodes < 1) {
+    throw Error("train: the evaluation criterion needs stop.eval_episodes >= 1");
+  }
+  if (stop.on_evaluation() && run.eval.every > 0 &&
+      (run.eval.every != stop.eval_every || run.eval.episodes != stop.eval_episodes)) {
+    // One schedule per run: the target's evaluations are the criterion's.
+    throw Error(fmt::format(
+        "train: the stop criterion evaluates every {} steps on {} episodes (stop.eval_every, "
+        "stop.eval_episodes) but the run's evaluation asks every {} on {}: leave the run's "
+        "evaluation out (--eval-every) or make the two the same",
+        stop.eval_every, stop.eval_episodes, run.eval.every, run.eval.episodes));
   }
   configure_runtime(agent.config().threads);
   return Training(agent, tasks, stop, budget, run).run();

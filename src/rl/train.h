@@ -19,7 +19,10 @@
 //
 // Evaluation (RunOptions::eval): the last task of the sequence (the target) is evaluated at its
 // step 0, every eval.every steps (at the first batch step at or past each multiple) and at its
-// end, with rl/evaluate.h on fixed seeds; training is not affected by it.
+// end, with rl/evaluate.h on fixed seeds; training is not affected by it. With an evaluation
+// stop criterion (StopCriterion::source, rl/config.h) every task is evaluated so, on the
+// criterion's schedule (stop.eval_every, stop.eval_episodes; RunOptions::eval may only repeat
+// it), and a task's steps to threshold is the step of its first passing evaluation.
 //
 // A run directory holds:
 //   config.json   what the run was made with (agent config, stop criterion, budget, seed,
@@ -31,7 +34,8 @@
 //                 wall_seconds, steps_per_second, policy_loss, value_loss, entropy, approx_kl
 //                 (the losses of the agent's latest update); wall_seconds and steps_per_second
 //                 are wall-clock columns, every other one is a function of the seeds
-//   eval.csv      one row per evaluation: task, task_step, global_step, then success_rate,
+//   eval.csv      one row per evaluation (of the last task; of every task with an evaluation
+//                 criterion): task, task_step, global_step, then success_rate,
 //                 mean_return, mean_length for the stochastic and the greedy policy
 //   checkpoint.bin  the agent and the trainer's counters, written atomically (temp + rename)
 //                 at each segment's end and each task's end
@@ -120,7 +124,9 @@ struct TaskResult {
   long long episodes = 0;
   // Steps on this task when the stop criterion first held; nullopt when it never did.
   std::optional<long long> steps_to_threshold;
-  double final_success_rate = 0.0;  // over the criterion's largest window (last episodes)
+  // Over the criterion's largest window (last episodes); with an evaluation criterion, the
+  // last evaluation's success rate of its policy.
+  double final_success_rate = 0.0;
   bool operator==(const TaskResult&) const = default;
 };
 

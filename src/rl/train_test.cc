@@ -6,6 +6,7 @@
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -440,6 +441,103 @@ TEST(Train, EvaluationLeavesTrainingAsItWasAndIsWrittenToEvalCsv) {
   fs::remove_all(plain);
   fs::remove_all(with);
   fs::remove_all(again);
+}
+
+// The evaluation criterion: every task is evaluated, at its step 0 and then every eval_every
+// steps; a task stops at its first passing evaluation, whose step is its steps to threshold.
+TEST(Train, AnEvaluationCriterionStopsEachTaskAtItsFirstPassingEvaluation) {
+  StopCriterion stop;
+  stop.source = CriterionSource::kEvaluation;
+  stop.eval_every = 1'000;
+  stop.eval_episodes = 8;
+  stop.eval_policy = EvalPolicy::kStochastic;
+  stop.threshold = 0.5;
+  const auto dir = fresh_dir("evalstop");
+  auto agent = crafter_agent(small_ppo(), 3);
+  RunOptions run;
+  run.seed = 7;
+  run.dir = dir.string();
+  run.checkpoint_every = 4096;
+  const auto r = train(*agent, two_crafter_tasks(), stop, 15'000, run);
+  ASSERT_EQ(r.tasks.size(), 2U);
+  const auto rows = csv_rows(dir / "eval.csv");
+  int reached = 0;
+  for (int t = 0; t < 2; ++t) {
+    std::vector<std::pair<long long, double>> ev;  // task step, stochastic success
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+      if (rows[i][0] == std::to_string(t))
+        ev.emplace_back(std::stoll(rows[i][1]), std::stod(rows[i][3]));
+    }
+    ASSERT_FALSE(ev.empty()) << "task " << t << " was not evaluated";
+    EXPECT_EQ(ev.front().first, 0);
+    for (std::size_t i = 1; i < ev.size(); ++i) EXPECT_GE(ev[i].first - ev[i - 1].first, 1) << t;
+    const auto pass =
+        std::find_if(ev.begin(), ev.end(), [](const auto& e) { return e.second > 0.5; });
+    const TaskResult& tr = r.tasks[t];
+    if (pass != ev.end()) {
+      ++reached;
+      ASSERT_TRUE(tr.steps_to_threshold.has_value()) << t;
+      EXPECT_EQ(*tr.steps_to_threshold, pass->first) << t;
+      EXPECT_EQ(tr.steps, pass->first) << t;  // it stopped there
+      EXPECT_EQ(pass + 1, ev.end()) << t;     // and was not evaluated again
+      EXPECT_DOUBLE_EQ(tr.final_success_rate, pass->second) << t;
+    } else {
+      EXPECT_FALSE(tr.steps_to_threshold.has_value()) << t;
+      EXPECT_EQ(ev.back().first, tr.steps) << t;  // the final policy is evaluated
+    }
+  }
+  EXPECT_GE(reached, 1) << "the small navigate task is learnt within 15k steps";
+  // A policy that passes from the start has learnt the task in 0 steps: rl_fixed's episodes
+  // always succeed.
+  auto fixed = fixed_agent(4);
+  TrainTask a = train_task({"rl_fixed", oomdp::Task{}, {}}, 1'000);
+  const auto rf = train(*fixed, {a, a}, stop, 1'000, {});
+  ASSERT_TRUE(rf.tasks[1].steps_to_threshold.has_value());
+  EXPECT_EQ(*rf.tasks[1].steps_to_threshold, 0);
+  EXPECT_EQ(rf.total_steps, 0);
+  EXPECT_EQ(rf.total_steps_to_threshold, 0);
+  // One schedule per run: a run evaluation that differs from the criterion's is refused.
+  RunOptions other;
+  other.eval.every = 500;
+  other.eval.episodes = 8;
+  try {
+    train(*fixed, {a}, stop, 1'000, other);
+    FAIL() << "a second evaluation schedule was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("stop.eval_every"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Train, AnEvaluationCriterionResumesBitForBit) {
+  StopCriterion stop;
+  stop.source = CriterionSource::kEvaluation;
+  stop.eval_every = 1'500;
+  stop.eval_episodes = 4;
+  stop.threshold = 0.7;
+  RunOptions run;
+  run.seed = 3;
+  run.checkpoint_every = 2048;
+  const auto full = fresh_dir("evalfull");
+  run.dir = full.string();
+  auto a = crafter_agent(small_ppo(), 8);
+  ASSERT_TRUE(train(*a, two_crafter_tasks(), stop, 12'000, run).finished);
+  const auto cut = fresh_dir("evalcut");
+  run.dir = cut.string();
+  int sessions = 0;
+  TrainResult rb;
+  do {
+    auto b = crafter_agent(small_ppo(), 8);
+    run.stop_after_updates = 3 + sessions % 4;  // some sessions reach a segment's checkpoint
+    rb = train(*b, two_crafter_tasks(), stop, 12'000, run);
+    ASSERT_LT(++sessions, 300);
+  } while (!rb.finished);
+  EXPECT_GT(sessions, 3);
+  EXPECT_EQ(result_without_wall(full / "result.json"), result_without_wall(cut / "result.json"));
+  EXPECT_EQ(curve_without_wall(full / "curve.csv"), curve_without_wall(cut / "curve.csv"));
+  EXPECT_EQ(read(full / "eval.csv"), read(cut / "eval.csv"));
+  fs::remove_all(full);
+  fs::remove_all(cut);
 }
 
 TEST(Train, DivergenceStopsWithClearErrorAndKeepsLastCheckpoint) {

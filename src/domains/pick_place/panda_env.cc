@@ -248,8 +248,11 @@ PandaEnv::Layout PandaEnv::draw_layout(std::uint64_t seed) const {
       l.distractor = {hx, hy};
     }
   }
+  // As panda-gym's PickAndPlace: the target's height drawn, then put on the table with
+  // probability 0.3 (a target a push can reach).
   l.target = {rng.uniform(-hx, hx), rng.uniform(-hy, hy),
               rng.uniform(kCubeHalf, std::max(kCubeHalf, task_.height))};
+  if (rng.uniform() < kTableTargetProbability) l.target[2] = kCubeHalf;
   return l;
 }
 

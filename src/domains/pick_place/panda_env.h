@@ -44,7 +44,9 @@
 // Placement (every draw from the episode's seed): the cube's centre uniform over the
 // workspace's floor ([-L/2, L/2] x [-W/2, W/2], resting on the table, unrotated); the
 // distractor likewise, at least 4.5 cm from the cube along x or y (after 64 rejected draws, the
-// two go to opposite corners); the target uniform over [-L/2, L/2] x [-W/2, W/2] x [0.02, H].
+// two go to opposite corners); the target uniform over [-L/2, L/2] x [-W/2, W/2] x [0.02, H],
+// then, with probability 0.3 (a further uniform draw), on the table: z = 0.02, the height of a
+// resting cube's centre (panda-gym's rule: a push can place the cube at those targets).
 // The arm starts in the posture that puts the effector at (0, 0, min(0.15, H + 0.05)), gripper
 // pointing down and open; the posture is solved once when the env is built.
 //
@@ -88,15 +90,16 @@ class PandaEnv final : public env::GoalEnv {
                        kObjectEuler = 10, kObjectVel = 13, kObjectAngVel = 16, kAchieved = 19,
                        kDesired = 22, kGoalSize = 3;
   // Dynamics (DOMAINS.md).
-  static constexpr double kMoveScale = 0.05;     // m per unit action
-  static constexpr double kWidthScale = 0.2;     // m per unit action
-  static constexpr double kMaxWidth = 0.08;      // m, both fingers
-  static constexpr int kSubsteps = 20;           // MuJoCo steps per action
-  static constexpr double kMargin = 0.05;        // effector box beyond the workspace, m
-  static constexpr double kCubeHalf = 0.02;      // m
-  static constexpr double kMinEffectorZ = 0.02;  // m
-  static constexpr double kGoalDistance = 0.05;  // m
-  static constexpr double kLift = 0.05;          // m
+  static constexpr double kMoveScale = 0.05;              // m per unit action
+  static constexpr double kWidthScale = 0.2;              // m per unit action
+  static constexpr double kMaxWidth = 0.08;               // m, both fingers
+  static constexpr int kSubsteps = 20;                    // MuJoCo steps per action
+  static constexpr double kMargin = 0.05;                 // effector box beyond the workspace, m
+  static constexpr double kCubeHalf = 0.02;               // m
+  static constexpr double kMinEffectorZ = 0.02;           // m
+  static constexpr double kGoalDistance = 0.05;           // m
+  static constexpr double kLift = 0.05;                   // m
+  static constexpr double kTableTargetProbability = 0.3;  // panda-gym's
 
   // Registry entry: name, doc, options, make, can_build.
   static env::EnvInfo info();

@@ -249,6 +249,22 @@ TEST(PandaEnv, ScriptedControllerSolvesRandomTasksOfTheSpecsRanges) {
   EXPECT_GE(successes, tasks * 9 / 10);
 }
 
+TEST(PandaEnv, TargetsAreOnTheTableThreeTimesInTen) {
+  auto e = make(kPanda, pick_place_task("pick_and_place", 0.3, 0.3, 0.2));
+  std::vector<float> obs(25);
+  int table = 0;
+  const int n = 2000;
+  for (int seed = 0; seed < n; ++seed) {
+    e->reset(static_cast<std::uint64_t>(seed), obs);
+    const float z = obs[PandaEnv::kDesired + 2];
+    ASSERT_GE(z, 0.02F);
+    ASSERT_LE(z, 0.2F);
+    table += z == static_cast<float>(PandaEnv::kCubeHalf);
+  }
+  // Binomial(2000, 0.3): sd 20.5; +-4 sd.
+  EXPECT_NEAR(table, 0.3 * n, 82) << table << " of " << n;
+}
+
 TEST(PandaEnv, GoalFunctionsArePure) {
   const float a[3] = {0.1F, 0.0F, 0.02F};
   const float near[3] = {0.1F, 0.049F, 0.02F}, far[3] = {0.1F, 0.051F, 0.02F};
