@@ -13,6 +13,10 @@
 #   experiment_resume a tiny experiment killed inside an LF search and inside an HF run (kill
 #                     points: LFGEN_KILL_AT, base/kill_point.h) and run again ends with the same
 #                     summary; its per-run time-to-threshold is the trainer's
+#   experiment_evaluation  a tiny experiment whose LF and HF agents stop on evaluations
+#                     (stop.source: evaluation): every task is evaluated, a target stops at its
+#                     threshold, and each run's time-to-threshold in summary.json is the
+#                     trainer's
 set -euo pipefail
 lfgen=$1 src=$2 work=$3 check=$4
 rm -rf "$work" && mkdir -p "$work"
@@ -125,6 +129,43 @@ PY
     "$lfgen" experiment "$work/tiny.yaml" --out "$work/cut" --quiet --no-plot > /dev/null
     [ "$(stat -c %Y "$work/cut/runs/scratch/seed_0/result.json")" = "$before" ] || fail "a finished run ran again"
     cmp "$work/full/summary.json" "$work/cut/summary.json" || fail "re-run changed the summary"
+    ;;
+  experiment_evaluation)
+    cat > "$work/eval_agent.yaml" <<YAML
+stop: {source: evaluation, eval_every: 10000, eval_episodes: 8, eval_policy: stochastic, threshold: 0.3}
+YAML
+    sed -e "s|agent: hf_agent.yaml|agent: eval_agent.yaml\n  stop_at_threshold: true|" \
+        -e "s|  eval: {every: 30000, episodes: 8}||" \
+        -e "s|^lf:|lf:\n  agent: eval_agent.yaml|" \
+        -e 's/^seeds: 2/seeds: 1/' -e 's/^conditions: .*/conditions: [scratch, lf_curriculum, handcrafted]/' \
+        "$work/tiny.yaml" > "$work/eval.yaml"
+    "$lfgen" experiment "$work/eval.yaml" --out "$work/e" --quiet --no-plot > /dev/null
+    /usr/bin/python3 - "$work/e" <<'PY' || fail "the evaluation criterion's runs disagree"
+import csv, json, os, sys
+out = sys.argv[1]
+summary = json.load(open(os.path.join(out, "summary.json")))
+n = 0
+for cond, per_seed in summary["runs"].items():
+    for r in per_seed:
+        t = r["trainer_steps_to_threshold"]
+        if r["censored"]:
+            assert t is None, (cond, r)
+        else:
+            assert t == r["time_to_threshold_with_offset"], (cond, r)
+            n += 1
+        run = os.path.join(out, "runs", cond, "seed_0")
+        result = json.load(open(os.path.join(run, "result.json")))
+        rows = list(csv.DictReader(open(os.path.join(run, "eval.csv"))))
+        for i, task in enumerate(result["tasks"]):
+            mine = [r for r in rows if int(r["task"]) == i]
+            assert mine and int(mine[0]["task_step"]) == 0, (cond, i, "not evaluated from step 0")
+            passed = [int(r["task_step"]) for r in mine if float(r["success_rate"]) > 0.3]
+            expected = passed[0] if passed else None
+            assert task["steps_to_threshold"] == expected, (cond, i, task, expected)
+            if expected is not None:
+                assert task["steps"] == expected, (cond, i, "did not stop at its threshold")
+assert n > 0, "no run reached the threshold: the check checked nothing"
+PY
     ;;
   *) fail "unknown check $check" ;;
 esac

@@ -260,16 +260,26 @@ std::string summary_markdown(const std::vector<ConditionSummary>& summaries,
                              const MetricsConfig& cfg) {
   std::string windows;
   for (int w : cfg.stop.windows) windows += (windows.empty() ? "" : " and ") + std::to_string(w);
+  const std::string criterion =
+      cfg.stop.on_evaluation()
+          ? fmt::format(
+                "the first evaluation, every {} steps on {} episodes, whose {} success "
+                "rate is above {:.2f}: the cadence is the measure's resolution",
+                cfg.stop.eval_every, cfg.stop.eval_episodes,
+                rl::eval_policy_name(cfg.stop.eval_policy), cfg.stop.threshold)
+          : fmt::format(
+                "success rate above {:.2f} over the last {} episodes, at least {} "
+                "episodes, episodes in start order",
+                cfg.stop.threshold, windows, cfg.stop.min_episodes);
   std::string md = fmt::format(
-      "Time-to-threshold: HF target steps until the training's stop criterion held (success rate "
-      "above {:.2f} over the last {} episodes, at least {} episodes, episodes in start order), HF "
+      "Time-to-threshold: HF target steps until the training's stop criterion held ({}), HF "
       "source-task steps included; mean over runs with its 95% confidence interval (Student's "
       "t), and the ratio of means to scratch with a 95% bootstrap interval. Runs that never "
       "reached the threshold count at their budget (censored). Jumpstart, final success and area "
       "come from evaluations of the policy on fixed seeds (stochastic policy; greedy in "
       "summary.json): jumpstart at the target's first step, final at its last, area = mean "
       "evaluated success over the common horizon, source steps included at success 0.\n\n",
-      cfg.stop.threshold, windows, cfg.stop.min_episodes);
+      criterion);
   md +=
       "| condition | runs | time-to-threshold (steps, 95% CI) | ratio to scratch (95% CI) | source "
       "steps | jumpstart success | final success (greedy) | area ratio (95% CI) | censored |\n";

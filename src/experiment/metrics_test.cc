@@ -201,6 +201,16 @@ TEST(MetricsTest, SummarizeComparesWithScratch) {
   EXPECT_NE(md.find("1/2"), std::string::npos);
   const Json j = summary_json(s, cfg());
   EXPECT_EQ(j["conditions"]["lf_curriculum"]["censored"], 1);
+  EXPECT_NE(md.find("over the last 10 episodes, at least 10 episodes"), std::string::npos) << md;
+  // The table's text names the criterion that made it.
+  auto k = cfg();
+  k.stop.source = rl::CriterionSource::kEvaluation;
+  k.stop.eval_every = 5000;
+  const std::string emd = summary_markdown(s, k);
+  EXPECT_NE(emd.find("the first evaluation, every 5000 steps on 20 episodes, whose greedy success "
+                     "rate is above 0.85"),
+            std::string::npos)
+      << emd;
 }
 
 }  // namespace
