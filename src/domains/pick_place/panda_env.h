@@ -56,6 +56,28 @@
 // inside the workspace (z in [0.02, H]); "distractor" required with 2 cubes, null or absent
 // with one.
 //
+// Differences from panda-gym's PandaPickAndPlace (the paper's HF env; panda_gym/envs/tasks/
+// pick_and_place.py and robots/panda.py, read at commit 10c4d8a):
+//   simulator   MuJoCo 2.2 with this arm written from the DH parameters (capsules and boxes);
+//               panda-gym: PyBullet with Franka's URDF and meshes
+//   control     one damped-least-squares IK step into joint position servos (kp 1000-4000,
+//               gravity compensated); panda-gym: PyBullet's iterative IK into position motors
+//               (87/12/120 N m). Not yet as DOMAINS.md asks: repeated equal actions move the
+//               effector up to 28% short of 0.05 m * a per step (asked: within 10%), with up
+//               to 8 mm of motion across the commanded axis
+//   fingers     position servos kp 300 N/m, +-20 N; panda-gym: 170 N motors. Not yet as
+//               DOMAINS.md asks: a grasped cube slides out of a full-speed lift unless
+//               a[3] <= -0.1 at every step (asked: any closing command, a[3] <= -0.05, holds)
+//   effector    targets kept in the workspace plus 5 cm, z >= 0.02; panda-gym clips z >= 0 only
+//   cube        0.1 kg, pads' friction 1.5; panda-gym: 1 kg, fingers' lateral friction 1.0
+//   target      z in [0.02, H] before the table draw; panda-gym: 0.02 + [0, 0.2] (H = 0.2 is
+//               the target task's, so [0.02, 0.2] against [0.02, 0.22]); the cube is drawn
+//               before the target (panda-gym: the goal first)
+//   start       the effector at (0, 0, min(0.15, H + 0.05)); panda-gym: its neutral joints
+//   reward      +1 / -1 (the paper's); panda-gym's sparse reward is 0 / -1
+// Shared: 50 steps of 0.04 s, 5 cm success radius, 0.05 m and 0.2 m action scales, the
+// observation's layout, targets on the table with probability 0.3.
+//
 // Options: max_steps (50), step_reward (-1), goal_reward (1).
 // Allocation: reset() and step() allocate nothing; MuJoCo's mj_step works in the arena that
 // mj_makeData preallocated (panda_env_test.cc counts MuJoCo's mallocs, alloc_test.cc our news).
