@@ -40,6 +40,24 @@ hf:
   eval: {every: 30000, episodes: 8}
 YAML
 fail() { echo "FAILED: $*" >&2; exit 1; }
+# The experiment's time-to-threshold of every run in SUMMARY is the trainer's steps_to_threshold
+# (and at least one run reached it, so that the check checks something).
+check_trainer_threshold() {
+  /usr/bin/python3 - "$1" <<'PY' || fail "time-to-threshold differs from the trainer's"
+import json, sys
+runs = json.load(open(sys.argv[1]))["runs"]
+n = 0
+for cond, per_seed in runs.items():
+    for r in per_seed:
+        t = r["trainer_steps_to_threshold"]
+        if r["censored"]:
+            assert t is None, (cond, r)
+        else:
+            assert t == r["time_to_threshold_with_offset"], (cond, r)
+            n += 1
+assert n > 0, "no run reached the threshold: the check checked nothing"
+PY
+}
 
 case "$check" in
   optimize_jobs)
@@ -99,21 +117,7 @@ case "$check" in
     ;;
   experiment_resume)
     "$lfgen" experiment "$work/tiny.yaml" --out "$work/full" --quiet --no-plot > /dev/null
-    # The experiment's time-to-threshold of every run is the trainer's steps_to_threshold.
-    /usr/bin/python3 - "$work/full/summary.json" <<'PY' || fail "time-to-threshold differs from the trainer's"
-import json, sys
-runs = json.load(open(sys.argv[1]))["runs"]
-n = 0
-for cond, per_seed in runs.items():
-    for r in per_seed:
-        t = r["trainer_steps_to_threshold"]
-        if r["censored"]:
-            assert t is None, (cond, r)
-        else:
-            assert t == r["time_to_threshold_with_offset"], (cond, r)
-            n += 1
-assert n > 0, "no run reached the threshold: the check checked nothing"
-PY
+    check_trainer_threshold "$work/full/summary.json"
     # Killed (SIGKILL: nothing is cleaned up) after the 2nd node of the first LF search, then
     # after the 40th update of the HF runs, then run to the end: the same summary.
     for kill in search_node:2 train_update:40; do
@@ -140,19 +144,12 @@ YAML
         -e 's/^seeds: 2/seeds: 1/' -e 's/^conditions: .*/conditions: [scratch, lf_curriculum, handcrafted]/' \
         "$work/tiny.yaml" > "$work/eval.yaml"
     "$lfgen" experiment "$work/eval.yaml" --out "$work/e" --quiet --no-plot > /dev/null
-    /usr/bin/python3 - "$work/e" <<'PY' || fail "the evaluation criterion's runs disagree"
+    /usr/bin/python3 - "$work/e" <<'PY' || fail "a task's threshold is not its first passing evaluation"
 import csv, json, os, sys
 out = sys.argv[1]
 summary = json.load(open(os.path.join(out, "summary.json")))
-n = 0
 for cond, per_seed in summary["runs"].items():
     for r in per_seed:
-        t = r["trainer_steps_to_threshold"]
-        if r["censored"]:
-            assert t is None, (cond, r)
-        else:
-            assert t == r["time_to_threshold_with_offset"], (cond, r)
-            n += 1
         run = os.path.join(out, "runs", cond, "seed_0")
         result = json.load(open(os.path.join(run, "result.json")))
         rows = list(csv.DictReader(open(os.path.join(run, "eval.csv"))))
@@ -164,8 +161,8 @@ for cond, per_seed in summary["runs"].items():
             assert task["steps_to_threshold"] == expected, (cond, i, task, expected)
             if expected is not None:
                 assert task["steps"] == expected, (cond, i, "did not stop at its threshold")
-assert n > 0, "no run reached the threshold: the check checked nothing"
 PY
+    check_trainer_threshold "$work/e/summary.json"
     ;;
   *) fail "unknown check $check" ;;
 esac

@@ -8,6 +8,16 @@
 namespace lfgen::rl {
 namespace {
 
+// What parse_agent_file says of `text`: its refusal, or "(accepted)".
+std::string refusal(const std::string& text) {
+  try {
+    parse_agent_file(text, AgentFile{}, "agent.yaml");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
 TEST(AgentConfig, DefaultsPerFidelity) {
   const auto lf = AgentConfig::defaults(Algo::kReinforce, oomdp::Fidelity::kLow);
   const auto hf = AgentConfig::defaults(Algo::kReinforce, oomdp::Fidelity::kHigh);
@@ -81,14 +91,6 @@ TEST(AgentConfig, JsonRoundTrip) {
 }
 
 TEST(AgentConfig, YamlRefusesPastTheLimits) {
-  auto refusal = [](const std::string& text) {
-    try {
-      parse_agent_file(text, AgentFile{}, "agent.yaml");
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("(accepted)");
-  };
   // Each would need gigabytes (or overflow an int) before the first step.
   EXPECT_NE(refusal("ppo: {num_envs: 100000}\n").find("ppo.num_envs = 100000 is more than"),
             std::string::npos);
@@ -164,14 +166,6 @@ TEST(StopCriterion, AnEvaluationSourceIsReadCheckedAndWrittenOnlyWhenUsed) {
   // summaries of earlier runs compare equal).
   EXPECT_EQ(Json(StopCriterion{}).dump(),
             R"({"min_episodes":30,"windows":[10,40],"threshold":0.85,"min_mean_return":null})");
-  auto refusal = [](const std::string& text) {
-    try {
-      parse_agent_file(text, AgentFile{}, "agent.yaml");
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("(accepted)");
-  };
   EXPECT_NE(refusal("stop: {source: evaluations}\n").find("valid ones are episodes, evaluation"),
             std::string::npos);
   EXPECT_NE(refusal("stop: {eval_policy: best}\n").find("valid ones are greedy, stochastic"),
