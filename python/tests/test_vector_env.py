@@ -23,7 +23,7 @@ def test_shapes_and_dtypes_of_a_batch():
     assert obs.shape == (8, 35) and rew.shape == (8,) and rew.dtype == np.float32
     assert term.shape == trunc.shape == (8,) and term.dtype == trunc.dtype == np.bool_
     grid3d = lfgen.VectorEnv(PICK_PLACE, "lf", num_envs=3)
-    assert grid3d.single_action_space.n == 7 and grid3d.observation_space.shape == (3, 11)
+    assert grid3d.single_action_space.n == 7 and grid3d.observation_space.shape == (3, 17)
 
 
 def test_rows_are_single_envs_seeded_by_derive_seed_with_same_step_autoreset():

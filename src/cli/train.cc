@@ -80,8 +80,10 @@ void setup_train(CLI::App& app) {
                   "task file (JSON); default: the target task of that fidelity");
   cmd->add_option("--curriculum", args->curriculum_path,
                   "curriculum file (JSON {\"tasks\": [TASK, ...]}, the last one the target)");
-  cmd->add_option("--algo", args->algo,
-                  "ppo, reinforce or her (DDPG/TD3/SAC + HER: Box actions, goal envs)")
+  cmd->add_option(
+         "--algo", args->algo,
+         "ppo, reinforce or her (goal envs: DDPG/TD3/SAC + HER for Box actions, DQN + HER for "
+         "Discrete)")
       ->check(CLI::IsMember({"ppo", "reinforce", "her"}));
   cmd->add_option("--steps", args->steps,
                   "step budget per task (default: LF the spec's curriculum budgets, HF 2e7)")

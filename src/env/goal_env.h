@@ -33,6 +33,11 @@ class GoalEnv : public Env {
   // Whether the task's goal holds for these goals; pure like compute_reward.
   virtual bool is_success(std::span<const float> achieved,
                           std::span<const float> desired) const = 0;
+  // Whether an episode ends (terminated) at the step where is_success() holds. False (the
+  // default): episodes run to their limit, as panda-gym's; an agent then bootstraps through
+  // every transition. True (pick_place_grid): a transition whose goals hold, real or relabelled,
+  // is the episode's last under that goal, and a hindsight agent's target stops there.
+  virtual bool terminates_on_success() const { return false; }
 };
 
 inline GoalEnv* as_goal_env(Env& env) {

@@ -37,12 +37,16 @@ Algo parse_algo(const std::string& s) {
 
 const char* variant_name(OffPolicyVariant v) {
   switch (v) {
+    case OffPolicyVariant::kAuto:
+      return "auto";
     case OffPolicyVariant::kDdpg:
       return "ddpg";
     case OffPolicyVariant::kTd3:
       return "td3";
     case OffPolicyVariant::kSac:
       return "sac";
+    case OffPolicyVariant::kDqn:
+      return "dqn";
   }
   return "?";
 }
@@ -51,7 +55,11 @@ OffPolicyVariant parse_variant(const std::string& s) {
   if (s == "ddpg") return OffPolicyVariant::kDdpg;
   if (s == "td3") return OffPolicyVariant::kTd3;
   if (s == "sac") return OffPolicyVariant::kSac;
-  throw Error("unknown off-policy variant " + quote(s) + ": valid ones are ddpg, td3, sac");
+  if (s == "dqn") return OffPolicyVariant::kDqn;
+  if (s == "auto") return OffPolicyVariant::kAuto;
+  throw Error("unknown off-policy variant " + quote(s) +
+              ": valid ones are ddpg, td3, sac (Box actions), dqn (Discrete actions) and auto "
+              "(the default: ddpg or dqn by the action space)");
 }
 
 const char* activation_name(Activation a) {
@@ -181,6 +189,7 @@ void her_fields(HerConfig& c, F&& f) {
   f("init_alpha", c.init_alpha);
   f("alpha_lr", c.alpha_lr);
   f("target_entropy", c.target_entropy);
+  f("reward_scale", c.reward_scale);
 }
 
 template <class F>
@@ -309,7 +318,7 @@ void yget(const YAML::Node& n, Activation& v, const std::string& w) {
 }
 void yget(const YAML::Node& n, OffPolicyVariant& v, const std::string& w) {
   try {
-    v = parse_variant(scalar<std::string>(n, w, "ddpg, td3 or sac"));
+    v = parse_variant(scalar<std::string>(n, w, "auto, ddpg, td3, sac or dqn"));
   } catch (const Error& e) {
     throw Error(w + ": " + e.what());
   }
@@ -430,6 +439,7 @@ void check_limits(const AgentFile& f, const std::string& name) {  // `name` esca
   in(h.init_alpha, 0, 1e3, "her.init_alpha", true);
   in(h.alpha_lr, 0, 1, "her.alpha_lr");
   in(h.target_entropy, -100, 100, "her.target_entropy");
+  in(h.reward_scale, 0, 1e6, "her.reward_scale", true);
   at_most(f.agent.threads, kMaxThreads, "threads");
   at_most(f.stop.min_episodes, kMaxWindow, "stop.min_episodes");
   if (f.stop.min_episodes < 0) throw Error(name + ": stop.min_episodes must be >= 0");
@@ -547,6 +557,9 @@ void to_json(Json& j, const ReinforceConfig& c) {
 }
 void to_json(Json& j, const HerConfig& c) {
   j = fields_to_json(her_table, c);
+  // Keys added after her runs existed appear only when set: those runs' config.json stays as it
+  // was (config.h).
+  if (c.reward_scale == HerConfig{}.reward_scale) j.erase("reward_scale");
 }
 void to_json(Json& j, const StopCriterion& c) {
   j = fields_to_json(stop_table, c);

@@ -10,10 +10,11 @@
 //   REINFORCE  as the paper's reference implementation had it (DOMAINS.md): one hidden layer
 //              (10 units LF, 16 HF), RMSProp lr 1e-3 decay 0.99, epsilon-greedy 0.1,
 //              gamma 0.95 LF / 0.995 HF; Monte-Carlo returns, standardised per batch.
-//   HER        off-policy actor-critic on a replay of whole episodes with hindsight
-//              relabelling (Andrychowicz et al. 2017), for goal-conditioned envs
-//              (env/goal_env.h) with Box actions: DDPG as the paper trained its Panda tasks,
-//              TD3 or SAC as variants of the same agent (rl/her.h).
+//   HER        off-policy learning on a replay of whole episodes with hindsight relabelling
+//              (Andrychowicz et al. 2017), for goal-conditioned envs (env/goal_env.h): with
+//              Box actions an actor-critic, DDPG as the paper trained its Panda tasks, TD3 or
+//              SAC as variants of the same agent; with Discrete actions (the LF grid) DQN
+//              (double Q, target network, epsilon-greedy) on the same replay (rl/her.h).
 //
 // No libtorch here: non-RL code may include this header.
 #pragma once
@@ -82,10 +83,16 @@ struct ReinforceConfig {
   bool operator==(const ReinforceConfig&) const = default;
 };
 
-// The actor-critic learner behind `her`: DDPG (deterministic actor, one critic), TD3 (twin
+// The learner behind `her`. Box actions: DDPG (deterministic actor, one critic), TD3 (twin
 // critics, target policy smoothing, delayed actor updates) or SAC (squashed Gaussian actor,
-// twin critics, entropy temperature tuned towards a target entropy).
-enum class OffPolicyVariant { kDdpg, kTd3, kSac };
+// twin critics, entropy temperature tuned towards a target entropy). Discrete actions: DQN
+// (double Q-learning: the online network picks the next action, the target network values
+// it). auto (the default) is ddpg for Box actions and dqn for Discrete ones; the agent records
+// the concrete variant in its config() (and so in config.json). An explicit variant that cannot
+// learn the env's actions is refused, naming the one that can.
+enum class OffPolicyVariant { kAuto, kDdpg, kTd3, kSac, kDqn };
+// "auto" / "ddpg" / "td3" / "sac" / "dqn"; parse_variant throws lfgen::Error naming the valid
+// ones.
 const char* variant_name(OffPolicyVariant v);
 OffPolicyVariant parse_variant(const std::string& s);
 
@@ -96,23 +103,29 @@ OffPolicyVariant parse_variant(const std::string& s);
 // "update round" every update_every batch steps does gradient_steps gradient steps; the
 // defaults (2 envs, a round every 50 steps, 40 gradient steps, the target nets updated once
 // per round) are baselines' cycle: 0.4 gradient steps per collected transition.
+// DQN reads the same keys: its Q-network is `hidden` wide, trained by Adam at critic_lr, its
+// target network moved by tau every target_update_every gradient steps, and it explores
+// epsilon-greedily with epsilon = random_eps (the same meaning: a uniform random action with
+// that probability, else the greedy one); actor_lr, noise_eps, action_l2, policy_delay, the
+// target noise and the SAC keys are not used. configs/pick_place_lf_agent.yaml holds the
+// settings measured on the LF grid.
 struct HerConfig {
-  OffPolicyVariant variant = OffPolicyVariant::kDdpg;
-  int num_envs = 2;                   // envs stepped as one batch
+  OffPolicyVariant variant = OffPolicyVariant::kAuto;  // see OffPolicyVariant
+  int num_envs = 2;                                    // envs stepped as one batch
   long long buffer_size = 1'000'000;  // transitions the replay holds (whole episodes)
   int batch_size = 256;               // transitions per gradient step
   int update_every = 50;              // batch steps between update rounds
   int gradient_steps = 40;            // gradient steps per update round
   int target_update_every = 40;       // gradient steps between polyak updates of the targets
   double actor_lr = 1e-3;             // Adam
-  double critic_lr = 1e-3;            // Adam
+  double critic_lr = 1e-3;            // Adam (DQN: the Q-network's)
   double gamma = 0.98;                // discount
   double tau = 0.05;                  // target <- (1 - tau) target + tau online
   std::vector<int> hidden = {256, 256, 256};  // actor's and critics' hidden widths (ReLU)
   int replay_k = 4;                           // 'future' relabelling: a sampled transition gets a
                                               // future achieved goal with probability 1 - 1/(1 + k)
   double noise_eps = 0.2;          // DDPG/TD3 exploration: N(0, noise_eps^2) per action dim
-  double random_eps = 0.3;         // DDPG/TD3: a uniform random action with this probability
+  double random_eps = 0.3;         // DDPG/TD3/DQN: a uniform random action with this probability
   double action_l2 = 1.0;          // DDPG/TD3: weight of the actor's mean squared action
   double obs_clip = 200.0;         // raw observations clipped to +-obs_clip before normalising
   double norm_clip = 5.0;          // normalised inputs clipped to +-norm_clip
@@ -125,6 +138,11 @@ struct HerConfig {
   double init_alpha = 0.1;         // SAC: initial entropy temperature
   double alpha_lr = 1e-3;          // SAC: temperature learning rate (0: fixed temperature)
   double target_entropy = -1.0;    // SAC: target entropy per action dim
+  // Every variant: rewards (real and relabelled) are multiplied by reward_scale before they
+  // enter a TD target (and the clip range is the scaled one). The LF grid's -1 / +1000 need it
+  // (configs/pick_place_lf_agent.yaml). Written into config.json only when not 1, so that the
+  // config.json of earlier her runs (which a resumed run compares with its own) is unchanged.
+  double reward_scale = 1.0;
 
   bool operator==(const HerConfig&) const = default;
 };
@@ -183,7 +201,7 @@ inline constexpr long long kMaxCheckpointEvery = 1'000'000'000'000'000;  // step
 //   threads: 1
 //   ppo: {num_envs: 64, rollout_steps: 128, ..., hidden: [64, 64], activation: relu}
 //   reinforce: {num_envs: 8, ..., hidden: [10]}
-//   her: {variant: ddpg, num_envs: 2, buffer_size: 1000000, ..., hidden: [256, 256, 256]}
+//   her: {variant: auto, num_envs: 2, buffer_size: 1000000, ..., hidden: [256, 256, 256]}
 //   stop: {min_episodes: 30, windows: [10, 40], threshold: 0.85, min_mean_return: 0}
 //   checkpoint_every: 1000000   (steps; see RunOptions)
 struct AgentFile {

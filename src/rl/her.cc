@@ -1,4 +1,5 @@
-// The HER agent: DDPG / TD3 / SAC on an episode replay with 'future' relabelling (see her.h).
+// The HER agent: DDPG / TD3 / SAC on an episode replay with 'future' relabelling (see her.h), and
+// the variant resolution that hands Discrete actions to DQN (dqn.cc).
 //
 // Every random draw (exploration, replay sampling, TD3's smoothing noise, SAC's policy noise)
 // comes from the agent's lfgen::Rng, in a fixed order; tensors that carry noise are filled from
@@ -17,9 +18,9 @@
 #include "env/goal_env.h"
 #include "env/vec_env.h"
 #include "rl/agent_base.h"
+#include "rl/algorithms.h"
+#include "rl/her_memory.h"
 #include "rl/nets.h"
-#include "rl/normalizer.h"
-#include "rl/replay_buffer.h"
 
 namespace lfgen::rl {
 namespace {
@@ -48,37 +49,21 @@ class HerNetsImpl : public torch::nn::Module {
     if (!sac) {
       actor_target = register_module(
           "actor_target", Mlp(obs_dim, c.hidden, act_dim, Activation::kRelu, 0.01, scratch));
-      copy_into(*actor_target, *actor);
+      copy_parameters(*actor_target, *actor);
     }
     critic1_target = register_module(
         "critic1_target", Mlp(obs_dim + act_dim, c.hidden, 1, Activation::kRelu, 1.0, scratch));
-    copy_into(*critic1_target, *critic1);
+    copy_parameters(*critic1_target, *critic1);
     if (twin) {
       critic2_target = register_module(
           "critic2_target", Mlp(obs_dim + act_dim, c.hidden, 1, Activation::kRelu, 1.0, scratch));
-      copy_into(*critic2_target, *critic2);
+      copy_parameters(*critic2_target, *critic2);
     }
     for (auto* m : {&actor_target, &critic1_target, &critic2_target}) {
       if (!m->is_empty()) {
         for (auto& p : (*m)->parameters()) p.set_requires_grad(false);
       }
     }
-  }
-
-  static void copy_into(torch::nn::Module& dst, const torch::nn::Module& src) {
-    torch::NoGradGuard no_grad;
-    auto d = dst.parameters();
-    auto s = src.parameters();
-    LFGEN_CHECK(d.size() == s.size());
-    for (std::size_t i = 0; i < d.size(); ++i) d[i].copy_(s[i]);
-  }
-
-  // target <- (1 - tau) target + tau online
-  static void polyak(torch::nn::Module& target, const torch::nn::Module& online, double tau) {
-    torch::NoGradGuard no_grad;
-    auto t = target.parameters();
-    auto o = online.parameters();
-    for (std::size_t i = 0; i < t.size(); ++i) t[i].mul_(1.0 - tau).add_(o[i], tau);
   }
 
   Mlp actor{nullptr}, actor_target{nullptr};
@@ -96,9 +81,9 @@ class HerAgent final : public AgentBase<HerAgent> {
         act_dim_(act_space.flat_size()),
         sac_(c_.variant == OffPolicyVariant::kSac),
         twin_(c_.variant != OffPolicyVariant::kDdpg),
-        future_p_(1.0 - 1.0 / (1.0 + c_.replay_k)),
-        normalizer_(obs_dim_, c_.obs_clip, c_.norm_clip, c_.norm_eps),
-        replay_(obs_dim_, act_dim_, c_.buffer_size) {
+        memory_(c_, obs_dim_, act_dim_, n_) {
+    LFGEN_CHECK(c_.variant == OffPolicyVariant::kDdpg || c_.variant == OffPolicyVariant::kTd3 ||
+                c_.variant == OffPolicyVariant::kSac);
     if (act_space.is_discrete() || act_space.shape().size() != 1) {
       throw Error("her needs a one-dimensional Box action space, got " + act_space.describe() +
                   " (for Discrete actions use ppo or reinforce)");
@@ -114,12 +99,11 @@ class HerAgent final : public AgentBase<HerAgent> {
     nets_ = HerNets(obs_dim_, act_dim_, c_, rng_);
     log_alpha_ = torch::full({1}, std::log(c_.init_alpha)).set_requires_grad(true);
     const int b = c_.batch_size;
-    raw_obs_.assign(static_cast<std::size_t>(b) * obs_dim_, 0.0F);
-    raw_next_.assign(static_cast<std::size_t>(b) * obs_dim_, 0.0F);
     obs_t_ = torch::zeros({b, obs_dim_});
     next_t_ = torch::zeros({b, obs_dim_});
     act_t_ = torch::zeros({b, act_dim_});
     rew_t_ = torch::zeros({b, 1});
+    done_t_ = torch::zeros({b, 1});
     noise_t_ = torch::zeros({b, act_dim_});
     noise2_t_ = torch::zeros({b, act_dim_});
     act_in_ = torch::zeros({n_, obs_dim_});
@@ -130,61 +114,29 @@ class HerAgent final : public AgentBase<HerAgent> {
   }
 
   void begin_task(long long budget) override {
-    budget_ = budget;
-    task_steps_ = 0;
+    counts_.budget = budget;
+    counts_.task_steps = 0;
     make_optimizers();
-    if (!c_.keep_replay) {
-      replay_.clear();
-      r_min_ = std::numeric_limits<double>::infinity();
-      r_max_ = -std::numeric_limits<double>::infinity();
-    }
-    end_segment();
+    memory_.begin_task();
   }
 
-  void end_segment() override {
-    std::fill(stage_len_.begin(), stage_len_.end(), 0);
-    since_update_ = 0;
-  }
+  void end_segment() override { memory_.end_segment(); }
 
   bool step(env::VecEnv& envs) override {
     LFGEN_CHECK(envs.num_envs() == n_ && envs.obs_dim() == obs_dim_ &&
                 envs.action_dim() == act_dim_);
-    prepare(envs);
-    const auto obs = envs.observations();
-    for (int i = 0; i < n_; ++i) {
-      std::memcpy(stage_obs_[i].data() + static_cast<std::size_t>(stage_len_[i]) * obs_dim_,
-                  obs.data() + static_cast<std::size_t>(i) * obs_dim_, sizeof(float) * obs_dim_);
-    }
-    normalizer_.normalize(obs, {act_in_.data_ptr<float>(), obs.size()});
+    memory_.bind(envs);
+    memory_.observe(envs, {act_in_.data_ptr<float>(), static_cast<std::size_t>(n_) * obs_dim_});
     {
       torch::NoGradGuard no_grad;
       auto head = nets_->actor->forward(act_in_).contiguous();
       explore(head.data_ptr<float>(), n_, /*deterministic=*/false, actions_.data());
     }
     to_env(actions_.data(), env_actions_.data(), n_);
-    for (int i = 0; i < n_; ++i) {
-      std::memcpy(stage_act_[i].data() + static_cast<std::size_t>(stage_len_[i]) * act_dim_,
-                  actions_.data() + static_cast<std::size_t>(i) * act_dim_,
-                  sizeof(float) * act_dim_);
-    }
+    memory_.record_actions(actions_);
     envs.step(env_actions_);
-    const auto term = envs.terminated();
-    const auto trunc = envs.truncated();
-    const auto rewards = envs.rewards();
-    for (int i = 0; i < n_; ++i) {
-      note_reward(rewards[i]);
-      ++stage_len_[i];
-      if (term[i] || trunc[i]) {
-        commit(i, envs.final_observations().data() + static_cast<std::size_t>(i) * obs_dim_);
-      } else if (stage_len_[i] >= max_steps_) {
-        throw Error(
-            fmt::format("her: an episode ran past the env's max_episode_steps ({})", max_steps_));
-      }
-    }
-    task_steps_ += n_;
-    ++since_update_;
-    if (since_update_ < c_.update_every || replay_.episodes() == 0) return false;
-    since_update_ = 0;
+    counts_.task_steps += n_;
+    if (!memory_.after_step(envs, rng_)) return false;
     update_round();
     return true;
   }
@@ -195,7 +147,7 @@ class HerAgent final : public AgentBase<HerAgent> {
                 actions.size() == static_cast<std::size_t>(rows) * act_dim_);
     torch::NoGradGuard no_grad;
     auto x = torch::empty({rows, obs_dim_});
-    normalizer_.normalize(obs, {x.data_ptr<float>(), obs.size()});
+    memory_.normalizer().normalize(obs, {x.data_ptr<float>(), obs.size()});
     auto head = nets_->actor->forward(x).contiguous();
     std::vector<float> a(actions.size());
     explore(head.data_ptr<float>(), rows, deterministic, a.data());
@@ -207,30 +159,11 @@ class HerAgent final : public AgentBase<HerAgent> {
     write_identity(ar, identity());
     nets_->save(ar);
     ar.write("log_alpha", log_alpha_.detach());
-    auto save_opt = [&ar](const char* key, const torch::optim::Optimizer& opt) {
-      torch::serialize::OutputArchive sub;
-      opt.save(sub);
-      ar.write(key, sub);
-    };
-    save_opt("actor_optimizer", *actor_opt_);
-    save_opt("critic_optimizer", *critic_opt_);
-    save_opt("alpha_optimizer", *alpha_opt_);
+    write_optimizer(ar, "actor_optimizer", *actor_opt_);
+    write_optimizer(ar, "critic_optimizer", *critic_opt_);
+    write_optimizer(ar, "alpha_optimizer", *alpha_opt_);
     write_rng_and_stats(ar, rng_, last_);
-    const auto norm = normalizer_.to_doubles();
-    ar.write("normalizer",
-             torch::from_blob(const_cast<double*>(norm.data()),
-                              {static_cast<std::int64_t>(norm.size())}, torch::kFloat64)
-                 .clone());
-    ar.write("reward_range", torch::tensor({r_min_, r_max_}, torch::kFloat64));
-    ar.write("counters",
-             torch::tensor(
-                 {static_cast<std::int64_t>(budget_), static_cast<std::int64_t>(task_steps_),
-                  static_cast<std::int64_t>(updates_), static_cast<std::int64_t>(gradient_steps_)},
-                 torch::kInt64));
-    std::string replay = replay_.to_bytes();
-    ar.write("replay", torch::from_blob(replay.data(), {static_cast<std::int64_t>(replay.size())},
-                                        torch::kUInt8)
-                           .clone());
+    write_her_memory(ar, memory_, counts_, updates_);
     return archive_bytes(ar);
   }
 
@@ -243,28 +176,11 @@ class HerAgent final : public AgentBase<HerAgent> {
         log_alpha_.copy_(read("log_alpha"));
       }
       make_optimizers();
-      auto load_opt = [&ar](const char* key, torch::optim::Optimizer& opt) {
-        torch::serialize::InputArchive sub;
-        ar.read(key, sub);
-        opt.load(sub);
-      };
-      load_opt("actor_optimizer", *actor_opt_);
-      load_opt("critic_optimizer", *critic_opt_);
-      load_opt("alpha_optimizer", *alpha_opt_);
+      read_optimizer(ar, "actor_optimizer", *actor_opt_);
+      read_optimizer(ar, "critic_optimizer", *critic_opt_);
+      read_optimizer(ar, "alpha_optimizer", *alpha_opt_);
       read_rng_and_stats(ar, rng_, last_);
-      auto norm = read("normalizer").contiguous();
-      normalizer_.from_doubles({norm.data_ptr<double>(), static_cast<std::size_t>(norm.numel())});
-      auto rr = read("reward_range");
-      r_min_ = rr[0].item<double>();
-      r_max_ = rr[1].item<double>();
-      auto t = read("counters");
-      budget_ = t[0].item<std::int64_t>();
-      task_steps_ = t[1].item<std::int64_t>();
-      updates_ = t[2].item<std::int64_t>();
-      gradient_steps_ = t[3].item<std::int64_t>();
-      auto replay = read("replay").contiguous();
-      replay_.from_bytes({reinterpret_cast<const char*>(replay.data_ptr<std::uint8_t>()),
-                          static_cast<std::size_t>(replay.numel())});
+      read_her_memory(ar, memory_, counts_, updates_);
     });
     end_segment();
   }
@@ -287,53 +203,6 @@ class HerAgent final : public AgentBase<HerAgent> {
     alpha_opt_ = std::make_unique<torch::optim::Adam>(
         std::vector<torch::Tensor>{log_alpha_},
         torch::optim::AdamOptions(c_.alpha_lr > 0 ? c_.alpha_lr : 1e-3));
-  }
-
-  // Binds the batch's goal env and sizes the replay and the staging for its episodes.
-  void prepare(env::VecEnv& envs) {
-    goal_env_ = env::as_goal_env(envs.env(0));
-    if (goal_env_ == nullptr) {
-      throw Error(
-          "her needs a goal-conditioned env (env/goal_env.h: achieved and desired goals in the "
-          "observation, compute_reward); this env is not one: use ppo or reinforce");
-    }
-    replay_.set_goals(goal_env_->goal_layout());
-    const int steps = envs.env(0).max_episode_steps();
-    if (steps == max_steps_ && replay_.allocated()) return;
-    max_steps_ = steps;
-    if (replay_.max_steps() != steps) {
-      replay_.allocate(steps);
-    }
-    stage_obs_.assign(n_, std::vector<float>(static_cast<std::size_t>(steps + 1) * obs_dim_));
-    stage_act_.assign(n_, std::vector<float>(static_cast<std::size_t>(steps) * act_dim_));
-    stage_len_.assign(n_, 0);
-    norm_obs_.assign(static_cast<std::size_t>(steps) * obs_dim_, 0.0F);
-    norm_next_.assign(norm_obs_.size(), 0.0F);
-    norm_act_.assign(static_cast<std::size_t>(steps) * act_dim_, 0.0F);
-    norm_rew_.assign(steps, 0.0F);
-  }
-
-  void note_reward(double r) {
-    r_min_ = std::min(r_min_, r);
-    r_max_ = std::max(r_max_, r);
-  }
-
-  // Env i's episode ended with observation `final_obs`: into the replay, and into the
-  // normaliser's statistics (its transitions relabelled as training will see them).
-  void commit(int i, const float* final_obs) {
-    const int len = stage_len_[i];
-    std::memcpy(stage_obs_[i].data() + static_cast<std::size_t>(len) * obs_dim_, final_obs,
-                sizeof(float) * obs_dim_);
-    const int slot = replay_.store(stage_obs_[i], stage_act_[i], len);
-    stage_len_[i] = 0;
-    const std::size_t m = static_cast<std::size_t>(max_steps_);
-    replay_.sample(rng_, future_p_, *goal_env_,
-                   {{norm_obs_.data(), m * obs_dim_},
-                    {norm_act_.data(), m * act_dim_},
-                    {norm_rew_.data(), m},
-                    {norm_next_.data(), m * obs_dim_}},
-                   slot);
-    normalizer_.update(norm_obs_);
   }
 
   // Actor outputs (rows x head) -> actions in [-1, 1] (rows x act_dim).
@@ -412,8 +281,8 @@ class HerAgent final : public AgentBase<HerAgent> {
         s_ent += entropy;
         ++n_ent;
       }
-      ++gradient_steps_;
-      if (gradient_steps_ % c_.target_update_every == 0) update_targets();
+      ++counts_.gradient_steps;
+      if (counts_.gradient_steps % c_.target_update_every == 0) update_targets();
     }
     ++updates_;
     last_ = UpdateStats{};
@@ -430,9 +299,9 @@ class HerAgent final : public AgentBase<HerAgent> {
 
   void update_targets() {
     auto& n = *nets_;
-    if (!sac_) HerNetsImpl::polyak(*n.actor_target, *n.actor, c_.tau);
-    HerNetsImpl::polyak(*n.critic1_target, *n.critic1, c_.tau);
-    if (twin_) HerNetsImpl::polyak(*n.critic2_target, *n.critic2, c_.tau);
+    if (!sac_) polyak_update(*n.actor_target, *n.actor, c_.tau);
+    polyak_update(*n.critic1_target, *n.critic1, c_.tau);
+    if (twin_) polyak_update(*n.critic2_target, *n.critic2, c_.tau);
   }
 
   // Turns requires_grad off for the critics' weights while it lives.
@@ -453,15 +322,11 @@ class HerAgent final : public AgentBase<HerAgent> {
 
   StepLosses gradient_step() {
     const auto b = static_cast<std::size_t>(c_.batch_size);
-    replay_.sample(rng_, future_p_, *goal_env_,
-                   {raw_obs_,
-                    {act_t_.data_ptr<float>(), b * act_dim_},
-                    {rew_t_.data_ptr<float>(), b},
-                    raw_next_});
-    const float* r = rew_t_.data_ptr<float>();
-    for (std::size_t i = 0; i < b; ++i) note_reward(r[i]);
-    normalizer_.normalize(raw_obs_, {obs_t_.data_ptr<float>(), raw_obs_.size()});
-    normalizer_.normalize(raw_next_, {next_t_.data_ptr<float>(), raw_next_.size()});
+    const bool terminal = memory_.terminal_successes();
+    memory_.sample(rng_, {obs_t_.data_ptr<float>(), b * obs_dim_},
+                   {act_t_.data_ptr<float>(), b * act_dim_}, {rew_t_.data_ptr<float>(), b},
+                   {next_t_.data_ptr<float>(), b * obs_dim_},
+                   terminal ? std::span<float>(done_t_.data_ptr<float>(), b) : std::span<float>());
     auto& n = *nets_;
     const double alpha = sac_ ? std::exp(log_alpha_.item<double>()) : 0.0;
     if (sac_) {
@@ -489,10 +354,12 @@ class HerAgent final : public AgentBase<HerAgent> {
           target_q = q(n.critic1_target, next_t_, a2);
         }
       }
+      // An env whose episodes end at the goal: no bootstrapping past a (relabelled) success.
+      if (terminal) target_q = target_q * (1.0 - done_t_);
       y = rew_t_ + c_.gamma * target_q;
       if (c_.clip_target) {
-        y = y.clamp(std::min(0.0, r_min_) / (1.0 - c_.gamma),
-                    std::max(0.0, r_max_) / (1.0 - c_.gamma));
+        const auto [lo, hi] = memory_.target_range(c_.gamma);
+        y = y.clamp(lo, hi);
       }
     }
     auto q_loss = (q(n.critic1, obs_t_, act_t_) - y).pow(2).mean();
@@ -503,7 +370,7 @@ class HerAgent final : public AgentBase<HerAgent> {
     StepLosses out{q_loss.item<double>(), std::nan(""), std::nan(""), false};
 
     const bool actor_step =
-        c_.variant != OffPolicyVariant::kTd3 || (gradient_steps_ + 1) % c_.policy_delay == 0;
+        c_.variant != OffPolicyVariant::kTd3 || (counts_.gradient_steps + 1) % c_.policy_delay == 0;
     if (!actor_step) return out;
     // The actor's loss backpropagates through the critics to the action only: their weights'
     // gradients would be thrown away (the next critic step zeroes them), so none are computed.
@@ -538,40 +405,52 @@ class HerAgent final : public AgentBase<HerAgent> {
   const HerConfig& c_;
   int obs_dim_, act_dim_;
   bool sac_, twin_;
-  double future_p_;
-  Normalizer normalizer_;
-  EpisodeReplay replay_;
+  HerMemory memory_;
   std::vector<float> act_mid_, act_half_;
   HerNets nets_{nullptr};
   torch::Tensor log_alpha_;
   std::unique_ptr<torch::optim::Adam> actor_opt_, critic_opt_, alpha_opt_;
   std::vector<torch::Tensor> critic_params_;  // both critics' (not the targets')
 
-  // The batch's env (compute_reward) and episode limit, bound by prepare().
-  const env::GoalEnv* goal_env_ = nullptr;
-  int max_steps_ = 0;
-  // Per env: the running episode's observations (max_steps + 1) and actions, its length.
-  std::vector<std::vector<float>> stage_obs_, stage_act_;
-  std::vector<int> stage_len_;
-  // Scratch, sized once: the normaliser's relabelled episode, a training batch (raw and
-  // normalised), noise, the acting batch.
-  std::vector<float> norm_obs_, norm_next_, norm_act_, norm_rew_;
-  std::vector<float> raw_obs_, raw_next_;
-  torch::Tensor obs_t_, next_t_, act_t_, rew_t_, noise_t_, noise2_t_, act_in_;
+  // Scratch, sized once: a training batch (normalised), noise, the acting batch.
+  torch::Tensor obs_t_, next_t_, act_t_, rew_t_, done_t_, noise_t_, noise2_t_, act_in_;
   std::vector<float> actions_, env_actions_;
 
-  double r_min_ = std::numeric_limits<double>::infinity();
-  double r_max_ = -std::numeric_limits<double>::infinity();
-  long long budget_ = 0, task_steps_ = 0, gradient_steps_ = 0;
-  int since_update_ = 0;
+  HerCounters counts_;
 };
 
 }  // namespace
 
+OffPolicyVariant resolve_variant(OffPolicyVariant variant, const env::Space& action_space) {
+  const bool discrete = action_space.is_discrete();
+  if (variant == OffPolicyVariant::kAuto) {
+    return discrete ? OffPolicyVariant::kDqn : OffPolicyVariant::kDdpg;
+  }
+  const char* auto_note = "or leave her.variant out (auto: dqn for Discrete actions, ddpg for Box)";
+  if (discrete && variant != OffPolicyVariant::kDqn) {
+    throw Error(
+        fmt::format("her.variant {} learns Box actions; this env's actions are {}: set "
+                    "her.variant to dqn, {}",
+                    variant_name(variant), action_space.describe(), auto_note));
+  }
+  if (!discrete && variant == OffPolicyVariant::kDqn) {
+    throw Error(
+        fmt::format("her.variant dqn learns Discrete actions; this env's actions are {}: "
+                    "set her.variant to ddpg, td3 or sac, {}",
+                    action_space.describe(), auto_note));
+  }
+  return variant;
+}
+
 std::unique_ptr<Agent> make_her_agent(const AgentConfig& config,
                                       const env::Space& observation_space,
                                       const env::Space& action_space, std::uint64_t seed) {
-  return std::make_unique<HerAgent>(config, observation_space, action_space, seed);
+  AgentConfig resolved = config;
+  resolved.her.variant = resolve_variant(config.her.variant, action_space);
+  if (resolved.her.variant == OffPolicyVariant::kDqn) {
+    return make_dqn_agent(resolved, observation_space, action_space, seed);
+  }
+  return std::make_unique<HerAgent>(resolved, observation_space, action_space, seed);
 }
 
 }  // namespace lfgen::rl

@@ -1,5 +1,7 @@
-// The HER agent: its config keys, the spaces and envs it refuses, determinism of each variant,
-// kill-and-resume equal to an uninterrupted run (replay included), and learning HF `reach`.
+// The HER agent: its config keys, the variant each action space gets and the ones it refuses,
+// the spaces and envs it refuses, determinism of each variant, kill-and-resume equal to an
+// uninterrupted run (replay included), learning HF `reach`, and DQN + HER learning bit flipping
+// and LF `reach`.
 #include "rl/her.h"
 
 #include <gtest/gtest.h>
@@ -33,6 +35,19 @@ oomdp::Task panda_task(const std::string& goal) {
 
 std::unique_ptr<Agent> panda_agent(const AgentConfig& c, std::uint64_t seed) {
   auto e = env::make_env("panda_pick_place", panda_task("reach"));
+  return make_agent(c, e->observation_space(), e->action_space(), seed);
+}
+
+oomdp::Task grid_task(const std::string& goal, int length, int width, int height) {
+  return oomdp::Task(
+      goal, {{"workspace",
+              "wall",
+              {{"length", double(length)}, {"width", double(width)}, {"height", double(height)}}},
+             {"cubes", "object", {{"count", 1.0}}}});
+}
+
+std::unique_ptr<Agent> grid_agent(const AgentConfig& c, std::uint64_t seed) {
+  auto e = env::make_env("pick_place_grid", grid_task("reach", 3, 3, 2));
   return make_agent(c, e->observation_space(), e->action_space(), seed);
 }
 
@@ -75,12 +90,67 @@ TEST(HerConfig, KeysAreCheckedAndRoundTrip) {
   EXPECT_NE(refused("her: {batchsize: 3}").find("valid keys: variant, num_envs"),
             std::string::npos);
   EXPECT_NE(refused("her: {variant: ppo}").find("ddpg, td3, sac"), std::string::npos);
+  EXPECT_NE(refused("her: {variant: ppo}").find("dqn"), std::string::npos);
+  EXPECT_EQ(parse_agent_file("her: {variant: dqn}", base).agent.her.variant,
+            OffPolicyVariant::kDqn);
+  EXPECT_EQ(HerConfig{}.variant, OffPolicyVariant::kAuto);
+  // reward_scale came after her runs existed: written only when set (their config.json stays).
+  EXPECT_FALSE(Json(f.agent)["her"].contains("reward_scale"));
+  const auto scaled = parse_agent_file("her: {reward_scale: 0.001}", base);
+  EXPECT_EQ(Json(scaled.agent)["her"]["reward_scale"], 0.001);
+  EXPECT_EQ(agent_config_from_json(Json(scaled.agent)), scaled.agent);
+  EXPECT_NE(refused("her: {reward_scale: 0}").find("her.reward_scale"), std::string::npos);
   EXPECT_NE(refused("her: {gamma: 1.0}").find("her.gamma"), std::string::npos);
   EXPECT_NE(refused("her: {buffer_size: 0}").find("her.buffer_size"), std::string::npos);
   EXPECT_NE(refused("her: {tau: 0}").find("her.tau"), std::string::npos);
   EXPECT_EQ(parse_algo("her"), Algo::kHer);
   // PPO's config.json has no her section (old run directories stay valid).
   EXPECT_FALSE(Json(AgentConfig{}).contains("her"));
+}
+
+TEST(HerAgent, AutoPicksTheVariantOfTheActionsAndConfigJsonRecordsIt) {
+  AgentConfig c;
+  c.algo = Algo::kHer;
+  ASSERT_EQ(c.her.variant, OffPolicyVariant::kAuto);
+  auto panda = panda_agent(c, 1);
+  EXPECT_EQ(panda->config().her.variant, OffPolicyVariant::kDdpg);
+  // A Box run's config.json is what it was when ddpg was the default: byte for byte.
+  AgentConfig before = c;
+  before.her.variant = OffPolicyVariant::kDdpg;
+  EXPECT_EQ(Json(panda->config()).dump(2), Json(before).dump(2));
+  auto grid = grid_agent(c, 1);
+  EXPECT_EQ(grid->config().her.variant, OffPolicyVariant::kDqn);
+  EXPECT_EQ(Json(grid->config())["her"]["variant"], "dqn");
+  // A clone, and a state loaded into an agent made from the unresolved config, are the same
+  // agent.
+  EXPECT_EQ(grid->clone()->flat_parameters(), grid->flat_parameters());
+  auto again = grid_agent(c, 9);
+  again->load_state(grid->save_state());
+  EXPECT_EQ(again->flat_parameters(), grid->flat_parameters());
+}
+
+TEST(HerAgent, RefusesAVariantThatCannotLearnTheActionsNamingTheFix) {
+  auto refusal = [](OffPolicyVariant v, const env::Space& actions) {
+    AgentConfig c = small_her(v);
+    try {
+      make_agent(c, env::Space::box({17}, 0, 1), actions, 1);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  for (auto v : {OffPolicyVariant::kDdpg, OffPolicyVariant::kTd3, OffPolicyVariant::kSac}) {
+    const auto why = refusal(v, env::Space::discrete(7));
+    EXPECT_NE(why.find(std::string("her.variant ") + variant_name(v) + " learns Box actions"),
+              std::string::npos)
+        << why;
+    EXPECT_NE(why.find("set her.variant to dqn"), std::string::npos) << why;
+  }
+  const auto why = refusal(OffPolicyVariant::kDqn, env::Space::box({4}, -1, 1));
+  EXPECT_NE(why.find("set her.variant to ddpg, td3 or sac"), std::string::npos) << why;
+  EXPECT_EQ(refusal(OffPolicyVariant::kDqn, env::Space::discrete(7)), "");
+  EXPECT_EQ(refusal(OffPolicyVariant::kAuto, env::Space::discrete(7)), "");
+  EXPECT_EQ(refusal(OffPolicyVariant::kAuto, env::Space::box({4}, -1, 1)), "");
 }
 
 TEST(HerAgent, RefusesDiscreteActionsAndEnvsWithoutGoals) {
@@ -184,6 +254,105 @@ TEST(HerAgent, NewTaskClearsTheReplayUnlessKeptAndKeepsTheNetworks) {
   }
   // 400 stored transitions of 25 + 4 floats (and the 8 final observations) are kept or not.
   EXPECT_GT(state_bytes[1], state_bytes[0] + 400 * 29 * 4);
+}
+
+AgentConfig small_dqn() {
+  AgentConfig c = small_her(OffPolicyVariant::kDqn);
+  c.her.update_every = 10;
+  return c;
+}
+
+TEST(HerDqn, IsDeterministicAndFinite) {
+  std::vector<float> params[2];
+  for (int k = 0; k < 2; ++k) {
+    auto agent = grid_agent(small_dqn(), 7);
+    RunOptions run;
+    run.seed = 3;
+    const auto r = train(*agent, {train_task({"pick_place_grid", grid_task("reach", 3, 3, 2), {}})},
+                         StopCriterion{}, 600, run);
+    EXPECT_EQ(r.total_steps, 600);
+    EXPECT_GE(agent->updates(), 20);
+    EXPECT_TRUE(agent->last_update().finite);
+    EXPECT_TRUE(std::isfinite(agent->last_update().value_loss));
+    params[k] = agent->flat_parameters();
+    auto copy = agent->clone();
+    std::vector<float> obs(17, 0.05F), a1(1), a2(1);
+    agent->act(obs, a1, true);
+    copy->act(obs, a2, true);
+    EXPECT_EQ(a1, a2);
+    EXPECT_TRUE(agent->action_space().contains(a1));
+  }
+  EXPECT_EQ(params[0], params[1]);
+  // Another seed, other weights.
+  auto other = grid_agent(small_dqn(), 8);
+  EXPECT_NE(other->flat_parameters(), params[0]);
+}
+
+TEST(HerDqn, KilledAndResumedEqualsUninterrupted) {
+  // reach, then pick_and_place in a one-cell-high workspace: the replay cleared between them,
+  // the normaliser kept; checkpoints every 200 steps hold a replay.
+  const std::vector<TrainTask> tasks = {
+      train_task({"pick_place_grid", grid_task("reach", 3, 3, 2), {}}, 500),
+      train_task({"pick_place_grid", grid_task("pick_and_place", 3, 3, 1), {}}, 400)};
+  RunOptions run;
+  run.seed = 4;
+  run.checkpoint_every = 200;
+  StopCriterion never;
+  never.threshold = 1.0;
+  const auto full = fresh_dir("dqn_full");
+  run.dir = full.string();
+  auto a = grid_agent(small_dqn(), 2);
+  ASSERT_TRUE(train(*a, tasks, never, 900, run).finished);
+
+  const auto cut = fresh_dir("dqn_cut");
+  run.dir = cut.string();
+  int sessions = 0;
+  TrainResult rb;
+  std::unique_ptr<Agent> b;
+  do {
+    b = grid_agent(small_dqn(), 2);
+    run.stop_after_updates = 7 + sessions % 5;
+    rb = train(*b, tasks, never, 900, run);
+    ++sessions;
+    ASSERT_LT(sessions, 200);
+  } while (!rb.finished);
+  EXPECT_GT(sessions, 3);
+  EXPECT_EQ(curve_without_wall(full / "curve.csv"), curve_without_wall(cut / "curve.csv"));
+  EXPECT_EQ(a->flat_parameters(), b->flat_parameters());
+  fs::remove_all(full);
+  fs::remove_all(cut);
+}
+
+// DQN + HER learns 8-bit flipping (the HER paper's test: random play almost never meets the
+// goal) in a few seconds.
+TEST(HerDqn, LearnsBitFlipping) {
+  testing::register_test_envs();
+  env::EnvOptions opts;
+  opts.values["bits"] = 8;
+  auto probe = env::make_env("rl_bits", oomdp::Task{}, opts);
+  AgentConfig c;
+  c.algo = Algo::kHer;
+  c.her.hidden = {64, 64};
+  c.her.batch_size = 64;
+  c.her.update_every = 8;
+  c.her.gradient_steps = 4;
+  c.her.target_update_every = 4;
+  c.her.random_eps = 0.2;
+  auto agent = make_agent(c, probe->observation_space(), probe->action_space(), 1);
+  StopCriterion stop;
+  stop.threshold = 1.0;
+  RunOptions run;
+  run.seed = 1;
+  const auto t0 = std::chrono::steady_clock::now();
+  const long long budget = 12000;
+  train(*agent, {train_task({"rl_bits", oomdp::Task{}, opts})}, stop, budget, run);
+  EvalOptions eval;
+  eval.episodes = 100;
+  const auto r = evaluate_policy(
+      *agent, [&] { return env::make_env("rl_bits", oomdp::Task{}, opts); }, eval);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("bits: %lld steps, %.1f s, greedy success %.2f\n", budget, s, r.greedy.success_rate);
+  EXPECT_GE(r.greedy.success_rate, 0.9);
 }
 
 // DDPG + HER with the paper's settings learns HF reach (the effector within 5 cm of the cube).

@@ -11,6 +11,7 @@
 
 #include "base/error.h"
 #include "env/space.h"
+#include "rl/her_memory.h"
 
 namespace lfgen::rl {
 
@@ -91,6 +92,22 @@ std::pair<torch::Tensor, torch::Tensor> ActorCriticImpl::forward(const torch::Te
 torch::Tensor ActorCriticImpl::value(const torch::Tensor& obs) {
   if (shared_) return v_head_->forward(trunk_->forward(obs)).squeeze(1);
   return critic_->forward(obs).squeeze(1);
+}
+
+void copy_parameters(torch::nn::Module& dst, const torch::nn::Module& src) {
+  torch::NoGradGuard no_grad;
+  auto d = dst.parameters();
+  auto s = src.parameters();
+  LFGEN_CHECK(d.size() == s.size());
+  for (std::size_t i = 0; i < d.size(); ++i) d[i].copy_(s[i]);
+}
+
+void polyak_update(torch::nn::Module& target, const torch::nn::Module& online, double tau) {
+  torch::NoGradGuard no_grad;
+  auto t = target.parameters();
+  auto o = online.parameters();
+  LFGEN_CHECK(t.size() == o.size());
+  for (std::size_t i = 0; i < t.size(); ++i) t[i].mul_(1.0 - tau).add_(o[i], tau);
 }
 
 bool parameters_finite(torch::nn::Module& m) {
@@ -208,6 +225,58 @@ torch::Tensor read_tensor(torch::serialize::InputArchive& archive, const char* k
   torch::Tensor t;
   archive.read(key, t);
   return t;
+}
+
+void write_optimizer(torch::serialize::OutputArchive& archive, const char* key,
+                     const torch::optim::Optimizer& optimizer) {
+  torch::serialize::OutputArchive sub;
+  optimizer.save(sub);
+  archive.write(key, sub);
+}
+
+void read_optimizer(torch::serialize::InputArchive& archive, const char* key,
+                    torch::optim::Optimizer& optimizer) {
+  torch::serialize::InputArchive sub;
+  archive.read(key, sub);
+  optimizer.load(sub);
+}
+
+void write_her_memory(torch::serialize::OutputArchive& archive, const HerMemory& memory,
+                      const HerCounters& counters, long long updates) {
+  const auto norm = memory.normalizer().to_doubles();
+  archive.write("normalizer",
+                torch::from_blob(const_cast<double*>(norm.data()),
+                                 {static_cast<std::int64_t>(norm.size())}, torch::kFloat64)
+                    .clone());
+  const auto [lo, hi] = memory.reward_range();
+  archive.write("reward_range", torch::tensor({lo, hi}, torch::kFloat64));
+  archive.write("counters", torch::tensor({static_cast<std::int64_t>(counters.budget),
+                                           static_cast<std::int64_t>(counters.task_steps),
+                                           static_cast<std::int64_t>(updates),
+                                           static_cast<std::int64_t>(counters.gradient_steps)},
+                                          torch::kInt64));
+  std::string replay = memory.replay().to_bytes();
+  archive.write(
+      "replay",
+      torch::from_blob(replay.data(), {static_cast<std::int64_t>(replay.size())}, torch::kUInt8)
+          .clone());
+}
+
+void read_her_memory(torch::serialize::InputArchive& archive, HerMemory& memory,
+                     HerCounters& counters, long long& updates) {
+  auto norm = read_tensor(archive, "normalizer").contiguous();
+  memory.normalizer().from_doubles(
+      {norm.data_ptr<double>(), static_cast<std::size_t>(norm.numel())});
+  auto rr = read_tensor(archive, "reward_range");
+  memory.set_reward_range(rr[0].item<double>(), rr[1].item<double>());
+  auto t = read_tensor(archive, "counters");
+  counters.budget = t[0].item<std::int64_t>();
+  counters.task_steps = t[1].item<std::int64_t>();
+  updates = t[2].item<std::int64_t>();
+  counters.gradient_steps = t[3].item<std::int64_t>();
+  auto replay = read_tensor(archive, "replay").contiguous();
+  memory.replay().from_bytes({reinterpret_cast<const char*>(replay.data_ptr<std::uint8_t>()),
+                              static_cast<std::size_t>(replay.numel())});
 }
 
 }  // namespace lfgen::rl

@@ -59,6 +59,11 @@ class ActorCriticImpl : public torch::nn::Module {
 };
 TORCH_MODULE(ActorCritic);
 
+// dst's parameters <- src's (the same architecture); no gradient.
+void copy_parameters(torch::nn::Module& dst, const torch::nn::Module& src);
+// A target network's polyak step: target <- (1 - tau) target + tau online; no gradient.
+void polyak_update(torch::nn::Module& target, const torch::nn::Module& online, double tau);
+
 // Whether every parameter of `m` is finite.
 bool parameters_finite(torch::nn::Module& m);
 std::vector<float> flatten_parameters(const torch::nn::Module& m);
@@ -87,6 +92,21 @@ void write_rng_and_stats(torch::serialize::OutputArchive& archive, const Rng& rn
 void read_rng_and_stats(torch::serialize::InputArchive& archive, Rng& rng, UpdateStats& last);
 // A tensor entry, read into a fresh tensor (read() into a defined one keeps its dtype).
 torch::Tensor read_tensor(torch::serialize::InputArchive& archive, const char* key);
+// An optimiser's state as a sub-archive under `key`, and back.
+void write_optimizer(torch::serialize::OutputArchive& archive, const char* key,
+                     const torch::optim::Optimizer& optimizer);
+void read_optimizer(torch::serialize::InputArchive& archive, const char* key,
+                    torch::optim::Optimizer& optimizer);
+
+// The HER learners' shared entries (rl/her_memory.h): "normalizer" (its sums), "reward_range",
+// "counters" (budget, task steps, updates, gradient steps) and "replay" (its episodes), so that
+// a resumed run samples the same batches.
+class HerMemory;
+struct HerCounters;
+void write_her_memory(torch::serialize::OutputArchive& archive, const HerMemory& memory,
+                      const HerCounters& counters, long long updates);
+void read_her_memory(torch::serialize::InputArchive& archive, HerMemory& memory,
+                     HerCounters& counters, long long& updates);
 
 // Opens `bytes` as an archive, checks its identity and calls read(archive) for the agent's own
 // entries; libtorch's errors become lfgen::Error ("cannot read agent state: ...").

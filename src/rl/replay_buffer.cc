@@ -78,6 +78,8 @@ void EpisodeReplay::sample(Rng& rng, double future_p, const env::GoalEnv& reward
   const std::size_t batch = out.rewards.size();
   LFGEN_CHECK(out.obs.size() == batch * obs_dim_ && out.next_obs.size() == batch * obs_dim_ &&
               out.actions.size() == batch * act_dim_);
+  LFGEN_CHECK(out.terminals.empty() || out.terminals.size() == batch);
+  const bool terminal = !out.terminals.empty() && rewards.terminates_on_success();
   if (info != nullptr) info->resize(batch);
   const auto g = static_cast<std::size_t>(goals_.size);
   for (std::size_t b = 0; b < batch; ++b) {
@@ -96,8 +98,12 @@ void EpisodeReplay::sample(Rng& rng, double future_p, const env::GoalEnv& reward
       std::memcpy(o + goals_.desired_offset, goal, sizeof(float) * g);
       std::memcpy(o2 + goals_.desired_offset, goal, sizeof(float) * g);
     }
-    out.rewards[b] =
-        rewards.compute_reward({o2 + goals_.achieved_offset, g}, {o2 + goals_.desired_offset, g});
+    const std::span<const float> achieved(o2 + goals_.achieved_offset, g),
+        desired(o2 + goals_.desired_offset, g);
+    out.rewards[b] = rewards.compute_reward(achieved, desired);
+    if (!out.terminals.empty()) {
+      out.terminals[b] = terminal && rewards.is_success(achieved, desired) ? 1.0F : 0.0F;
+    }
     if (info != nullptr) (*info)[b] = {e, t, future};
   }
 }

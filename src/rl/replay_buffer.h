@@ -14,7 +14,8 @@
 // HER's k) the transition's desired goal, in both o_t and o_{t+1}, is replaced by the achieved
 // goal of o_{t'} with t' uniform in {t + 1, ..., T}: a goal the same episode achieved later
 // (t' = t + 1 is the goal the transition itself reached). The reward is compute_reward(achieved
-// goal of o_{t+1}, the (possibly relabelled) desired goal).
+// goal of o_{t+1}, the (possibly relabelled) desired goal), and the transition is terminal when
+// the env's episodes end at the goal and is_success() of the same goals holds.
 #pragma once
 
 #include <cstdint>
@@ -36,9 +37,13 @@ struct SampleIndex {
 };
 
 // A batch of transitions, as rows: obs and next_obs [batch x obs_dim], actions [batch x
-// act_dim], rewards [batch]. The caller owns the storage (sized once).
+// act_dim], rewards [batch]; terminals [batch] or empty (not written): 1 where the transition
+// ends its episode under its (possibly relabelled) goal, i.e. the env's episodes end at the goal
+// (GoalEnv::terminates_on_success) and is_success holds at next_obs, else 0. The caller owns
+// the storage (sized once).
 struct TransitionBatch {
   std::span<float> obs, actions, rewards, next_obs;
+  std::span<float> terminals = {};
 };
 
 class EpisodeReplay {

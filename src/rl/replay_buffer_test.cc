@@ -17,10 +17,14 @@ namespace {
 
 // A goal env whose observation is [achieved, desired, t]: the achieved goal of episode e at
 // step t is 1000 e + t, so a goal names the episode and the step it came from. Reward +1 when
-// |achieved - desired| < 0.5, else -1. Only compute_reward and goal_layout are used here.
+// |achieved - desired| < 0.5, else -1. Only compute_reward, is_success, goal_layout and
+// terminates_on_success (`ends_at_goal`) are used here.
 class CountingGoalEnv final : public env::GoalEnv {
  public:
-  CountingGoalEnv() : obs_(env::Space::box({3}, -1e9F, 1e9F)), act_(env::Space::box({1}, -1, 1)) {}
+  explicit CountingGoalEnv(bool ends_at_goal = false)
+      : obs_(env::Space::box({3}, -1e9F, 1e9F)),
+        act_(env::Space::box({1}, -1, 1)),
+        ends_at_goal_(ends_at_goal) {}
   const env::Space& observation_space() const override { return obs_; }
   const env::Space& action_space() const override { return act_; }
   void reset(std::uint64_t, std::span<float>) override {}
@@ -37,9 +41,11 @@ class CountingGoalEnv final : public env::GoalEnv {
   bool is_success(std::span<const float> a, std::span<const float> d) const override {
     return compute_reward(a, d) > 0;
   }
+  bool terminates_on_success() const override { return ends_at_goal_; }
 
  private:
   env::Space obs_, act_;
+  bool ends_at_goal_;
 };
 
 // Episode e of `len` steps: observations [1000 e + t, -7, t], actions t.
@@ -105,6 +111,34 @@ TEST(EpisodeReplay, FutureGoalsComeFromLaterStepsOfTheSameEpisode) {
   EXPECT_NEAR(ratio, 4.0, 0.15);
   // t' is uniform over {t + 1, ..., T}: from t = 0 of the 8-step episode each of 1..8 appears.
   for (int t = 1; t <= 8; ++t) EXPECT_GT(future_hits[t], 0) << t;
+}
+
+TEST(EpisodeReplay, TerminalsMarkTheGoalsThatHoldOnlyInEnvsWhoseEpisodesEndThere) {
+  // The same draws with and without terminals asked for; terminal = the (relabelled) goal holds
+  // at the next observation, and only where the env's episodes end at the goal.
+  for (const bool ends : {false, true}) {
+    CountingGoalEnv env(ends);
+    EpisodeReplay r(3, 1, 1000);
+    r.set_goals(env.goal_layout());
+    r.allocate(10);
+    for (int e = 0; e < 4; ++e) store_counting(r, e + 1, 5 + e);
+    const int n = 4000;
+    Batch plain(n, 3, 1), with(n, 3, 1);
+    std::vector<float> terminals(n, -1.0F);
+    Rng a(9), b(9);
+    r.sample(a, 0.8, env, plain.view());
+    TransitionBatch view = with.view();
+    view.terminals = terminals;
+    r.sample(b, 0.8, env, view);
+    EXPECT_EQ(plain.obs, with.obs);
+    EXPECT_EQ(plain.rew, with.rew);
+    int terminal = 0;
+    for (int i = 0; i < n; ++i) {
+      ASSERT_EQ(terminals[i], ends && with.rew[i] > 0 ? 1.0F : 0.0F) << i;
+      terminal += terminals[i] > 0;
+    }
+    if (ends) EXPECT_GT(terminal, n / 10);  // t' = t + 1: about a fifth of the relabelled ones
+  }
 }
 
 TEST(EpisodeReplay, RelabelledRewardsMatchThePandaEnvsOwn) {

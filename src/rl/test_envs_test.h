@@ -10,15 +10,25 @@
 // with option jitter > 0, and succeeds at its last step (terminated), whatever the actions;
 // observation 1 float, Discrete(2) actions. Its episode ends are known in advance, which the
 // ordering tests need; FixedEnv::ended() counts the episodes that ended, in all instances.
+//
+// rl_bits: the HER paper's bit flipping as a goal env with Discrete actions. `bits` bits
+// (option, default 6) start uniform, the goal is a uniform other string; action i flips bit i.
+// Observation: the bits, then the achieved goal (the bits again) and the desired goal (3 x
+// bits floats, each 0 or 1). Reward -1 a step, 0 at the goal, which terminates the episode
+// (terminates_on_success); limit `bits` steps (enough: the goal is at most that many flips
+// away). Random play rarely meets the goal once bits >= 6; hindsight relabelling learns it.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <memory>
 #include <mutex>
 
+#include "base/error.h"
 #include "base/random.h"
 #include "env/env.h"
+#include "env/goal_env.h"
 #include "env/registry.h"
 #include "oomdp/task.h"
 
@@ -118,6 +128,70 @@ class FixedEnv final : public env::Env {
   int steps_ = 0;
 };
 
+class BitsEnv final : public env::GoalEnv {
+ public:
+  explicit BitsEnv(int bits)
+      : n_(bits), obs_(env::Space::box({3 * bits}, 0.0F, 1.0F)), act_(env::Space::discrete(bits)) {
+    LFGEN_CHECK(bits >= 1 && bits <= kMaxBits);
+  }
+  const env::Space& observation_space() const override { return obs_; }
+  const env::Space& action_space() const override { return act_; }
+  void reset(std::uint64_t seed, std::span<float> obs) override {
+    Rng rng(seed);
+    do {
+      for (int i = 0; i < n_; ++i) {
+        state_[i] = rng.below(2) == 1;
+        goal_[i] = rng.below(2) == 1;
+      }
+    } while (state_ == goal_);
+    steps_ = 0;
+    write(obs);
+  }
+  env::StepResult step(std::span<const float> a, std::span<float> obs) override {
+    const int i = static_cast<int>(a[0]);
+    LFGEN_CHECK(i >= 0 && i < n_);
+    state_[i] = !state_[i];
+    ++steps_;
+    write(obs);
+    env::StepResult r;
+    r.success = is_success(obs.subspan(n_, n_), obs.subspan(2 * n_, n_));
+    r.reward = compute_reward(obs.subspan(n_, n_), obs.subspan(2 * n_, n_));
+    r.terminated = r.success;
+    r.truncated = !r.terminated && steps_ >= n_;
+    return r;
+  }
+  int episode_steps() const override { return steps_; }
+  int max_episode_steps() const override { return n_; }
+  Json state_json() const override { return Json::object(); }
+  Json layout_json() const override { return Json::object(); }
+  void draw(env::Canvas&, bool) const override {}
+  env::GoalLayout goal_layout() const override { return {n_, 2 * n_, n_}; }
+  float compute_reward(std::span<const float> achieved,
+                       std::span<const float> desired) const override {
+    return is_success(achieved, desired) ? 0.0F : -1.0F;
+  }
+  bool is_success(std::span<const float> achieved, std::span<const float> desired) const override {
+    for (int i = 0; i < n_; ++i) {
+      if (achieved[i] != desired[i]) return false;
+    }
+    return true;
+  }
+  bool terminates_on_success() const override { return true; }
+
+ private:
+  static constexpr int kMaxBits = 32;
+  void write(std::span<float> o) const {
+    for (int i = 0; i < n_; ++i) {
+      o[i] = o[n_ + i] = state_[i] ? 1.0F : 0.0F;
+      o[2 * n_ + i] = goal_[i] ? 1.0F : 0.0F;
+    }
+  }
+  int n_;
+  env::Space obs_, act_;
+  std::array<bool, kMaxBits> state_{}, goal_{};
+  int steps_ = 0;
+};
+
 inline void register_test_envs() {
   static std::once_flag once;
   std::call_once(once, [] {
@@ -144,6 +218,15 @@ inline void register_test_envs() {
       return std::make_unique<FixedEnv>(get("length", 7), get("jitter", 0));
     };
     env::Registry::global().add(std::move(fixed));
+    env::EnvInfo bits;
+    bits.name = "rl_bits";
+    bits.doc = "bit flipping, a goal env with Discrete actions (rl tests)";
+    bits.options = {{"bits", 6.0, "bits to flip"}};
+    bits.make = [](const oomdp::Task&, const env::EnvOptions& o) -> std::unique_ptr<env::Env> {
+      auto it = o.values.find("bits");
+      return std::make_unique<BitsEnv>(it == o.values.end() ? 6 : static_cast<int>(it->second));
+    };
+    env::Registry::global().add(std::move(bits));
   });
 }
 

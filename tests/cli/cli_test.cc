@@ -273,14 +273,14 @@ TEST(CliRenderTest, WritesAPng) {
 }
 
 TEST(CliRolloutTest, DrivesBothPickAndPlaceFidelities) {
-  // LF: discrete actions, 11 floats; HF: Box actions (random, then given as vectors), 25 floats.
+  // LF: discrete actions, 17 floats; HF: Box actions (random, then given as vectors), 25 floats.
   struct Case {
     std::string args;
     std::size_t obs, steps;
   };
   const std::string spec = "--spec src/domains/pick_place/pick_place.yaml ";
   for (const Case& c :
-       {Case{spec + "--fidelity lf --steps 60 --trace --seed 1", 11, 60},
+       {Case{spec + "--fidelity lf --steps 60 --trace --seed 1", 17, 60},
         Case{spec + "--fidelity hf --steps 3 --trace --seed 1", 25, 3},
         Case{spec + "--fidelity hf --trace --actions \"0,0,-1,1;0.5,0,1,-1\"", 25, 2}}) {
     const auto r = run_cli("rollout " + c.args);
@@ -379,7 +379,7 @@ TEST(CliTrainTest, TrainsWritesARunAndDoesNothingTheSecondTime) {
   EXPECT_GE(rows, 1 + 3);
 }
 
-TEST(CliTrainTest, HerTrainsInHfAndIsRefusedOnTheDiscreteLfGrid) {
+TEST(CliTrainTest, HerTrainsInHfAndLfAndRefusesABoxVariantOnTheDiscreteLfGrid) {
   const std::string dir = temp_dir("train_her");
   std::ofstream(dir + "/her.yaml")
       << "her: {hidden: [16, 16], batch_size: 16, gradient_steps: 2}\n";
@@ -390,12 +390,21 @@ TEST(CliTrainTest, HerTrainsInHfAndIsRefusedOnTheDiscreteLfGrid) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("\"total_steps\": 300"), std::string::npos) << r.out;
   EXPECT_TRUE(std::filesystem::exists(dir + "/run/eval.csv"));
+  // LF: Discrete actions, so DQN + HER (the default variant resolves to dqn, config.json says so).
   const auto lf = run_cli(
       "train --spec src/domains/pick_place/pick_place.yaml --fidelity lf --algo her --steps 300 "
-      "--out " +
-      dir + "/lf");
-  EXPECT_EQ(lf.status, 2);
-  EXPECT_NE(lf.err.find("Box action space"), std::string::npos) << lf.err;
+      "--config " +
+      dir + "/her.yaml --out " + dir + "/lf");
+  ASSERT_EQ(lf.status, 0) << lf.err;
+  std::ifstream lf_config(dir + "/lf/config.json");
+  const auto lf_json = nlohmann::json::parse(lf_config);
+  EXPECT_EQ(lf_json["agent"]["her"]["variant"], "dqn");
+  std::ofstream(dir + "/ddpg.yaml") << "her: {variant: ddpg}\n";
+  const auto box = run_cli(
+      "train --spec src/domains/pick_place/pick_place.yaml --fidelity lf --algo her --config " +
+      dir + "/ddpg.yaml --steps 300 --out " + dir + "/lf_ddpg");
+  EXPECT_EQ(box.status, 2);
+  EXPECT_NE(box.err.find("set her.variant to dqn"), std::string::npos) << box.err;
   std::ofstream(dir + "/bad.yaml") << "her: {replay: 3}\n";
   const auto bad = run_cli(
       "train --spec src/domains/pick_place/pick_place.yaml --fidelity hf --algo her --config " +

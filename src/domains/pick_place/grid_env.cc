@@ -21,7 +21,9 @@ constexpr float kPositionHigh = (GridEnv::kMaxSide - 1) * static_cast<float>(kCe
 env::EnvInfo GridEnv::info() {
   env::EnvInfo i;
   i.name = kName;
-  i.doc = "pick-and-place LF: 3D gridworld of 5 cm cells, 7 actions, 11 floats; see grid_env.h";
+  i.doc =
+      "pick-and-place LF: 3D gridworld of 5 cm cells, 7 actions, 17 floats (goals last); see "
+      "grid_env.h";
   i.options = {{"max_steps", 50.0, "episode limit in steps (truncation)"},
                {"step_reward", -1.0, "reward of a step that does not reach the goal"},
                {"goal_reward", 1000.0, "reward of the step that reaches the goal (terminates)"}};
@@ -63,7 +65,7 @@ GridEnv::GridEnv(const PickPlaceTask& task, const std::map<std::string, double>&
   LFGEN_CHECK(nx_ >= 1 && nx_ <= kMaxSide && ny_ >= 1 && ny_ <= kMaxSide && nz_ >= 1 &&
               nz_ <= kMaxSide);
   std::vector<float> high(kObsSize, kPositionHigh);
-  high[9] = high[10] = 1.0F;
+  high[kClosed] = high[kHeld] = 1.0F;
   obs_space_ = env::Space::box({kObsSize}, std::vector<float>(kObsSize, 0.0F), std::move(high));
   if (task_.objects == 2) find_distractor_cells();
   if (!layout.is_null()) {
@@ -189,26 +191,37 @@ void GridEnv::reset(std::uint64_t seed, std::span<float> obs) {
     // `skip` sorted ascending: the distractor's and the cube's indices.
     skip[skips++] = o;
     if (skips == 2 && skip[0] > skip[1]) std::swap(skip[0], skip[1]);
-    const bool spare = cells > skips;
-    target_ = spare ? cell(draw_except(rng, cells, skip, skips)) : object_;
-    effector_ = spare ? cell(draw_except(rng, cells, skip, skips)) : object_;
+    // The target: on the floor with probability 0.3, else on a uniform layer (the floor too).
+    const bool on_floor = rng.uniform() < kFloorTargetProbability;
+    const int layer = on_floor ? 0 : static_cast<int>(rng.below(static_cast<std::uint64_t>(nz_)));
+    if (layer > 0) {
+      target_ =
+          cell(layer * floor + static_cast<int>(rng.below(static_cast<std::uint64_t>(floor))));
+    } else {
+      target_ = floor > skips ? cell(draw_except(rng, floor, skip, skips)) : object_;
+    }
+    effector_ = cells > skips ? cell(draw_except(rng, cells, skip, skips)) : object_;
   }
+  start_ = object_;
   closed_ = held_ = false;
   steps_ = 0;
   done_ = false;
   write_obs(obs);
 }
 
-bool GridEnv::goal_met() const {
-  switch (task_.goal) {
-    case Goal::kReach:
-      return effector_ == object_;
-    case Goal::kPick:
-      return held_ && object_.z >= 1;
-    case Goal::kPickAndPlace:
-      return object_ == target_;
+bool GridEnv::is_success(std::span<const float> achieved, std::span<const float> desired) const {
+  LFGEN_CHECK(achieved.size() >= kGoalSize && desired.size() >= kGoalSize);
+  constexpr float kHalf = 0.5F * static_cast<float>(kCellSize);
+  if (task_.goal == Goal::kPick) return achieved[2] >= desired[2] - kHalf;
+  for (int i = 0; i < kGoalSize; ++i) {
+    if (!(std::abs(achieved[i] - desired[i]) < kHalf)) return false;
   }
-  return false;
+  return true;
+}
+
+float GridEnv::compute_reward(std::span<const float> achieved,
+                              std::span<const float> desired) const {
+  return is_success(achieved, desired) ? goal_reward_ : step_reward_;
 }
 
 env::StepResult GridEnv::step(std::span<const float> action, std::span<float> obs) {
@@ -236,26 +249,45 @@ env::StepResult GridEnv::step(std::span<const float> action, std::span<float> ob
       if (held_) object_ = next;
     }
   }
+  write_obs(obs);
+  const auto achieved = obs.subspan(kAchieved, kGoalSize);
+  const auto desired = obs.subspan(kDesired, kGoalSize);
   env::StepResult r;
-  r.success = goal_met();
-  r.reward = r.success ? goal_reward_ : step_reward_;
+  r.success = is_success(achieved, desired);
+  r.reward = compute_reward(achieved, desired);
   r.terminated = r.success;
   r.truncated = !r.terminated && steps_ >= max_steps_;
   done_ = r.terminated || r.truncated;
-  write_obs(obs);
   return r;
 }
 
 void GridEnv::write_obs(std::span<float> obs) const {
   const float s = static_cast<float>(kCellSize);
-  const Cell* cells[3] = {&effector_, &object_, &target_};
-  for (int i = 0; i < 3; ++i) {
-    obs[3 * i] = static_cast<float>(cells[i]->x) * s;
-    obs[3 * i + 1] = static_cast<float>(cells[i]->y) * s;
-    obs[3 * i + 2] = static_cast<float>(cells[i]->z) * s;
+  auto put = [&obs, s](int at, int x, int y, int z) {
+    obs[at] = static_cast<float>(x) * s;
+    obs[at + 1] = static_cast<float>(y) * s;
+    obs[at + 2] = static_cast<float>(z) * s;
+  };
+  put(kEffectorPos, effector_.x, effector_.y, effector_.z);
+  put(kObjectPos, object_.x, object_.y, object_.z);
+  put(kTargetPos, target_.x, target_.y, target_.z);
+  obs[kClosed] = closed_ ? 1.0F : 0.0F;
+  obs[kHeld] = held_ ? 1.0F : 0.0F;
+  switch (task_.goal) {
+    case Goal::kReach:
+      put(kAchieved, effector_.x, effector_.y, effector_.z);
+      put(kDesired, object_.x, object_.y, object_.z);
+      break;
+    case Goal::kPick:
+      // Only a held cube's height counts (grid_env.h).
+      put(kAchieved, object_.x, object_.y, held_ ? object_.z : 0);
+      put(kDesired, start_.x, start_.y, start_.z + 1);
+      break;
+    case Goal::kPickAndPlace:
+      put(kAchieved, object_.x, object_.y, object_.z);
+      put(kDesired, target_.x, target_.y, target_.z);
+      break;
   }
-  obs[9] = closed_ ? 1.0F : 0.0F;
-  obs[10] = held_ ? 1.0F : 0.0F;
 }
 
 namespace {

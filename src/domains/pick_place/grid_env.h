@@ -13,29 +13,55 @@
 // The distractor never moves and blocks its cell: the effector cannot enter it, the cube cannot
 // be in it, the target is never drawn on it.
 //
-// Observation (11 floats, positions in metres = cell index * 0.05, so a value means the same
-// whatever the workspace's size; bounds [0, 0.35] for positions, [0, 1] for the flags):
-//   [0, 3)  effector x, y, z
-//   [3, 6)  cube x, y, z
-//   [6, 9)  target x, y, z
-//   9       gripper closed (0/1)
-//   10      cube held (0/1)
-// The distractor is not observed (it only blocks).
+// Observation (17 floats, positions in metres = cell index * 0.05, so a value means the same
+// whatever the workspace's size; bounds [0, 0.35] for positions and goals, [0, 1] for the
+// flags):
+//   [0, 3)    effector x, y, z
+//   [3, 6)    cube x, y, z
+//   [6, 9)    target x, y, z
+//   9         gripper closed (0/1)
+//   10        cube held (0/1)
+//   [11, 14)  achieved goal
+//   [14, 17)  desired goal
+// The distractor is not observed (it only blocks). The goals come last, after the state, as in
+// panda_pick_place (whose goals follow panda-gym's 19 values): relabelling the desired goal
+// (hindsight replay) rewrites only [14, 17), never the state before it.
 //
-// Goals (checked after every step): reach = the effector is in the cube's cell; pick = the cube
-// is held and at least one cell above the floor (a workspace 1 cell high cannot have it);
-// pick_and_place = the cube is in the target's cell (held or not).
+// A goal-conditioned env (env/goal_env.h). Goals (achieved goal; desired goal; holds when),
+// cell-wise, as panda_env.h's with one cell for its 5 cm:
+//   reach           effector; cube; the same cell
+//   pick            (cube x, cube y, cube z while held, else 0); the cube's start one cell up
+//                   (start x, start y, 0.05); achieved z >= desired z. As HF's (the cube's
+//                   start + 5 cm, a_z >= d_z) but only a held cube counts: a cube resting on
+//                   the distractor is one cell up and not picked
+//   pick_and_place  cube; target; the same cell (held or not)
+// Cells compare with half a cell of tolerance (|a - d| < 0.025 m per axis; pick: a_z >= d_z -
+// 0.025 m), so compute_reward() and is_success() are exact on goals made of cells. A pick goal
+// relabelled to an achieved z of 0 holds everywhere, as HF's relabelled table height does.
 // Reward: step_reward (-1) a step, goal_reward (+1000) at the step that reaches the goal, which
-// terminates the episode; truncated at max_steps (50).
+// terminates the episode (terminates_on_success(): a hindsight agent stops bootstrapping at a
+// relabelled success too); truncated at max_steps (50). step() returns compute_reward() and
+// is_success() of the goals it wrote.
 //
-// Placement (every draw from the episode's seed): the distractor on a uniform floor cell among
-// those whose removal leaves the rest of the workspace connected (so every cell stays within
-// the effector's reach); the cube on a uniform floor cell other than the distractor's; the
-// target and then the effector each on a uniform cell that is neither the distractor's nor the
-// cube's (the cube's cell when no other is left: a 1-cell workspace). Gripper open, nothing
-// held. A 2-object task whose floor has a single cell (length = width = 1) has no cell for the
-// distractor: it builds, and the distractor is left out (it would block nothing the effector
-// can reach; see the README's deviations).
+// Placement (every draw from the episode's seed, in this order; a re-implementation must make
+// the same draws to give the same episodes):
+//   1. distractor (2-object tasks, when a cell qualifies): rng.below(count) picks one of the
+//      floor cells whose removal leaves the rest of the workspace connected (so every cell stays
+//      within the effector's reach), in ascending index order (index = x + nx * (y + ny * z)).
+//   2. cube: a uniform floor cell other than the distractor's (draw_except below).
+//   3. target: u = rng.uniform(); its layer is the floor when u < 0.3, else z = rng.below(nz)
+//      (drawn only then; it may be 0 too: as the HF target, on the table with probability 0.3,
+//      else uniform over the heights). On the floor: a uniform floor cell that is neither the
+//      distractor's nor the cube's (draw_except); the cube's cell, with no draw, when no other
+//      floor cell is left (as HF, where a table target on so small a floor is within 5 cm of the
+//      cube). Above the floor: cell (rng.below(nx * ny) on that layer), no exclusion needed.
+//   4. effector: a uniform cell of the whole workspace that is neither the distractor's nor the
+//      cube's (draw_except); the cube's cell, with no draw, when no other is left (a 1-cell
+//      workspace).
+// draw_except(n, skip): k = rng.below(n - |skip|), then for each skipped index s in ascending
+// order, k += (k >= s). Gripper open, nothing held. A 2-object task whose floor has a single
+// cell (length = width = 1) has no cell for the distractor: it builds, and the distractor is left
+// out (it would block nothing the effector can reach; see the README's deviations).
 //
 // Fixed layouts (EnvOptions.layout, the form of Env::layout_json()):
 //   {"effector": [x, y, z], "object": [x, y, 0], "target": [x, y, z],
@@ -54,15 +80,19 @@
 
 #include "base/random.h"
 #include "domains/pick_place/pick_place.h"
-#include "env/env.h"
+#include "env/goal_env.h"
 #include "env/registry.h"
 
 namespace lfgen::domains::pick_place {
 
-class GridEnv final : public env::Env {
+class GridEnv final : public env::GoalEnv {
  public:
   static constexpr const char* kName = "pick_place_grid";
-  static constexpr int kObsSize = 11;
+  static constexpr int kObsSize = 17;
+  // Observation offsets.
+  static constexpr int kEffectorPos = 0, kObjectPos = 3, kTargetPos = 6, kClosed = 9, kHeld = 10,
+                       kAchieved = 11, kDesired = 14, kGoalSize = 3;
+  static constexpr double kFloorTargetProbability = 0.3;  // DOMAINS.md, as panda-gym's
   static constexpr int kNumActions = 7;
   static constexpr int kMaxSide = 8;  // cells per axis
   static constexpr SizeLimits kSizeLimits{1, kMaxSide, true, "cells"};
@@ -86,6 +116,12 @@ class GridEnv final : public env::Env {
   void draw(env::Canvas& canvas, bool beams) const override;
   env::WorldBox world_box() const override { return views().world_box(); }
 
+  env::GoalLayout goal_layout() const override { return {kAchieved, kDesired, kGoalSize}; }
+  float compute_reward(std::span<const float> achieved,
+                       std::span<const float> desired) const override;
+  bool is_success(std::span<const float> achieved, std::span<const float> desired) const override;
+  bool terminates_on_success() const override { return true; }
+
  private:
   struct Cell {
     int x = 0, y = 0, z = 0;
@@ -104,7 +140,6 @@ class GridEnv final : public env::Env {
   bool blocked(const Cell& c) const { return has_distractor_ && c == distractor_; }
   // A uniform index in [0, n) that is none of `skip` (ascending, each < n, at most 2 of them).
   static int draw_except(Rng& rng, int n, const int* skip, int skips);
-  bool goal_met() const;
   void write_obs(std::span<float> obs) const;
   Layout parse_layout(const Json& j) const;
   void find_distractor_cells();
@@ -124,6 +159,7 @@ class GridEnv final : public env::Env {
 
   // Episode state.
   Cell effector_, object_, target_, distractor_;
+  Cell start_;  // the cube's cell at reset (pick's desired goal is one cell above it)
   bool has_distractor_ = false;
   bool closed_ = false, held_ = false;
   int steps_ = 0;

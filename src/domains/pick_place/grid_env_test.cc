@@ -9,6 +9,7 @@
 #include "base/error.h"
 #include "base/random.h"
 #include "domains/pick_place/test_util.h"
+#include "env/goal_env.h"
 
 namespace lfgen::domains::pick_place {
 namespace {
@@ -30,26 +31,43 @@ float m(int cells) {
   return static_cast<float>(cells) * static_cast<float>(kCellSize);
 }
 
-// The observation of a state, as the env must write it.
+// The observation of a pick_and_place state, as the env must write it (the goals: the cube's
+// cell, the target's).
 std::vector<float> expected(Cell e, Cell o, Cell t, bool closed, bool held) {
-  return {m(e[0]), m(e[1]), m(e[2]), m(o[0]),       m(o[1]),    m(o[2]),
-          m(t[0]), m(t[1]), m(t[2]), float(closed), float(held)};
+  return {m(e[0]),       m(e[1]),     m(e[2]), m(o[0]), m(o[1]), m(o[2]), m(t[0]), m(t[1]), m(t[2]),
+          float(closed), float(held), m(o[0]), m(o[1]), m(o[2]), m(t[0]), m(t[1]), m(t[2])};
+}
+
+// The goal blocks of an observation, in cells.
+Cell achieved_at(const std::vector<float>& obs) {
+  return cell_at(obs, GridEnv::kAchieved);
+}
+Cell desired_at(const std::vector<float>& obs) {
+  return cell_at(obs, GridEnv::kDesired);
 }
 
 TEST(PickPlaceGrid, SpacesAndLimits) {
   auto e = make(kGrid, pick_place_task("pick_and_place", 6, 6, 4));
-  EXPECT_EQ(e->observation_space().flat_size(), 11);
+  EXPECT_EQ(e->observation_space().flat_size(), 17);
   EXPECT_EQ(e->action_space().n(), 7);
   EXPECT_EQ(e->max_episode_steps(), 50);
   EXPECT_FLOAT_EQ(e->observation_space().high()[0], 0.35F);
   EXPECT_EQ(e->observation_space().high()[10], 1.0F);
+  EXPECT_FLOAT_EQ(e->observation_space().high()[16], 0.35F);
+  // A goal env whose goals are the last 6 floats, and whose episodes end at the goal.
+  const env::GoalEnv* g = env::as_goal_env(*e);
+  ASSERT_NE(g, nullptr);
+  EXPECT_EQ(g->goal_layout().achieved_offset, 11);
+  EXPECT_EQ(g->goal_layout().desired_offset, 14);
+  EXPECT_EQ(g->goal_layout().size, 3);
+  EXPECT_TRUE(g->terminates_on_success());
 }
 
 TEST(PickPlaceGrid, EachMoveGoesOneCellAndStopsAtTheBounds) {
   // 4 x 3 x 2; effector at (1, 1, 0); the cube and target out of the way.
   auto e = make(kGrid, pick_place_task("pick_and_place", 4, 3, 2),
                 layout({1, 1, 0}, {3, 0, 0}, {0, 2, 1}));
-  std::vector<float> obs(11);
+  std::vector<float> obs(GridEnv::kObsSize);
   e->reset(0, obs);
   EXPECT_EQ(obs, expected({1, 1, 0}, {3, 0, 0}, {0, 2, 1}, false, false));
   const std::pair<int, Cell> script[] = {
@@ -80,7 +98,7 @@ TEST(PickPlaceGrid, EachMoveGoesOneCellAndStopsAtTheBounds) {
 TEST(PickPlaceGrid, GraspCarryReleaseAndFall) {
   auto e = make(kGrid, pick_place_task("pick_and_place", 3, 3, 3),
                 layout({0, 0, 2}, {1, 1, 0}, {2, 1, 2}));
-  std::vector<float> obs(11);
+  std::vector<float> obs(GridEnv::kObsSize);
   e->reset(0, obs);
   const Cell t{2, 1, 2};
   // Closing away from the cube grasps nothing; opening again.
@@ -127,7 +145,7 @@ TEST(PickPlaceGrid, ReleasedOnTheTargetSucceedsAfterTheFall) {
   // Target on the floor: carry above it and let go.
   auto e = make(kGrid, pick_place_task("pick_and_place", 2, 1, 3),
                 layout({0, 0, 0}, {0, 0, 0}, {1, 0, 0}));
-  std::vector<float> obs(11);
+  std::vector<float> obs(GridEnv::kObsSize);
   e->reset(0, obs);
   for (int a : {GridEnv::kToggle, GridEnv::kPlusZ, GridEnv::kPlusZ, GridEnv::kPlusX}) {
     EXPECT_FALSE(act(*e, a, obs).done());
@@ -142,7 +160,7 @@ TEST(PickPlaceGrid, TheDistractorBlocksItsCell) {
   // A 3 x 1 x 2 corridor: the cube at x = 0, the distractor at x = 1, the target at x = 2.
   const auto task = pick_place_task("pick_and_place", 3, 1, 2, 2);
   auto e = make(kGrid, task, layout({0, 0, 0}, {0, 0, 0}, {2, 0, 0}, Cell{1, 0, 0}));
-  std::vector<float> obs(11);
+  std::vector<float> obs(GridEnv::kObsSize);
   e->reset(0, obs);
   EXPECT_EQ(e->state_json()["distractor"].get<Cell>(), (Cell{1, 0, 0}));
   act(*e, GridEnv::kPlusX, obs);  // blocked: the effector cannot enter the distractor's cell
@@ -172,11 +190,13 @@ TEST(PickPlaceGrid, TheDistractorBlocksItsCell) {
 }
 
 TEST(PickPlaceGrid, EachGoal) {
-  std::vector<float> obs(11);
+  std::vector<float> obs(GridEnv::kObsSize);
   // reach: into the cube's cell.
   auto reach =
       make(kGrid, pick_place_task("reach", 3, 3, 2), layout({0, 1, 1}, {1, 1, 0}, {2, 2, 1}));
   reach->reset(0, obs);
+  EXPECT_EQ(achieved_at(obs), (Cell{0, 1, 1}));            // the effector
+  EXPECT_EQ(desired_at(obs), (Cell{1, 1, 0}));             // the cube
   EXPECT_FALSE(act(*reach, GridEnv::kPlusX, obs).done());  // above it
   auto r = act(*reach, GridEnv::kMinusZ, obs);
   EXPECT_TRUE(r.terminated && r.success);
@@ -185,10 +205,14 @@ TEST(PickPlaceGrid, EachGoal) {
   auto pick =
       make(kGrid, pick_place_task("pick", 3, 3, 2), layout({1, 1, 0}, {1, 1, 0}, {2, 2, 1}));
   pick->reset(0, obs);
+  EXPECT_EQ(desired_at(obs), (Cell{1, 1, 1}));  // the cube's start, one cell up
   EXPECT_FALSE(act(*pick, GridEnv::kToggle, obs).done());
   EXPECT_EQ(obs[10], 1.0F);
+  EXPECT_EQ(achieved_at(obs), (Cell{1, 1, 0}));
   r = act(*pick, GridEnv::kPlusZ, obs);
   EXPECT_TRUE(r.terminated && r.success);
+  EXPECT_EQ(achieved_at(obs), (Cell{1, 1, 1}));
+  EXPECT_EQ(desired_at(obs), (Cell{1, 1, 1}));
   // pick_and_place: the cube in the target's cell, held or not (here held, in the air, next to
   // a distractor).
   auto air = make(kGrid, pick_place_task("pick_and_place", 2, 1, 2, 2),
@@ -210,7 +234,7 @@ TEST(PickPlaceGrid, EachGoal) {
 
 TEST(PickPlaceGrid, TruncatesAfter50Steps) {
   auto e = make(kGrid, pick_place_task("pick_and_place", 6, 6, 4));
-  std::vector<float> obs(11);
+  std::vector<float> obs(GridEnv::kObsSize);
   e->reset(3, obs);
   env::StepResult r;
   int steps = 0;
@@ -227,11 +251,12 @@ TEST(PickPlaceGrid, PlacementFollowsItsRules) {
   struct Case {
     int nx, ny, nz, objects;
   };
-  for (const Case c : {Case{6, 6, 4, 1}, Case{6, 6, 4, 2}, Case{2, 2, 1, 2}, Case{1, 1, 1, 1},
-                       Case{1, 1, 3, 2}, Case{8, 8, 8, 2}, Case{3, 1, 1, 2}, Case{1, 4, 2, 2}}) {
+  for (const Case c :
+       {Case{6, 6, 4, 1}, Case{6, 6, 4, 2}, Case{2, 2, 1, 2}, Case{1, 1, 1, 1}, Case{1, 1, 3, 2},
+        Case{8, 8, 8, 2}, Case{3, 1, 1, 2}, Case{1, 4, 2, 2}, Case{2, 1, 3, 2}}) {
     SCOPED_TRACE(::testing::Message() << c.nx << "x" << c.ny << "x" << c.nz << " " << c.objects);
     auto e = make(kGrid, pick_place_task("pick_and_place", c.nx, c.ny, c.nz, c.objects));
-    std::vector<float> obs(11);
+    std::vector<float> obs(GridEnv::kObsSize);
     std::set<Cell> cubes, distractors;
     for (std::uint64_t seed = 0; seed < 400; ++seed) {
       e->reset(seed, obs);
@@ -241,10 +266,14 @@ TEST(PickPlaceGrid, PlacementFollowsItsRules) {
       EXPECT_EQ(o[2], 0) << "the cube starts on the floor";
       EXPECT_EQ(obs[9], 0.0F);
       EXPECT_EQ(obs[10], 0.0F);
-      const bool spare = c.nx * c.ny * c.nz > 1 + (s["distractor"].is_null() ? 0 : 1);
-      if (spare) {
+      // Floor cells the cubes take; the target shares the cube's only when its layer is a full
+      // floor.
+      const int taken = 1 + (s["distractor"].is_null() ? 0 : 1);
+      if (c.nx * c.ny * c.nz > taken) EXPECT_NE(ef, o);
+      if (t[2] > 0 || c.nx * c.ny > taken) {
         EXPECT_NE(t, o);
-        EXPECT_NE(ef, o);
+      } else {
+        EXPECT_EQ(t, o);
       }
       cubes.insert(o);
       if (!s["distractor"].is_null()) {
@@ -264,6 +293,121 @@ TEST(PickPlaceGrid, PlacementFollowsItsRules) {
       for (const Cell& d : distractors) EXPECT_TRUE(d[0] == 0 || d[0] == c.nx - 1) << d[0];
     }
   }
+}
+
+TEST(PickPlaceGrid, TheTargetIsOnTheFloorWithProbabilityPointThreeElseOnAUniformLayer) {
+  // 6 x 6 x 4: the floor 0.3 + 0.7 / 4 = 0.475, each layer above 0.7 / 4 = 0.175 (binomial
+  // standard deviation over 20000 seeds: 0.0035 and 0.0027; the test allows 5 of them).
+  auto e = make(kGrid, pick_place_task("pick_and_place", 6, 6, 4));
+  std::vector<float> obs(GridEnv::kObsSize);
+  constexpr int kSeeds = 20000;
+  std::array<int, 4> layers{};
+  std::set<Cell> floor_cells;
+  for (std::uint64_t seed = 0; seed < kSeeds; ++seed) {
+    e->reset(seed, obs);
+    const Cell t = cell_at(obs, GridEnv::kTargetPos);
+    ++layers[t[2]];
+    if (t[2] == 0) floor_cells.insert(t);
+  }
+  EXPECT_NEAR(layers[0] / double(kSeeds), 0.475, 0.0175);
+  for (int z = 1; z < 4; ++z) EXPECT_NEAR(layers[z] / double(kSeeds), 0.175, 0.0135) << z;
+  EXPECT_EQ(floor_cells.size(), 36u);  // every floor cell (the cube's elsewhere)
+  // One cell high: always on the floor, never on the cube.
+  auto flat = make(kGrid, pick_place_task("pick_and_place", 3, 2, 1));
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    flat->reset(seed, obs);
+    EXPECT_EQ(cell_at(obs, GridEnv::kTargetPos)[2], 0);
+    EXPECT_NE(cell_at(obs, GridEnv::kTargetPos), cell_at(obs, GridEnv::kObjectPos));
+  }
+}
+
+TEST(PickPlaceGrid, GoalsRewardsAndSuccessAgreeWithTheCellsAtEveryStep) {
+  // Random play on random tasks: the goals written are the header's, compute_reward and
+  // is_success of them are the step's reward and success, and success is the cell-wise goal.
+  Rng rng(23);
+  int steps = 0, successes = 0;
+  for (int task_i = 0; task_i < 150; ++task_i) {
+    const int nx = 1 + int(rng.below(4)), ny = 1 + int(rng.below(4)), nz = 1 + int(rng.below(3));
+    const Goal goal = static_cast<Goal>(rng.below(3));
+    const auto task = pick_place_task(goal_name(goal), nx, ny, nz, 1 + int(rng.below(2)));
+    SCOPED_TRACE(task.describe());
+    auto e = make(kGrid, task);
+    const env::GoalEnv& g = *env::as_goal_env(*e);
+    std::vector<float> obs(GridEnv::kObsSize);
+    for (std::uint64_t seed = 0; seed < 10; ++seed) {
+      e->reset(derive_seed(task_i, seed), obs);
+      const Cell start = cell_at(obs, GridEnv::kObjectPos);
+      env::StepResult r;
+      do {
+        r = act(*e, int(rng.below(7)), obs);
+        ++steps;
+        const Json st = e->state_json();
+        const Cell ef = st["effector"].get<Cell>(), o = st["object"].get<Cell>(),
+                   t = st["target"].get<Cell>();
+        const bool held = st["held"].get<bool>();
+        Cell a = o, d = t;
+        bool holds = o == t;
+        if (goal == Goal::kReach) {
+          a = ef;
+          d = o;
+          holds = ef == o;
+        } else if (goal == Goal::kPick) {
+          a = {o[0], o[1], held ? o[2] : 0};
+          d = {start[0], start[1], 1};
+          holds = held && o[2] >= 1;
+        }
+        ASSERT_EQ(achieved_at(obs), a);
+        ASSERT_EQ(desired_at(obs), d);
+        const std::span<const float> ag(obs.data() + GridEnv::kAchieved, 3),
+            dg(obs.data() + GridEnv::kDesired, 3);
+        ASSERT_EQ(g.compute_reward(ag, dg), r.reward);
+        ASSERT_EQ(g.is_success(ag, dg), r.success);
+        ASSERT_EQ(r.success, holds);
+        ASSERT_EQ(r.terminated, holds);
+        ASSERT_EQ(r.reward, holds ? 1000.0F : -1.0F);
+        // The goal an episode achieved is a goal that holds (what hindsight relabelling uses).
+        ASSERT_EQ(g.compute_reward(ag, ag), 1000.0F);
+        successes += r.success;
+      } while (!r.done());
+    }
+  }
+  EXPECT_GT(steps, 20000);
+  EXPECT_GT(successes, 100);
+}
+
+TEST(PickPlaceGrid, PickCountsOnlyAHeldCube) {
+  // pick's achieved z is the cube's only while it is held: held on the floor is not picked,
+  // held one cell up is.
+  auto e = make(kGrid, pick_place_task("pick", 3, 1, 2, 2),
+                layout({0, 0, 0}, {0, 0, 0}, {2, 0, 1}, Cell{1, 0, 0}));
+  std::vector<float> obs(GridEnv::kObsSize);
+  e->reset(0, obs);
+  EXPECT_EQ(desired_at(obs), (Cell{0, 0, 1}));
+  auto r = act(*e, GridEnv::kToggle, obs);
+  EXPECT_EQ(obs[GridEnv::kHeld], 1.0F);
+  EXPECT_EQ(achieved_at(obs), (Cell{0, 0, 0}));
+  EXPECT_FALSE(r.success);
+  r = act(*e, GridEnv::kPlusZ, obs);
+  EXPECT_EQ(achieved_at(obs), (Cell{0, 0, 1}));
+  EXPECT_TRUE(r.terminated && r.success);
+  // A cube resting one cell up, on the distractor, is not held: its achieved z is 0, so it is
+  // not picked (a pick episode cannot get it there without picking it first; pick's goal
+  // functions must say so all the same).
+  auto pnp = make(kGrid, pick_place_task("pick_and_place", 3, 1, 2, 2),
+                  layout({0, 0, 0}, {0, 0, 0}, {2, 0, 0}, Cell{1, 0, 0}));
+  pnp->reset(0, obs);
+  for (int a : {GridEnv::kToggle, GridEnv::kPlusZ, GridEnv::kPlusX, GridEnv::kToggle}) {
+    act(*pnp, a, obs);
+  }
+  ASSERT_EQ(cell_at(obs, GridEnv::kObjectPos), (Cell{1, 0, 1}));  // released onto the distractor
+  ASSERT_EQ(obs[GridEnv::kHeld], 0.0F);
+  const env::GoalEnv& pick = *env::as_goal_env(*e);
+  const float resting[3] = {m(1), m(0), m(0)}, held[3] = {m(1), m(0), m(1)},
+              desired[3] = {m(1), m(0), m(1)};
+  EXPECT_FALSE(pick.is_success(resting, desired));
+  EXPECT_EQ(pick.compute_reward(resting, desired), -1.0F);
+  EXPECT_TRUE(pick.is_success(held, desired));
+  EXPECT_EQ(pick.compute_reward(held, desired), 1000.0F);
 }
 
 TEST(PickPlaceGrid, LayoutsAreChecked) {
@@ -299,7 +443,7 @@ TEST(PickPlaceGrid, ScriptedPolicySolvesEveryGoalOnRandomTasks) {
     SCOPED_TRACE(task.describe());
     auto e = make(kGrid, task);
     const testing::GridScript script(goal, nx, ny, nz);
-    std::vector<float> obs(11);
+    std::vector<float> obs(GridEnv::kObsSize);
     for (std::uint64_t seed = 0; seed < 5; ++seed) {
       e->reset(derive_seed(task_i, seed), obs);
       env::StepResult r;
@@ -316,7 +460,7 @@ TEST(PickPlaceGrid, ScriptedPolicySolvesEveryGoalOnRandomTasks) {
   // The target task, 200 seeds.
   auto e = make(kGrid, pick_place_task("pick_and_place", 6, 6, 4));
   const testing::GridScript script(Goal::kPickAndPlace, 6, 6, 4);
-  std::vector<float> obs(11);
+  std::vector<float> obs(GridEnv::kObsSize);
   for (std::uint64_t seed = 0; seed < 200; ++seed) {
     e->reset(seed, obs);
     env::StepResult r;

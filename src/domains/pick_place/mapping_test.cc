@@ -74,7 +74,7 @@ TEST(PickPlaceMapping, MappedTasksBuildAndPlaceInsideTheWorkspace) {
     SCOPED_TRACE(hf.describe());
     auto lf_env = env::make_env("pick_place_grid", lf);
     auto hf_env = env::make_env("panda_pick_place", hf);
-    std::vector<float> lo(11), ho(25);
+    std::vector<float> lo(GridEnv::kObsSize), ho(25);
     for (std::uint64_t seed = 0; seed < 5; ++seed) {
       lf_env->reset(seed, lo);
       hf_env->reset(seed, ho);

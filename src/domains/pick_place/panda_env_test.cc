@@ -63,7 +63,6 @@ TEST(PandaEnv, SpacesGoalsAndStart) {
   EXPECT_EQ(g->goal_layout().achieved_offset, 19);
   EXPECT_EQ(g->goal_layout().desired_offset, 22);
   EXPECT_EQ(g->goal_layout().size, 3);
-  EXPECT_EQ(env::as_goal_env(*make("pick_place_grid", pick_place_task("pick", 4, 4, 4))), nullptr);
   std::vector<float> obs(25);
   e->reset(5, obs);
   // The effector starts 0.15 m above the workspace's centre, open, pointing down.

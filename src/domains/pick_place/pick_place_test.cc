@@ -55,7 +55,7 @@ TEST(PickPlaceTask, EveryTaskInsideTheSpecsRangesBuilds) {
             const auto task = pick_place_task(g, x, y, z, n);
             ASSERT_TRUE(env::can_build("pick_place_grid", task)) << task.describe();
             auto e = env::make_env("pick_place_grid", task);
-            std::vector<float> obs(11);
+            std::vector<float> obs(GridEnv::kObsSize);
             e->reset(std::uint64_t(x * 1000 + y * 100 + z * 10 + n), obs);
             ASSERT_TRUE(e->observation_space().contains(obs)) << task.describe();
           }
