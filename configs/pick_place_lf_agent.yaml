@@ -13,8 +13,9 @@
 # --config THIS --eval-every 10000 --eval-episodes 40 --seed S, plus `stop: {threshold: 1.0}` so
 # that every run trains its whole budget; greedy success of 40 evaluation episodes; 2 cores
 # shared with other jobs, load ~5; README, "DQN + HER on the LF grid", has every curve):
-#   the LF target from scratch (--steps 200000): 0.00 at 200k (seed 1; 0.03 at 90k), so the aim
-#   (>= 0.9 within 200k from scratch) is not met;
+#   the LF target from scratch (--steps 200000): seed 1 0.00 at 200k (0.03 at 90k), seed 2 0.00
+#   to 100k, 0.23 at 170k, 0.40 at 190k, 0.35 at 200k: the aim (>= 0.9 within 200k from
+#   scratch) is not met;
 #   along src/domains/pick_place/handcrafted.json (--curriculum, --steps 100000 per task: the
 #   one-cell-high 4 x 4 floor task, then the target): >= 0.9 after 30k target steps (seeds 1 and
 #   2: 0.97 and 0.90 at 30k; 1.00 at 60k and 90k);
