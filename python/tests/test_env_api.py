@@ -170,8 +170,18 @@ def test_pick_place_hf_is_a_goal_env_with_gymnasium_robotics_conventions():
     first, _ = env.reset(seed=lfgen.derive_seed(0, 0))
     np.testing.assert_array_equal(flat[0, desired:desired + size], first["desired_goal"])
     np.testing.assert_array_equal(flat[0, achieved:achieved + size], first["achieved_goal"])
-    # The LF pick-and-place env is a plain Box-observation env.
-    assert not isinstance(lfgen.make(PICK_PLACE, "lf"), lfgen.GoalEnv)
+    # The LF pick-and-place env is a goal env too (Discrete actions), whose episodes end at the
+    # goal: terminated is compute_terminated of its goals at every step.
+    lf = lfgen.make(PICK_PLACE, "lf")
+    assert isinstance(lf, lfgen.GoalEnv) and tuple(lf.goal_layout) == (11, 14, 3)
+    obs, _ = lf.reset(seed=0)
+    lf.action_space.seed(2)
+    for _ in range(60):
+        obs, reward, terminated, truncated, info = lf.step(lf.action_space.sample())
+        assert reward == lf.compute_reward(obs["achieved_goal"], obs["desired_goal"], info)
+        assert terminated == lf.compute_terminated(obs["achieved_goal"], obs["desired_goal"], info)
+        if terminated or truncated:
+            obs, _ = lf.reset()
 
 
 def test_box_actions_are_checked_against_the_bounds():
