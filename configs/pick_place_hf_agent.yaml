@@ -1,15 +1,12 @@
 # The HF agent of configs/pick_place.yaml: DDPG + HER (rl/her.h) with the paper's settings
-# (DOMAINS.md: Adam 1e-3, gamma 0.98, tau 0.05, batch 256, 'future' k = 4, replay cleared between
-# curriculum tasks, networks and normaliser carried over) except two, chosen so that the
-# experiment fits an hour on a 2-core machine and its stop criterion can hold:
-#   hidden 3 x 64 instead of 3 x 256: 3.6-4.9x the training rate here (bench/rl_her_bench.cc,
-#     715-1180 vs 200-243 env steps per CPU-second; updates are ~90% of the time at 3 x 256);
-#   random_eps 0.1 and noise_eps 0.1 instead of 0.3 and 0.2: the stop criterion (rl/criterion.h)
-#     counts the training episodes' successes, which the HER paper's exploration keeps low
-#     (reach: 0.08 with exploration against 0.96 greedy after 6000 steps, her_test.cc).
-# `lfgen train --algo her` without --config uses the paper's 3 x 256, 0.3 and 0.2.
-her:
-  hidden: [64, 64, 64]
-  random_eps: 0.1
-  noise_eps: 0.1
-checkpoint_every: 20000
+# (DOMAINS.md: actor and critic 3 x 256, Adam 1e-3, gamma 0.98, tau 0.05, batch 256, 'future'
+# k = 4, exploration 0.3 random actions and 0.2 noise, replay cleared between curriculum tasks,
+# networks and normaliser carried over), stopping on evaluations of the greedy policy (every
+# 10k steps on 20 episodes, above 0.85): the exploring episodes' success stays below 0.3 after
+# the greedy policy has learnt (README, "Off-policy agent"), so an episode criterion never holds.
+# Provisional (issue 20, item 5): 3 x 256 is the width that learnt the target along the push-
+# first curriculum (README); 3 x 64 did not learn the push task to 0.85 in 300k HF steps on the
+# env with table targets (greedy 0.25-0.45; seed 1). The width that fits the experiment's budget
+# is to be chosen from learning curves at two widths.
+stop: {source: evaluation, eval_every: 10000, eval_episodes: 20, threshold: 0.85}
+checkpoint_every: 50000

@@ -27,3 +27,6 @@ her:
   gradient_steps: 10
   target_update_every: 4
   random_eps: 0.5
+# The threshold on evaluations (rl/config.h, StopCriterion::source): epsilon 0.5 spoils the
+# training episodes, so the LF search reads the greedy policy every 10k steps on 40 episodes.
+stop: {source: evaluation, eval_every: 10000, eval_episodes: 40, threshold: 0.85}

@@ -55,7 +55,9 @@ TEST(ExperimentConfig, AcceptsHerAndTheShippedPickPlaceConfig) {
   const auto pp =
       load_experiment_config(std::string(LFGEN_SOURCE_DIR) + "/configs/pick_place.yaml");
   EXPECT_EQ(pp.hf.algo, "her");
-  EXPECT_EQ(pp.lf.algo, "ppo");
+  EXPECT_EQ(pp.lf.algo, "her");  // DQN + HER on the LF grid
+  EXPECT_EQ(pp.conditions.size(), 5U);
+  EXPECT_TRUE(pp.hf.stop_at_threshold);
   const auto smoke =
       load_experiment_config(std::string(LFGEN_SOURCE_DIR) + "/configs/pick_place_smoke.yaml");
   EXPECT_EQ(smoke.hf.agent_file, pp.hf.agent_file);
