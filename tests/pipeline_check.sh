@@ -13,6 +13,9 @@
 #   experiment_resume a tiny experiment killed inside an LF search and inside an HF run (kill
 #                     points: LFGEN_KILL_AT, base/kill_point.h) and run again ends with the same
 #                     summary; its per-run time-to-threshold is the trainer's
+#   concurrent_writers two lfgen train, two lfgen optimize and two lfgen experiment started
+#                     together on one --out: one writes the folder (the files of a run alone),
+#                     the other exits 2 naming the folder and the PID that holds it
 set -euo pipefail
 lfgen=$1 src=$2 work=$3 check=$4
 rm -rf "$work" && mkdir -p "$work"
@@ -125,6 +128,40 @@ PY
     "$lfgen" experiment "$work/tiny.yaml" --out "$work/cut" --quiet --no-plot > /dev/null
     [ "$(stat -c %Y "$work/cut/runs/scratch/seed_0/result.json")" = "$before" ] || fail "a finished run ran again"
     cmp "$work/full/summary.json" "$work/cut/summary.json" || fail "re-run changed the summary"
+    ;;
+  concurrent_writers)
+    # Each pair is started at the same moment; each run lasts seconds, the refusal comes within
+    # one, so they overlap. The folder that is left equals a run made alone.
+    together() {  # together NAME ARGS...: two `lfgen ARGS --out $work/NAME` at once
+      local name=$1; shift
+      "$lfgen" "$@" --out "$work/$name" > "$work/$name.out1" 2> "$work/$name.err1" & local p1=$!
+      "$lfgen" "$@" --out "$work/$name" > "$work/$name.out2" 2> "$work/$name.err2" & local p2=$!
+      local s1=0 s2=0
+      wait $p1 || s1=$?
+      wait $p2 || s2=$?
+      local codes="$s1 $s2"
+      [ "$codes" = "0 2" ] || [ "$codes" = "2 0" ] || fail "$name: exit statuses $codes, expected one 0 and one 2"
+      local err=$work/$name.err1 pid=$p1
+      [ "$s2" = 2 ] && err=$work/$name.err2 && pid=$p2
+      [ "$(wc -l < "$err")" = 1 ] || fail "$name: the refusal is not one line: $(cat "$err")"
+      grep -q "folder '$work/$name' is being written by process $([ "$pid" = "$p1" ] && echo "$p2" || echo "$p1"):" "$err" \
+        || fail "$name: the refusal does not name the folder and the holder: $(cat "$err")"
+    }
+    spec=$src/src/domains/crafter/crafter.yaml
+    train=(train --spec "$spec" --fidelity lf --algo ppo --steps 60000 --seed 5)
+    together train "${train[@]}"
+    "$lfgen" "${train[@]}" --out "$work/train_alone" > /dev/null 2>&1
+    strip() { cut -d, -f1-9,12- "$1"; }  # curve.csv less its wall-clock columns
+    cmp <(strip "$work/train/curve.csv") <(strip "$work/train_alone/curve.csv") || fail "the curve.csv left differs from a run alone"
+    optimize=(optimize --spec "$spec" --candidates 2 --width 1 --depth 1 --source-steps 20000 --target-steps 40000 --seed 3)
+    together search "${optimize[@]}"
+    "$lfgen" "${optimize[@]}" --out "$work/search_alone" > /dev/null 2>&1
+    cmp "$work/search/curriculum.json" "$work/search_alone/curriculum.json" || fail "the curriculum.json left differs from a search alone"
+    sed -e 's/^seeds: .*/seeds: 1/' -e 's/^conditions: .*/conditions: [scratch, lf_curriculum]/' \
+        -e 's/target_steps: 150000/target_steps: 60000/' "$work/tiny.yaml" > "$work/solo.yaml"
+    together exp experiment "$work/solo.yaml" --quiet --no-plot
+    "$lfgen" experiment "$work/solo.yaml" --quiet --no-plot --out "$work/exp_alone" > /dev/null
+    cmp "$work/exp/summary.json" "$work/exp_alone/summary.json" || fail "the summary.json left differs from an experiment alone"
     ;;
   *) fail "unknown check $check" ;;
 esac

@@ -16,6 +16,7 @@
 
 #include "base/error.h"
 #include "base/files.h"
+#include "base/folder_lock.h"
 #include "base/json_parse.h"
 #include "base/parallel.h"
 #include "base/quote.h"
@@ -243,6 +244,7 @@ class Experiment {
 
   ExperimentResult run() {
     fs::create_directories(out_);
+    lock_folder();
     check_folder();
     lf_searches();
     const auto gathered = comm_.all_gather(hf_runs());
@@ -258,6 +260,21 @@ class Experiment {
 
   void say(const std::string& s) const {
     if (!opts_.quiet) std::cerr << fmt::format("[rank {}] {}\n", comm_.rank(), s);
+  }
+
+  // One experiment per folder at a time: rank 0 holds the lock (every rank of one mpirun is one
+  // writer) and tells the others whether it got it, so that all ranks stop together if not.
+  void lock_folder() {
+    std::string refused;
+    if (comm_.rank() == 0) {
+      try {
+        lock_ = FolderLock(out_.string());
+      } catch (const Error& e) {
+        refused = e.what();
+      }
+    }
+    const std::string first = comm_.all_gather({refused}).front();  // rank 0's
+    if (!first.empty()) throw Error(first);
   }
 
   // The config a folder was made with; another config in the same folder is refused.
@@ -548,6 +565,7 @@ class Experiment {
   const curriculum::TaskSpace space_;
   const long long hf_source_, hf_target_;
   std::map<std::uint64_t, Json> searches_;  // by seed: curriculum.json, seed and cost
+  FolderLock lock_;                         // rank 0's, while the experiment runs
 };
 
 }  // namespace

@@ -19,6 +19,8 @@
 //   runs/CONDITION/seed_S/      an HF run directory (rl/train.h): config.json, curve.csv, ...
 //   runs/CONDITION/seed_S/hf_curriculum.json
 //   summary.json  summary.md  curves.csv
+//   lfgen.lock    held by rank 0 while the experiment runs (base/folder_lock.h): a second
+//                 experiment on the folder is refused, naming the process that holds it
 #pragma once
 
 #include <string>

@@ -7,6 +7,7 @@
 
 #include "base/error.h"
 #include "base/files.h"
+#include "base/folder_lock.h"
 #include "base/random.h"
 #include "curriculum/baselines.h"
 #include "curriculum/beam_search.h"
@@ -64,6 +65,7 @@ SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeR
   };
   const fs::path out(a.out);
   prepare_output_dir(a.out);
+  const FolderLock lock(a.out);  // one search per folder at a time
   cfg.dir = (out / "nodes").string();
   cfg.fingerprint = search_fingerprint(agent, a.spec_path);
   if (a.log) {

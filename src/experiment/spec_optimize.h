@@ -55,7 +55,8 @@ curriculum::BeamSearchConfig beam_search_config(const oomdp::Spec& spec, const S
 // with another agent, stop criterion or spec is refused.
 Json search_fingerprint(const rl::AgentFile& agent, const std::string& spec_path);
 
-// Throws lfgen::Error for bad settings, an agent file or an output folder that cannot be used.
+// Throws lfgen::Error for bad settings, an agent file or an output folder that cannot be used,
+// or an output folder another search is writing (OUT/lfgen.lock, base/folder_lock.h).
 SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeRequest& request);
 
 }  // namespace lfgen::experiment

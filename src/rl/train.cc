@@ -18,6 +18,7 @@
 
 #include "base/error.h"
 #include "base/files.h"
+#include "base/folder_lock.h"
 #include "base/kill_point.h"
 #include "base/random.h"
 #include "env/vec_env.h"
@@ -387,6 +388,7 @@ class Training {
     std::error_code ec;
     fs::create_directories(dir_, ec);
     if (ec) throw Error("cannot create run directory '" + run_.dir + "': " + ec.message());
+    lock_ = FolderLock(run_.dir);  // held until train() returns: one writer per run
     const Json config = config_json(agent_, tasks_, stop_, budget_, run_);
     const fs::path config_path = dir_ / "config.json";
     if (fs::exists(config_path)) {
@@ -620,6 +622,7 @@ class Training {
   const int ntasks_;
   const bool has_dir_;
   const fs::path dir_, ckpt_path_, result_path_;
+  FolderLock lock_;  // declared before the files, so released after they are closed
   State st_;
   RowFile curve_, evals_;
   CriterionTracker tracker_;

@@ -36,6 +36,8 @@
 //   checkpoint.bin  the agent and the trainer's counters, written atomically (temp + rename)
 //                 at each segment's end and each task's end
 //   result.json   written last, when the run has finished (TrainResult::to_json)
+//   lfgen.lock    held (base/folder_lock.h) while train() writes the directory: a second
+//                 train() on it, in this process or another, is refused naming the holder
 // train() on a finished directory trains nothing: it loads the final agent and returns the
 // stored result. On a cut-off directory it resumes from the checkpoint (curve.csv and eval.csv
 // are cut back to the checkpoint's rows) and ends as the uninterrupted run would have.
@@ -144,7 +146,8 @@ TrainTask train_task(env::EnvRequest request, long long budget = 0);
 
 // Trains `agent` along `tasks` (at least one). `budget`: steps per task unless the task names
 // its own. Throws lfgen::Error for an env that cannot be built, spaces that differ from the
-// agent's, a run directory made with another config, or a NaN/inf during training.
+// agent's, a run directory made with another config or being written by another train(), or a
+// NaN/inf during training.
 TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopCriterion& stop,
                   long long budget, const RunOptions& run = {});
 

@@ -1,14 +1,20 @@
 // The command-line contract of `lfgen generate` and of errors in general: outputs a user relies
 // on, exit status 2 with a message naming the problem on bad input, nothing lost on failure.
+#include <unistd.h>
+
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "base/folder_lock.h"
 #include "run_cli.h"
 
 namespace lfgen::testing {
@@ -402,6 +408,78 @@ TEST(CliTrainTest, HerTrainsInHfAndIsRefusedOnTheDiscreteLfGrid) {
       dir + "/bad.yaml --out " + dir + "/bad");
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("replay_k"), std::string::npos) << bad.err;
+}
+
+TEST(CliLockTest, AFolderBeingWrittenIsRefusedNamingItsWriter) {
+  // This process holds each folder's lock, as a running lfgen would: every command that writes
+  // a folder exits 2 with one line naming the folder and this PID, and writes nothing in it.
+  const std::string dir = temp_dir("locked");
+  const std::string spec = "--spec src/domains/crafter/crafter.yaml ";
+  const std::vector<std::pair<std::string, std::string>> commands = {
+      {"run", "train " + spec + "--fidelity lf --algo ppo --steps 20000 --out "},
+      {"search", "optimize " + spec + "--candidates 2 --width 1 --depth 1 --out "},
+      {"exp", "experiment configs/crafter.yaml --quiet --no-plot --out "}};
+  for (const auto& [name, command] : commands) {
+    const std::string out = dir + "/" + name;
+    std::filesystem::create_directories(out);
+    const FolderLock held(out);
+    const auto r = run_cli(command + out);
+    EXPECT_EQ(r.status, 2) << command << ": " << r.err;
+    EXPECT_EQ(r.err, "lfgen: error: folder '" + out + "' is being written by process " +
+                         std::to_string(::getpid()) +
+                         ": wait for it to finish, or choose another --out\n")
+        << command;
+    std::vector<std::string> files;
+    for (const auto& e : std::filesystem::directory_iterator(out)) {
+      files.push_back(e.path().filename().string());
+    }
+    EXPECT_EQ(files, std::vector<std::string>{kLockFileName}) << command;
+  }
+}
+
+TEST(CliLockTest, TwoTrainsStartedTogetherLeaveTheRunOfOne) {
+  // Started at the same moment on one folder: one trains, the other is refused (exit 2), and
+  // the run left is the one a train alone makes (one header, every row once).
+  const std::string dir = temp_dir("together");
+  const std::string args =
+      "train --spec src/domains/crafter/crafter.yaml --fidelity lf --algo ppo --steps 40000 "
+      "--seed 3 --out ";
+  const std::string cli = std::string("'") + LFGEN_CLI + "' ";
+  const std::string both = "cd '" + source_dir() + "' && { (" + cli + args + dir +
+                           "/run >/dev/null 2>'" + dir + "/e1'; echo $? >'" + dir + "/s1') & (" +
+                           cli + args + dir + "/run >/dev/null 2>'" + dir + "/e2'; echo $? >'" +
+                           dir + "/s2') & wait; }";
+  ASSERT_EQ(std::system(both.c_str()), 0);
+  auto slurp = [](const std::string& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string s1 = slurp(dir + "/s1"), s2 = slurp(dir + "/s2");
+  ASSERT_TRUE((s1 == "0\n" && s2 == "2\n") || (s1 == "2\n" && s2 == "0\n"))
+      << s1 << s2 << slurp(dir + "/e1") << slurp(dir + "/e2");
+  const std::string refusal = slurp(dir + (s1 == "2\n" ? "/e1" : "/e2"));
+  EXPECT_NE(refusal.find("folder '" + dir + "/run' is being written by process "),
+            std::string::npos)
+      << refusal;
+  const auto alone = run_cli(args + dir + "/alone");
+  ASSERT_EQ(alone.status, 0) << alone.err;
+  // curve.csv less its wall-clock columns (10 and 11).
+  auto rows = [&](const std::string& run) {
+    std::istringstream in(slurp(dir + "/" + run + "/curve.csv"));
+    std::string line, out;
+    while (std::getline(in, line)) {
+      std::vector<std::string> cells;
+      std::stringstream ss(line);
+      std::string c;
+      while (std::getline(ss, c, ',')) cells.push_back(c);
+      for (std::size_t i = 0; i < cells.size(); ++i) {
+        if (i != 9 && i != 10) out += cells[i] + ",";
+      }
+      out += "\n";
+    }
+    return out;
+  };
+  EXPECT_EQ(rows("run"), rows("alone"));
 }
 
 TEST(CliExperimentTest, MissingConfigExitsTwo) {
