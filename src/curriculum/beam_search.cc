@@ -10,6 +10,7 @@
 
 #include "base/error.h"
 #include "base/files.h"
+#include "base/json_diff.h"
 #include "base/kill_point.h"
 #include "base/parallel.h"
 #include "base/random.h"
@@ -87,9 +88,11 @@ class NodeStore {
         old = nullptr;
       }
       if (old != id) {
-        throw Error("search folder '" + dir_.string() +
-                    "' holds a search made with other settings (see its search.json): use "
-                    "another folder or delete it to start again");
+        throw Error("search folder '" + dir_.string() + "' holds a search made with other " +
+                    "settings (" +
+                    (old.is_null() ? std::string("its search.json is damaged")
+                                   : describe_differences(old, id)) +
+                    "): use another folder or delete it to start again");
       }
     } else {
       write_file_atomic(p.string(), id.dump(2) + "\n");

@@ -17,6 +17,7 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "base/folder_lock.h"
+#include "base/json_diff.h"
 #include "base/json_parse.h"
 #include "base/parallel.h"
 #include "base/quote.h"
@@ -25,6 +26,7 @@
 #include "curriculum/beam_search.h"
 #include "curriculum/schema_transfer.h"
 #include "experiment/curriculum_trainer.h"
+#include "experiment/inputs.h"
 #include "experiment/spec_optimize.h"
 #include "lfgen/lf_gen.h"
 #include "rl/agent.h"
@@ -278,15 +280,30 @@ class Experiment {
   }
 
   // The config a folder was made with; another config in the same folder is refused.
+  // Its inputs by content (the spec and the agent files, experiment/inputs.h) likewise.
   void check_folder() {
-    const std::string config_text = cfg_.to_json().dump(2) + "\n";
-    if (fs::exists(out_ / "config.json") && slurp(out_ / "config.json") != config_text) {
-      throw Error(fmt::format(
-          "'{}' holds an experiment made with another config: use a new --out folder, or "
-          "delete it to start again",
-          out_.string()));
+    const Json config = cfg_.to_json();
+    const std::string config_text = config.dump(2) + "\n";
+    const fs::path config_path = out_ / "config.json";
+    if (fs::exists(config_path)) {
+      const std::string old_text = slurp(config_path);
+      if (old_text != config_text) {
+        std::string what;
+        try {
+          what = describe_differences(parse_json(old_text, quote(config_path.string())), config);
+        } catch (const Error&) {
+          what = "its config.json is damaged";
+        }
+        if (what.empty()) what = "its config.json is laid out differently";
+        throw Error(fmt::format(
+            "'{}' holds an experiment made with another config ({}): use a new --out folder, or "
+            "delete it to start again",
+            out_.string(), what));
+      }
     }
-    if (comm_.rank() == 0) write_atomic(out_ / "config.json", config_text);
+    check_inputs(out_.string(), experiment_inputs(spec_, lf_agent_, hf_agent_), "an experiment",
+                 comm_.rank() == 0);
+    if (comm_.rank() == 0) write_atomic(config_path, config_text);
   }
 
   // 1. The LF curriculum searches (one, or one per seed), each kept in lf/seed_S/; every rank

@@ -14,6 +14,7 @@
 //
 // Output folder:
 //   config.json                 the experiment config as resolved
+//   inputs.json                 the spec and agent configs by content (experiment/inputs.h)
 //   lf/seed_S/curriculum.json   the LF curriculum search (as `lfgen optimize` writes it)
 //   lf/seed_S/search.log
 //   runs/CONDITION/seed_S/      an HF run directory (rl/train.h): config.json, curve.csv, ...

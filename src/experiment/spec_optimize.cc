@@ -12,6 +12,7 @@
 #include "curriculum/baselines.h"
 #include "curriculum/beam_search.h"
 #include "experiment/curriculum_trainer.h"
+#include "experiment/inputs.h"
 #include "lfgen/lf_gen.h"
 #include "rl/config.h"
 
@@ -66,6 +67,7 @@ SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeR
   const fs::path out(a.out);
   prepare_output_dir(a.out);
   const FolderLock lock(a.out);  // one search per folder at a time
+  check_inputs(a.out, search_inputs(spec, agent), "a search");
   cfg.dir = (out / "nodes").string();
   cfg.fingerprint = search_fingerprint(agent, a.spec_path);
   if (a.log) {

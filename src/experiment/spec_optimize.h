@@ -1,7 +1,8 @@
 // The LF curriculum search on a spec, as `lfgen optimize` and Python's `lfgen.optimize` run it:
 // ACuTE beam search with the spec's curriculum settings (each overridable), optionally scoring
 // the none, random and handcrafted baselines. Writes OUT/curriculum.json (the best curriculum,
-// its score and every node of the search; curriculum::search_json) and OUT/search.log. Needs
+// its score and every node of the search; curriculum::search_json), OUT/search.log, the
+// finished nodes in OUT/nodes/ and OUT/inputs.json (experiment/inputs.h). Needs
 // lfgen_rl.
 #pragma once
 
@@ -56,7 +57,8 @@ curriculum::BeamSearchConfig beam_search_config(const oomdp::Spec& spec, const S
 Json search_fingerprint(const rl::AgentFile& agent, const std::string& spec_path);
 
 // Throws lfgen::Error for bad settings, an agent file or an output folder that cannot be used,
-// or an output folder another search is writing (OUT/lfgen.lock, base/folder_lock.h).
+// an output folder another search is writing (OUT/lfgen.lock, base/folder_lock.h), or one whose
+// search was made with another spec or agent (OUT/inputs.json, experiment/inputs.h).
 SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeRequest& request);
 
 }  // namespace lfgen::experiment

@@ -95,6 +95,13 @@ struct Spec {
   std::map<std::string, std::map<std::string, double>> env_options;
 };
 
+// What the spec says, as JSON, its path left out: the domain, the target, LF_Gen's inputs, the
+// curriculum section and the env options, in a fixed order (two specs that parse to the same
+// values give the same document, whatever their comments, layout or file). Folders whose results
+// depend on a spec (a search, an experiment) keep it, so that a resume with an edited spec is
+// refused (experiment/inputs.h).
+Json spec_content_json(const Spec& spec);
+
 // Reads and validates a spec file. Throws lfgen::Error (file:line: key: problem; what is valid).
 Spec load_spec(const std::string& path);
 // The same, from YAML text; `name` stands for the file in messages. The fuzz target

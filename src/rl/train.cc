@@ -19,6 +19,7 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "base/folder_lock.h"
+#include "base/json_diff.h"
 #include "base/kill_point.h"
 #include "base/random.h"
 #include "env/vec_env.h"
@@ -392,10 +393,18 @@ class Training {
     const Json config = config_json(agent_, tasks_, stop_, budget_, run_);
     const fs::path config_path = dir_ / "config.json";
     if (fs::exists(config_path)) {
-      if (parse_json_file(config_path) != config) {
-        throw Error("run directory '" + run_.dir +
-                    "' holds a run made with another config (see its config.json): choose "
-                    "another --out or delete that directory");
+      if (const Json old = parse_json_file(config_path); old != config) {
+        // A larger budget is not a continuation: PPO's learning-rate decay, the evaluations'
+        // schedule and a task's end all follow the budget, so the run would not be the one a
+        // run with that budget from the start makes.
+        const bool budget =
+            old.is_object() && old.contains("budget") && old.at("budget") != config.at("budget");
+        throw Error("run directory '" + run_.dir + "' holds a run made with another config (" +
+                    describe_differences(old, config) + "): choose another --out or delete that " +
+                    "directory" +
+                    (budget ? "; a run is not continued with a larger budget, which would "
+                              "change its learning-rate schedule and evaluations"
+                            : ""));
       }
     } else {
       write_atomic(config_path, config.dump(2) + "\n");

@@ -482,6 +482,89 @@ TEST(CliLockTest, TwoTrainsStartedTogetherLeaveTheRunOfOne) {
   EXPECT_EQ(rows("run"), rows("alone"));
 }
 
+TEST(CliTrainTest, AnotherConfigIsRefusedNamingEachSettingThatDiffers) {
+  const std::string dir = temp_dir("train_other");
+  const std::string args =
+      "train --spec src/domains/crafter/crafter.yaml --fidelity lf --algo ppo --out " + dir +
+      "/run --steps ";
+  const auto first = run_cli(args + "16384");
+  ASSERT_EQ(first.status, 0) << first.err;
+  const std::string config = dir + "/run/config.json";
+  std::ifstream in(config, std::ios::binary);
+  const std::string before((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // A larger --steps is refused (not a continuation), naming the budget's old and new values.
+  auto r = run_cli(args + "20000");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("(budget 16384 -> 20000, tasks[0].budget 16384 -> 20000)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("not continued with a larger budget"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  std::ofstream(dir + "/agent.yaml") << "ppo: {learning_rate: 0.001}\n";
+  r = run_cli(args + "16384 --config " + dir + "/agent.yaml");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("(agent.ppo.learning_rate 0.0003 -> 0.001)"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("larger budget"), std::string::npos) << r.err;
+  std::ifstream again(config, std::ios::binary);
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(again)), std::istreambuf_iterator<char>()),
+            before);
+}
+
+TEST(CliOptimizeTest, ASpecEditedInPlaceIsNoticedOnResume) {
+  // The search's nodes depend on what the spec says, not on its path: the same command after
+  // the spec was edited is refused, naming the change, and the search stays as it was.
+  const std::string dir = temp_dir("optimize_edited");
+  std::ifstream in(source_dir() + "/src/domains/crafter/crafter.yaml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::ofstream(dir + "/spec.yaml") << ss.str();
+  const std::string args = "optimize --spec " + dir +
+                           "/spec.yaml --candidates 1 --width 1 --depth 1 --source-steps 4096 "
+                           "--target-steps 8192 --out " +
+                           dir + "/search";
+  const auto first = run_cli(args);
+  ASSERT_EQ(first.status, 0) << first.err;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/search/inputs.json"));
+  const auto same = run_cli(args);
+  EXPECT_EQ(same.status, 0) << same.err;
+  std::ofstream(dir + "/spec.yaml", std::ios::app) << "env: {lf: {max_steps: 60}}\n";
+  const auto edited = run_cli(args);
+  EXPECT_EQ(edited.status, 2) << edited.err;
+  EXPECT_NE(edited.err.find("holds a search made with other inputs (spec.env.lf (none) -> "
+                            "{\"max_steps\":60.0})"),
+            std::string::npos)
+      << edited.err;
+}
+
+TEST(CliExperimentTest, AChangedSpecOrConfigIsRefusedNamingWhatChanged) {
+  const std::string dir = temp_dir("experiment_edited");
+  std::ifstream in(source_dir() + "/src/domains/crafter/crafter.yaml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::ofstream(dir + "/spec.yaml") << ss.str();
+  const std::string config = dir + "/exp.yaml";
+  std::ofstream(config) << "spec: spec.yaml\nseeds: 1\nconditions: [scratch]\n"
+                           "hf: {source_steps: 2048, target_steps: 4096, eval: {every: 4096, "
+                           "episodes: 1}}\n";
+  const std::string args = "experiment " + config + " --quiet --no-plot --out " + dir + "/out";
+  const auto first = run_cli(args);
+  ASSERT_EQ(first.status, 0) << first.err;
+  std::ofstream(dir + "/spec.yaml", std::ios::app) << "env: {hf: {max_steps: 300}}\n";
+  auto r = run_cli(args);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("holds an experiment made with other inputs (spec.env.hf (none) -> "
+                       "{\"max_steps\":300.0})"),
+            std::string::npos)
+      << r.err;
+  std::ofstream(config) << "spec: spec.yaml\nseeds: 2\nconditions: [scratch]\n"
+                           "hf: {source_steps: 2048, target_steps: 4096, eval: {every: 4096, "
+                           "episodes: 1}}\n";
+  r = run_cli(args);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("made with another config (seeds [0] -> [0,1])"), std::string::npos)
+      << r.err;
+}
+
 TEST(CliExperimentTest, MissingConfigExitsTwo) {
   const auto r = run_cli("experiment /no/config.yaml --out /tmp/x");
   EXPECT_EQ(r.status, 2);

@@ -1,0 +1,31 @@
+// A folder's inputs, by content: what the results kept in an optimize or experiment folder were
+// computed from (the parsed spec, its env options, the agent configs), written to DIR/inputs.json
+// when the folder is first used and compared on every later use, so that a resume after the
+// spec or an agent file was edited in place is refused instead of mixing old and new results.
+// (A training run's config.json does the same for a run, rl/train.h.) A folder made before
+// inputs.json existed gets it on its next use: what it was made with can no longer be checked.
+#pragma once
+
+#include <string>
+
+#include "base/json.h"
+#include "oomdp/spec.h"
+#include "rl/config.h"
+
+namespace lfgen::experiment {
+
+inline constexpr const char* kInputsFileName = "inputs.json";
+
+// {"spec": oomdp::spec_content_json(spec), "agent": {"agent", "stop"} of each agent file given}.
+Json search_inputs(const oomdp::Spec& spec, const rl::AgentFile& lf_agent);
+Json experiment_inputs(const oomdp::Spec& spec, const rl::AgentFile& lf_agent,
+                       const rl::AgentFile& hf_agent);
+
+// Compares `inputs` with DIR/inputs.json, or writes it there when there is none (and `write`).
+// Throws lfgen::Error naming the folder and each input that differs, old -> new
+// (base/json_diff.h), or that the file is damaged. `what` names the folder's content for the
+// message ("a search", "an experiment").
+void check_inputs(const std::string& dir, const Json& inputs, const std::string& what,
+                  bool write = true);
+
+}  // namespace lfgen::experiment
