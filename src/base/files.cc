@@ -15,8 +15,12 @@ std::string read_file(const std::string& path, std::size_t max_bytes) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const auto status = fs::status(path, ec);
-  if (ec || !fs::exists(status)) {
+  if (!fs::exists(status) &&
+      (!ec || ec == std::errc::no_such_file_or_directory || ec == std::errc::not_a_directory)) {
     throw Error("cannot read " + quote(path) + ": it does not exist; check the path");
+  }
+  if (ec) {  // a loop of symbolic links, a name too long, a folder that cannot be searched
+    throw Error("cannot read " + quote(path) + ": " + ec.message() + "; check the path");
   }
   if (!fs::is_regular_file(status)) {
     throw Error("cannot read " + quote(path) + ": it is not a regular file");

@@ -82,5 +82,17 @@ TEST(Files, AFullDiskIsAClearErrorAndLeavesTheOldFile) {
   EXPECT_EQ(read_file(target.string()), "old");
 }
 
+TEST(Files, ASymlinkLoopOrAnOverlongNameIsNamedNotThrownAsAnInternalError) {
+  const fs::path dir = temp("loop");
+  fs::create_symlink(dir / "b", dir / "a");
+  fs::create_symlink(dir / "a", dir / "b");
+  std::string m = message([&] { read_file((dir / "a").string()); });
+  EXPECT_NE(m.find("Too many levels of symbolic links; check the path"), std::string::npos) << m;
+  std::string deep = dir.string();
+  while (deep.size() < 5000) deep += "/abcdefghij";
+  m = message([&] { read_file(deep); });
+  EXPECT_NE(m.find("File name too long"), std::string::npos) << m.substr(m.size() - 80);
+}
+
 }  // namespace
 }  // namespace lfgen

@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 
 #include "base/error.h"
+#include "base/quote.h"
 #include "cli/command.h"
 
 namespace lfgen::cli {
@@ -49,6 +50,13 @@ int main(int argc, char** argv) {
   } catch (const lfgen::Error& e) {
     std::fflush(stdout);
     std::cerr << "lfgen: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the system refused (a loop of symbolic links, a name past PATH_MAX, a folder that
+    // cannot be searched) that no check before named: the user's path, so exit 2 as well.
+    std::fflush(stdout);
+    std::cerr << "lfgen: error: cannot use " << lfgen::quote(e.path1().string()) << ": "
+              << e.code().message() << "; check the path\n";
     return 2;
   } catch (const std::exception& e) {
     std::fflush(stdout);

@@ -266,7 +266,8 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
 }
 
 ExperimentConfig load_experiment_config(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) {
+  std::error_code ec;  // a symlink loop or an over-long name: read_file's message, not a throw
+  if (!std::filesystem::exists(path, ec) && !ec) {
     throw Error(fmt::format("experiment config {} does not exist: check the path (see configs/)",
                             quote(path)));
   }

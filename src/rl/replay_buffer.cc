@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "base/error.h"
+#include "base/memory.h"
 
 namespace lfgen::rl {
 
@@ -30,8 +31,21 @@ void EpisodeReplay::set_goals(env::GoalLayout goals) {
 void EpisodeReplay::allocate(int max_steps) {
   LFGEN_CHECK(max_steps > 0 && obs_dim_ > 0);
   if (max_steps == max_steps_) return;
+  const int capacity = static_cast<int>(std::max<long long>(1, capacity_transitions_ / max_steps));
+  // Checked before any of it is allocated: the replay, and while a checkpoint is written up to
+  // three copies of its bytes (to_bytes, the archive's tensor, the checkpoint's string).
+  const std::uint64_t floats =
+      static_cast<std::uint64_t>(capacity) * (static_cast<std::uint64_t>(max_steps + 1) * obs_dim_ +
+                                              static_cast<std::uint64_t>(max_steps) * act_dim_);
+  const std::uint64_t replay = floats * sizeof(float) + capacity * sizeof(int);
+  require_memory(4 * replay,
+                 fmt::format("her.buffer_size {} (a replay of {} episodes of {} steps, {}, and up "
+                             "to three copies of it while a checkpoint is written)",
+                             capacity_transitions_, capacity, max_steps,
+                             human_bytes(static_cast<double>(replay))),
+                 "lower her.buffer_size");
   max_steps_ = max_steps;
-  capacity_ = static_cast<int>(std::max<long long>(1, capacity_transitions_ / max_steps));
+  capacity_ = capacity;
   obs_.assign(static_cast<std::size_t>(capacity_) * obs_stride(), 0.0F);
   actions_.assign(static_cast<std::size_t>(capacity_) * act_stride(), 0.0F);
   length_.assign(capacity_, 0);

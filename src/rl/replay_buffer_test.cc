@@ -212,5 +212,28 @@ TEST(Normalizer, MeanStdClipAndState) {
   EXPECT_EQ(k.mean(), n.mean());
 }
 
+TEST(EpisodeReplay, AReplayNoMachineCanHoldIsRefusedWithItsSizeBeforeAllocating) {
+  // her.buffer_size at its limit with 1000-float observations: 1.6 TB with its checkpoint
+  // copies. Refused with the figures (once std::bad_alloc, or the OOM killer).
+  EpisodeReplay replay(1000, 4, 100'000'000);
+  std::string message;
+  try {
+    replay.allocate(50);
+  } catch (const Error& e) {
+    message = e.what();
+  }
+  EXPECT_NE(message.find("her.buffer_size 100000000 (a replay of 2000000 episodes of 50 steps, "
+                         "410 GB, and up to three copies of it while a checkpoint is written) "
+                         "needs 1.64 TB of memory, more than the "),
+            std::string::npos)
+      << message;
+  EXPECT_NE(message.find("this process can have now: lower her.buffer_size"), std::string::npos)
+      << message;
+  EXPECT_FALSE(replay.allocated());
+  // The default fits.
+  EpisodeReplay small(25, 4, 1'000'000);
+  EXPECT_NO_THROW(small.allocate(50));
+}
+
 }  // namespace
 }  // namespace lfgen::rl

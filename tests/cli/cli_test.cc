@@ -1,7 +1,9 @@
 // The command-line contract of `lfgen generate` and of errors in general: outputs a user relies
 // on, exit status 2 with a message naming the problem on bad input, nothing lost on failure.
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -563,6 +565,59 @@ TEST(CliExperimentTest, AChangedSpecOrConfigIsRefusedNamingWhatChanged) {
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("made with another config (seeds [0] -> [0,1])"), std::string::npos)
       << r.err;
+}
+
+TEST(CliErrorsTest, APathThroughASymlinkLoopOrPastPathMaxExitsTwo) {
+  const std::string dir = temp_dir("loops");
+  std::filesystem::create_symlink(dir + "/b.yaml", dir + "/a.yaml");
+  std::filesystem::create_symlink(dir + "/a.yaml", dir + "/b.yaml");
+  auto r = run_cli("experiment " + dir + "/a.yaml --out " + dir + "/out");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("Too many levels of symbolic links"), std::string::npos) << r.err;
+  std::string deep = dir;
+  while (deep.size() < 5000) deep += "/abcdefghij";
+  r = run_cli("experiment " + deep + "/c.yaml --out " + dir + "/out");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("File name too long"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  // A path no check before named (std::filesystem throws): exit 2 all the same, not 3.
+  r = run_cli("plot " + dir + "/a.yaml -o " + dir + "/p.png");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(r.err, "lfgen: error: cannot use '" + dir +
+                       "/a.yaml/curves.csv': Too many levels of symbolic links; check the path\n");
+}
+
+TEST(CliTrainTest, ConfigsTheMachineCannotHoldAreOneLineAndExitTwo) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer needs more address space than the cap leaves";
+#else
+  // Under a 3 GiB address-space cap: her.buffer_size at its documented limit is refused with
+  // the figures before any work (once std::bad_alloc, exit 3); her.num_envs at its limit runs
+  // MuJoCo out of memory, whose error is lfgen's (once MuJoCo's handler: "Press Enter to exit"
+  // on stdout, exit 1). Neither writes MUJOCO_LOG.TXT into the current folder.
+  const std::string dir = temp_dir("machine_limits");
+  std::ofstream(dir + "/replay.yaml") << "her: {buffer_size: 100000000}\n";
+  std::ofstream(dir + "/envs.yaml") << "her: {num_envs: 4096}\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"replay", "her.buffer_size 100000000 (a replay of 2000000 episodes of 50 steps, 11.8 GB"},
+      {"envs", "MuJoCo: Could not allocate memory: there is too little memory for this many envs"}};
+  for (const auto& [name, expect] : cases) {
+    const std::string cmd = "cd '" + dir + "' && ulimit -v 3145728 && '" + LFGEN_CLI +
+                            "' train --spec '" + source_dir() +
+                            "/src/domains/pick_place/pick_place.yaml' --fidelity hf --algo her "
+                            "--steps 300 --config " +
+                            name + ".yaml --out " + name + " </dev/null >" + name + ".out 2>" +
+                            name + ".err";
+    const int raw = std::system(cmd.c_str());
+    std::ifstream in(dir + "/" + name + ".err");
+    const std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_TRUE(WIFEXITED(raw) && WEXITSTATUS(raw) == 2) << name << ": " << raw << " " << err;
+    EXPECT_EQ(err.rfind("lfgen: error: " + expect, 0), 0U) << name << ": " << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << name << ": " << err;
+  }
+  EXPECT_EQ(std::filesystem::file_size(dir + "/envs.out"), 0U);  // nothing on stdout
+  EXPECT_FALSE(std::filesystem::exists(dir + "/MUJOCO_LOG.TXT"));
+#endif
 }
 
 TEST(CliExperimentTest, MissingConfigExitsTwo) {

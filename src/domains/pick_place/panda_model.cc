@@ -1,5 +1,6 @@
 #include "domains/pick_place/panda_model.h"
 
+#include <atomic>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -9,12 +10,48 @@
 #include <mujoco/mujoco.h>
 
 #include "base/error.h"
+#include "base/quote.h"
 
 namespace lfgen::domains::pick_place {
 namespace {
 
 constexpr const char* kBegin = "<!-- distractor begin -->";
 constexpr const char* kEnd = "<!-- distractor end -->";
+
+// MuJoCo's default error handler prints on stdout, appends to MUJOCO_LOG.TXT in the current
+// folder, waits for a line on stdin and exits 1; its warning handler prints and appends too.
+// An error (an allocation that failed, a stack too small) becomes an lfgen::Error instead: the
+// command exits 2 with one line and the files already written stay whole. It is thrown
+// through MuJoCo's C frames (built with unwind tables, as Debian builds them), which free
+// nothing: the process is ending, or the env was being built (mj_makeData) and is abandoned.
+[[noreturn]] void mujoco_error(const char* msg) {
+  std::string text = escape(msg);
+  if (text.find("allocate") != std::string::npos) {
+    text += ": there is too little memory for this many envs; use fewer (num_envs)";
+  }
+  throw Error("MuJoCo: " + text);
+}
+
+// A warning (MuJoCo reset an unstable simulation, a contact buffer was full) lets the
+// simulation go on, as it did with MuJoCo's own handler: it goes to stderr, without a log file,
+// at most ten times a process.
+void mujoco_warning(const char* msg) {
+  static std::atomic<int> shown{0};
+  const int n = shown.fetch_add(1);
+  if (n < 10) {
+    std::fprintf(stderr, "lfgen: MuJoCo warning: %s%s\n", escape(msg).c_str(),
+                 n == 9 ? " (further MuJoCo warnings are not shown)" : "");
+  }
+}
+
+// Installs the handlers once, unless the program set its own.
+void install_mujoco_handlers() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    if (mju_user_error == nullptr) mju_user_error = mujoco_error;
+    if (mju_user_warning == nullptr) mju_user_warning = mujoco_warning;
+  });
+}
 
 // The XML for `objects` cubes: the one-cube model has the distractor's block cut out.
 std::string model_text(int objects) {
@@ -94,6 +131,7 @@ PandaModel load(int objects) {
 
 const PandaModel& panda_model(int objects) {
   LFGEN_CHECK(objects == 1 || objects == 2);
+  install_mujoco_handlers();  // every use of MuJoCo in lfgen starts here
   // Built on first use, never torn down before its users (like the env registry).
   if (objects == 1) {
     static const PandaModel one = load(1);

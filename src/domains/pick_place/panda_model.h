@@ -48,6 +48,10 @@ inline constexpr std::array<double, kArmJoints> kHomePose = {0.0,
 std::string_view panda_xml();
 // The shared model with `objects` cubes (1 or 2), compiled on first use. A model MuJoCo refuses
 // is a bug in panda.xml (LFGEN_CHECK, with MuJoCo's message on stderr).
+// The first call also installs MuJoCo's error and warning handlers (where the program has set
+// none): an error of MuJoCo's (mju_error: memory that could not be allocated, ...) throws
+// lfgen::Error "MuJoCo: ..."; a warning is one line on stderr (at most ten a process). Neither
+// writes MUJOCO_LOG.TXT, prints on stdout or waits for input, as MuJoCo's own handlers do.
 const PandaModel& panda_model(int objects);
 
 }  // namespace lfgen::domains::pick_place

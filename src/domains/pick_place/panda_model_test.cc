@@ -2,13 +2,18 @@
 // modified-DH parameters (DOMAINS.md) multiplied out here independently of the MJCF.
 #include "domains/pick_place/panda_model.h"
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include "base/error.h"
 #include "base/random.h"
 
 namespace lfgen::domains::pick_place {
@@ -136,6 +141,49 @@ TEST(PandaModel, EmbeddedXmlIsTheShippedFile) {
   std::stringstream text;
   text << in.rdbuf();
   EXPECT_EQ(text.str(), std::string(panda_xml()));
+}
+
+void* no_memory(std::size_t /*bytes*/) {
+  return nullptr;
+}
+
+TEST(PandaModel, MujocoErrorsBecomeLfgenErrorsAndNothingIsLogged) {
+  // MuJoCo's handlers would write MUJOCO_LOG.TXT here, print, wait for Enter and exit 1.
+  namespace fs = std::filesystem;
+  const fs::path cwd = fs::current_path();
+  const fs::path dir = fs::temp_directory_path() / ("lfgen_mujoco_log_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::current_path(dir);
+  const mjModel* m = panda_model(1).model;  // installs the handlers
+  std::string message;
+  try {
+    mju_error("forced error");
+  } catch (const Error& e) {
+    message = e.what();
+  }
+  EXPECT_EQ(message, "MuJoCo: forced error");
+  // A real one: mj_makeData when memory runs out (every MuJoCo allocation fails).
+  mju_user_malloc = no_memory;
+  message.clear();
+  try {
+    mj_makeData(m);
+  } catch (const Error& e) {
+    message = e.what();
+  }
+  mju_user_malloc = nullptr;
+  EXPECT_NE(message.find("MuJoCo: Could not allocate memory: there is too little memory for this "
+                         "many envs; use fewer (num_envs)"),
+            std::string::npos)
+      << message;
+  // A warning is a line on stderr; the simulation goes on.
+  ::testing::internal::CaptureStderr();
+  mju_warning("forced warning");
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(err, "lfgen: MuJoCo warning: forced warning\n");
+  EXPECT_FALSE(fs::exists(dir / "MUJOCO_LOG.TXT"));
+  fs::current_path(cwd);
+  fs::remove_all(dir);
 }
 
 }  // namespace
