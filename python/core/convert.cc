@@ -1,6 +1,7 @@
 #include "convert.h"
 
 #include "base/error.h"
+#include "base/json_parse.h"
 #include "base/quote.h"
 
 namespace lfgen::python {
@@ -16,9 +17,13 @@ Json from_py(const py::handle& o, const std::string& what) {
                .attr("dumps")(o, py::arg("allow_nan") = false)
                .cast<std::string>();
   } catch (const py::error_already_set& e) {
-    throw Error(what + " must be JSON-shaped (dicts, lists, strings, finite numbers): " + e.what());
+    // Python's message, without the stack pybind11 appends ("\n\nAt:\n  ..."): one line.
+    const std::string why = e.what();
+    throw Error(what + " must be JSON-shaped (dicts, lists, strings, finite numbers): " +
+                escape(why.substr(0, why.find('\n'))));
   }
-  return Json::parse(text);
+  // The reader of every user's JSON (base/json_parse.h), with its limits on nesting and members.
+  return parse_json(text, what);
 }
 
 std::optional<oomdp::Task> task_from_py(const py::handle& o, const std::string& what) {

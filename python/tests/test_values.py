@@ -111,6 +111,30 @@ def test_refused_values_and_pipeline_inputs_name_the_problem(tmp_path):
         lfgen.experiment(os.path.join(SRC, "configs", "crafter.yaml"), str(tmp_path / "x"), jobs=0)
 
 
+def test_values_python_cannot_write_as_json_are_one_line_errors():
+    # NaN, infinity, or nesting past Python's recursion limit: Python's own message, without the
+    # stack pybind11 would append; nesting past lfgen's JSON limits: the CLI's message.
+    nested = []
+    inner = nested
+    for _ in range(100000):
+        inner.append([])
+        inner = inner[0]
+    shallow = []
+    inner = shallow
+    for _ in range(100):
+        inner.append([])
+        inner = inner[0]
+    cases = [({"arena": {"width": {"k": float("nan"), "l": 0}}}, "Out of range float values"),
+             ({"arena": {"width": {"k": float("inf"), "l": 0}}}, "Out of range float values"),
+             ({"arena": nested}, "RecursionError"),
+             ({"arena": shallow}, "nest deeper than 64 levels")]
+    for mapping, expected in cases:
+        with pytest.raises(lfgen.Error) as e:
+            lfgen.AffineMap.from_dict(mapping)
+        assert expected in str(e.value)
+        assert "\n" not in str(e.value), str(e.value)
+
+
 def test_help_explains_make_and_the_pipeline():
     doc = lfgen.make.__doc__
     for arg in ("spec", "fidelity", "task", "seed", "render_mode", "env_options", "lfgen.Error"):

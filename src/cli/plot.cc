@@ -1,10 +1,13 @@
 // lfgen plot DIR -o CURVES.png: redraws an experiment's learning curves.
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdlib>
 #include <filesystem>
+#include <string_view>
 #include <vector>
 
 #include <fmt/format.h>
@@ -38,22 +41,49 @@ void draw_curves(const std::string& dir, const std::string& png) {
     throw Error(fmt::format("{} has no curves.csv: run `lfgen experiment CONFIG --out {}` first",
                             quote(dir), escape(dir)));
   }
-  // Run without a shell: the paths are passed as they are, whatever characters they hold.
+  // Run without a shell: the paths are passed as they are, whatever characters they hold. Its
+  // stderr is read here, so that what it says becomes lfgen's one line.
   const std::string python = "/usr/bin/python3";
   std::vector<std::string> args = {python, script, dir, "-o", png};
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
+  int err_pipe[2];
+  if (pipe2(err_pipe, O_CLOEXEC) != 0) throw Error("plotting failed: cannot make a pipe");
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, err_pipe[1], STDERR_FILENO);
   pid_t pid = 0;
-  int status = 0;
-  const bool ran = posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ) == 0 &&
-                   waitpid(pid, &status, 0) == pid;
-  if (!ran || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    throw Error(
-        fmt::format("plotting failed ({} {} {} -o {}): is python3-matplotlib installed? "
-                    "(make deps)",
-                    python, quote(script), quote(dir), quote(png)));
+  const bool spawned =
+      posix_spawn(&pid, python.c_str(), &actions, nullptr, argv.data(), environ) == 0;
+  posix_spawn_file_actions_destroy(&actions);
+  close(err_pipe[1]);
+  std::string said;  // its stderr, the last 64 KiB of it
+  char buf[4096];
+  for (ssize_t n = 0; (n = read(err_pipe[0], buf, sizeof buf)) != 0;) {
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    said.append(buf, static_cast<std::size_t>(n));
+    if (said.size() > (64U << 10)) said.erase(0, said.size() - (64U << 10));
   }
+  close(err_pipe[0]);
+  int status = 0;
+  const bool ran = spawned && waitpid(pid, &status, 0) == pid;
+  if (ran && WIFEXITED(status) && WEXITSTATUS(status) == 0) return;
+  while (!said.empty() && (said.back() == '\n' || said.back() == '\r')) said.pop_back();
+  std::string last =
+      said.substr(said.find_last_of('\n') == std::string::npos ? 0 : said.find_last_of('\n') + 1);
+  // Exit 2: the script refused the input or the output, in one line of its own.
+  constexpr std::string_view kPrefix = "plot.py: ";
+  if (ran && WIFEXITED(status) && WEXITSTATUS(status) == 2 && last.starts_with(kPrefix)) {
+    throw Error(escape(last.substr(kPrefix.size()), 1000));
+  }
+  throw Error(fmt::format(
+      "plotting failed ({} {} {} -o {}{}): is python3-matplotlib installed? (make deps)", python,
+      quote(script), quote(dir), quote(png), last.empty() ? "" : ": " + escape(last)));
 }
 
 namespace {

@@ -4,10 +4,12 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 
 #include <cairo.h>
 
 #include "base/error.h"
+#include "base/files.h"
 #include "base/quote.h"
 
 namespace lfgen::env {
@@ -135,11 +137,20 @@ void Canvas::read_rgb(std::span<unsigned char> rgb) const {
 
 void Canvas::write_png(const std::string& path) const {
   cairo_surface_flush(impl_->surface);
-  const cairo_status_t status = cairo_surface_write_to_png(impl_->surface, path.c_str());
+  // Encoded in memory, then written as every other output is (a temporary file renamed into
+  // place), so that a failed write leaves an existing picture whole.
+  std::string png;
+  const cairo_status_t status = cairo_surface_write_to_png_stream(
+      impl_->surface,
+      [](void* closure, const unsigned char* data, unsigned int length) {
+        static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+        return CAIRO_STATUS_SUCCESS;
+      },
+      &png);
   if (status != CAIRO_STATUS_SUCCESS) {
-    throw Error("cannot write picture " + quote(path) + ": " + cairo_status_to_string(status) +
-                " (check that the folder exists and is writable)");
+    throw Error("cannot write picture " + quote(path) + ": " + cairo_status_to_string(status));
   }
+  write_file_atomic(path, png);
 }
 
 }  // namespace lfgen::env

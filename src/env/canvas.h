@@ -39,7 +39,9 @@ class Canvas {
   // Copies the picture into `rgb` (height_px x width_px x 3 bytes, rows top to bottom, R G B
   // a pixel); LFGEN_CHECKs that `rgb` has exactly that size.
   void read_rgb(std::span<unsigned char> rgb) const;
-  // Writes a PNG; throws lfgen::Error when the file cannot be written.
+  // Writes a PNG as every output is written (base/files.h: a temporary file renamed into
+  // place, so that a failed write leaves an existing file whole); throws lfgen::Error naming
+  // the file when it cannot be written.
   void write_png(const std::string& path) const;
 
  private:

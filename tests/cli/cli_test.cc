@@ -1,5 +1,6 @@
 // The command-line contract of `lfgen generate` and of errors in general: outputs a user relies
 // on, exit status 2 with a message naming the problem on bad input, nothing lost on failure.
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -160,6 +161,81 @@ TEST(CliPlotTest, PathsReachTheScriptAsTheyAre) {
   std::string got((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(got, odd);
   EXPECT_FALSE(std::filesystem::exists(dir + "/injected"));
+}
+
+TEST(CliPlotTest, DamagedCurvesAndBadOutputsAreOneLineAndExitTwo) {
+  const std::string dir = temp_dir("plot_damaged");
+  const std::string header =
+      "condition,step,success_mean,success_low,success_high,greedy_mean,greedy_low,greedy_high\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"empty", ""},
+      {"header_only", header},
+      {"garbage", "hello, world\nthis is not a csv\n"},
+      {"short_row", header + "scratch,0,0.5\n"},
+      {"not_a_number", header + "scratch,0,x,0,0,0,0,0\n"},
+      {"nul", header + "scratch,0,0" + std::string(1, '\0') + ",0,0,0,0,0\n"},
+      {"latin1", header + "caf\xe9,0,0,0,0,0,0,0\n"}};
+  auto check = [](const CliResult& r, const std::string& what, const std::string& expect) {
+    EXPECT_EQ(r.status, 2) << what << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << what << ": " << r.err;
+    EXPECT_EQ(r.err.rfind("lfgen: error: ", 0), 0U) << what << ": " << r.err;
+    EXPECT_NE(r.err.find(expect), std::string::npos) << what << ": " << r.err;
+    EXPECT_EQ(r.err.find("Traceback"), std::string::npos) << what << ": " << r.err;
+  };
+  const std::vector<std::string> expected = {"is empty",    "holds no curve",  "has no column",
+                                             "3 cells",     "is not a number", "NUL byte",
+                                             "is not UTF-8"};
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const std::string d = dir + "/" + cases[i].first;
+    std::filesystem::create_directories(d);
+    std::ofstream(d + "/curves.csv", std::ios::binary) << cases[i].second;
+    check(run_cli("plot " + d + " -o " + d + "/out.png"), cases[i].first, expected[i]);
+    EXPECT_FALSE(std::filesystem::exists(d + "/out.png")) << cases[i].first;
+  }
+  const std::string fifo = dir + "/fifo";
+  std::filesystem::create_directories(fifo);
+  ASSERT_EQ(mkfifo((fifo + "/curves.csv").c_str(), 0600), 0);
+  check(run_cli("plot " + fifo + " -o " + dir + "/f.png"), "fifo", "is not a regular file");
+  const std::string folder = dir + "/folder";
+  std::filesystem::create_directories(folder + "/curves.csv");
+  check(run_cli("plot " + folder + " -o " + dir + "/d.png"), "folder", "is not a regular file");
+  // A good curves.csv, with outputs that cannot be written.
+  const std::string good = dir + "/good";
+  std::filesystem::create_directories(good);
+  std::ofstream(good + "/curves.csv")
+      << header << "scratch,0,0,0,0,0,0,0\nscratch,100,0.5,0.4,0.6,0.5,0.4,0.6\n";
+  check(run_cli("plot " + good + " -o " + dir + "/no/such/out.png"), "missing folder",
+        "does not exist");
+  check(run_cli("plot " + good + " -o " + good), "onto a folder", "is a folder");
+}
+
+TEST(CliPlotTest, APictureThatCannotBeWrittenLeavesTheOldOneWhole) {
+  // /dev/full fails every write: a symlink named PICTURE.tmp sends the temporary file there.
+  const std::string dir = temp_dir("picture_full");
+  const std::string header =
+      "condition,step,success_mean,success_low,success_high,greedy_mean,greedy_low,greedy_high\n";
+  std::ofstream(dir + "/curves.csv")
+      << header << "scratch,0,0,0,0,0,0,0\nscratch,100,0.5,0.4,0.6,0.5,0.4,0.6\n";
+  auto png = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const auto ok = run_cli("plot " + dir + " -o " + dir + "/curves.png");
+  ASSERT_EQ(ok.status, 0) << ok.err;
+  EXPECT_EQ(png(dir + "/curves.png").substr(1, 3), "PNG");
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  for (const std::string& command :
+       {"plot " + dir + " -o " + dir + "/old.png",
+        "render --spec src/domains/crafter/crafter.yaml --fidelity lf -o " + dir + "/old.png"}) {
+    std::ofstream(dir + "/old.png") << "old";
+    std::filesystem::remove(dir + "/old.png.tmp");
+    std::filesystem::create_symlink("/dev/full", dir + "/old.png.tmp");
+    const auto r = run_cli(command);
+    EXPECT_EQ(r.status, 2) << command << ": " << r.err;
+    EXPECT_NE(r.err.find("disk full"), std::string::npos) << command << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << command << ": " << r.err;
+    EXPECT_EQ(png(dir + "/old.png"), "old") << command;
+  }
 }
 
 TEST(CliErrorsTest, UnknownSubcommandOrOptionExitsTwo) {
