@@ -1,6 +1,9 @@
 #include "base/json_parse.h"
 
 #include <array>
+#include <set>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -64,8 +67,29 @@ Json parse_json(std::string_view text, const std::string& what) {
   if (const std::string why = check_limits(text); !why.empty()) {
     throw Error(what + " is beyond what lfgen reads: " + why);
   }
+  // nlohmann's parser ends the document at a NUL byte, so that "{...}\0garbage" would pass;
+  // JSON text holds no NUL (not even inside a string, where it must be written \u0000).
+  if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos) {
+    throw Error(what + " is not valid JSON: a NUL byte at " + line_and_column(text, nul) +
+                " (is it a JSON file? nothing may follow the document)");
+  }
+  // A key given twice in one object would otherwise keep its last value silently.
+  std::vector<std::set<std::string>> keys;  // of each object being read
+  const Json::parser_callback_t on_event = [&](int /*depth*/, nlohmann::json::parse_event_t event,
+                                               Json& parsed) {
+    using E = nlohmann::json::parse_event_t;
+    if (event == E::object_start) {
+      keys.emplace_back();
+    } else if (event == E::object_end) {
+      keys.pop_back();
+    } else if (event == E::key && !keys.back().insert(parsed.get<std::string>()).second) {
+      throw Error(what + " has the key " + quote(parsed.get<std::string>()) +
+                  " twice in one object: give each key once");
+    }
+    return true;
+  };
   try {
-    return Json::parse(text.begin(), text.end());
+    return Json::parse(text.begin(), text.end(), on_event);
   } catch (const nlohmann::json::exception& e) {
     throw Error(what + " is not valid JSON: " + escape(e.what(), 400));
   }

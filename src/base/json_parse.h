@@ -19,7 +19,9 @@ inline constexpr int kMaxJsonDepth = 64;
 inline constexpr int kMaxJsonMembers = 10000;
 
 // Parses `text`. Throws lfgen::Error "WHAT is not valid JSON: REASON" (REASON escaped, see
-// base/quote.h) on a syntax error or invalid UTF-8, and "WHAT ...: nests deeper than ..." /
+// base/quote.h) on a syntax error, invalid UTF-8, bytes after the document (a NUL included),
+// "WHAT has the key K twice in one object" for a key given twice, and "WHAT ...: nests deeper than
+// ..." /
 // "... has more than ... members" past the limits above. `what` names the input, e.g.
 // "task file 'a.json'" (already quoted by the caller).
 Json parse_json(std::string_view text, const std::string& what);

@@ -29,7 +29,9 @@ TEST(ParseJson, SyntaxErrorsNameTheFileAndEscapeWhatWasRead) {
   EXPECT_EQ(m.find("task file 't.json' is not valid JSON"), 0U) << m;
   EXPECT_EQ(m.find('\x01'), std::string::npos) << m;  // the raw byte is not in the message
   // A byte that is not UTF-8 is quoted by the parser as it was read, then escaped here.
-  m = refusal("{\"goal\": \"cr\xFF" "aft\"}");
+  m = refusal(
+      "{\"goal\": \"cr\xFF"
+      "aft\"}");
   EXPECT_NE(m.find("not valid JSON"), std::string::npos) << m;
   EXPECT_EQ(m.find('\xFF'), std::string::npos) << m;
   EXPECT_NE(m.find("cr\\xff"), std::string::npos) << m;
@@ -54,6 +56,19 @@ TEST(ParseJson, RefusesDeepNestingAndHugeObjects) {
   std::string list = "[";
   for (int i = 0; i < 100000; ++i) list += i ? ",0" : "0";
   EXPECT_EQ(parse_json(list + "]", "x").size(), 100000U);
+}
+
+TEST(ParseJson, RefusesKeysGivenTwiceAndBytesAfterTheDocument) {
+  std::string m = refusal(R"({"goal": "craft", "objects": {"a": {"k": 1, "k": 2}}})");
+  EXPECT_EQ(m, "task file 't.json' has the key 'k' twice in one object: give each key once");
+  m = refusal(R"({"goal": "craft", "goal": "break"})");
+  EXPECT_NE(m.find("the key 'goal' twice"), std::string::npos) << m;
+  // The same key in two objects is fine.
+  EXPECT_NO_THROW(parse_json(R"({"a": {"k": 1}, "b": {"k": 2}})", "x"));
+  m = refusal(std::string("{\"goal\": \"craft\"}") + '\0' + "garbage");
+  EXPECT_NE(m.find("a NUL byte at line 1, column 18"), std::string::npos) << m;
+  EXPECT_NE(refusal("{\"goal\": \"craft\"} garbage").find("not valid JSON"), std::string::npos);
+  EXPECT_NE(refusal("{} {}").find("not valid JSON"), std::string::npos);
 }
 
 TEST(ParseJson, ExcerptIsShortAndSafe) {

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
+#include <string>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -333,8 +335,13 @@ template <class Fields, class C>
 void fields_from_yaml(Fields fields, C& c, const YAML::Node& node, const std::string& name,
                       const std::string& section) {
   if (!node.IsMap()) throw Error(at(name, node) + ": " + section + ": expected a mapping");
+  std::set<std::string> seen;  // yaml-cpp keeps a key given twice; one of them would be lost
   for (const auto& kv : node) {
     const auto key = key_of(kv.first, at(name, kv.first) + ": " + section);
+    if (!seen.insert(key).second) {
+      throw Error(at(name, kv.first) + ": " + section + "." + escape(key) +
+                  ": given twice; give it once");
+    }
     bool found = false;
     fields(c, [&](const char* field, auto& v) {
       if (key != field) return;
@@ -480,8 +487,12 @@ void validate(const AgentFile& f, const std::string& file) {
 }
 
 void read_agent_yaml(const YAML::Node& root, AgentFile& base, const std::string& name) {
+  std::set<std::string> seen;
   for (const auto& kv : root) {
     const auto key = key_of(kv.first, at(name, kv.first));
+    if (!seen.insert(key).second) {
+      throw Error(at(name, kv.first) + ": " + escape(key) + ": given twice; give it once");
+    }
     const auto where = at(name, kv.second) + ": " + escape(key);
     if (key == "ppo") {
       fields_from_yaml(ppo_table, base.agent.ppo, kv.second, name, "ppo");

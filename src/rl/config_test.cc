@@ -50,6 +50,17 @@ TEST(AgentConfig, YamlRefusesUnknownKeysAndBadValues) {
     EXPECT_NE(m.find("epocs"), std::string::npos) << m;
     EXPECT_NE(m.find("epochs"), std::string::npos) << m;  // lists the valid keys
   }
+  // A key given twice (yaml-cpp would keep both, and one of them would silently win).
+  for (const char* twice : {"ppo: {learning_rate: 0.001, learning_rate: 0.5}\n",
+                            "ppo: {learning_rate: 0.001}\nppo: {epochs: 3}\n"}) {
+    try {
+      parse_agent_file(twice, AgentFile{}, "agent.yaml");
+      ADD_FAILURE() << twice;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("given twice; give it once"), std::string::npos)
+          << e.what();
+    }
+  }
   EXPECT_THROW(parse_agent_file("ppo: {epochs: many}\n", AgentFile{}), Error);
   EXPECT_THROW(parse_agent_file("ppo: {epochs: 0}\n", AgentFile{}), Error);
   EXPECT_THROW(parse_agent_file("reinforce: {epsilon: 2}\n", AgentFile{}), Error);

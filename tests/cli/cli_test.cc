@@ -238,6 +238,39 @@ TEST(CliPlotTest, APictureThatCannotBeWrittenLeavesTheOldOneWhole) {
   }
 }
 
+TEST(CliErrorsTest, KeysGivenTwiceAndBytesAfterTheDocumentAreRefused) {
+  // Once accepted: the last value of a key won silently, and "{...}\0junk" read as "{...}".
+  const std::string dir = temp_dir("twice");
+  const std::string task = R"({"goal": "navigate", "objects": {
+      "arena": {"class": "wall", "width": 6, "height": 6}, "trees": {"class": "tree", "count": 1},
+      "rocks": {"class": "rock", "count": 0}, "table": {"class": "crafting_table", "count": 0},
+      "robot": {"class": "agent", "wood": 0, "stone": 0}}})";
+  std::ofstream(dir + "/good.json") << task;
+  std::ofstream(dir + "/twice.json") << R"({"goal": "craft", )" << task.substr(1);
+  std::ofstream(dir + "/nul.json", std::ios::binary) << task << '\0' << "junk";
+  std::ofstream(dir + "/garbage.json") << task << " junk";
+  const std::string rollout =
+      "rollout --spec src/domains/crafter/crafter.yaml --fidelity lf --steps 3 --task " + dir;
+  ASSERT_EQ(run_cli(rollout + "/good.json").status, 0);
+  for (const auto& [file, expect] : std::vector<std::pair<std::string, std::string>>{
+           {"twice", "has the key 'goal' twice in one object"},
+           {"nul", "a NUL byte at line 4"},
+           {"garbage", "is not valid JSON"}}) {
+    const auto r = run_cli(rollout + "/" + file + ".json");
+    EXPECT_EQ(r.status, 2) << file << ": " << r.err;
+    EXPECT_NE(r.err.find(expect), std::string::npos) << file << ": " << r.err;
+  }
+#ifdef LFGEN_WITH_TORCH
+  std::ofstream(dir + "/agent.yaml") << "ppo: {learning_rate: 0.001}\nppo: {epochs: 3}\n";
+  const auto r =
+      run_cli("train --spec src/domains/crafter/crafter.yaml --fidelity lf --steps 1000 --config " +
+              dir + "/agent.yaml --out " + dir + "/run");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("agent.yaml:2: ppo: given twice; give it once"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/run"));
+#endif
+}
+
 TEST(CliErrorsTest, UnknownSubcommandOrOptionExitsTwo) {
   EXPECT_EQ(run_cli("frobnicate").status, 2);
   EXPECT_EQ(run_cli("generate src/domains/crafter/crafter.yaml --colour red").status, 2);
