@@ -20,6 +20,7 @@
 #include "base/random.h"
 #include "cli/command.h"
 #include "cli/env_setup.h"
+#include "oomdp/spec.h"
 
 namespace lfgen::cli {
 namespace {
@@ -84,6 +85,10 @@ void run_rollout(const RolloutArgs& args) {
   const long long given = static_cast<long long>(actions.size()) / dim;
   long long steps = args.steps;
   if (steps < 0) steps = actions.empty() ? 1000 : given;
+  // The bound train's budgets have: --steps 2^63 would run until killed.
+  if (const std::string why = oomdp::step_budget_problem(steps); !why.empty()) {
+    throw Error("--steps: " + why);
+  }
   std::vector<float> act(dim);
 
   std::vector<float> obs(env.observation_space().flat_size());

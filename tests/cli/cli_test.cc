@@ -372,6 +372,14 @@ TEST(CliRolloutTest, BadInputExitsTwo) {
       run_cli("rollout --spec src/domains/crafter/crafter.yaml --fidelity lf --task /no/task.json")
           .status,
       2);
+  // Past train's bound on budgets (1e15), refused at once: 2^63 once ran until killed.
+  for (const char* steps : {"1000000000000001", "9223372036854775807", "9223372036854775808"}) {
+    const auto big = run_cli(
+        std::string("rollout --spec src/domains/crafter/crafter.yaml --fidelity lf --steps ") +
+        steps);
+    EXPECT_EQ(big.status, 2) << steps << ": " << big.err;
+    EXPECT_NE(big.err.find("--steps"), std::string::npos) << steps << ": " << big.err;
+  }
 }
 
 TEST(CliRenderTest, WritesAPng) {
