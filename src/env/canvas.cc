@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 
 #include <cairo.h>
@@ -149,6 +150,13 @@ void Canvas::write_png(const std::string& path) const {
       &png);
   if (status != CAIRO_STATUS_SUCCESS) {
     throw Error("cannot write picture " + quote(path) + ": " + cairo_status_to_string(status));
+  }
+  // Unlike the run files, a picture's folder is not made: a mistyped -o is an error.
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  std::error_code ec;
+  if (!folder.empty() && !std::filesystem::is_directory(folder, ec)) {
+    throw Error("cannot write picture " + quote(path) +
+                ": its folder does not exist (check that the folder exists and is writable)");
   }
   write_file_atomic(path, png);
 }

@@ -41,7 +41,7 @@ class Canvas {
   void read_rgb(std::span<unsigned char> rgb) const;
   // Writes a PNG as every output is written (base/files.h: a temporary file renamed into
   // place, so that a failed write leaves an existing file whole); throws lfgen::Error naming
-  // the file when it cannot be written.
+  // the file when it cannot be written or its folder does not exist.
   void write_png(const std::string& path) const;
 
  private:
