@@ -16,6 +16,8 @@
 
 #include "base/error.h"
 #include "base/files.h"
+#include "base/folder_lock.h"
+#include "base/json_diff.h"
 #include "base/json_parse.h"
 #include "base/parallel.h"
 #include "base/quote.h"
@@ -24,6 +26,7 @@
 #include "curriculum/beam_search.h"
 #include "curriculum/schema_transfer.h"
 #include "experiment/curriculum_trainer.h"
+#include "experiment/inputs.h"
 #include "experiment/spec_optimize.h"
 #include "lfgen/lf_gen.h"
 #include "rl/agent.h"
@@ -245,6 +248,7 @@ class Experiment {
 
   ExperimentResult run() {
     fs::create_directories(out_);
+    lock_folder();
     check_folder();
     lf_searches();
     const auto gathered = comm_.all_gather(hf_runs());
@@ -280,16 +284,46 @@ class Experiment {
     }
   }
 
-  // The config a folder was made with; another config in the same folder is refused.
-  void check_folder() {
-    const std::string config_text = cfg_.to_json().dump(2) + "\n";
-    if (fs::exists(out_ / "config.json") && slurp(out_ / "config.json") != config_text) {
-      throw Error(fmt::format(
-          "'{}' holds an experiment made with another config: use a new --out folder, or "
-          "delete it to start again",
-          out_.string()));
+  // One experiment per folder at a time: rank 0 holds the lock (every rank of one mpirun is one
+  // writer) and tells the others whether it got it, so that all ranks stop together if not.
+  void lock_folder() {
+    std::string refused;
+    if (comm_.rank() == 0) {
+      try {
+        lock_ = FolderLock(out_.string());
+      } catch (const Error& e) {
+        refused = e.what();
+      }
     }
-    if (comm_.rank() == 0) write_atomic(out_ / "config.json", config_text);
+    const std::string first = comm_.all_gather({refused}).front();  // rank 0's
+    if (!first.empty()) throw Error(first);
+  }
+
+  // The config a folder was made with; another config in the same folder is refused.
+  // Its inputs by content (the spec and the agent files, experiment/inputs.h) likewise.
+  void check_folder() {
+    const Json config = cfg_.to_json();
+    const std::string config_text = config.dump(2) + "\n";
+    const fs::path config_path = out_ / "config.json";
+    if (fs::exists(config_path)) {
+      const std::string old_text = slurp(config_path);
+      if (old_text != config_text) {
+        std::string what;
+        try {
+          what = describe_differences(parse_json(old_text, quote(config_path.string())), config);
+        } catch (const Error&) {
+          what = "its config.json is damaged";
+        }
+        if (what.empty()) what = "its config.json is laid out differently";
+        throw Error(fmt::format(
+            "'{}' holds an experiment made with another config ({}): use a new --out folder, or "
+            "delete it to start again",
+            out_.string(), what));
+      }
+    }
+    check_inputs(out_.string(), experiment_inputs(spec_, lf_agent_, hf_agent_), "an experiment",
+                 comm_.rank() == 0);
+    if (comm_.rank() == 0) write_atomic(config_path, config_text);
   }
 
   // 1. The LF curriculum searches (one, or one per seed), each kept in lf/seed_S/; every rank
@@ -573,6 +607,7 @@ class Experiment {
   const curriculum::TaskSpace space_;
   const long long hf_source_, hf_target_;
   std::map<std::uint64_t, Json> searches_;  // by seed: curriculum.json, seed and cost
+  FolderLock lock_;                         // rank 0's, while the experiment runs
 };
 
 }  // namespace

@@ -14,11 +14,14 @@
 //
 // Output folder:
 //   config.json                 the experiment config as resolved
+//   inputs.json                 the spec and agent configs by content (experiment/inputs.h)
 //   lf/seed_S/curriculum.json   the LF curriculum search (as `lfgen optimize` writes it)
 //   lf/seed_S/search.log
 //   runs/CONDITION/seed_S/      an HF run directory (rl/train.h): config.json, curve.csv, ...
 //   runs/CONDITION/seed_S/hf_curriculum.json
 //   summary.json  summary.md  curves.csv
+//   lfgen.lock    held by rank 0 while the experiment runs (base/folder_lock.h): a second
+//                 experiment on the folder is refused, naming the process that holds it
 #pragma once
 
 #include <string>

@@ -18,6 +18,8 @@
 
 #include "base/error.h"
 #include "base/files.h"
+#include "base/folder_lock.h"
+#include "base/json_diff.h"
 #include "base/kill_point.h"
 #include "base/random.h"
 #include "env/vec_env.h"
@@ -392,13 +394,22 @@ class Training {
     std::error_code ec;
     fs::create_directories(dir_, ec);
     if (ec) throw Error("cannot create run directory '" + run_.dir + "': " + ec.message());
+    lock_ = FolderLock(run_.dir);  // held until train() returns: one writer per run
     const Json config = config_json(agent_, tasks_, stop_, budget_, run_);
     const fs::path config_path = dir_ / "config.json";
     if (fs::exists(config_path)) {
-      if (parse_json_file(config_path) != config) {
-        throw Error("run directory '" + run_.dir +
-                    "' holds a run made with another config (see its config.json): choose "
-                    "another --out or delete that directory");
+      if (const Json old = parse_json_file(config_path); old != config) {
+        // A larger budget is not a continuation: PPO's learning-rate decay, the evaluations'
+        // schedule and a task's end all follow the budget, so the run would not be the one a
+        // run with that budget from the start makes.
+        const bool budget =
+            old.is_object() && old.contains("budget") && old.at("budget") != config.at("budget");
+        throw Error("run directory '" + run_.dir + "' holds a run made with another config (" +
+                    describe_differences(old, config) + "): choose another --out or delete that " +
+                    "directory" +
+                    (budget ? "; a run is not continued with a larger budget, which would "
+                              "change its learning-rate schedule and evaluations"
+                            : ""));
       }
     } else {
       write_atomic(config_path, config.dump(2) + "\n");
@@ -650,6 +661,7 @@ class Training {
   const int ntasks_;
   const bool has_dir_;
   const fs::path dir_, ckpt_path_, result_path_;
+  FolderLock lock_;  // declared before the files, so released after they are closed
   State st_;
   RowFile curve_, evals_;
   CriterionTracker tracker_;

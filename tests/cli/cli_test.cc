@@ -1,14 +1,23 @@
 // The command-line contract of `lfgen generate` and of errors in general: outputs a user relies
 // on, exit status 2 with a message naming the problem on bad input, nothing lost on failure.
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "base/folder_lock.h"
 #include "run_cli.h"
 
 namespace lfgen::testing {
@@ -154,6 +163,114 @@ TEST(CliPlotTest, PathsReachTheScriptAsTheyAre) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/injected"));
 }
 
+TEST(CliPlotTest, DamagedCurvesAndBadOutputsAreOneLineAndExitTwo) {
+  const std::string dir = temp_dir("plot_damaged");
+  const std::string header =
+      "condition,step,success_mean,success_low,success_high,greedy_mean,greedy_low,greedy_high\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"empty", ""},
+      {"header_only", header},
+      {"garbage", "hello, world\nthis is not a csv\n"},
+      {"short_row", header + "scratch,0,0.5\n"},
+      {"not_a_number", header + "scratch,0,x,0,0,0,0,0\n"},
+      {"nul", header + "scratch,0,0" + std::string(1, '\0') + ",0,0,0,0,0\n"},
+      {"latin1", header + "caf\xe9,0,0,0,0,0,0,0\n"}};
+  auto check = [](const CliResult& r, const std::string& what, const std::string& expect) {
+    EXPECT_EQ(r.status, 2) << what << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << what << ": " << r.err;
+    EXPECT_EQ(r.err.rfind("lfgen: error: ", 0), 0U) << what << ": " << r.err;
+    EXPECT_NE(r.err.find(expect), std::string::npos) << what << ": " << r.err;
+    EXPECT_EQ(r.err.find("Traceback"), std::string::npos) << what << ": " << r.err;
+  };
+  const std::vector<std::string> expected = {"is empty",    "holds no curve",  "has no column",
+                                             "3 cells",     "is not a number", "NUL byte",
+                                             "is not UTF-8"};
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const std::string d = dir + "/" + cases[i].first;
+    std::filesystem::create_directories(d);
+    std::ofstream(d + "/curves.csv", std::ios::binary) << cases[i].second;
+    check(run_cli("plot " + d + " -o " + d + "/out.png"), cases[i].first, expected[i]);
+    EXPECT_FALSE(std::filesystem::exists(d + "/out.png")) << cases[i].first;
+  }
+  const std::string fifo = dir + "/fifo";
+  std::filesystem::create_directories(fifo);
+  ASSERT_EQ(mkfifo((fifo + "/curves.csv").c_str(), 0600), 0);
+  check(run_cli("plot " + fifo + " -o " + dir + "/f.png"), "fifo", "is not a regular file");
+  const std::string folder = dir + "/folder";
+  std::filesystem::create_directories(folder + "/curves.csv");
+  check(run_cli("plot " + folder + " -o " + dir + "/d.png"), "folder", "is not a regular file");
+  // A good curves.csv, with outputs that cannot be written.
+  const std::string good = dir + "/good";
+  std::filesystem::create_directories(good);
+  std::ofstream(good + "/curves.csv")
+      << header << "scratch,0,0,0,0,0,0,0\nscratch,100,0.5,0.4,0.6,0.5,0.4,0.6\n";
+  check(run_cli("plot " + good + " -o " + dir + "/no/such/out.png"), "missing folder",
+        "does not exist");
+  check(run_cli("plot " + good + " -o " + good), "onto a folder", "is a folder");
+}
+
+TEST(CliPlotTest, APictureThatCannotBeWrittenLeavesTheOldOneWhole) {
+  // /dev/full fails every write: a symlink named PICTURE.tmp sends the temporary file there.
+  const std::string dir = temp_dir("picture_full");
+  const std::string header =
+      "condition,step,success_mean,success_low,success_high,greedy_mean,greedy_low,greedy_high\n";
+  std::ofstream(dir + "/curves.csv")
+      << header << "scratch,0,0,0,0,0,0,0\nscratch,100,0.5,0.4,0.6,0.5,0.4,0.6\n";
+  auto png = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const auto ok = run_cli("plot " + dir + " -o " + dir + "/curves.png");
+  ASSERT_EQ(ok.status, 0) << ok.err;
+  EXPECT_EQ(png(dir + "/curves.png").substr(1, 3), "PNG");
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  for (const std::string& command :
+       {"plot " + dir + " -o " + dir + "/old.png",
+        "render --spec src/domains/crafter/crafter.yaml --fidelity lf -o " + dir + "/old.png"}) {
+    std::ofstream(dir + "/old.png") << "old";
+    std::filesystem::remove(dir + "/old.png.tmp");
+    std::filesystem::create_symlink("/dev/full", dir + "/old.png.tmp");
+    const auto r = run_cli(command);
+    EXPECT_EQ(r.status, 2) << command << ": " << r.err;
+    EXPECT_NE(r.err.find("disk full"), std::string::npos) << command << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << command << ": " << r.err;
+    EXPECT_EQ(png(dir + "/old.png"), "old") << command;
+  }
+}
+
+TEST(CliErrorsTest, KeysGivenTwiceAndBytesAfterTheDocumentAreRefused) {
+  // Once accepted: the last value of a key won silently, and "{...}\0junk" read as "{...}".
+  const std::string dir = temp_dir("twice");
+  const std::string task = R"({"goal": "navigate", "objects": {
+      "arena": {"class": "wall", "width": 6, "height": 6}, "trees": {"class": "tree", "count": 1},
+      "rocks": {"class": "rock", "count": 0}, "table": {"class": "crafting_table", "count": 0},
+      "robot": {"class": "agent", "wood": 0, "stone": 0}}})";
+  std::ofstream(dir + "/good.json") << task;
+  std::ofstream(dir + "/twice.json") << R"({"goal": "craft", )" << task.substr(1);
+  std::ofstream(dir + "/nul.json", std::ios::binary) << task << '\0' << "junk";
+  std::ofstream(dir + "/garbage.json") << task << " junk";
+  const std::string rollout =
+      "rollout --spec src/domains/crafter/crafter.yaml --fidelity lf --steps 3 --task " + dir;
+  ASSERT_EQ(run_cli(rollout + "/good.json").status, 0);
+  for (const auto& [file, expect] : std::vector<std::pair<std::string, std::string>>{
+           {"twice", "has the key 'goal' twice in one object"},
+           {"nul", "a NUL byte at line 4"},
+           {"garbage", "is not valid JSON"}}) {
+    const auto r = run_cli(rollout + "/" + file + ".json");
+    EXPECT_EQ(r.status, 2) << file << ": " << r.err;
+    EXPECT_NE(r.err.find(expect), std::string::npos) << file << ": " << r.err;
+  }
+#ifdef LFGEN_WITH_TORCH
+  std::ofstream(dir + "/agent.yaml") << "ppo: {learning_rate: 0.001}\nppo: {epochs: 3}\n";
+  const auto r =
+      run_cli("train --spec src/domains/crafter/crafter.yaml --fidelity lf --steps 1000 --config " +
+              dir + "/agent.yaml --out " + dir + "/run");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("agent.yaml:2: ppo: given twice; give it once"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/run"));
+#endif
+}
+
 TEST(CliErrorsTest, UnknownSubcommandOrOptionExitsTwo) {
   EXPECT_EQ(run_cli("frobnicate").status, 2);
   EXPECT_EQ(run_cli("generate src/domains/crafter/crafter.yaml --colour red").status, 2);
@@ -255,6 +372,14 @@ TEST(CliRolloutTest, BadInputExitsTwo) {
       run_cli("rollout --spec src/domains/crafter/crafter.yaml --fidelity lf --task /no/task.json")
           .status,
       2);
+  // Past train's bound on budgets (1e15), refused at once: 2^63 once ran until killed.
+  for (const char* steps : {"1000000000000001", "9223372036854775807", "9223372036854775808"}) {
+    const auto big = run_cli(
+        std::string("rollout --spec src/domains/crafter/crafter.yaml --fidelity lf --steps ") +
+        steps);
+    EXPECT_EQ(big.status, 2) << steps << ": " << big.err;
+    EXPECT_NE(big.err.find("--steps"), std::string::npos) << steps << ": " << big.err;
+  }
 }
 
 TEST(CliRenderTest, WritesAPng) {
@@ -411,6 +536,214 @@ TEST(CliTrainTest, HerTrainsInHfAndLfAndRefusesABoxVariantOnTheDiscreteLfGrid) {
       dir + "/bad.yaml --out " + dir + "/bad");
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("replay_k"), std::string::npos) << bad.err;
+}
+
+TEST(CliLockTest, AFolderBeingWrittenIsRefusedNamingItsWriter) {
+  // This process holds each folder's lock, as a running lfgen would: every command that writes
+  // a folder exits 2 with one line naming the folder and this PID, and writes nothing in it.
+  const std::string dir = temp_dir("locked");
+  const std::string spec = "--spec src/domains/crafter/crafter.yaml ";
+  const std::vector<std::pair<std::string, std::string>> commands = {
+      {"run", "train " + spec + "--fidelity lf --algo ppo --steps 20000 --out "},
+      {"search", "optimize " + spec + "--candidates 2 --width 1 --depth 1 --out "},
+      {"exp", "experiment configs/crafter.yaml --quiet --no-plot --out "}};
+  for (const auto& [name, command] : commands) {
+    const std::string out = dir + "/" + name;
+    std::filesystem::create_directories(out);
+    const FolderLock held(out);
+    const auto r = run_cli(command + out);
+    EXPECT_EQ(r.status, 2) << command << ": " << r.err;
+    EXPECT_EQ(r.err, "lfgen: error: folder '" + out + "' is being written by process " +
+                         std::to_string(::getpid()) +
+                         ": wait for it to finish, or choose another --out\n")
+        << command;
+    std::vector<std::string> files;
+    for (const auto& e : std::filesystem::directory_iterator(out)) {
+      files.push_back(e.path().filename().string());
+    }
+    EXPECT_EQ(files, std::vector<std::string>{kLockFileName}) << command;
+  }
+}
+
+TEST(CliLockTest, TwoTrainsStartedTogetherLeaveTheRunOfOne) {
+  // Started at the same moment on one folder: one trains, the other is refused (exit 2), and
+  // the run left is the one a train alone makes (one header, every row once).
+  const std::string dir = temp_dir("together");
+  const std::string args =
+      "train --spec src/domains/crafter/crafter.yaml --fidelity lf --algo ppo --steps 40000 "
+      "--seed 3 --out ";
+  const std::string cli = std::string("'") + LFGEN_CLI + "' ";
+  const std::string both = "cd '" + source_dir() + "' && { (" + cli + args + dir +
+                           "/run >/dev/null 2>'" + dir + "/e1'; echo $? >'" + dir + "/s1') & (" +
+                           cli + args + dir + "/run >/dev/null 2>'" + dir + "/e2'; echo $? >'" +
+                           dir + "/s2') & wait; }";
+  ASSERT_EQ(std::system(both.c_str()), 0);
+  auto slurp = [](const std::string& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string s1 = slurp(dir + "/s1"), s2 = slurp(dir + "/s2");
+  ASSERT_TRUE((s1 == "0\n" && s2 == "2\n") || (s1 == "2\n" && s2 == "0\n"))
+      << s1 << s2 << slurp(dir + "/e1") << slurp(dir + "/e2");
+  const std::string refusal = slurp(dir + (s1 == "2\n" ? "/e1" : "/e2"));
+  EXPECT_NE(refusal.find("folder '" + dir + "/run' is being written by process "),
+            std::string::npos)
+      << refusal;
+  const auto alone = run_cli(args + dir + "/alone");
+  ASSERT_EQ(alone.status, 0) << alone.err;
+  // curve.csv less its wall-clock columns (10 and 11).
+  auto rows = [&](const std::string& run) {
+    std::istringstream in(slurp(dir + "/" + run + "/curve.csv"));
+    std::string line, out;
+    while (std::getline(in, line)) {
+      std::vector<std::string> cells;
+      std::stringstream ss(line);
+      std::string c;
+      while (std::getline(ss, c, ',')) cells.push_back(c);
+      for (std::size_t i = 0; i < cells.size(); ++i) {
+        if (i != 9 && i != 10) out += cells[i] + ",";
+      }
+      out += "\n";
+    }
+    return out;
+  };
+  EXPECT_EQ(rows("run"), rows("alone"));
+}
+
+TEST(CliTrainTest, AnotherConfigIsRefusedNamingEachSettingThatDiffers) {
+  const std::string dir = temp_dir("train_other");
+  const std::string args =
+      "train --spec src/domains/crafter/crafter.yaml --fidelity lf --algo ppo --out " + dir +
+      "/run --steps ";
+  const auto first = run_cli(args + "16384");
+  ASSERT_EQ(first.status, 0) << first.err;
+  const std::string config = dir + "/run/config.json";
+  std::ifstream in(config, std::ios::binary);
+  const std::string before((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // A larger --steps is refused (not a continuation), naming the budget's old and new values.
+  auto r = run_cli(args + "20000");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("(budget 16384 -> 20000, tasks[0].budget 16384 -> 20000)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("not continued with a larger budget"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  std::ofstream(dir + "/agent.yaml") << "ppo: {learning_rate: 0.001}\n";
+  r = run_cli(args + "16384 --config " + dir + "/agent.yaml");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("(agent.ppo.learning_rate 0.0003 -> 0.001)"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("larger budget"), std::string::npos) << r.err;
+  std::ifstream again(config, std::ios::binary);
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(again)), std::istreambuf_iterator<char>()),
+            before);
+}
+
+TEST(CliOptimizeTest, ASpecEditedInPlaceIsNoticedOnResume) {
+  // The search's nodes depend on what the spec says, not on its path: the same command after
+  // the spec was edited is refused, naming the change, and the search stays as it was.
+  const std::string dir = temp_dir("optimize_edited");
+  std::ifstream in(source_dir() + "/src/domains/crafter/crafter.yaml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::ofstream(dir + "/spec.yaml") << ss.str();
+  const std::string args = "optimize --spec " + dir +
+                           "/spec.yaml --candidates 1 --width 1 --depth 1 --source-steps 4096 "
+                           "--target-steps 8192 --out " +
+                           dir + "/search";
+  const auto first = run_cli(args);
+  ASSERT_EQ(first.status, 0) << first.err;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/search/inputs.json"));
+  const auto same = run_cli(args);
+  EXPECT_EQ(same.status, 0) << same.err;
+  std::ofstream(dir + "/spec.yaml", std::ios::app) << "env: {lf: {max_steps: 60}}\n";
+  const auto edited = run_cli(args);
+  EXPECT_EQ(edited.status, 2) << edited.err;
+  EXPECT_NE(edited.err.find("holds a search made with other inputs (spec.env.lf (none) -> "
+                            "{\"max_steps\":60.0})"),
+            std::string::npos)
+      << edited.err;
+}
+
+TEST(CliExperimentTest, AChangedSpecOrConfigIsRefusedNamingWhatChanged) {
+  const std::string dir = temp_dir("experiment_edited");
+  std::ifstream in(source_dir() + "/src/domains/crafter/crafter.yaml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::ofstream(dir + "/spec.yaml") << ss.str();
+  const std::string config = dir + "/exp.yaml";
+  std::ofstream(config) << "spec: spec.yaml\nseeds: 1\nconditions: [scratch]\n"
+                           "hf: {source_steps: 2048, target_steps: 4096, eval: {every: 4096, "
+                           "episodes: 1}}\n";
+  const std::string args = "experiment " + config + " --quiet --no-plot --out " + dir + "/out";
+  const auto first = run_cli(args);
+  ASSERT_EQ(first.status, 0) << first.err;
+  std::ofstream(dir + "/spec.yaml", std::ios::app) << "env: {hf: {max_steps: 300}}\n";
+  auto r = run_cli(args);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("holds an experiment made with other inputs (spec.env.hf (none) -> "
+                       "{\"max_steps\":300.0})"),
+            std::string::npos)
+      << r.err;
+  std::ofstream(config) << "spec: spec.yaml\nseeds: 2\nconditions: [scratch]\n"
+                           "hf: {source_steps: 2048, target_steps: 4096, eval: {every: 4096, "
+                           "episodes: 1}}\n";
+  r = run_cli(args);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("made with another config (seeds [0] -> [0,1])"), std::string::npos)
+      << r.err;
+}
+
+TEST(CliErrorsTest, APathThroughASymlinkLoopOrPastPathMaxExitsTwo) {
+  const std::string dir = temp_dir("loops");
+  std::filesystem::create_symlink(dir + "/b.yaml", dir + "/a.yaml");
+  std::filesystem::create_symlink(dir + "/a.yaml", dir + "/b.yaml");
+  auto r = run_cli("experiment " + dir + "/a.yaml --out " + dir + "/out");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("Too many levels of symbolic links"), std::string::npos) << r.err;
+  std::string deep = dir;
+  while (deep.size() < 5000) deep += "/abcdefghij";
+  r = run_cli("experiment " + deep + "/c.yaml --out " + dir + "/out");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("File name too long"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  // A path no check before named (std::filesystem throws): exit 2 all the same, not 3.
+  r = run_cli("plot " + dir + "/a.yaml -o " + dir + "/p.png");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(r.err, "lfgen: error: cannot use '" + dir +
+                       "/a.yaml/curves.csv': Too many levels of symbolic links; check the path\n");
+}
+
+TEST(CliTrainTest, ConfigsTheMachineCannotHoldAreOneLineAndExitTwo) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer needs more address space than the cap leaves";
+#else
+  // Under a 3 GiB address-space cap: her.buffer_size at its documented limit is refused with
+  // the figures before any work (once std::bad_alloc, exit 3); her.num_envs at its limit runs
+  // MuJoCo out of memory, whose error is lfgen's (once MuJoCo's handler: "Press Enter to exit"
+  // on stdout, exit 1). Neither writes MUJOCO_LOG.TXT into the current folder.
+  const std::string dir = temp_dir("machine_limits");
+  std::ofstream(dir + "/replay.yaml") << "her: {buffer_size: 100000000}\n";
+  std::ofstream(dir + "/envs.yaml") << "her: {num_envs: 4096}\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"replay", "her.buffer_size 100000000 (a replay of 2000000 episodes of 50 steps, 11.8 GB"},
+      {"envs", "MuJoCo: Could not allocate memory: there is too little memory for this many envs"}};
+  for (const auto& [name, expect] : cases) {
+    const std::string cmd = "cd '" + dir + "' && ulimit -v 3145728 && '" + LFGEN_CLI +
+                            "' train --spec '" + source_dir() +
+                            "/src/domains/pick_place/pick_place.yaml' --fidelity hf --algo her "
+                            "--steps 300 --config " +
+                            name + ".yaml --out " + name + " </dev/null >" + name + ".out 2>" +
+                            name + ".err";
+    const int raw = std::system(cmd.c_str());
+    std::ifstream in(dir + "/" + name + ".err");
+    const std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_TRUE(WIFEXITED(raw) && WEXITSTATUS(raw) == 2) << name << ": " << raw << " " << err;
+    EXPECT_EQ(err.rfind("lfgen: error: " + expect, 0), 0U) << name << ": " << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << name << ": " << err;
+  }
+  EXPECT_EQ(std::filesystem::file_size(dir + "/envs.out"), 0U);  // nothing on stdout
+  EXPECT_FALSE(std::filesystem::exists(dir + "/MUJOCO_LOG.TXT"));
+#endif
 }
 
 TEST(CliExperimentTest, MissingConfigExitsTwo) {
