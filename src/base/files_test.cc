@@ -8,27 +8,17 @@
 #include <gtest/gtest.h>
 
 #include "base/error.h"
+#include "base/test_util_test.h"
 
 namespace lfgen {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string message(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using testing::message;
 
 fs::path temp(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("lfgen_files_test_" + std::to_string(getpid())) / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
+  return testing::temp_folder("files_test", name);
 }
 
 TEST(Files, ReadRefusesMissingFilesFoldersAndTooLargeFiles) {
