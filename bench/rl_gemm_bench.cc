@@ -38,7 +38,7 @@ double ddpg_step_flops(int width) {
 }
 
 void BM_Sgemm(benchmark::State& state) {
-  torch::set_num_threads(1);
+  rl::configure_runtime(1);  // one thread, libtorch's and OpenBLAS's, as the agents run
   const auto w = state.range(0);
   auto x = torch::randn({kBatch, w});
   auto m = torch::randn({w, w});
