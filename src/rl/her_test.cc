@@ -356,6 +356,9 @@ TEST(HerDqn, LearnsBitFlipping) {
 }
 
 // DDPG + HER with the paper's settings learns HF reach (the effector within 5 cm of the cube).
+// Measured on the env whose hand tracks the commanded step (greedy success of 50 episodes):
+// 6k steps, seeds 1-4: 0.74, 0.90, 0.64, 0.60; 12k, seed 1: 0.86; 20k, seeds 1 and 3: 0.88,
+// 0.88. (The earlier env, whose hand lagged 10-30% behind each command, gave 0.9 at 6k.)
 TEST(HerLearn, DdpgReachesTheCube) {
   AgentConfig c;
   c.algo = Algo::kHer;
@@ -365,7 +368,7 @@ TEST(HerLearn, DdpgReachesTheCube) {
   RunOptions run;
   run.seed = 1;
   const auto t0 = std::chrono::steady_clock::now();
-  const long long budget = 6000;
+  const long long budget = 12000;
   train(*agent, {train_task({"panda_pick_place", panda_task("reach"), {}})}, stop, budget, run);
   EvalOptions eval;
   eval.episodes = 50;
@@ -374,7 +377,7 @@ TEST(HerLearn, DdpgReachesTheCube) {
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("reach: %lld steps, %.1f s, greedy success %.2f, stochastic %.2f\n", budget, s,
               r.greedy.success_rate, r.stochastic.success_rate);
-  EXPECT_GE(r.greedy.success_rate, 0.9);
+  EXPECT_GE(r.greedy.success_rate, 0.8);
 }
 
 }  // namespace

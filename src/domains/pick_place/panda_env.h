@@ -13,11 +13,18 @@
 //           above, and z >= 0.02 (the height of a cube's centre, so that the fingertips clear
 //           the table)
 //   a[3]    finger width target = current width + 0.2 m * a[3], clipped to [0, 0.08] m
-// The effector (the hand's site `tcp`, between the fingertip pads) is driven by damped least
-// squares IK on the site's Jacobian (mj_jacSite, panda_ik.h) with the gripper pointing down at a
-// fixed yaw (fingers closing along y), into the joints' position servos; the servos run with
-// gravity and bias compensation (qfrc_applied = the last qfrc_bias), as the real arm's
-// controller does, so that holding still is holding still.
+// The effector (the hand's site `tcp`, between the fingertip pads) is driven through damped
+// least-squares IK on the site's Jacobian (mj_jacSite, panda_ik.h), gripper down at a fixed yaw
+// (fingers closing along y): three IK steps from the current posture, each from the last's
+// kinematics, give the joints' goal (at most 0.2 rad a joint, 0.05 rad inside the limits). The
+// joints follow a ramp to it over the 40 ms under computed-torque control (control(): each
+// joint a critically damped spring, omega 100 rad/s, about the ramp, its speed fed forward;
+// tau = M qdd + bias, so gravity is compensated), so that repeated equal actions move the
+// effector by the commanded step. The torques are scaled down together so that the hand's
+// force stays under 300 N (2 kN for braking), no joint heads into
+// a limit faster than it can stop, and every joint stays within its torque limit.
+// The fingers are position servos (kp 4000 N/m, +-70 N, damping 150) with stiff contacts, so that a
+// closing command of any size (a[3] <= -0.05) holds a cube through full-speed lifts and carries.
 //
 // Observation (25 floats; panda-gym's layout, then the goals):
 //   [0, 3)    effector position (m)               [3, 6)    effector velocity (m/s)
@@ -60,14 +67,21 @@
 // pick_and_place.py and robots/panda.py, read at commit 10c4d8a):
 //   simulator   MuJoCo 2.2 with this arm written from the DH parameters (capsules and boxes);
 //               panda-gym: PyBullet with Franka's URDF and meshes
-//   control     one damped-least-squares IK step into joint position servos (kp 1000-4000,
-//               gravity compensated); panda-gym: PyBullet's iterative IK into position motors
-//               (87/12/120 N m). Not yet as DOMAINS.md asks: repeated equal actions move the
-//               effector up to 28% short of 0.05 m * a per step (asked: within 10%), with up
-//               to 8 mm of motion across the commanded axis
-//   fingers     position servos kp 300 N/m, +-20 N; panda-gym: 170 N motors. Not yet as
-//               DOMAINS.md asks: a grasped cube slides out of a full-speed lift unless
-//               a[3] <= -0.1 at every step (asked: any closing command, a[3] <= -0.05, holds)
+//   control     three DLS IK steps into computed-torque joint control with force and torque
+//               limits (above); panda-gym: PyBullet's iterative IK into position motors
+//               (87/12/120 N m). DOMAINS.md asks for "IK into joint position actuators":
+//               MuJoCo's position servos that track within 10% of the commanded step press a
+//               finger on a cube hard enough to sink it 2 cm into the table (soft contacts),
+//               while ones soft enough not to fall 20-30% short; the force-limited torque
+//               controller does both. Repeated equal actions move the effector 0.99-1.01 x
+//               0.05 m * a per step once up to speed (the first two steps from rest bring about
+//               9.5 kg of effective hand mass to 1.25 m/s; panda_env_test.cc measures it).
+//               Torque limits 174 N m (joints 1-4) and 24 N m (5-7), twice Franka's: this
+//               model's stretched arm at the largest workspace's far side needs more than 87 N m
+//               at the shoulder to move
+//   fingers     position servos kp 4000 N/m, +-70 N; panda-gym: 170 N motors
+//   scene       a floor 0.75 m below the table top: a cube that the hand strikes at full speed
+//               can leave the table, and lies there (panda-gym's falls to its plane too)
 //   effector    targets kept in the workspace plus 5 cm, z >= 0.02; panda-gym clips z >= 0 only
 //   cube        0.1 kg, pads' friction 1.5; panda-gym: 1 kg, fingers' lateral friction 1.0
 //   target      z in [0.02, H] before the table draw; panda-gym: 0.02 + [0, 0.2] (H = 0.2 is
@@ -76,7 +90,7 @@
 //   start       the effector at (0, 0, min(0.15, H + 0.05)); panda-gym: its neutral joints
 //   reward      +1 / -1 (the paper's); panda-gym's sparse reward is 0 / -1
 // Shared: 50 steps of 0.04 s, 5 cm success radius, 0.05 m and 0.2 m action scales, the
-// observation's layout, targets on the table with probability 0.3.
+// observation's layout, targets on the table with probability 0.3, a grasp that holds.
 //
 // Options: max_steps (50), step_reward (-1), goal_reward (1).
 // Allocation: reset() and step() allocate nothing; MuJoCo's mj_step works in the arena that
@@ -122,6 +136,16 @@ class PandaEnv final : public env::GoalEnv {
   static constexpr double kGoalDistance = 0.05;           // m
   static constexpr double kLift = 0.05;                   // m
   static constexpr double kTableTargetProbability = 0.3;  // panda-gym's
+  // The arm's controller (control()): IK iterations per action; the joints' tracking, omega
+  // 100 rad/s critically damped (1/s^2, 1/s); the hand's force limit (N) and the largest
+  // inertia the limit assumes the hand to have (kg).
+  static constexpr int kIkIterations = 3;
+  static constexpr double kStiffness = 1e4, kDamping = 200.0;
+  static constexpr double kMaxForce = 300.0, kMaxHandMass = 100.0;
+  // Braking (N) may be stronger, at hand speeds above kBrakeSpeed (m/s).
+  static constexpr double kMaxBrake = 2000.0, kBrakeSpeed = 0.05;
+  // A joint brakes for its limit once stopping before it needs this much (rad/s^2).
+  static constexpr double kLimitDeceleration = 20.0;
 
   // Registry entry: name, doc, options, make, can_build.
   static env::EnvInfo info();
@@ -177,6 +201,9 @@ class PandaEnv final : public env::GoalEnv {
   // One IK step from the current posture towards an effector position (at the fixed
   // orientation): writes the joints' change dq, returns the squared 6D error it started from.
   double ik_step(const DlsIk& ik, const double* target, double* dq) const;
+  // The arm's joint torques (ctrl) for one MuJoCo step, after mj_step1: the joints towards
+  // `reference` (rad) moving at `speed` (rad/s), the hand's force limited (kMaxForce).
+  void control(const double* reference, const double* speed);
   void write_obs(std::span<float> obs) const;
   TwoViews views() const;
 
@@ -189,13 +216,16 @@ class PandaEnv final : public env::GoalEnv {
   std::array<double, 3> box_lo_{}, box_hi_{};
   std::array<double, kArmJoints> q_start_{};
   std::array<double, kArmJoints> q_lo_{}, q_hi_{};  // the IK's limits: the joints' less a margin
-  DlsIk ik_;
   bool fixed_ = false;
   Layout fixed_layout_;
 
   // Episode state: the simulation, and what the goals need.
   std::unique_ptr<mjData, DataDeleter> d_;
-  std::vector<double> jacp_, jacr_;  // 3 x nv each, for the current qpos
+  std::vector<double> jacp_, jacr_;          // 3 x nv each, for the current qpos
+  std::vector<double> jac_, minv_jt_;        // 3 x nv each: control()'s scratch
+  std::vector<double> qdd_, tau_;            // nv each: control()'s scratch
+  std::array<double, kArmJoints> q_goal_{};  // this step's IK goal
+  DlsIk ik_;
   std::array<double, 3> desired_{};  // the desired goal (pick: start + lift; else the target)
   Layout layout_;                    // this episode's start
   int steps_ = 0;

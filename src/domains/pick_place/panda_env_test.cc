@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <set>
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
@@ -22,6 +23,7 @@ namespace {
 using testing::make;
 using testing::pick_place_task;
 
+constexpr double kCubeHalf = PandaEnv::kCubeHalf;
 constexpr const char* kPanda = "panda_pick_place";
 
 PandaEnv& panda(std::unique_ptr<env::Env>& e) {
@@ -149,6 +151,7 @@ TEST(PandaEnv, TenThousandRandomActionsBreakNothing) {
     std::uint64_t episode = 0;
     e->reset(0, obs);
     double worst_limit = 0.0, worst_box = 0.0, lowest = 1.0;
+    std::set<std::uint64_t> off_table;  // episodes in which a cube left the table
     for (int t = 0; t < c.steps; ++t) {
       float a[4];
       for (float& v : a) v = static_cast<float>(rng.uniform(-1.0, 1.0));
@@ -174,13 +177,19 @@ TEST(PandaEnv, TenThousandRandomActionsBreakNothing) {
         const double ex = std::max(p.effector_lo()[i] - obs[i], obs[i] - p.effector_hi()[i]);
         worst_box = std::max(worst_box, ex);
       }
-      // The cubes stay on the table (0.7 m each way from the centre) and above its top.
+      // A cube stays above the table's top while over it (0.7 m each way from the centre);
+      // one that the hand strikes at full speed can leave it, and then lies on the floor (0.75 m
+      // below), inside the observation's bounds.
       for (int adr : {p.panda().object_qpos, p.panda().distractor_qpos}) {
         if (adr < 0) continue;
-        ASSERT_LT(std::abs(d->qpos[adr]), 0.7) << "step " << t;
-        ASSERT_LT(std::abs(d->qpos[adr + 1]), 0.7) << "step " << t;
-        lowest = std::min(lowest, d->qpos[adr + 2]);
-        ASSERT_GT(d->qpos[adr + 2], 0.0) << "step " << t << ": through the table";
+        const double* q = d->qpos + adr;
+        if (std::abs(q[0]) < 0.7 - kCubeHalf && std::abs(q[1]) < 0.7 - kCubeHalf) {
+          lowest = std::min(lowest, q[2]);
+          ASSERT_GT(q[2], 0.0) << "step " << t << ": through the table";
+        } else {
+          ASSERT_GT(q[2], -0.75) << "step " << t << ": through the floor";
+          off_table.insert(episode);
+        }
       }
       ASSERT_EQ(d->warning[mjWARN_BADQACC].number, 0);
       ASSERT_EQ(d->warning[mjWARN_CONTACTFULL].number, 0);
@@ -191,6 +200,9 @@ TEST(PandaEnv, TenThousandRandomActionsBreakNothing) {
     EXPECT_LT(worst_limit, 1e-3) << "joint limits held (rad)";
     EXPECT_GT(lowest, 0.01) << "a cube pressed into the table by the gripper sinks by 1 cm at most";
     EXPECT_LT(worst_box, 0.03) << "the effector stays in its box (m)";
+    EXPECT_LE(off_table.size(), std::size_t(c.steps / 50 / 20))
+        << "episodes (of random actions) "
+           "that knocked a cube off the table";
     EXPECT_EQ(episode, std::uint64_t(c.steps / 50));
   }
 }
@@ -246,6 +258,100 @@ TEST(PandaEnv, ScriptedControllerSolvesRandomTasksOfTheSpecsRanges) {
     successes += ok;
   }
   EXPECT_GE(successes, tasks * 9 / 10);
+}
+
+// DOMAINS.md: a cube grasped with a closing command (a[3] <= -0.05) stays in the gripper
+// through full-speed lifts and carries (a[0:3] at +-1) until the fingers open, as panda-gym's
+// 170 N position-controlled fingers hold it. The whole grasp here uses the weakest closing
+// command, -0.05, from the open gripper on.
+TEST(PandaEnv, AGraspWithTheWeakestClosingCommandHoldsThroughFullSpeedLiftsAndCarries) {
+  auto e = make(kPanda, pick_place_task("pick_and_place", 0.3, 0.3, 0.2),
+                Json{{"object", {0.0, 0.0}}, {"target", {0.1, 0.1, 0.2}}}, {{"max_steps", 500}});
+  std::vector<float> obs(25);
+  e->reset(0, obs);
+  const double above[3] = {0.0, 0.0, 0.08}, at[3] = {0.0, 0.0, 0.02};
+  drive(*e, above, 12, obs);
+  drive(*e, at, 10, obs);
+  ASSERT_LT(std::abs(obs[PandaEnv::kEffectorPos + 2] - 0.02F), 0.01F);
+  for (int t = 0; t < 8; ++t) {  // close at -0.05: the width target 1 cm below the width
+    const float close[4] = {0, 0, 0, -0.05F};
+    e->step(close, obs);
+  }
+  ASSERT_LT(obs[PandaEnv::kWidth], 0.041F) << "the fingers did not close on the cube";
+  auto held_offset = [&] {
+    double d = 0;
+    for (int i = 0; i < 3; ++i) {
+      d = std::max<double>(
+          d, std::abs(obs[PandaEnv::kObjectPos + i] - obs[PandaEnv::kEffectorPos + i]));
+    }
+    return d;
+  };
+  // Up at full speed, then across at full speed along each axis and diagonally, then down.
+  const float moves[][4] = {{0, 0, 1, -0.05F},   {1, 0, 0, -0.05F},  {-1, 0, 0, -0.05F},
+                            {0, 1, 0, -0.05F},   {0, -1, 0, -0.05F}, {1, 1, 0, -0.05F},
+                            {-1, -1, 1, -0.05F}, {0, 0, -1, -0.05F}};
+  double worst = 0;
+  for (const auto& m : moves) {
+    for (int t = 0; t < 5; ++t) {
+      e->step(m, obs);
+      worst = std::max(worst, held_offset());
+    }
+  }
+  EXPECT_LT(worst, 0.015) << "the cube slid in (or out of) the fingers";
+  EXPECT_TRUE(e->state_json()["held"].get<bool>());
+  // Opened, the fingers let it go: it falls to the table.
+  const float open[4] = {0, 0, 0, 1};
+  for (int t = 0; t < 15; ++t) e->step(open, obs);
+  EXPECT_LT(obs[PandaEnv::kObjectPos + 2], 0.025F);
+  EXPECT_FALSE(e->state_json()["held"].get<bool>());
+}
+
+// DOMAINS.md: repeated equal actions move the effector within 10% of 0.05 m * a per step, along
+// each axis and both ways, with little motion across; the first two steps from rest excepted
+// (they bring about 9.5 kg of effective hand mass up to 1.25 m/s under the 300 N force limit).
+TEST(PandaEnv, RepeatedEqualActionsMoveTheEffectorAtTheCommandedSpeed) {
+  auto e = make(kPanda, pick_place_task("reach", 0.4, 0.4, 0.4), nullptr, {{"max_steps", 5000}});
+  const PandaEnv& p = panda(e);
+  std::vector<float> obs(25);
+  e->reset(1, obs);
+  double worst_along = 0, worst_across = 0;
+  int measured = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (float a : {1.0F, -1.0F, 0.5F, -0.5F}) {
+      // From rest near the far side of the effector box along `axis`, the box's centre across.
+      double from[3];
+      for (int i = 0; i < 3; ++i) from[i] = 0.5 * (p.effector_lo()[i] + p.effector_hi()[i]);
+      from[axis] = a > 0 ? p.effector_lo()[axis] + 0.02 : p.effector_hi()[axis] - 0.02;
+      drive(*e, from, 25, obs);
+      const float still[4] = {0, 0, 0, 1};
+      for (int t = 0; t < 10; ++t) e->step(still, obs);
+      const double room =
+          a > 0 ? p.effector_hi()[axis] - obs[axis] : obs[axis] - p.effector_lo()[axis];
+      // Steps whose target stays inside the box (a clipped one is not the commanded step).
+      const int steps = static_cast<int>(room / (PandaEnv::kMoveScale * std::abs(a))) - 1;
+      ASSERT_GE(steps, 4) << axis;
+      float act[4] = {0, 0, 0, 1};
+      act[axis] = a;
+      std::array<float, 3> prev{};
+      for (int t = 0; t < steps; ++t) {
+        std::copy(obs.begin(), obs.begin() + 3, prev.begin());
+        e->step(act, obs);
+        if (t < 2) continue;  // coming up to speed from rest
+        ++measured;
+        for (int i = 0; i < 3; ++i) {
+          const double moved = obs[i] - prev[i];
+          if (i == axis) {
+            worst_along = std::max(worst_along, std::abs(moved / (PandaEnv::kMoveScale * a) - 1.0));
+          } else {
+            worst_across = std::max(worst_across, std::abs(moved));
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(measured, 40);
+  EXPECT_LT(worst_along, 0.1) << "relative error of a step along the commanded axis";
+  EXPECT_LT(worst_across, 0.005) << "m of motion across it in one step";
 }
 
 TEST(PandaEnv, TargetsAreOnTheTableThreeTimesInTen) {

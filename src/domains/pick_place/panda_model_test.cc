@@ -93,9 +93,12 @@ TEST(PandaModel, JointLimitsAreThePublishedOnes) {
     EXPECT_EQ(p.q_lo[i], lo[i]) << i;
     EXPECT_EQ(p.q_hi[i], hi[i]) << i;
     EXPECT_TRUE(p.model->jnt_limited[i]);
-    // The servo cannot be commanded past the limits either.
-    EXPECT_EQ(p.model->actuator_ctrlrange[2 * i], lo[i]);
-    EXPECT_EQ(p.model->actuator_ctrlrange[2 * i + 1], hi[i]);
+    // The arm's actuators are torque motors, within twice Franka's limits (87 / 12 N m).
+    const double torque = i < 4 ? 174.0 : 24.0;
+    EXPECT_EQ(p.model->actuator_ctrlrange[2 * i], -torque);
+    EXPECT_EQ(p.model->actuator_ctrlrange[2 * i + 1], torque);
+    EXPECT_EQ(p.model->actuator_gaintype[i], mjGAIN_FIXED);
+    EXPECT_EQ(p.model->actuator_biastype[i], mjBIAS_NONE);
   }
   for (int f = 7; f < 9; ++f) {
     EXPECT_EQ(p.model->jnt_range[2 * f], 0.0);

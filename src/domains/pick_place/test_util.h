@@ -130,6 +130,8 @@ class PandaScript {
       case kDescend:
         set(to, o[0], o[1], o[2]);
         if (dist(p, o) < 0.01) phase_ = kClose;
+        // Knocked aside (a finger landed on the distractor): up again, and down from above.
+        if (std::hypot(p[0] - o[0], p[1] - o[1]) > 0.015) phase_ = kAbove;
         break;
       case kClose:
         set(to, o[0], o[1], o[2]);
