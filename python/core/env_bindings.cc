@@ -39,34 +39,82 @@ py::dict space_dict(const env::Space& s) {
   return d;
 }
 
-// Reads one action (a Python int, a numpy scalar or a sequence of floats) into `out`, refusing
-// one outside the space with a message naming the space.
+// "(1, 4)", "(4,)", "()": a shape as Python writes it.
+template <typename Int>
+std::string shape_text(const Int* dims, std::size_t ndim) {
+  std::string s = "(";
+  for (std::size_t d = 0; d < ndim; ++d) s += (d ? ", " : "") + std::to_string(dims[d]);
+  return s + (ndim == 1 ? ",)" : ")");
+}
+
+// "the action" (one env's) or "actions[i]" (row i of a batch): built only for a message.
+std::string action_name(int index) {
+  return index < 0 ? std::string("the action") : "actions[" + std::to_string(index) + "]";
+}
+
+// A Box action's finite values clipped to the bounds, as panda-gym and Gymnasium-Robotics clip
+// theirs (an agent adding Gaussian noise relies on it); NaN and infinities are refused. An
+// action inside the bounds is left bit for bit as it is.
+void clip_box_action(std::span<float> a, const env::Space& space, int index) {
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (!std::isfinite(a[k])) {
+      throw Error(action_name(index) + " has " + std::to_string(a[k]) + " at element " +
+                  std::to_string(k) + "; give finite numbers (finite values outside " +
+                  space.describe() + " are clipped to its bounds)");
+    }
+    a[k] = std::clamp(a[k], space.low()[k], space.high()[k]);
+  }
+}
+
+// Reads one action into `out`. Discrete: one integer (a Python int, a numpy integer or a 0-d
+// array; an integral float is taken too), never an array of shape (1,) or a list. Box: numbers
+// of exactly the space's shape (a (4,) action, not (1, 4) or (2, 2)), clipped as above.
+// Anything else is refused with a message naming the space.
 void read_action(const py::handle& action, const env::Space& space, std::span<float> out) {
+  const auto shown = [&] { return py::repr(action).cast<std::string>(); };
   if (space.is_discrete()) {
+    const std::string want = "the action must be one integer in [0, " + std::to_string(space.n()) +
+                             ") for " + space.describe() + ", got ";
+    if (py::isinstance<py::array>(action)) {
+      const auto a = py::reinterpret_borrow<py::array>(action);
+      if (a.ndim() != 0) {
+        throw Error(want + "an array of shape " +
+                    shape_text(a.shape(), static_cast<std::size_t>(a.ndim())) + ": " + shown());
+      }
+    } else if (py::isinstance<py::sequence>(action)) {
+      throw Error(want + shown());
+    }
     double v = 0.0;
     try {
       v = action.cast<double>();
     } catch (const py::cast_error&) {
-      throw Error("the action must be an integer in [0, " + std::to_string(space.n()) + ") for " +
-                  space.describe() + ", got " + py::repr(action).cast<std::string>());
+      throw Error(want + shown());
     }
     out[0] = static_cast<float>(v);
-  } else {
-    py::array_t<float, py::array::c_style | py::array::forcecast> a;
-    try {
-      a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(action);
-    } catch (const py::error_already_set&) {
+    if (!space.contains(out)) {
+      throw Error("the action " + shown() + " is outside " + space.describe() +
+                  "; give one inside the action space");
     }
-    if (!a || a.size() != static_cast<py::ssize_t>(out.size())) {
-      throw Error("the action must be " + std::to_string(out.size()) + " numbers for " +
-                  space.describe() + ", got " + py::repr(action).cast<std::string>());
-    }
-    std::copy(a.data(), a.data() + out.size(), out.begin());
+    return;
   }
-  if (!space.contains(out)) {
-    throw Error("the action " + py::repr(action).cast<std::string>() + " is outside " +
-                space.describe() + "; give one inside the action space");
+  py::array_t<float, py::array::c_style | py::array::forcecast> a;
+  try {
+    a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(action);
+  } catch (const py::error_already_set&) {
   }
+  const std::vector<int>& shape = space.shape();
+  const std::string want = "the action must be " + std::to_string(out.size()) +
+                           " numbers of shape " + shape_text(shape.data(), shape.size()) + " for " +
+                           space.describe() + ", got ";
+  if (!a) throw Error(want + shown());
+  bool same = a.ndim() == static_cast<py::ssize_t>(shape.size());
+  for (std::size_t d = 0; same && d < shape.size(); ++d) same = a.shape(d) == shape[d];
+  if (!same) {
+    throw Error(want + "shape " + shape_text(a.shape(), static_cast<std::size_t>(a.ndim())) + ": " +
+                shown());
+  }
+  std::copy(a.data(), a.data() + out.size(), out.begin());
+  clip_box_action(out, space, -1);
 }
 
 py::array_t<std::uint8_t> render_rgb(const env::Env& e, int width_px, bool beams) {
@@ -82,7 +130,10 @@ py::array_t<std::uint8_t> render_rgb(const env::Env& e, int width_px, bool beams
   return out;
 }
 
-// One env of a spec: lfgen.Env's core.
+// One env of a spec: lfgen.Env's core. It keeps the current episode's seed and actions, so
+// that lfgen.Env can be pickled and copied: the C++ envs cannot hand their state out, but every
+// draw of an episode comes from its seed, so replaying its actions from the seed rebuilds the
+// state exactly.
 class EnvCore {
  public:
   EnvCore(const std::string& spec_path, const std::string& fidelity, const py::object& task,
@@ -96,21 +147,60 @@ class EnvCore {
     obs_.assign(env().observation_space().flat_size(), 0.0F);
     act_.assign(env().action_space().flat_size(), 0.0F);
     goal_ = env::as_goal_env(env());
+    episode_actions_.reserve(std::size_t(std::min(env().max_episode_steps(), 4096)) * act_.size());
   }
 
   env::Env& env() const { return *built_.env; }
 
   py::array_t<float> reset(std::uint64_t seed) {
     env().reset(seed, obs_);
+    started_ = true;
+    episode_seed_ = seed;
+    episode_actions_.clear();
     return observation();
   }
 
   // (observation, reward, terminated, truncated, success)
   py::tuple step(const py::handle& action) {
+    if (!started_) {
+      throw Error(built_.env_name + ": step() before the first reset(); call reset() first");
+    }
     read_action(action, env().action_space(), act_);
     const env::StepResult r = env().step(act_, obs_);
+    episode_actions_.insert(episode_actions_.end(), act_.begin(), act_.end());
     return py::make_tuple(observation(), r.reward, r.terminated, r.truncated, r.success);
   }
+
+  // The current episode: (seed, actions as taken (steps x action size), clipped), or None
+  // before the first reset.
+  py::object episode() const {
+    if (!started_) return py::none();
+    const auto dim = static_cast<py::ssize_t>(act_.size());
+    const auto steps = static_cast<py::ssize_t>(episode_actions_.size()) / dim;
+    py::array_t<float> actions({steps, dim});
+    std::copy(episode_actions_.begin(), episode_actions_.end(), actions.mutable_data());
+    return py::make_tuple(episode_seed_, actions);
+  }
+
+  // Replays an episode read by episode(): reset(seed), then its actions in order. Returns the
+  // observation, that of the episode's last step.
+  py::array_t<float> replay(
+      std::uint64_t seed,
+      const py::array_t<float, py::array::c_style | py::array::forcecast>& actions) {
+    const auto dim = static_cast<py::ssize_t>(act_.size());
+    if (actions.ndim() != 2 || actions.shape(1) != dim) {
+      throw Error("replay: actions must have shape (steps, " + std::to_string(dim) + ")");
+    }
+    reset(seed);
+    for (py::ssize_t t = 0; t < actions.shape(0); ++t) {
+      const std::span<const float> a(actions.data() + t * dim, static_cast<std::size_t>(dim));
+      env().step(a, obs_);
+      episode_actions_.insert(episode_actions_.end(), a.begin(), a.end());
+    }
+    return observation();
+  }
+
+  bool terminates_on_success() const { return goal_ != nullptr && goal_->terminates_on_success(); }
 
   py::array_t<float> observation() const {
     return py::array_t<float>(static_cast<py::ssize_t>(obs_.size()), obs_.data());
@@ -152,6 +242,9 @@ class EnvCore {
   env::SpecEnv built_;
   std::vector<float> obs_, act_;
   const env::GoalEnv* goal_ = nullptr;
+  bool started_ = false;
+  std::uint64_t episode_seed_ = 0;
+  std::vector<float> episode_actions_;  // steps x action size
 };
 
 // A batch of envs of a spec: lfgen.VectorEnv's core. Observations, rewards and flags live in
@@ -177,6 +270,8 @@ class VecEnvCore {
     vec_ = std::make_unique<env::VecEnv>(std::move(envs), seed);
     actions_.assign(std::size_t(num_envs) * vec_->action_dim(), 0.0F);
     done_.assign(num_envs, 0);
+    success_.assign(num_envs, 0);
+    success_mask_.assign(num_envs, 0);
     ep_success_.assign(num_envs, 0);
     ep_return_.assign(num_envs, 0.0);
     ep_length_.assign(num_envs, 0);
@@ -190,6 +285,11 @@ class VecEnvCore {
     vec_->reset(seed);
   }
 
+  void start_next_episodes() {
+    py::gil_scoped_release release;
+    vec_->start_next_episodes();
+  }
+
   // Steps every env; returns how many episodes ended, whose statistics are then in the
   // episode buffers (episode_views).
   int step(const py::array& actions) {
@@ -198,9 +298,22 @@ class VecEnvCore {
       py::gil_scoped_release release;
       vec_->step(actions_);
     }
+    // The step info of the envs whose episode went on, as Gymnasium's vector envs batch it:
+    // an ended episode's is its final_info, and the env's row of `success` is left 0.
+    const auto successes = vec_->successes();
+    const auto terminated = vec_->terminated();
+    const auto truncated = vec_->truncated();
+    for (std::size_t i = 0; i < success_.size(); ++i) {
+      success_mask_[i] = !(terminated[i] || truncated[i]);
+      success_[i] = success_mask_[i] && successes[i];
+    }
     const auto finished = vec_->finished();
     if (!finished.empty() || any_done_) {
+      // Rows of envs whose episode did not end hold 0, as Gymnasium's.
       std::fill(done_.begin(), done_.end(), 0);
+      std::fill(ep_success_.begin(), ep_success_.end(), 0);
+      std::fill(ep_return_.begin(), ep_return_.end(), 0.0);
+      std::fill(ep_length_.begin(), ep_length_.end(), 0);
       for (const auto& f : finished) {
         done_[f.env_index] = 1;
         ep_return_[f.env_index] = f.episode_return;
@@ -213,8 +326,10 @@ class VecEnvCore {
   }
 
   // Per env, for the episodes that ended in the last step (where done): return, length,
-  // success. Preallocated; rows of other envs hold stale values.
+  // success; 0 in the rows of other envs. Preallocated.
   std::vector<std::uint8_t> done_, ep_success_;
+  // Per env, the last step's success where its episode went on (success_mask_), else 0.
+  std::vector<std::uint8_t> success_, success_mask_;
   std::vector<double> ep_return_;
   std::vector<std::int64_t> ep_length_;
 
@@ -248,7 +363,8 @@ class VecEnvCore {
   }
 
   // The batch's actions -> actions_ (no allocation for C-contiguous int or float arrays);
-  // every action is checked before any env steps, so a refused batch changes nothing.
+  // every action is checked (Box rows clipped as one env's are) before any env steps, so a
+  // refused batch changes nothing.
   void read_actions(const py::array& actions) {
     const int n = vec_->num_envs();
     const int dim = vec_->action_dim();
@@ -257,11 +373,7 @@ class VecEnvCore {
                                            : (actions.ndim() == 2 && actions.shape(0) == n &&
                                               actions.shape(1) == dim);
     if (!shape_ok) {
-      std::string got = "(";
-      for (py::ssize_t d = 0; d < actions.ndim(); ++d) {
-        got += (d ? ", " : "") + std::to_string(actions.shape(d));
-      }
-      got += actions.ndim() == 1 ? ",)" : ")";
+      const std::string got = shape_text(actions.shape(), static_cast<std::size_t>(actions.ndim()));
       throw Error("actions must have shape " +
                   (as.is_discrete() ? "(" + std::to_string(n) + ",)"
                                     : "(" + std::to_string(n) + ", " + std::to_string(dim) + ")") +
@@ -288,8 +400,10 @@ class VecEnvCore {
       std::copy(f.data(), f.data() + actions_.size(), actions_.begin());
     }
     for (int i = 0; i < n; ++i) {
-      const std::span<const float> a(actions_.data() + std::size_t(i) * dim, dim);
-      if (!as.contains(a)) {
+      const std::span<float> a(actions_.data() + std::size_t(i) * dim, dim);
+      if (!as.is_discrete()) {
+        clip_box_action(a, as, i);
+      } else if (!as.contains(a)) {
         throw Error("actions[" + std::to_string(i) +
                     "] = " + (dim == 1 ? std::to_string(a[0]) : std::string("(vector)")) +
                     " is outside " + as.describe() + "; give actions inside the action space");
@@ -334,6 +448,8 @@ void bind_envs(py::module_& m) {
            py::arg("spec"), py::arg("fidelity"), py::arg("task"), py::arg("options"))
       .def("reset", &EnvCore::reset, py::arg("seed"))
       .def("step", &EnvCore::step, py::arg("action"))
+      .def("episode", &EnvCore::episode)
+      .def("replay", &EnvCore::replay, py::arg("seed"), py::arg("actions"))
       .def("observation", &EnvCore::observation)
       .def(
           "render",
@@ -354,6 +470,7 @@ void bind_envs(py::module_& m) {
              return e.goal_values(a, d, true);
            })
       .def_property_readonly("goal_layout", &EnvCore::goal_layout)
+      .def_property_readonly("terminates_on_success", &EnvCore::terminates_on_success)
       .def_property_readonly(
           "observation_space",
           [](const EnvCore& e) { return space_dict(e.env().observation_space()); })
@@ -371,6 +488,17 @@ void bind_envs(py::module_& m) {
            py::arg("spec"), py::arg("fidelity"), py::arg("num_envs"), py::arg("task"),
            py::arg("seed"), py::arg("options"))
       .def("reset", &VecEnvCore::reset, py::arg("seed"))
+      .def("start_next_episodes", &VecEnvCore::start_next_episodes)
+      .def(
+          "render",
+          [](VecEnvCore& c, int i, int width) {
+            if (i < 0 || i >= c.vec().num_envs()) {
+              throw Error("env index " + std::to_string(i) + " is outside 0.." +
+                          std::to_string(c.vec().num_envs() - 1));
+            }
+            return render_rgb(c.vec().env(i), width, false);
+          },
+          py::arg("index"), py::arg("width") = 480)
       .def("step", &VecEnvCore::step, py::arg("actions"))
       .def("random_steps", &VecEnvCore::random_steps, py::arg("batches"), py::arg("seed") = 0)
       // Views of the C++ buffers, valid for the core's life; their contents change at each
@@ -396,6 +524,13 @@ void bind_envs(py::module_& m) {
                  view(c.ep_return_.data(), n, 0, self, py::dtype::of<double>()),
                  view(c.ep_length_.data(), n, 0, self, py::dtype::of<std::int64_t>()),
                  view(c.ep_success_.data(), n, 0, self, py::dtype("bool")));
+           })
+      .def("step_info_views",
+           [](py::object self) {
+             auto& c = self.cast<VecEnvCore&>();
+             const py::ssize_t n = c.vec().num_envs();
+             return py::make_tuple(view(c.success_.data(), n, 0, self, py::dtype("bool")),
+                                   view(c.success_mask_.data(), n, 0, self, py::dtype("bool")));
            })
       .def(
           "finished",

@@ -1,6 +1,7 @@
 // _lfgen: the C++ half of the Python package `lfgen` (python/lfgen/ is the Gymnasium-shaped
-// half). Every lfgen::Error becomes lfgen.Error carrying the C++ message.
+// half). Every lfgen::Error becomes lfgen.Error (a ValueError) carrying the C++ message.
 #include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
 
 #include <cstdint>
 
@@ -13,10 +14,12 @@ namespace py = pybind11;
 
 PYBIND11_MODULE(_lfgen, m) {
   m.doc() = "lfgen's C++ core; use the package `lfgen`, not this module.";
-  static py::exception<lfgen::Error> error(m, "Error");
+  // A ValueError, as Gymnasium-Robotics' refusal of a wrong action shape is, so that code
+  // catching ValueError around an env catches it too.
+  static py::exception<lfgen::Error> error(m, "Error", PyExc_ValueError);
   error.doc() =
-      "A refused input (spec, task, option, action, ...): the message says what is wrong and how "
-      "to mend it. The only exception type lfgen raises for bad input.";
+      "A refused input (spec, task, option, action, seed, ...): the message says what is wrong "
+      "and how to mend it. The only exception type lfgen raises for bad input; a ValueError.";
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);

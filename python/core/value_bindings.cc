@@ -61,7 +61,10 @@ void bind_values(py::module_& m) {
       .def(
           "__eq__", [](const oomdp::Task& a, const oomdp::Task& b) { return a == b; },
           py::is_operator())
-      .def("__repr__", [](const oomdp::Task& t) { return "lfgen.Task(" + t.describe() + ")"; });
+      .def("__repr__", [](const oomdp::Task& t) { return "lfgen.Task(" + t.describe() + ")"; })
+      // Pickled (and deep-copied) as its dict form, so that lfgen.Env objects holding one pickle.
+      .def(py::pickle([](const oomdp::Task& t) { return to_py(Json(t)); },
+                      [](const py::object& d) { return require_task(d, "a pickled task"); }));
 
   py::class_<PyAffineMap>(
       m, "AffineMap",

@@ -1,8 +1,10 @@
 """lfgen: low-fidelity environments and curriculum schema transfer for RL, from Python.
 
-Envs with the Gymnasium API (real gymnasium.Env objects where gymnasium is importable):
+Envs with Gymnasium's API (real gymnasium.Env objects where gymnasium is importable, else
+stand-ins with its behaviour; lfgen.envs and lfgen.vector list what differs):
   make(spec, fidelity="lf", task=None, seed=None, render_mode=None, **env_options) -> Env
-  VectorEnv(spec, fidelity, num_envs, task=None, seed=None, copy=True, **env_options)
+  VectorEnv(spec, fidelity, num_envs, task=None, seed=None, copy=True, render_mode=None,
+            **env_options)
 The spec's values and LF_Gen:
   generate(spec) -> dict            the `lfgen generate` document
   AffineMap(spec).to_hf(task) / .to_lf(task), Task(dict), to_hf(spec, lf_task)
@@ -11,7 +13,7 @@ The pipeline, with the CLI's semantics (GIL released while they run):
   train(spec, fidelity, ...) -> dict          `lfgen train`'s result.json
   optimize(spec, out, ...) -> dict            `lfgen optimize`'s curriculum.json
   experiment(config, out, ...) -> dict        `lfgen experiment`'s summary.json
-Every refused input raises lfgen.Error with the C++ message.
+Every refused input raises lfgen.Error (a ValueError) with the C++ message.
 """
 from ._lfgen import (
     AffineMap,
@@ -27,7 +29,8 @@ from ._lfgen import (
     transfer,
 )
 from . import spaces
-from .envs import Env, EnvSpec, GoalEnv, make
+from ._gymnasium import EnvSpec
+from .envs import Env, GoalEnv, make
 from .spaces import HAVE_GYMNASIUM
 from .vector import VectorEnv
 

@@ -4,121 +4,165 @@ API and batched numpy arrays.
 Autoreset: Gymnasium's **same-step** mode (``gymnasium.vector.AutoresetMode.SAME_STEP``; this is
 not Gymnasium 1.x's default next-step mode). When env i's episode ends in a step, that step
 already resets it: row i of the returned observations is the first observation of env i's next
-episode, ``terminated[i]`` / ``truncated[i]`` say why the old one ended, and its last
-observation is ``info["final_obs"][i]`` (valid where ``info["_final_obs"][i]``). The ended
-episode's return, length and success are in ``info["episode"]`` ({"r", "l", "success"}, valid
-where ``info["_episode"]``); ``info["final_info"]`` holds the ended episode's step info
-(``{"success", "_success"}``), as Gymnasium's same-step vector envs give it. No step is spent on a reset, and the next action goes to the new
-episode.
+episode and ``terminated[i]`` / ``truncated[i]`` say why the old one ended. No step is spent on
+a reset, and the next action goes to the new episode.
+
+Info, as Gymnasium's SyncVectorEnv in same-step mode batches lfgen.make envs' infos: every step
+``info["success"]`` (bool per env) with its mask ``info["_success"]``, True for the envs whose
+episode went on (an ended episode's step info is its final info; its row of ``success`` is
+False; where every episode ended, Gymnasium's info has no ``success`` at all, lfgen's an
+all-False mask). Where episodes ended (masks ``info["_final_obs"]``, ``info["_final_info"]``):
+``info["final_obs"]``, an object array holding the ended episode's last observation in those
+rows and None elsewhere, and ``info["final_info"]`` = ``{"success", "_success"}``. lfgen adds
+``info["episode"]`` = ``{"r", "l", "success"}`` (return, length, success; 0 elsewhere) with mask
+``info["_episode"]``, as Gymnasium's RecordEpisodeStatistics gives ``r`` and ``l``.
 
 Seeding: env i's k-th episode is seeded derive_seed(derive_seed(seed, i), k), as the trainer's
-batches are; ``reset(seed=S)`` starts every env afresh from S.
+batches are; ``reset(seed=S)`` starts every env afresh from S (and seeds ``np_random``), and
+``reset()`` without a seed ends every env's episode and starts its next one, continuing its
+stream of episodes, as Gymnasium's reset(seed=None) does. The constructor's ``seed`` is the seed
+of the first reset() (the batch is built reset with it, so step() may come first); without one
+the batch draws it from ``np_random``, i.e. from the OS's entropy.
+
+Where it differs from Gymnasium's SyncVectorEnv over the same envs: reset(seed=S) seeds env i
+with derive_seed(S, i), not S + i, and takes no list of seeds; reset(options=...) takes only
+None or {} (no ``reset_mask``); the infos of reset() and of envs autoreset in a step do not
+carry the single envs' reset info; observations are the flat rows for goal envs too (no dict
+observations); there is no ``call``/``get_attr``/``set_attr``; it cannot be pickled (build
+another from ``spec.kwargs``); and it is a context manager, which Gymnasium's vector envs are
+not.
 """
 import numpy as np
 
+from . import _gymnasium
 from . import _lfgen
 from . import spaces as _spaces
-from .envs import Error, _check_options, _env_spec, _spec_path, _task_arg
-
-try:  # pragma: no cover - depends on the machine
-    import gymnasium as _gym
-
-    _Base = _gym.vector.VectorEnv
-    _SAME_STEP = _gym.vector.AutoresetMode.SAME_STEP if hasattr(_gym.vector, "AutoresetMode") else "same-step"
-except ImportError:
-    _gym = None
-    _Base = object
-    _SAME_STEP = "same-step"
+from .envs import (Error, RENDER_MODES, _check_options, _check_render_mode, _check_seed,
+                   _entropy_seed, _spec_path, _task_arg, _task_kwarg)
 
 
-class VectorEnv(_Base):
+class VectorEnv(_gymnasium.VectorEnv):
     """``num_envs`` envs of a spec at one fidelity, stepped as a batch in C++.
 
     Args:
       spec: spec file (YAML). fidelity: "lf" or "hf".
       num_envs: envs in the batch (1..65536).
       task: dict, lfgen.Task or task file path; default the fidelity's target task.
-      seed: the batch's seed (default 0); see the module doc for the episode seeds.
+      seed: the seed of the first reset() (None: drawn from entropy); see the module doc.
       copy: True (default, as Gymnasium's vector envs): step() and reset() return fresh arrays.
         False: they return read-only views of the C++ buffers, without a copy (info's arrays
         too); a view's contents change at the next step or reset (copy what you keep).
+      render_mode: None or "rgb_array"; render() returns one picture per env either way.
       **env_options: env options by name on top of the spec's (see lfgen.make), and layout=.
 
     Observations are the envs' flat float32 vectors, for goal-conditioned envs too (their goals
     sit where lfgen.GoalEnv.goal_layout says; lfgen.make builds the dict-observation GoalEnv).
 
     step(actions) takes an int array of shape (num_envs,) (Discrete) or a float array
-    (num_envs, action size) (Box), and returns (obs (num_envs, obs size) float32, rewards
-    (num_envs,) float32, terminated (num_envs,) bool, truncated (num_envs,) bool, info). The
-    GIL is released while the envs step, so other Python threads run meanwhile; one
-    VectorEnv must not be stepped from two threads at once. An action outside the action space
-    raises lfgen.Error before any env steps.
+    (num_envs, action size) (Box, clipped to the bounds as lfgen.make's envs clip), and returns
+    (obs (num_envs, obs size) float32, rewards (num_envs,) float32, terminated (num_envs,)
+    bool, truncated (num_envs,) bool, info). The GIL is released while the envs step, so other
+    Python threads run meanwhile; one VectorEnv must not be stepped from two threads at once.
+    An action outside the action space (NaN or infinities for Box) raises lfgen.Error before
+    any env steps.
     """
 
-    metadata = {"autoreset_mode": _SAME_STEP, "render_modes": []}
+    metadata = {"autoreset_mode": _gymnasium.SAME_STEP, "render_modes": RENDER_MODES, "render_fps": 10}
 
-    def __init__(self, spec, fidelity="lf", num_envs=1, task=None, seed=None, copy=True, **env_options):
+    def __init__(self, spec, fidelity="lf", num_envs=1, task=None, seed=None, copy=True,
+                 render_mode=None, **env_options):
         path = _spec_path(spec)
         if not isinstance(num_envs, (int, np.integer)):
             raise Error(f"num_envs must be an integer, got {num_envs!r}")
-        self._seed = 0 if seed is None else int(seed)
-        self._core = _lfgen._VecEnvCore(path, fidelity, int(num_envs), _task_arg(task), self._seed, env_options)
+        _check_render_mode(render_mode)
+        if seed is None:
+            self._first_seed = (_entropy_seed(self.np_random), False)
+        else:
+            self._first_seed = (_check_seed(seed), True)
+        self._core = _lfgen._VecEnvCore(path, fidelity, int(num_envs), _task_arg(task),
+                                        self._first_seed[0], env_options)
         info = self._core.info
         self.env_name = info["env_name"]
         self.fidelity = info["fidelity"]
         self.task = _lfgen.Task(info["task"])
         self.num_envs = int(num_envs)
         self.copy = bool(copy)
-        self.render_mode = None
+        self.render_mode = render_mode
         self.single_observation_space = _spaces.from_core(self._core.observation_space)
         self.single_action_space = _spaces.from_core(self._core.action_space)
         self.observation_space = _spaces.batch(self.single_observation_space, self.num_envs)
         self.action_space = _spaces.batch(self.single_action_space, self.num_envs)
-        self.spec = _env_spec(self.env_name, self._core.max_episode_steps,
-                              dict(spec=path, fidelity=fidelity, task=task, **env_options))
+        kwargs = dict(spec=path, fidelity=fidelity, num_envs=self.num_envs, task=_task_kwarg(task),
+                      seed=seed, copy=copy, **env_options)
+        if render_mode is not None:
+            kwargs["render_mode"] = render_mode
+        self.spec = _gymnasium.env_spec(self.env_name, self._core.max_episode_steps, kwargs, vector=True)
         self._obs, self._rewards, self._terminated, self._truncated, self._final_obs = self._core.views()
         self._episode = self._core.episode_views()
-        for a in (self._obs, self._rewards, self._terminated, self._truncated, self._final_obs, *self._episode):
+        self._success, self._success_mask = self._core.step_info_views()
+        for a in (self._obs, self._rewards, self._terminated, self._truncated, self._final_obs,
+                  self._success, self._success_mask, *self._episode):
             a.flags.writeable = False
         self.closed = False
 
     def reset(self, *, seed=None, options=None):
-        """Starts every env afresh; returns (observations, info). seed: the batch's new seed
-        (None: the current one again, so reset() repeats the first episodes)."""
+        """Starts episodes in every env; returns (observations, info). seed: the batch's new
+        seed (every env afresh); None: every env's next episode (the first time: the
+        constructor's seed)."""
         _check_options(options)
+        first, self._first_seed = self._first_seed, None
+        if seed is None and first is not None and first[1]:
+            seed = first[0]
         if seed is not None:
-            if not isinstance(seed, (int, np.integer)) or seed < 0:
-                raise Error(f"seed must be a non-negative integer, got {seed!r}")
-            self._seed = int(seed)
-        self._core.reset(self._seed)
+            seed = _check_seed(seed)
+            super().reset(seed=seed)
+            self._core.reset(seed)
+        elif first is not None:
+            self._core.reset(first[0])  # the entropy seed the batch was built with
+        else:
+            self._core.start_next_episodes()
         return (self._obs.copy() if self.copy else self._obs), {}
 
     def step(self, actions):
-        """Steps every env; see the class doc for the arrays and the autoreset."""
+        """Steps every env; see the module doc for the arrays, the info and the autoreset."""
         if not isinstance(actions, np.ndarray):
             actions = np.asarray(actions)
         ended = self._core.step(actions)
         c = self.copy
-        info = {}
+        keep = (lambda a: a.copy()) if c else (lambda a: a)  # noqa: E731
+        info = {"success": keep(self._success), "_success": keep(self._success_mask)}
         if ended:
             done, r, l, s = self._episode
-            if c:
-                done, r, l, s, final = done.copy(), r.copy(), l.copy(), s.copy(), self._final_obs.copy()
-            else:
-                final = self._final_obs
+            final = np.full(self.num_envs, None, dtype=object)
+            for i in np.flatnonzero(done):
+                final[i] = keep(self._final_obs[i])
             info["final_obs"] = final
-            info["_final_obs"] = done
-            info["episode"] = {"r": r, "l": l, "success": s}
-            info["_episode"] = done
-            info["final_info"] = {"success": s, "_success": done}
-            info["_final_info"] = done
+            info["_final_obs"] = keep(done)
+            info["final_info"] = {"success": keep(s), "_success": keep(done)}
+            info["_final_info"] = keep(done)
+            info["episode"] = {"r": keep(r), "l": keep(l), "success": keep(s)}
+            info["_episode"] = keep(done)
         if c:
             return self._obs.copy(), self._rewards.copy(), self._terminated.copy(), self._truncated.copy(), info
         return self._obs, self._rewards, self._terminated, self._truncated, info
 
-    def close(self, **kwargs):
-        """Releases nothing outside the process; safe to call twice."""
-        self.closed = True
+    def render(self, width=480):
+        """The envs' current states as RGB pictures: a tuple of uint8 arrays (h, w, 3)."""
+        return tuple(self._core.render(i, int(width)) for i in range(self.num_envs))
+
+    def close_extras(self, **kwargs):
+        """Releases nothing outside the process; close() is safe to call twice."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *args):
+        self.close()
+        return False
+
+    def __reduce__(self):
+        raise Error("an lfgen.VectorEnv cannot be pickled or copied; build another with "
+                    "lfgen.VectorEnv(**vec.spec.kwargs)")
 
     @property
     def total_steps(self):

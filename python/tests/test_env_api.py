@@ -51,8 +51,11 @@ def test_same_seed_same_episodes_and_reset_without_seed_continues():
     assert np.array_equal(b.reset(seed=5)[0], first)
     # make(seed=S) seeds the first reset() without a seed.
     assert np.array_equal(lfgen.make(CRAFTER, "lf", seed=11).reset()[0], o1)
-    # Never seeded: seed 0, reproducibly.
-    assert np.array_equal(lfgen.make(CRAFTER, "lf").reset()[0], lfgen.make(CRAFTER, "lf").reset(seed=0)[0])
+    # Never seeded: the sequence's seed comes from entropy (as Gymnasium's unseeded envs), so
+    # two unseeded envs start different streams of episodes.
+    unseeded = [lfgen.make(CRAFTER, "lf") for _ in range(2)]
+    streams = [np.stack([e.reset()[0] for _ in range(3)]) for e in unseeded]
+    assert not np.array_equal(streams[0], streams[1])
 
 
 def test_episode_ends_by_truncation_and_stepping_on_is_refused():
@@ -160,7 +163,9 @@ def test_pick_place_hf_is_a_goal_env_with_gymnasium_robotics_conventions():
     dg = np.stack([obs["desired_goal"], obs["achieved_goal"], obs["desired_goal"], obs["achieved_goal"]])
     r = env.compute_reward(ag, dg, {})
     assert r.shape == (4,) and r[1] == r[3] and r[1] > r[0]
-    assert env.compute_terminated(ag, dg).tolist() == [terminated, True, terminated, True]
+    # The HF env never terminates (as panda-gym's), so compute_terminated is False even for a
+    # goal that holds: it agrees with step(), not with is_success.
+    assert env.compute_terminated(ag, dg).tolist() == [False] * 4 and not env.terminates_on_success
     with pytest.raises(lfgen.Error, match="shape"):
         env.compute_reward(ag[:, :2], dg)
     # A VectorEnv of it has the flat rows, the goals where goal_layout says.
@@ -182,6 +187,10 @@ def test_pick_place_hf_is_a_goal_env_with_gymnasium_robotics_conventions():
         assert terminated == lf.compute_terminated(obs["achieved_goal"], obs["desired_goal"], info)
         if terminated or truncated:
             obs, _ = lf.reset()
+    # Relabelled: a desired goal set to the achieved one holds and ends the episode there.
+    ag = np.stack([obs["achieved_goal"]] * 2)
+    dg = np.stack([obs["achieved_goal"], obs["desired_goal"]])
+    assert lf.terminates_on_success and lf.compute_terminated(ag, dg).tolist()[0] is True
 
 
 def test_box_actions_are_checked_against_the_bounds():
@@ -189,8 +198,18 @@ def test_box_actions_are_checked_against_the_bounds():
     env.reset(seed=0)
     with pytest.raises(lfgen.Error, match="4 numbers"):
         env.step([0.0, 0.0])
-    with pytest.raises(lfgen.Error, match="outside"):
-        env.step(np.full(4, 7.0, dtype=np.float32))
+    # Finite values outside the bounds are clipped to them (as panda-gym and
+    # Gymnasium-Robotics clip), NaN and infinities refused.
+    for bad in (np.nan, np.inf, -np.inf):
+        with pytest.raises(lfgen.Error, match="finite"):
+            env.step(np.array([0.0, bad, 0.0, 0.0], dtype=np.float32))
+    clipped = lfgen.make(PICK_PLACE, "hf")
+    clipped.reset(seed=0)
+    big = np.array([7.0, -3.0, 1.5, 0.25], dtype=np.float32)
+    a = env.step(big)[0]
+    b = clipped.step(np.clip(big, env.action_space.low, env.action_space.high))[0]
+    for key in a:
+        np.testing.assert_array_equal(a[key], b[key])
 
 
 def test_gymnasium_env_checker_passes_where_gymnasium_is_installed():

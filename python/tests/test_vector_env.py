@@ -58,8 +58,8 @@ def test_rows_are_single_envs_seeded_by_derive_seed_with_same_step_autoreset():
                 assert info["episode"]["l"][i] == ref[i].episode_steps
                 o, _ = ref[i].reset()  # continues the derive_seed(S_i, k) sequence
                 ended += 1
-            elif info:
-                assert not info["_final_obs"][i]
+            elif "_final_obs" in info:
+                assert not info["_final_obs"][i] and info["final_obs"][i] is None
             np.testing.assert_array_equal(obs[i], o)
     assert ended >= n * 3  # every env went through three resets
     assert vec.total_steps == n * (3 * max_steps + 2)

@@ -31,6 +31,7 @@ VecEnv::VecEnv(std::vector<std::unique_ptr<Env>> envs, std::uint64_t seed)
   rewards_.assign(n, 0.0F);
   terminated_.assign(n, 0);
   truncated_.assign(n, 0);
+  successes_.assign(n, 0);
   episode_index_.assign(n, 0);
   ep_return_.assign(n, 0.0);
   ep_length_.assign(n, 0);
@@ -45,14 +46,27 @@ void VecEnv::reset_env(int i) {
   ep_length_[i] = 0;
 }
 
-void VecEnv::reset(std::uint64_t seed) {
-  seed_ = seed;
+void VecEnv::clear_step_results() {
   finished_.clear();
   std::fill(rewards_.begin(), rewards_.end(), 0.0F);
   std::fill(terminated_.begin(), terminated_.end(), 0);
   std::fill(truncated_.begin(), truncated_.end(), 0);
+  std::fill(successes_.begin(), successes_.end(), 0);
+}
+
+void VecEnv::reset(std::uint64_t seed) {
+  seed_ = seed;
+  clear_step_results();
   std::fill(episode_index_.begin(), episode_index_.end(), 0);
   for (int i = 0; i < num_envs(); ++i) reset_env(i);
+}
+
+void VecEnv::start_next_episodes() {
+  clear_step_results();
+  for (int i = 0; i < num_envs(); ++i) {
+    ++episode_index_[i];
+    reset_env(i);
+  }
 }
 
 void VecEnv::step(std::span<const float> actions) {
@@ -69,6 +83,7 @@ void VecEnv::step(std::span<const float> actions) {
     rewards_[i] = r.reward;
     terminated_[i] = r.terminated;
     truncated_[i] = r.truncated;
+    successes_[i] = r.success;
     ep_return_[i] += r.reward;
     ++ep_length_[i];
     if (r.done()) {

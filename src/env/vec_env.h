@@ -38,6 +38,11 @@ class VecEnv {
   // Starts every env afresh as construction does, with a new seed: episode counters go back to
   // 0 and env i's next episodes are seeded from derive_seed(seed, i). Allocates nothing.
   void reset(std::uint64_t seed);
+  // Ends every env's current episode and starts its next one, keeping the seed: env i's
+  // episode counter goes on, so the batch continues its streams of episodes instead of
+  // repeating them (Gymnasium's reset(seed=None)). The ended episodes are not reported in
+  // finished(). Allocates nothing.
+  void start_next_episodes();
 
   // Steps every env with its row of `actions` (num_envs x action_dim floats).
   void step(std::span<const float> actions);
@@ -48,6 +53,9 @@ class VecEnv {
   std::span<const float> rewards() const { return rewards_; }
   std::span<const std::uint8_t> terminated() const { return terminated_; }
   std::span<const std::uint8_t> truncated() const { return truncated_; }
+  // Whether the task's goal held after each env's last step (StepResult::success; for an env
+  // whose episode ended, at its final step). 0 after a reset.
+  std::span<const std::uint8_t> successes() const { return successes_; }
   // Row i holds env i's last observation of the episode that ended in the last step (only
   // meaningful where terminated or truncated is set).
   std::span<const float> final_observations() const { return final_obs_; }
@@ -59,13 +67,14 @@ class VecEnv {
 
  private:
   void reset_env(int i);
+  void clear_step_results();
 
   std::vector<std::unique_ptr<Env>> envs_;
   std::uint64_t seed_;
   int obs_dim_ = 0;
   int act_dim_ = 0;
   std::vector<float> obs_, final_obs_, rewards_;
-  std::vector<std::uint8_t> terminated_, truncated_;
+  std::vector<std::uint8_t> terminated_, truncated_, successes_;
   std::vector<std::uint64_t> episode_index_;
   std::vector<double> ep_return_;
   std::vector<int> ep_length_;

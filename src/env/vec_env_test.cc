@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include "base/error.h"
 #include "base/random.h"
 #include "env/registry.h"
@@ -17,12 +19,73 @@ oomdp::Task grid_task(double size = 6) {
                                {"table", "crafting_table", {{"count", 1.0}}}});
 }
 
-std::vector<std::unique_ptr<Env>> grid_envs(int n, int max_steps = 10) {
+std::vector<std::unique_ptr<Env>> grid_envs(int n, int max_steps = 10,
+                                            const oomdp::Task& task = grid_task()) {
   std::vector<std::unique_ptr<Env>> envs;
   EnvOptions o;
   o.values["max_steps"] = max_steps;
-  for (int i = 0; i < n; ++i) envs.push_back(make_env("crafter_grid", grid_task(), o));
+  for (int i = 0; i < n; ++i) envs.push_back(make_env("crafter_grid", task, o));
   return envs;
+}
+
+// The envs of a batch seeded `seed`, each stepped alone: env i's episode k is seeded
+// derive_seed(derive_seed(seed, i), k), as VecEnv seeds them.
+struct Singles {
+  Singles(std::vector<std::unique_ptr<Env>> e, std::uint64_t s)
+      : envs(std::move(e)),
+        seed(s),
+        obs(envs.size(), std::vector<float>(35)),
+        episode(envs.size(), 0) {
+    for (std::size_t i = 0; i < envs.size(); ++i) {
+      envs[i]->reset(derive_seed(derive_seed(seed, i), 0), obs[i]);
+    }
+  }
+  StepResult step(std::size_t i, float action) {
+    const float a[1] = {action};
+    return envs[i]->step(a, obs[i]);
+  }
+  void next_episode(std::size_t i) {
+    envs[i]->reset(derive_seed(derive_seed(seed, i), ++episode[i]), obs[i]);
+  }
+  bool row_is(std::size_t i, std::span<const float> rows) const {
+    return std::equal(obs[i].begin(), obs[i].end(), rows.begin() + 35 * i);
+  }
+
+  std::vector<std::unique_ptr<Env>> envs;
+  std::uint64_t seed;
+  std::vector<std::vector<float>> obs;
+  std::vector<std::uint64_t> episode;
+};
+
+// Steps `vec` and its envs stepped alone (`ref`) with the same random actions, `steps` times,
+// checking that every row agrees: reward, flags, success, final and next observation.
+// after_step runs after each step. Returns the successes seen.
+int step_alike(
+    VecEnv& vec, Singles& ref, std::uint64_t action_seed, int steps,
+    const std::function<void()>& after_step = [] {}) {
+  Rng rng(action_seed);
+  std::vector<float> actions(ref.envs.size());
+  int successes = 0;
+  for (int t = 0; t < steps; ++t) {
+    for (auto& a : actions) a = static_cast<float>(rng.below(5));
+    vec.step(actions);
+    for (std::size_t i = 0; i < actions.size(); ++i) {
+      const StepResult r = ref.step(i, actions[i]);
+      EXPECT_EQ(vec.rewards()[i], r.reward);
+      EXPECT_EQ(bool(vec.terminated()[i]), r.terminated);
+      EXPECT_EQ(bool(vec.truncated()[i]), r.truncated);
+      EXPECT_EQ(bool(vec.successes()[i]), r.success) << "step " << t << " env " << i;
+      successes += r.success;
+      if (r.done()) {
+        // The final observation is kept; the row holds the next episode's first one.
+        EXPECT_TRUE(ref.row_is(i, vec.final_observations()));
+        ref.next_episode(i);
+      }
+      EXPECT_TRUE(ref.row_is(i, vec.observations()));
+    }
+    after_step();
+  }
+  return successes;
 }
 
 TEST(VecEnv, RowsMatchSingleEnvsSeededByDeriveSeed) {
@@ -30,38 +93,16 @@ TEST(VecEnv, RowsMatchSingleEnvsSeededByDeriveSeed) {
   EXPECT_EQ(vec.num_envs(), 4);
   EXPECT_EQ(vec.obs_dim(), 35);
   EXPECT_EQ(vec.action_dim(), 1);
-  // Reference: env i alone, episode k seeded derive_seed(derive_seed(99, i), k).
-  auto ref = grid_envs(4);
-  std::vector<std::vector<float>> obs(4, std::vector<float>(35));
-  std::vector<std::uint64_t> episode(4, 0);
-  for (int i = 0; i < 4; ++i) ref[i]->reset(derive_seed(derive_seed(99, i), 0), obs[i]);
-  Rng rng(1);
-  std::vector<float> actions(4);
+  Singles ref(grid_envs(4), 99);
   int finished = 0;
-  for (int t = 0; t < 35; ++t) {
-    for (auto& a : actions) a = static_cast<float>(rng.below(5));
-    vec.step(actions);
-    for (int i = 0; i < 4; ++i) {
-      const float a[1] = {actions[i]};
-      const StepResult r = ref[i]->step(a, obs[i]);
-      EXPECT_EQ(vec.rewards()[i], r.reward);
-      EXPECT_EQ(bool(vec.terminated()[i]), r.terminated);
-      EXPECT_EQ(bool(vec.truncated()[i]), r.truncated);
-      if (r.done()) {
-        // The final observation is kept; the row holds the next episode's first one.
-        EXPECT_TRUE(
-            std::equal(obs[i].begin(), obs[i].end(), vec.final_observations().begin() + 35 * i));
-        ref[i]->reset(derive_seed(derive_seed(99, i), ++episode[i]), obs[i]);
-      }
-      EXPECT_TRUE(std::equal(obs[i].begin(), obs[i].end(), vec.observations().begin() + 35 * i));
-    }
+  step_alike(vec, ref, 1, 35, [&] {
     for (const auto& s : vec.finished()) {
       EXPECT_EQ(s.length, 10);  // max_steps 10; the random policy does not craft in 10 steps
       EXPECT_EQ(s.success, false);
       EXPECT_DOUBLE_EQ(s.episode_return, -10.0);
       ++finished;
     }
-  }
+  });
   EXPECT_EQ(finished, 4 * 3);  // 35 steps: episodes end at 10, 20, 30
   EXPECT_EQ(vec.total_steps(), 4 * 35);
 }
@@ -102,6 +143,37 @@ TEST(VecEnv, ResetWithASeedStartsAsAFreshBatchOfThatSeed) {
         << "step " << t;
     EXPECT_EQ(a.finished().size(), fresh.finished().size());
   }
+}
+
+TEST(VecEnv, StartNextEpisodesContinuesEachEnvsStreamOfEpisodes) {
+  VecEnv a(grid_envs(3, 4), 5), again(grid_envs(3, 4), 5);
+  std::vector<float> actions(3, 1.0F);
+  for (int t = 0; t < 5; ++t) a.step(actions);  // every env ended episode 0 at step 4
+  a.start_next_episodes();                      // ends episode 1 early, starts episode 2
+  EXPECT_TRUE(a.finished().empty());
+  EXPECT_EQ(a.terminated()[0] + a.truncated()[0] + a.successes()[0], 0);
+  Singles ref(grid_envs(3, 4), 5);
+  for (std::size_t i = 0; i < 3; ++i) ref.next_episode(i);
+  // Not the batch's first episodes again (what reset(seed) gives).
+  EXPECT_FALSE(
+      std::equal(a.observations().begin(), a.observations().end(), again.observations().begin()));
+  again.start_next_episodes();  // episode 0 -> 1: the same streams, one episode on
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_TRUE(ref.row_is(i, again.observations())) << i;
+  for (std::size_t i = 0; i < 3; ++i) {
+    ref.next_episode(i);
+    EXPECT_TRUE(ref.row_is(i, a.observations())) << i;
+  }
+}
+
+TEST(VecEnv, SuccessesAreEachEnvsStepSuccess) {
+  // Navigate to the one tree of a small arena: a random walk faces it now and then.
+  const oomdp::Task task("navigate", {{"arena", "wall", {{"width", 5.0}, {"height", 5.0}}},
+                                      {"trees", "tree", {{"count", 1.0}}}});
+  VecEnv vec(grid_envs(4, 30, task), 3);
+  Singles ref(grid_envs(4, 30, task), 3);
+  EXPECT_GT(step_alike(vec, ref, 2, 300), 0);
+  vec.reset(3);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(vec.successes()[i], 0);
 }
 
 }  // namespace
