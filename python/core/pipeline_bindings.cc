@@ -29,21 +29,19 @@ namespace {
 #ifdef LFGEN_WITH_TORCH
 
 // A curriculum given as {"tasks": [...]} (the file form), or a list of task dicts / Tasks.
-std::vector<oomdp::Task> curriculum_from_py(const py::handle& c) {
-  if (py::isinstance<py::dict>(c)) {
-    return curriculum::curriculum_from_json(from_py(c, "the curriculum")).tasks;
-  }
+curriculum::Curriculum curriculum_from_py(const py::handle& c) {
+  if (py::isinstance<py::dict>(c)) return curriculum_dict_from_py(c);
   if (!py::isinstance<py::list>(c) && !py::isinstance<py::tuple>(c)) {
     throw Error("curriculum must be a dict {\"tasks\": [...]} or a list of tasks");
   }
-  std::vector<oomdp::Task> tasks;
+  curriculum::Curriculum out;
   int i = 0;
   for (const auto& t : c) {
     auto task = task_from_py(t, "curriculum[" + std::to_string(i++) + "]");
     if (!task) throw Error("curriculum[" + std::to_string(i - 1) + "] is None; give a task");
-    tasks.push_back(std::move(*task));
+    out.tasks.push_back(std::move(*task));
   }
-  return tasks;
+  return out;
 }
 
 // A log sink: False: none; True: stderr; a callable: called with each line (holding the GIL).

@@ -78,7 +78,8 @@ void bind_values(py::module_& m) {
       .def_static(
           "from_dict",
           [](const py::dict& d) {
-            return PyAffineMap{affine_map_from_json(from_py(d, "the mapping")), std::nullopt};
+            return PyAffineMap{affine_map_from_json(from_py(d, "the mapping", kMappingJsonLimits)),
+                               std::nullopt};
           },
           py::arg("mapping"))
       .def(
@@ -134,7 +135,7 @@ void bind_values(py::module_& m) {
          std::uint64_t seed) {
         const auto spec = oomdp::load_spec(spec_path);
         const auto lf = lf_gen(spec);
-        const auto c = curriculum::curriculum_from_json(from_py(curriculum, "the curriculum"));
+        const auto c = curriculum_dict_from_py(curriculum);
         Json doc;
         {
           py::gil_scoped_release release;

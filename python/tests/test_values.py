@@ -1,6 +1,7 @@
 """The spec's values from Python: LF_Gen, AffineMap, Task, transfer, and the error type."""
 import json
 import os
+import time
 
 import pytest
 
@@ -112,8 +113,9 @@ def test_refused_values_and_pipeline_inputs_name_the_problem(tmp_path):
 
 
 def test_values_python_cannot_write_as_json_are_one_line_errors():
-    # NaN, infinity, or nesting past Python's recursion limit: Python's own message, without the
-    # stack pybind11 would append; nesting past lfgen's JSON limits: the CLI's message.
+    # NaN, infinity: json.dumps's message, without the stack pybind11 would append; nesting past
+    # lfgen's JSON limits (also past Python's recursion limit, once a RecursionError): the CLI's
+    # message, the value being read by the CLI's reader as it is walked.
     nested = []
     inner = nested
     for _ in range(100000):
@@ -126,13 +128,48 @@ def test_values_python_cannot_write_as_json_are_one_line_errors():
         inner = inner[0]
     cases = [({"arena": {"width": {"k": float("nan"), "l": 0}}}, "Out of range float values"),
              ({"arena": {"width": {"k": float("inf"), "l": 0}}}, "Out of range float values"),
-             ({"arena": nested}, "RecursionError"),
+             ({"arena": nested}, "nest deeper than 64 levels"),
              ({"arena": shallow}, "nest deeper than 64 levels")]
     for mapping, expected in cases:
         with pytest.raises(lfgen.Error) as e:
             lfgen.AffineMap.from_dict(mapping)
         assert expected in str(e.value)
         assert "\n" not in str(e.value), str(e.value)
+
+
+def test_values_past_the_readers_limits_are_refused_as_they_are_read():
+    # 400,000 objects: once converted whole with json.dumps and parsed (more than 30 s); now the
+    # reader of a task file counts while the dict is walked and refuses the 1001st object.
+    task = {"goal": "craft", "objects": {f"o{i}": {"class": "tree", "count": 1} for i in range(400000)}}
+    mapping = {f"o{i}": {"count": {"k": 1.0, "l": 0.0}} for i in range(400000)}
+    cases = [(lambda: lfgen.Task(task), "task is beyond what lfgen reads: an object has more than "
+              "1000 members (a task holds at most 1000 objects)"),
+             (lambda: lfgen.make(CRAFTER, "lf", task=task), "a task holds at most 1000 objects"),
+             (lambda: lfgen.transfer(CRAFTER, {"fidelity": "lf", "tasks": [task]}),
+              "a task holds at most 1000 objects"),
+             (lambda: lfgen.AffineMap.from_dict(mapping), "the mapping is beyond what lfgen reads: "
+              "an object has more than 1000 members (a mapping has an entry for each object of a "
+              "task, at most 1000)")]
+    for call, expected in cases:
+        t0 = time.perf_counter()
+        with pytest.raises(lfgen.Error) as e:
+            call()
+        elapsed = time.perf_counter() - t0
+        assert expected in str(e.value)
+        assert elapsed < 0.5, f"{expected}: {elapsed:.2f} s"
+    # The reader's other refusals, as for a file: a key json.dumps would write twice (1 and "1"),
+    # a fidelity the curriculum is not used in.
+    with pytest.raises(lfgen.Error, match="has the key '1' twice in one object"):
+        lfgen.AffineMap.from_dict({"a": {1: {"k": 1, "l": 0}, "1": {"k": 2, "l": 0}}})
+    with open(HANDCRAFTED) as f:
+        hf_curriculum = dict(json.load(f), fidelity="hf")
+    with pytest.raises(lfgen.Error, match="it is an HF curriculum"):
+        lfgen.transfer(CRAFTER, hf_curriculum)
+    # What json.dumps takes is taken alike: tuples, int/float/bool/None keys, big integers.
+    m = lfgen.AffineMap.from_dict({"arena": {"width": {"k": 2**63, "l": -(2**63)}}})
+    assert m.get("arena", "width") == (2.0**63, -(2.0**63))
+    with pytest.raises(lfgen.Error, match="Object of type set is not JSON serializable"):
+        lfgen.AffineMap.from_dict({"arena": {"width": {"k": {1}, "l": 0}}})
 
 
 def test_help_explains_make_and_the_pipeline():

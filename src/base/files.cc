@@ -2,9 +2,10 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "base/error.h"
 #include "base/quote.h"
@@ -33,14 +34,19 @@ std::string read_file(const std::string& path, std::size_t max_bytes) {
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error("cannot read " + quote(path) + ": check that it is readable");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw Error("cannot read " + quote(path) + ": a read error occurred");
-  std::string bytes = ss.str();
-  if (bytes.size() > max_bytes) {  // it grew while we read it
-    throw Error("cannot read " + quote(path) + ": it holds more than " + std::to_string(max_bytes) +
-                " bytes");
+  // Read straight into the string, sized once: the file's bytes are held once, not two or three
+  // times over (a stream's buffer and its copy), which matters for a file near the cap.
+  std::string bytes;
+  if (!ec) bytes.reserve(static_cast<std::size_t>(std::min<std::uintmax_t>(size, max_bytes)));
+  std::array<char, 1 << 16> chunk{};
+  while (in.read(chunk.data(), chunk.size()), in.gcount() > 0) {
+    bytes.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+    if (bytes.size() > max_bytes) {  // it grew while we read it
+      throw Error("cannot read " + quote(path) + ": it holds more than " +
+                  std::to_string(max_bytes) + " bytes");
+    }
   }
+  if (in.bad()) throw Error("cannot read " + quote(path) + ": a read error occurred");
   return bytes;
 }
 

@@ -10,8 +10,10 @@ namespace lfgen {
 
 // Largest file lfgen reads as a user's text input (spec, configs, task, curriculum, layout and
 // mapping files): 64 MiB. Such files are written by hand or by lfgen itself and are tiny (a
-// spec ~1 KiB, a search's curriculum.json ~100 KiB); the cap keeps the parsers' memory bounded
-// (a parsed document takes ~10x its text) when a wrong or hostile file is given.
+// spec ~1 KiB, a search's curriculum.json ~100 KiB); the cap bounds what reading one holds (its
+// bytes, once), and the readers bound the rest: the JSON reader counts values as it reads
+// (base/json_parse.h: a 63 MiB file takes at most ~190 MiB in all), the spec's YAML is refused
+// past 1 MiB (oomdp/spec.h).
 inline constexpr std::size_t kMaxInputFileBytes = std::size_t{64} << 20;
 
 // The file's bytes; throws lfgen::Error naming the file when it cannot be read, is not a

@@ -11,7 +11,8 @@
 
 namespace CLI {
 class App;
-}
+class Option;
+}  // namespace CLI
 
 namespace lfgen::cli {
 
@@ -27,6 +28,12 @@ bool add_command(std::string name, CommandSetup setup);
 
 // Outputs go through lfgen::write_file_atomic (base/files.h).
 using lfgen::write_file_atomic;
+
+// Adds the option naming what a command writes, `names` "-o,--output,--out" (a file) or "--out"
+// (a folder), into `out`. An empty path (--out '') is refused as every other bad option is:
+// it names nothing, and was once taken as "print instead" or "write nothing".
+CLI::Option* add_output_option(CLI::App& cmd, const std::string& names, std::string& out,
+                               const std::string& help);
 
 }  // namespace lfgen::cli
 

@@ -33,7 +33,7 @@ void setup_experiment(CLI::App& app) {
   cmd->add_option("--config,config", a->config,
                   "experiment config (YAML), e.g. configs/crafter.yaml; also as the first argument")
       ->required();
-  cmd->add_option("--out", a->out, "output folder")->required();
+  add_output_option(*cmd, "--out", a->out, "output folder")->required();
   cmd->add_option("--jobs", a->jobs, "runs trained in parallel on this machine")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--quiet", a->quiet, "no progress lines");

@@ -19,7 +19,7 @@ void setup_generate(CLI::App& app) {
   auto out = std::make_shared<std::string>();
   cmd->add_option("--spec,spec", *spec_path, "spec file (YAML); also as the first argument")
       ->required();
-  cmd->add_option("-o,--output,--out", *out, "write the JSON here instead of printing it");
+  add_output_option(*cmd, "-o,--output,--out", *out, "write the JSON here instead of printing it");
   cmd->callback([spec_path, out] {
     const auto spec = oomdp::load_spec(*spec_path);
     const auto result = lf_gen(spec);

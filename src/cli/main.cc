@@ -29,6 +29,17 @@ bool add_command(std::string name, CommandSetup setup) {
   return true;
 }
 
+CLI::Option* add_output_option(CLI::App& cmd, const std::string& names, std::string& out,
+                               const std::string& help) {
+  const CLI::Validator not_empty(
+      [](const std::string& path) {
+        return path.empty() ? std::string("an empty path names no file or folder; give one")
+                            : std::string();
+      },
+      "");
+  return cmd.add_option(names, out, help)->check(not_empty);
+}
+
 }  // namespace lfgen::cli
 
 int main(int argc, char** argv) {
@@ -45,7 +56,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::Success& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
+    // One line, as every other error: what is wrong with which option, and where to look.
+    std::fflush(stdout);
+    std::cerr << "lfgen: error: " << e.what() << " (--help lists the options)\n";
     return 2;
   } catch (const lfgen::Error& e) {
     std::fflush(stdout);

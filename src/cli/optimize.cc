@@ -48,7 +48,7 @@ void setup_optimize(CLI::App& app) {
   auto* cmd = app.add_subcommand("optimize", "ACuTE beam search for an LF curriculum");
   auto a = std::make_shared<OptimizeArgs>();
   cmd->add_option("--spec", a->spec, "spec file (YAML)")->required();
-  cmd->add_option("--out", a->out, "output folder")->required();
+  add_output_option(*cmd, "--out", a->out, "output folder")->required();
   cmd->add_option("--seed", a->seed, "seed of the search");
   cmd->add_option("--jobs", a->jobs, "candidates trained in parallel")->check(CLI::PositiveNumber);
   cmd->add_option("--config", a->config, "agent file (YAML) for the LF agent");

@@ -93,7 +93,7 @@ void setup_plot(CLI::App& app) {
   auto dir = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   cmd->add_option("--dir,dir", *dir, "experiment folder; also as the first argument")->required();
-  cmd->add_option("-o,--output,--out", *out, "PNG to write")->required();
+  add_output_option(*cmd, "-o,--output,--out", *out, "PNG to write")->required();
   cmd->callback([dir, out] { draw_curves(*dir, *out); });
 }
 

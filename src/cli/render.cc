@@ -42,7 +42,7 @@ void setup_render(CLI::App& app) {
   cmd->add_flag("--beams", args->beams, "draw the observation beams");
   cmd->add_option("--width", args->width_px, "picture width in pixels")
       ->check(CLI::Range(64, 8192));
-  cmd->add_option("-o,--output,--out", args->out, "PNG file to write")->required();
+  add_output_option(*cmd, "-o,--output,--out", args->out, "PNG file to write")->required();
   cmd->callback([args] { run_render(*args); });
 }
 

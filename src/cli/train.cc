@@ -50,7 +50,7 @@ void run_train(const TrainArgs& args) {
   r.spec_path = args.spec_path;
   r.fidelity = oomdp::parse_fidelity(args.fidelity);
   if (!args.curriculum_path.empty()) {
-    r.curriculum = curriculum::load_curriculum(args.curriculum_path).tasks;
+    r.curriculum = curriculum::load_curriculum(args.curriculum_path);
     r.tasks_name = args.curriculum_path;
   } else if (!args.task_path.empty()) {
     r.task = oomdp::load_task(args.task_path);
@@ -100,7 +100,7 @@ void setup_train(CLI::App& app) {
                   "episodes per evaluation and mode (stochastic, greedy), on fixed seeds")
       ->check(CLI::Range(1, 4096))
       ->capture_default_str();
-  cmd->add_option("--out", args->out, "run directory")->required();
+  add_output_option(*cmd, "--out", args->out, "run directory")->required();
   cmd->callback([args] { run_train(*args); });
 }
 

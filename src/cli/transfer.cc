@@ -29,7 +29,8 @@ void setup_transfer(CLI::App& app) {
   cmd->add_option("--noise-scale", a->noise_scale, "multiplies sigma")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--seed", a->seed, "seed of the noise");
-  cmd->add_option("-o,--output,--out", a->out, "write the HF curriculum here (default: print it)");
+  add_output_option(*cmd, "-o,--output,--out", a->out,
+                    "write the HF curriculum here (default: print it)");
   cmd->callback([a] {
     const auto spec = oomdp::load_spec(a->spec);
     const auto lf = lf_gen(spec);

@@ -26,6 +26,12 @@ Curriculum random_curriculum(const TaskSpace& space, int length, std::uint64_t s
 
 Curriculum handcrafted_curriculum(const TaskSpace& space, const std::string& path) {
   Curriculum c = load_curriculum(path);
+  if (const std::string why = fidelity_problem(c, oomdp::Fidelity::kLow); !why.empty()) {
+    throw Error(
+        fmt::format("{}: {}; a handcrafted curriculum is of LF tasks, which lfgen maps to "
+                    "HF itself: give the LF one",
+                    path, why));
+  }
   c.fidelity = "lf";
   std::vector<oomdp::Task> prefix;
   for (std::size_t i = 0; i + 1 < c.tasks.size(); ++i) {

@@ -16,7 +16,8 @@ namespace lfgen::curriculum {
 Curriculum none_curriculum(const TaskSpace& space);
 // Throws lfgen::Error when no valid task can be drawn.
 Curriculum random_curriculum(const TaskSpace& space, int length, std::uint64_t seed);
-// Reads `path` (LF tasks) and checks every source task against the space's constraints.
+// Reads `path` (LF tasks: a file that says "fidelity": "hf" is refused), checks every source
+// task against the space's constraints and that the last one is the LF target.
 Curriculum handcrafted_curriculum(const TaskSpace& space, const std::string& path);
 
 }  // namespace lfgen::curriculum

@@ -11,8 +11,10 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "base/json_diff.h"
+#include "base/json_parse.h"
 #include "base/kill_point.h"
 #include "base/parallel.h"
+#include "base/quote.h"
 #include "base/random.h"
 
 namespace lfgen::curriculum {
@@ -83,8 +85,8 @@ class NodeStore {
     if (fs::exists(p)) {
       Json old;
       try {
-        old = Json::parse(read_file(p.string()));
-      } catch (const nlohmann::json::exception&) {
+        old = parse_json(read_file(p.string()), quote(p.string()));
+      } catch (const Error&) {
         old = nullptr;
       }
       if (old != id) {
@@ -108,8 +110,8 @@ class NodeStore {
     if (!fs::exists(j)) return std::nullopt;
     Evaluated e;
     try {
-      e.node = node_from_json(Json::parse(read_file(j.string())));
-    } catch (const nlohmann::json::exception& ex) {
+      e.node = node_from_json(parse_json(read_file(j.string()), quote(j.string())));
+    } catch (const std::exception& ex) {  // not JSON (lfgen::Error), or not a node's (nlohmann's)
       throw Error("search node file '" + j.string() + "' is damaged (" + ex.what() +
                   "): delete it and run again to redo that node");
     }

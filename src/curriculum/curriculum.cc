@@ -15,9 +15,16 @@ std::vector<oomdp::Task> Curriculum::sources() const {
   return {tasks.begin(), tasks.end() - 1};
 }
 
+std::string fidelity_problem(const Curriculum& c, oomdp::Fidelity used) {
+  if (c.fidelity.empty() || c.fidelity == oomdp::fidelity_name(used)) return "";
+  return fmt::format("it is an {} curriculum (\"fidelity\": \"{}\"), not an {} one",
+                     c.fidelity == "lf" ? "LF" : "HF", c.fidelity,
+                     used == oomdp::Fidelity::kLow ? "LF" : "HF");
+}
+
 Json curriculum_json(const Curriculum& c) {
   Json j = Json::object();
-  j["fidelity"] = c.fidelity;
+  if (!c.fidelity.empty()) j["fidelity"] = c.fidelity;
   j["tasks"] = Json::array();
   for (const auto& t : c.tasks) j["tasks"].push_back(t);
   return j;
@@ -32,10 +39,14 @@ Curriculum curriculum_from_json(const Json& j) {
                             j.at("tasks").size(), kMaxCurriculumTasks));
   }
   Curriculum c;
-  if (j.contains("fidelity") && !j.at("fidelity").is_string()) {
-    throw Error("a curriculum's \"fidelity\" must be \"lf\" or \"hf\"");
+  if (j.contains("fidelity")) {
+    const Json& f = j.at("fidelity");
+    if (!f.is_string() || (f != "lf" && f != "hf")) {
+      throw Error("a curriculum's \"fidelity\" is " + json_excerpt(f, 60) +
+                  "; valid: \"lf\", \"hf\" (the fidelity its tasks are in), or leave it out");
+    }
+    c.fidelity = f.get<std::string>();
   }
-  c.fidelity = j.value("fidelity", std::string());
   for (std::size_t i = 0; i < j.at("tasks").size(); ++i) {
     try {
       c.tasks.push_back(oomdp::task_from_json(j.at("tasks")[i]));
@@ -49,7 +60,7 @@ Curriculum curriculum_from_json(const Json& j) {
 
 Curriculum parse_curriculum(std::string_view json_text, const std::string& name) {
   const std::string what = "curriculum file " + quote(name);
-  const Json j = parse_json(json_text, what);
+  const Json j = parse_json(json_text, what, oomdp::kTaskJsonLimits);
   try {
     return curriculum_from_json(j);
   } catch (const Error& e) {

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "base/error.h"
+#include "base/quote.h"
 #include "env/registry.h"
 
 namespace lfgen::curriculum {
@@ -34,6 +35,20 @@ oomdp::Task noisy_task(const oomdp::Task& exact_hf, const oomdp::Spec& spec, dou
 Curriculum transfer(const Curriculum& lf, const oomdp::Spec& spec, const LfGenResult& lf_gen,
                     const NoiseConfig& noise, const HfBuildable& buildable) {
   if (lf.tasks.empty()) throw Error("the curriculum is empty: it needs at least the target task");
+  if (const std::string why = fidelity_problem(lf, oomdp::Fidelity::kLow); !why.empty()) {
+    throw Error("the curriculum cannot be transferred: " + why +
+                "; transfer maps an LF curriculum (lfgen optimize's curriculum.json) to HF");
+  }
+  // The last task becomes the HF target whatever it is: it must be the LF target, which the
+  // mapping takes there, not a task the HF curriculum would silently drop.
+  const std::size_t last = lf.tasks.size();
+  lf.tasks.back().validate(lf_gen.lf_domain, fmt::format("LF curriculum task {} (the last)", last));
+  if (!(lf.tasks.back() == lf_gen.lf_target)) {
+    throw Error(fmt::format(
+        "LF curriculum task {} (the last) is {}, not the LF target task {}: a curriculum ends on "
+        "the target (lfgen generate prints it), which transfer maps to the HF target",
+        last, escape(lf.tasks.back().describe(), 300), escape(lf_gen.lf_target.describe(), 300)));
+  }
   Curriculum hf;
   hf.fidelity = "hf";
   Rng rng(noise.seed);

@@ -27,7 +27,9 @@ struct NoiseConfig {
 using HfBuildable = std::function<bool(const oomdp::Task& hf_task)>;
 
 // The HF curriculum of an LF curriculum (fidelity "hf"). The last task becomes spec.target.
-// Throws lfgen::Error when a noisy task meeting the requirements is not found in max_tries.
+// Throws lfgen::Error for a curriculum that says it is HF, a task that is not valid in the LF
+// domain, a last task that is not the LF target, and when a noisy task meeting the requirements
+// is not found in max_tries.
 Curriculum transfer(const Curriculum& lf, const oomdp::Spec& spec, const LfGenResult& lf_gen,
                     const NoiseConfig& noise = {}, const HfBuildable& buildable = {});
 

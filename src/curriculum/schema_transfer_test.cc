@@ -1,11 +1,14 @@
 #include "curriculum/schema_transfer.h"
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/test_util_test.h"
 #include "curriculum/baselines.h"
 #include "curriculum/curriculum.h"
 
@@ -149,6 +152,83 @@ TEST(CurriculumTest, JsonRoundTripAndFileErrors) {
   EXPECT_EQ(curriculum_from_json(Json::parse(curriculum_json(c).dump())), c);
   EXPECT_THROW(load_curriculum("/no/such/curriculum.json"), Error);
   EXPECT_THROW(curriculum_from_json(Json::parse(R"({"tasks": []})")), Error);
+}
+
+std::string transfer_refusal(const Curriculum& c, const oomdp::Spec& spec) {
+  return testing::message([&] { transfer(c, spec, lf_gen(spec)); });
+}
+
+// transfer maps an LF curriculum ending on the LF target: one that says it is HF, or whose last
+// task is not valid in LF or is another task, is refused (the last task used to become the HF
+// target whatever it was).
+TEST(SchemaTransferTest, ACurriculumThatIsHfOrDoesNotEndOnTheTargetIsRefused) {
+  const auto spec = crafter();
+  const auto lf = lf_gen(spec);
+  Curriculum c = handcrafted(spec);
+  ASSERT_EQ(transfer_refusal(c, spec), "(no error)");
+  c.fidelity = "";  // says none: taken as LF
+  EXPECT_EQ(transfer_refusal(c, spec), "(no error)");
+  c.fidelity = "hf";
+  EXPECT_EQ(transfer_refusal(c, spec),
+            "the curriculum cannot be transferred: it is an HF curriculum (\"fidelity\": \"hf\"), "
+            "not an LF one; transfer maps an LF curriculum (lfgen optimize's curriculum.json) to "
+            "HF");
+  c = handcrafted(spec);
+  c.tasks.back() = lf.lf_target.with_value("arena", "width", 99);  // outside 4..12 cells
+  std::string m = transfer_refusal(c, spec);
+  EXPECT_NE(m.find("LF curriculum task 4 (the last): arena.width = 99 is outside its range"),
+            std::string::npos)
+      << m;
+  c.tasks.back() = lf.lf_target.with_value("arena", "width", 11);  // valid, not the target
+  m = transfer_refusal(c, spec);
+  EXPECT_NE(m.find("LF curriculum task 4 (the last) is craft arena(width=11,height=12)"),
+            std::string::npos)
+      << m;
+  EXPECT_NE(m.find("not the LF target task craft arena(width=12,height=12)"), std::string::npos)
+      << m;
+  c.tasks.pop_back();  // ends on a source task
+  m = transfer_refusal(c, spec);
+  EXPECT_NE(m.find("LF curriculum task 3 (the last) is craft arena(width=11,"), std::string::npos)
+      << m;
+}
+
+// A curriculum file is read as every user's JSON (duplicate keys, bytes after the document), and
+// its fidelity, when it says one, is "lf" or "hf".
+TEST(CurriculumTest, AFidelityOtherThanLfOrHfAndRepeatedKeysAreRefused) {
+  auto refusal = [](const std::string& text) {
+    return testing::message([&] { parse_curriculum(text, "c.json"); });
+  };
+  const std::string task = Json(crafter().target).dump();
+  EXPECT_EQ(refusal(R"({"fidelity": "hf", "tasks": [)" + task + "]}"), "(no error)");
+  EXPECT_EQ(refusal(R"({"tasks": [)" + task + "]}"), "(no error)");
+  EXPECT_EQ(refusal(R"({"fidelity": "mf", "tasks": [)" + task + "]}"),
+            "curriculum file 'c.json': a curriculum's \"fidelity\" is \"mf\"; valid: \"lf\", "
+            "\"hf\" (the fidelity its tasks are in), or leave it out");
+  EXPECT_NE(refusal(R"({"fidelity": 1, "tasks": [)" + task + "]}").find("\"fidelity\" is 1;"),
+            std::string::npos);
+  EXPECT_NE(refusal(R"({"fidelity": "lf", "fidelity": "hf", "tasks": [)" + task + "]}")
+                .find("has the key 'fidelity' twice in one object"),
+            std::string::npos);
+  EXPECT_NE(refusal(R"({"tasks": [)" + task + "]}\n{}").find("not valid JSON"), std::string::npos);
+  EXPECT_NE(refusal(R"({"tasks": [{"fidelity": "lf", )" + task.substr(1) + "]}")
+                .find("tasks[0]: a task has the key 'fidelity'"),
+            std::string::npos);
+  EXPECT_EQ(fidelity_problem({"lf", {}}, oomdp::Fidelity::kHigh),
+            "it is an LF curriculum (\"fidelity\": \"lf\"), not an HF one");
+  EXPECT_EQ(fidelity_problem({"", {}}, oomdp::Fidelity::kHigh), "");
+}
+
+// The handcrafted baseline is an LF curriculum: a file that says "hf" is refused, not relabelled.
+TEST(CurriculumTest, AHandcraftedFileThatSaysHfIsRefused) {
+  const auto spec = crafter();
+  const TaskSpace space(spec, lf_gen(spec));
+  const std::string path = ::testing::TempDir() + "/hf_handcrafted.json";
+  Json j = curriculum_json(handcrafted(spec));
+  j["fidelity"] = "hf";
+  std::ofstream(path) << j.dump();
+  const std::string m = testing::message([&] { handcrafted_curriculum(space, path); });
+  EXPECT_NE(m.find("it is an HF curriculum"), std::string::npos) << m;
+  std::remove(path.c_str());
 }
 
 }  // namespace

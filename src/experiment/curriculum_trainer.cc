@@ -14,6 +14,8 @@ using rl::TrainResult;
 curriculum::Trainer make_curriculum_trainer(const CurriculumTrainerConfig& config) {
   // Read the spaces once; every env of a fidelity has the same ones.
   const auto probe = env::make_env(config.env_name, config.reference_task, config.options);
+  // An agent that cannot learn in the env is refused now, not at the search's first node.
+  rl::make_agent_for(config.agent, *probe, 0);
   const env::Space obs = probe->observation_space();
   const env::Space act = probe->action_space();
   return [config, obs, act](const curriculum::PolicyBlob& start, const oomdp::Task& task,
@@ -30,8 +32,8 @@ curriculum::Trainer make_curriculum_trainer(const CurriculumTrainerConfig& confi
     env::EnvRequest request{config.env_name, task, config.options};
     request.options.role =
         task == config.reference_task ? env::TaskRole::kTarget : env::TaskRole::kSource;
-    const TrainResult r = rl::train(*agent, {rl::train_task(std::move(request), budget)},
-                                    config.stop, budget, run);
+    const TrainResult r =
+        rl::train(*agent, {rl::train_task(std::move(request), budget)}, config.stop, budget, run);
     curriculum::TrainOutcome out;
     const TaskResult& t = r.tasks.front();
     out.reached = t.steps_to_threshold.has_value();

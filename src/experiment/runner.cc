@@ -1,5 +1,6 @@
 #include "experiment/runner.h"
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -8,6 +9,7 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <system_error>
 
@@ -242,8 +244,10 @@ class Experiment {
         hf_opts_(env::spec_env_options(spec_, oomdp::Fidelity::kHigh)),
         space_(curriculum::TaskSpace::for_spec(spec_, lf_)),
         hf_source_(cfg.hf.source_steps.value_or(2'000'000)),
-        hf_target_(cfg.hf.target_steps.value_or(5'000'000)) {
+        hf_target_(cfg.hf.target_steps.value_or(5'000'000)),
+        handcrafted_(read_handcrafted()) {
     check_eval_schedule();
+    check_agents();
   }
 
   ExperimentResult run() {
@@ -282,6 +286,46 @@ class Experiment {
           cfg_.path, cfg_.hf.eval_every.value_or(stop.eval_every),
           cfg_.hf.eval_episodes.value_or(stop.eval_episodes), stop.eval_every, stop.eval_episodes));
     }
+  }
+
+  // Whether a condition trains along a searched curriculum (random's length is the searched one's).
+  bool needs_search() const {
+    return std::any_of(cfg_.conditions.begin(), cfg_.conditions.end(), [](Condition c) {
+      return c == Condition::kLfCurriculum || c == Condition::kLfCurriculumNoisy ||
+             c == Condition::kRandom;
+    });
+  }
+
+  // The handcrafted condition's LF curriculum, read and checked before any work (not when its
+  // first run comes, after the searches and earlier runs).
+  std::optional<curriculum::Curriculum> read_handcrafted() const {
+    if (std::find(cfg_.conditions.begin(), cfg_.conditions.end(), Condition::kHandcrafted) ==
+        cfg_.conditions.end()) {
+      return std::nullopt;
+    }
+    try {
+      return curriculum::handcrafted_curriculum(space_, cfg_.handcrafted);
+    } catch (const Error& e) {
+      throw Error(fmt::format("{}: handcrafted: {}", cfg_.path, e.what()));
+    }
+  }
+
+  // Each stage's agent in a probe env of its fidelity, before any work: one that cannot learn
+  // there (REINFORCE on Box actions, HER in an env without goals, ...) is refused now, not once
+  // the searches or earlier runs have spent their time.
+  void check_agents() const {
+    auto check = [&](const rl::AgentFile& agent, oomdp::Fidelity f, const oomdp::Task& task,
+                     const char* stage) {
+      const auto probe =
+          env::make_env(spec_.domain.env_name(f), task, env::spec_env_options(spec_, f));
+      try {
+        rl::make_agent_for(agent.agent, *probe, 0);
+      } catch (const Error& e) {
+        throw Error(fmt::format("{}: {}: {}", cfg_.path, stage, e.what()));
+      }
+    };
+    if (needs_search()) check(lf_agent_, oomdp::Fidelity::kLow, lf_.lf_target, "lf");
+    check(hf_agent_, oomdp::Fidelity::kHigh, spec_.target, "hf");
   }
 
   // One experiment per folder at a time: rank 0 holds the lock (every rank of one mpirun is one
@@ -334,13 +378,8 @@ class Experiment {
                            {cfg_.lf.candidates, cfg_.lf.beam_width, cfg_.lf.depth,
                             cfg_.lf.source_steps, cfg_.lf.target_steps},
                            opts_.jobs);
-    const bool needs_search =
-        std::any_of(cfg_.conditions.begin(), cfg_.conditions.end(), [](Condition c) {
-          return c == Condition::kLfCurriculum || c == Condition::kLfCurriculumNoisy ||
-                 c == Condition::kRandom;
-        });
     std::vector<std::uint64_t> search_seeds;
-    if (needs_search) {
+    if (needs_search()) {
       if (cfg_.optimize_once) {
         search_seeds = {cfg_.seeds.front()};
       } else {
@@ -450,7 +489,7 @@ class Experiment {
         *noise = {true, cfg_.noise_scale, derive_seed(rs.seed, 77)};
         return lf_curriculum_of(rs.seed);
       case Condition::kHandcrafted:
-        return curriculum::handcrafted_curriculum(space_, cfg_.handcrafted);
+        return *handcrafted_;
       case Condition::kRandom:
         return curriculum::random_curriculum(
             space_, static_cast<int>(lf_curriculum_of(rs.seed).tasks.size()) - 1,
@@ -606,6 +645,7 @@ class Experiment {
   const env::EnvOptions hf_opts_;
   const curriculum::TaskSpace space_;
   const long long hf_source_, hf_target_;
+  const std::optional<curriculum::Curriculum> handcrafted_;  // with the handcrafted condition
   std::map<std::uint64_t, Json> searches_;  // by seed: curriculum.json, seed and cost
   FolderLock lock_;                         // rank 0's, while the experiment runs
 };
@@ -620,8 +660,9 @@ ExperimentResult run_experiment(const ExperimentConfig& cfg, const RunnerOptions
 ExperimentResult run_experiment_file(const std::string& config_path, const RunnerOptions& options,
                                      Comm& comm) {
   const ExperimentConfig cfg = load_experiment_config(config_path);
+  Experiment experiment(cfg, options, comm);  // every check before work, before the folder
   prepare_output_dir(options.out_dir);
-  return run_experiment(cfg, options, comm);
+  return experiment.run();
 }
 
 }  // namespace lfgen::experiment

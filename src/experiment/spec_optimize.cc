@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <mutex>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -56,6 +57,19 @@ SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeR
 
   curriculum::BeamSearchConfig cfg = beam_search_config(
       spec, {a.candidates, a.width, a.depth, a.source_steps, a.target_steps}, a.jobs);
+  // Checked before any work, not once the search has spent its time: the handcrafted file, and
+  // the agent in the LF env (make_curriculum_trainer).
+  if (!a.handcrafted.empty() && !a.baselines) {
+    throw Error(
+        "a handcrafted curriculum is scored with the baselines only: ask for them "
+        "(--baselines), or leave the handcrafted file out");
+  }
+  std::optional<curriculum::Curriculum> handcrafted;
+  if (!a.handcrafted.empty()) {
+    handcrafted = curriculum::handcrafted_curriculum(space, a.handcrafted);
+  }
+  const auto trainer = make_curriculum_trainer(
+      curriculum_trainer_config(spec, oomdp::Fidelity::kLow, agent.agent, agent.stop));
   cfg.seed = a.seed;
   std::string log;
   std::mutex mu;
@@ -74,8 +88,6 @@ SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeR
     a.log(fmt::format("lfgen optimize: {} candidates per node, width {}, depth {}, {} jobs",
                       cfg.candidates, cfg.beam_width, cfg.depth, cfg.jobs));
   }
-  const auto trainer = make_curriculum_trainer(
-      curriculum_trainer_config(spec, oomdp::Fidelity::kLow, agent.agent, agent.stop));
   const auto result = curriculum::beam_search(space, trainer, cfg);
   Json doc = curriculum::search_json(result, lf.lf_target);
   log += fmt::format("search: {} nodes, {} LF steps, {:.1f} s wall\n", result.history.size(),
@@ -91,9 +103,7 @@ SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeR
     };
     score("none", curriculum::none_curriculum(space));
     score("random", curriculum::random_curriculum(space, cfg.depth, derive_seed(cfg.seed, 55)));
-    if (!a.handcrafted.empty()) {
-      score("handcrafted", curriculum::handcrafted_curriculum(space, a.handcrafted));
-    }
+    if (handcrafted) score("handcrafted", *handcrafted);
     doc["baselines"] = b;
   }
   SpecOptimizeResult r;

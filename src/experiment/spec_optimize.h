@@ -31,7 +31,7 @@ struct SpecOptimizeRequest {
   std::optional<int> candidates, width, depth;
   std::optional<long long> source_steps, target_steps;
   bool baselines = false;
-  std::string handcrafted;  // handcrafted curriculum file scored with the baselines
+  std::string handcrafted;  // handcrafted curriculum file scored with the baselines (only)
   // Progress lines (the search's log); called from worker threads, one call at a time. Empty:
   // none.
   std::function<void(const std::string&)> log;
@@ -56,7 +56,9 @@ curriculum::BeamSearchConfig beam_search_config(const oomdp::Spec& spec, const S
 // with another agent, stop criterion or spec is refused.
 Json search_fingerprint(const rl::AgentFile& agent, const std::string& spec_path);
 
-// Throws lfgen::Error for bad settings, an agent file or an output folder that cannot be used,
+// Throws lfgen::Error, before the search, for bad settings, an agent file that cannot be used or
+// whose agent cannot learn in the LF env, a handcrafted file that is not an LF curriculum of the
+// task space (or is given without baselines), an output folder that cannot be used,
 // an output folder another search is writing (OUT/lfgen.lock, base/folder_lock.h), or one whose
 // search was made with another spec or agent (OUT/inputs.json, experiment/inputs.h).
 SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeRequest& request);

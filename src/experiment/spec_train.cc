@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <utility>
 
+#include <fmt/format.h>
+
 #include "base/error.h"
 #include "base/random.h"
 #include "env/registry.h"
@@ -28,8 +30,15 @@ rl::TrainResult train_on_spec(const oomdp::Spec& spec, const SpecTrainRequest& r
   const env::EnvOptions base = env::spec_env_options(spec, fidelity);
   std::vector<env::EnvRequest> requests;
   if (request.curriculum) {
-    const auto& tasks = *request.curriculum;
+    const auto& tasks = request.curriculum->tasks;
     if (tasks.empty()) throw Error(request.tasks_name + ": the curriculum has no tasks");
+    if (const std::string why = curriculum::fidelity_problem(*request.curriculum, fidelity);
+        !why.empty()) {
+      throw Error(fmt::format(
+          "{}: {}; train it with fidelity {}, or give a curriculum of {} "
+          "tasks (lfgen transfer maps an LF one to HF)",
+          request.tasks_name, why, request.curriculum->fidelity, oomdp::fidelity_name(fidelity)));
+    }
     for (std::size_t i = 0; i < tasks.size(); ++i) {
       tasks[i].validate(domain, request.tasks_name + ": tasks[" + std::to_string(i) + "]");
     }
@@ -61,8 +70,7 @@ rl::TrainResult train_on_spec(const oomdp::Spec& spec, const SpecTrainRequest& r
 
   const rl::AgentFile file = rl::agent_file_for(algo, fidelity, request.config_path);
   auto probe = train_tasks.front().make_env();
-  auto agent = rl::make_agent(file.agent, probe->observation_space(), probe->action_space(),
-                              derive_seed(request.seed, 1));
+  auto agent = rl::make_agent_for(file.agent, *probe, derive_seed(request.seed, 1));
   rl::RunOptions run;
   run.seed = derive_seed(request.seed, 2);
   run.dir = request.out;

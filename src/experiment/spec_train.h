@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "curriculum/curriculum.h"
 #include "oomdp/domain.h"
 #include "oomdp/spec.h"
 #include "oomdp/task.h"
@@ -25,8 +26,9 @@ struct SpecTrainRequest {
   oomdp::Fidelity fidelity = oomdp::Fidelity::kLow;
   // At most one of the two; neither: the fidelity's target task. Each task is validated against
   // the fidelity's domain, `tasks_name` naming it in messages (a file path, "task").
+  // A curriculum that says another fidelity ("fidelity": "hf" trained in LF) is refused.
   std::optional<oomdp::Task> task;
-  std::optional<std::vector<oomdp::Task>> curriculum;
+  std::optional<curriculum::Curriculum> curriculum;
   std::string tasks_name = "task";
   std::string algo = "ppo";  // ppo | reinforce
   long long steps = 0;       // budget of each task; 0: the defaults above

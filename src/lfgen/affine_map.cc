@@ -79,6 +79,12 @@ AffineMap affine_map_from_json(const Json& j) {
           !a.at("l").is_number()) {
         throw Error("malformed mapping JSON: " + where + " needs numbers \"k\" and \"l\"" + want);
       }
+      for (const auto& [key, value] : a.items()) {
+        if (key != "k" && key != "l") {
+          throw Error("malformed mapping JSON: " + where + " has the key " + quote(key) +
+                      ", which a map does not have; valid: \"k\", \"l\" (HF = k * LF + l)");
+        }
+      }
       const Affine f{a.at("k").get<double>(), a.at("l").get<double>()};
       // k = 0 maps every LF value to l: to_lf would divide by it.
       if (!std::isfinite(f.k) || !std::isfinite(f.l) || f.k == 0.0) {
@@ -93,7 +99,7 @@ AffineMap affine_map_from_json(const Json& j) {
 
 AffineMap parse_affine_map(std::string_view json_text, const std::string& name) {
   const std::string what = "mapping file " + quote(name);
-  const Json j = parse_json(json_text, what);
+  const Json j = parse_json(json_text, what, kMappingJsonLimits);
   try {
     return affine_map_from_json(j);
   } catch (const Error& e) {

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "base/json.h"
+#include "base/json_parse.h"
 #include "oomdp/domain.h"
 #include "oomdp/task.h"
 
@@ -42,8 +43,14 @@ class AffineMap {
   std::map<std::string, std::map<std::string, Affine>> entries_;
 };
 
+// The reader's limits for a mapping's JSON: it has an entry for each object of a task, so that
+// no object of it may have more members than a task may hold objects.
+inline constexpr JsonLimits kMappingJsonLimits{
+    oomdp::kMaxObjects, "a mapping has an entry for each object of a task, at most 1000"};
+
 // JSON: {OBJECT: {PARAM: {"k": K, "l": L}}}. affine_map_from_json throws lfgen::Error on
-// another shape, a non-number, a non-finite k or l, or k = 0.
+// another shape, a key other than "k" and "l" in an entry, a non-number, a non-finite k or l,
+// or k = 0.
 void to_json(Json& j, const AffineMap& m);
 AffineMap affine_map_from_json(const Json& j);
 // A mapping's JSON text (e.g. `lfgen generate`'s "mapping" member written to a file) ->

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/test_util_test.h"
 
 namespace lfgen {
 namespace {
@@ -63,6 +64,31 @@ TEST(AffineMapTest, JsonRoundTrip) {
   EXPECT_EQ(j.dump(), R"({"arena":{"width":{"k":0.25,"l":0}},"trees":{"count":{"k":1,"l":0}}})");
   EXPECT_EQ(affine_map_from_json(Json::parse(j.dump())), sample());
   EXPECT_THROW(affine_map_from_json(Json::parse(R"({"a": {"b": {"k": 1}}})")), Error);
+}
+
+// A mapping file is read as every user's JSON: a key given twice, bytes after the document and
+// a key an entry does not have are refused, the last naming it and the valid ones.
+TEST(AffineMapTest, AMappingFileWithAnUnknownOrRepeatedKeyIsRefused) {
+  auto refusal = [](const std::string& text) {
+    return testing::message([&] { parse_affine_map(text, "m.json"); });
+  };
+  EXPECT_EQ(refusal(R"({"arena": {"width": {"k": 0.25, "l": 0}}})"), "(no error)");
+  EXPECT_EQ(refusal(R"({"arena": {"width": {"k": 0.25, "l": 0, "m": 2}}})"),
+            "mapping file 'm.json': malformed mapping JSON: 'arena.width' has the key 'm', which "
+            "a map does not have; valid: \"k\", \"l\" (HF = k * LF + l)");
+  EXPECT_NE(refusal(R"({"arena": {"width": {"k": 0.25, "k": 0.5, "l": 0}}})")
+                .find("has the key 'k' twice in one object"),
+            std::string::npos);
+  EXPECT_NE(refusal(R"({"arena": {"width": {"k": 0.25, "l": 0}}} {})").find("not valid JSON"),
+            std::string::npos);
+  // An entry for each object of a task: at most 1000, refused as the 1001st is read.
+  std::string big = "{";
+  for (int i = 0; i <= oomdp::kMaxObjects; ++i) {
+    big += (i ? ",\"o" : "\"o") + std::to_string(i) + R"(": {"w": {"k": 1, "l": 0}})";
+  }
+  EXPECT_NE(refusal(big + "}").find("more than 1000 members (a mapping has an entry for each "
+                                    "object of a task, at most 1000)"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -10,16 +10,6 @@
 
 namespace lfgen {
 
-namespace {
-
-// Removes floating-point dust before ceil/floor/round: 0.4 / 0.05 = 8.000000000000002.
-double snap(double x) {
-  const double r = std::round(x);
-  return std::fabs(x - r) < 1e-9 ? r : x;
-}
-
-}  // namespace
-
 LfGenResult lf_gen(const oomdp::Domain& hf_domain, const oomdp::Task& hf_target,
                    const oomdp::LfGenConfig& config) {
   if (config.max_cardinality < 1) {
@@ -38,9 +28,8 @@ LfGenResult lf_gen(const oomdp::Domain& hf_domain, const oomdp::Task& hf_target,
                       escape(cls), escape(p.name), p.range.cardinality(), config.max_cardinality,
                       escape(cls), escape(p.name)));
     }
-    if (!(it->second > 0) || !std::isfinite(it->second)) {
-      throw Error(fmt::format("X for {}.{} is {}; it must be a finite number > 0", escape(cls),
-                              escape(p.name), it->second));
+    if (const std::string why = oomdp::discretization_problem(p.range, it->second); !why.empty()) {
+      throw Error(fmt::format("{}.{}: {}", escape(cls), escape(p.name), why));
     }
     return it->second;
   };
@@ -54,25 +43,8 @@ LfGenResult lf_gen(const oomdp::Domain& hf_domain, const oomdp::Task& hf_target,
         lc.parameters.push_back(p);
         continue;
       }
-      const double x = x_of(c.name, p);
-      const double lo = std::ceil(snap(p.range.lo() / x));
-      const double hi = std::floor(snap(p.range.hi() / x));
-      if (lo > hi) {
-        throw Error(
-            fmt::format("{}.{}: X = {} leaves no integer in [{}, {}] / X; choose a smaller X",
-                        escape(c.name), escape(p.name), x, p.range.lo(), p.range.hi()));
-      }
-      // LF values are integers held in doubles: past 2^53 they would no longer be exact.
-      if (std::fabs(lo) > 9e15 || std::fabs(hi) > 9e15) {
-        throw Error(
-            fmt::format("{}.{}: X = {} makes the LF range [{}, {}] / X reach beyond 9e15 cells; "
-                        "choose a larger X",
-                        escape(c.name), escape(p.name), x, p.range.lo(), p.range.hi()));
-      }
       lc.parameters.push_back(
-          {p.name,
-           oomdp::Range::integer(static_cast<std::int64_t>(lo), static_cast<std::int64_t>(hi)),
-           "cells"});
+          {p.name, oomdp::discretized_range(p.range, x_of(c.name, p)), "cells"});
     }
     lf_classes.push_back(std::move(lc));
   }
@@ -92,7 +64,7 @@ LfGenResult lf_gen(const oomdp::Domain& hf_domain, const oomdp::Task& hf_target,
         mapping.set(o.name, p.name, {1.0, 0.0});
       } else {
         const double x = x_of(o.cls, p);
-        lo.values.emplace_back(p.name, lc.find(p.name)->range.clamp(std::round(snap(v / x))));
+        lo.values.emplace_back(p.name, lc.find(p.name)->range.clamp(oomdp::lf_cell(v, x)));
         mapping.set(o.name, p.name, {x, 0.0});
       }
     }

@@ -30,7 +30,9 @@ struct LfGenResult {
   oomdp::Task to_hf(const oomdp::Task& lf_task) const { return mapping.to_hf(lf_task); }
 };
 
-// Throws lfgen::Error when a parameter needs discretization and has no X, or X <= 0.
+// Throws lfgen::Error when a parameter needs discretization and has no X, or an X that
+// oomdp::discretization_problem refuses (not > 0, or so large that the parameter would keep
+// fewer than two LF cells, or so small that its cells pass 9e15).
 LfGenResult lf_gen(const oomdp::Domain& hf_domain, const oomdp::Task& hf_target,
                    const oomdp::LfGenConfig& config);
 // lf_gen on a spec's domain, target and lf_gen section.

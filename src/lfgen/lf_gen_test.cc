@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/test_util_test.h"
 #include "oomdp/spec.h"
 
 namespace lfgen {
@@ -110,6 +111,21 @@ TEST(LfGenTest, RefusesMissingOrBadX) {
   cfg = spec.lf_gen;
   cfg.max_cardinality = 0;
   EXPECT_THROW(lf_gen(spec.domain, spec.target, cfg), Error);
+}
+
+// lf_gen() itself (called with a config no spec loader read) refuses an X far beyond the range:
+// one that leaves fewer than two LF cells (oomdp::discretization_problem).
+TEST(LfGenTest, RefusesAnXFarBeyondTheRange) {
+  const auto spec = crafter();
+  oomdp::LfGenConfig cfg = spec.lf_gen;
+  cfg.discretization[{"wall", "width"}] = 1.5;  // (hi - lo) / 2: cells 1..2
+  EXPECT_EQ(lf_gen(spec.domain, spec.target, cfg).lf_domain.get_parameter("wall", "width").range,
+            Range::integer(1, 2));
+  cfg.discretization[{"wall", "width"}] = 2.5;
+  EXPECT_EQ(testing::message([&] { lf_gen(spec.domain, spec.target, cfg); }),
+            "wall.width: X = 2.5 is far beyond the range [1, 3]: it leaves a single LF cell (1, HF "
+            "2.5), so that every HF value of the parameter would be one LF value; choose an X of "
+            "at most (hi - lo) / 2 = 1");
 }
 
 TEST(LfGenTest, HugeRangesAreDiscretizedWithoutEnumeratingOrRefused) {

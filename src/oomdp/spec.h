@@ -55,6 +55,24 @@ struct LfGenConfig {
   std::map<ParamRef, double> discretization;
 };
 
+// LF_Gen's discretization of a parameter whose range needs X (paper, Algorithm 1): HF = X * LF,
+// the LF range the integers {ceil(lo / X), ..., floor(hi / X)} (a quotient within 1e-9 of an
+// integer taken as that integer: 0.4 / 0.05 = 8.000000000000002 is 8).
+//
+// What makes X unusable for `range`, "" when nothing does: X not a finite number > 0; an X so
+// small that the LF range reaches beyond 9e15 cells (where doubles stop counting exactly); an X
+// so large that the LF range holds fewer than two cells. That is what "X far beyond the range"
+// means for LF_Gen: with one cell every HF value of the parameter becomes the same LF value
+// (the LF env cannot tell them apart, the search cannot vary it, and the mapping sends it to
+// one HF value, X * cell, whatever the target's); with none there is no LF value at all. An X
+// of at most (hi - lo) / 2 always leaves two cells or more. The spec loader and lf_gen() refuse
+// such an X with this message.
+std::string discretization_problem(const Range& range, double x);
+// The LF range of `range` discretized by X; discretization_problem(range, x) must be "".
+Range discretized_range(const Range& range, double x);
+// The LF cell of an HF value: round(v / X), before clamping into the LF range.
+double lf_cell(double hf_value, double x);
+
 // One minimum requirement of a goal: the sum of `ref` over the task's objects of that class is
 // at least `min` (in HF units).
 struct Requirement {

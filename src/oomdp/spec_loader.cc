@@ -333,6 +333,13 @@ LfGenConfig read_lf_gen(const Reader& r, const YAML::Node& node, const Domain& d
       const double x = r.number(kv.second, key);
       if (x <= 0)
         r.fail(kv.second, key, fmt::format("X = {} must be > 0 (HF units per LF unit)", x));
+      // An X that LF_Gen uses (the parameter's cardinality is above n) must leave it two cells.
+      const Range& range = domain.get_parameter(ref.cls, ref.param).range;
+      if (range.cardinality() > cfg.max_cardinality) {
+        if (const std::string why = discretization_problem(range, x); !why.empty()) {
+          r.fail(kv.second, key, why);
+        }
+      }
       cfg.discretization[ref] = x;
     }
   }
@@ -545,6 +552,47 @@ std::string search_limits_problem(long long candidates, long long beam_width, lo
         candidates, beam_width, kMaxBeamBreadth);
   }
   return "";
+}
+
+namespace {
+
+// Removes floating-point dust before ceil/floor/round: 0.4 / 0.05 = 8.000000000000002.
+double snap(double x) {
+  const double r = std::round(x);
+  return std::fabs(x - r) < 1e-9 ? r : x;
+}
+
+}  // namespace
+
+std::string discretization_problem(const Range& range, double x) {
+  if (!(x > 0) || !std::isfinite(x)) {
+    return fmt::format("X = {} must be a finite number > 0 (HF units per LF unit)", x);
+  }
+  const double lo = std::ceil(snap(range.lo() / x));
+  const double hi = std::floor(snap(range.hi() / x));
+  // LF values are integers held in doubles: past 2^53 they would no longer be exact.
+  if (std::fabs(lo) > 9e15 || std::fabs(hi) > 9e15) {
+    return fmt::format(
+        "X = {} makes the LF range [{}, {}] / X reach beyond 9e15 cells; choose a larger X", x,
+        range.lo(), range.hi());
+  }
+  if (hi - lo + 1 >= 2) return "";
+  const std::string which = lo > hi ? "no LF cell (no integer in [lo, hi] / X)"
+                                    : fmt::format("a single LF cell ({}, HF {})", lo, lo * x);
+  return fmt::format(
+      "X = {} is far beyond the range [{}, {}]: it leaves {}, so that every HF value of the "
+      "parameter would be one LF value; choose an X of at most (hi - lo) / 2 = {}",
+      x, range.lo(), range.hi(), which, (range.hi() - range.lo()) / 2);
+}
+
+Range discretized_range(const Range& range, double x) {
+  LFGEN_CHECK(discretization_problem(range, x).empty());
+  return Range::integer(static_cast<std::int64_t>(std::ceil(snap(range.lo() / x))),
+                        static_cast<std::int64_t>(std::floor(snap(range.hi() / x))));
+}
+
+double lf_cell(double hf_value, double x) {
+  return std::round(snap(hf_value / x));
 }
 
 std::string step_budget_problem(long long steps) {

@@ -211,6 +211,26 @@ TEST(SpecLoaderTest, RefusesNonPositiveX) {
                  {"spec.yaml:18", "lf_gen.discretization.wall.width", "must be > 0"});
 }
 
+// "Far beyond the range" is what LF_Gen cannot use (discretization_problem, oomdp/spec.h): an
+// X that leaves the parameter fewer than two LF cells, so that all of its HF values would be one
+// LF value. wall.width is [1, 3] m: X = 1.5 leaves cells 1..2, X = 2.5 one cell, X = 1e9 none.
+TEST(SpecLoaderTest, RefusesAnXFarBeyondTheRange) {
+  EXPECT_NO_THROW(parse_spec(replace(kSpec, "wall.width: 0.25,", "wall.width: 1.5,"), "s.yaml"));
+  expect_refused(replace(kSpec, "wall.width: 0.25,", "wall.width: 2.5,"),
+                 {"spec.yaml:18", "lf_gen.discretization.wall.width",
+                  "X = 2.5 is far beyond the range [1, 3]: it leaves a single LF cell (1, HF 2.5)",
+                  "choose an X of at most (hi - lo) / 2 = 1"});
+  expect_refused(replace(kSpec, "wall.width: 0.25,", "wall.width: 1e9,"),
+                 {"spec.yaml:18", "lf_gen.discretization.wall.width", "it leaves no LF cell"});
+  // A range holding 0 keeps the cell 0 for any X: once accepted with X = 1e300.
+  expect_refused(replace(replace(kSpec, "width: {range: [1.0, 3.0]", "width: {range: [0.0, 3.0]"),
+                         "wall.width: 0.25,", "wall.width: 1e300,"),
+                 {"spec.yaml:18", "a single LF cell (0, HF 0)"});
+  // An X for a parameter that keeps its range (cardinality <= n) is not used: not checked.
+  EXPECT_NO_THROW(parse_spec(
+      replace(kSpec, "wall.height: 0.25}", "wall.height: 0.25, rock.count: 1e9}"), "s.yaml"));
+}
+
 TEST(SpecLoaderTest, RefusesAMissingFile) {
   try {
     load_spec("/nonexistent/spec.yaml");

@@ -154,6 +154,15 @@ Task task_from_json(const Json& j) {
         "a task must be {\"goal\": \"...\", \"objects\": {NAME: {\"class\": \"...\", PARAM: "
         "VALUE}}}");
   }
+  for (const auto& [key, value] : j.items()) {
+    if (key != "goal" && key != "objects") {
+      const char* note =
+          key == "fidelity" ? " (a curriculum says its fidelity once, at its top level)" : "";
+      throw Error(fmt::format(
+          "a task has the key {}, which tasks do not have; valid: \"goal\", \"objects\"{}",
+          quote(key), note));
+    }
+  }
   if (!j.at("goal").is_string()) throw Error("a task's \"goal\" must be a string");
   if (j.at("objects").size() > static_cast<std::size_t>(kMaxObjects)) {
     throw Error(fmt::format("a task holds {} objects, more than the {} a task may hold",
@@ -180,7 +189,7 @@ Task task_from_json(const Json& j) {
 
 Task parse_task(std::string_view json_text, const std::string& name) {
   const std::string what = "task file " + quote(name);
-  const Json j = parse_json(json_text, what);
+  const Json j = parse_json(json_text, what, kTaskJsonLimits);
   try {
     return task_from_json(j);
   } catch (const Error& e) {

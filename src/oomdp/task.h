@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "base/json.h"
+#include "base/json_parse.h"
 #include "oomdp/domain.h"
 
 namespace lfgen::oomdp {
@@ -17,6 +18,11 @@ namespace lfgen::oomdp {
 // Most objects a task may hold (a spec's target, a task file). Every sampler, mapping and env
 // walks a task's objects; the shipped tasks have 5.
 inline constexpr int kMaxObjects = 1000;
+// The reader's limits for a document of tasks (a task file, a curriculum, a task from Python):
+// no object of it may have more members than a task may hold objects (an object's parameters
+// are fewer: kMaxParameters, oomdp/spec.h), so that a task of 400,000 objects is refused as soon as
+// its 1001st is read, not after all of them.
+inline constexpr JsonLimits kTaskJsonLimits{kMaxObjects, "a task holds at most 1000 objects"};
 
 // An object: its name in the task (e.g. "arena"), its class (e.g. "wall") and its parameter
 // values, by parameter name. Values are doubles; integer parameters hold integral doubles.
@@ -72,7 +78,8 @@ class Task {
 // JSON: {"goal": "...", "objects": {NAME: {"class": "...", PARAM: VALUE, ...}}}
 void to_json(Json& j, const Task& t);
 // Throws lfgen::Error naming the problem (not an object, a missing or non-string goal or
-// class, a value that is not a number, more than kMaxObjects objects).
+// class, a key other than "goal" and "objects", a value that is not a number, more than
+// kMaxObjects objects).
 Task task_from_json(const Json& j);
 // A task file's text -> Task; `name` (the file) prefixes every message. The fuzz target
 // fuzz/task_fuzz.cc calls this.

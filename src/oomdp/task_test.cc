@@ -1,5 +1,6 @@
 #include "oomdp/task.h"
 
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 
@@ -7,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/test_util_test.h"
 
 namespace lfgen::oomdp {
 namespace {
@@ -72,7 +74,7 @@ TEST(TaskTest, ValidateNamesTheProblem) {
 
 TEST(TaskTest, LoadTaskReportsMissingAndMalformedFiles) {
   EXPECT_THROW(load_task("/nonexistent/task.json"), Error);
-  const std::string path = testing::TempDir() + "/bad_task.json";
+  const std::string path = ::testing::TempDir() + "/bad_task.json";
   std::ofstream(path) << "{not json";
   try {
     load_task(path);
@@ -83,6 +85,44 @@ TEST(TaskTest, LoadTaskReportsMissingAndMalformedFiles) {
   std::ofstream(path) << Json(sample()).dump();
   EXPECT_EQ(load_task(path), sample());
   std::remove(path.c_str());
+}
+
+std::string task_refusal(const std::string& text) {
+  return testing::message([&] { parse_task(text, "t.json"); });
+}
+
+// Every field of a task is checked: a key a task does not have (a per-task "fidelity", a
+// misspelt "objetcs") is refused naming the valid ones, not ignored.
+TEST(TaskTest, AKeyTasksDoNotHaveIsRefused) {
+  const std::string task = Json(sample()).dump();
+  EXPECT_EQ(task_refusal(task), "(no error)");
+  EXPECT_EQ(task_refusal(R"({"fidelity": "hf", )" + task.substr(1)),
+            "task file 't.json': a task has the key 'fidelity', which tasks do not have; valid: "
+            "\"goal\", \"objects\" (a curriculum says its fidelity once, at its top level)");
+  EXPECT_NE(task_refusal(R"({"objetcs": {}, )" + task.substr(1)).find("the key 'objetcs'"),
+            std::string::npos);
+}
+
+// A task file (or a task from Python) of 400,000 objects is refused by the 1000-object limit as
+// its 1001st object is read, in well under a second, not after parsing all of them.
+TEST(TaskTest, ATaskOfTooManyObjectsIsRefusedWhileItIsRead) {
+  std::string text = R"({"goal": "craft", "objects": {)";
+  for (int i = 0; i < 400000; ++i) {
+    text += (i ? ",\"o" : "\"o") + std::to_string(i) + R"(": {"class": "tree", "count": 1})";
+  }
+  text += "}}";
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string m = task_refusal(text);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 0.5);
+  EXPECT_EQ(m,
+            "task file 't.json' is beyond what lfgen reads: an object has more than 1000 members "
+            "(a task holds at most 1000 objects)");
+  // 1000 objects are fine (the domain check comes later).
+  text = R"({"goal": "craft", "objects": {)";
+  for (int i = 0; i < kMaxObjects; ++i) {
+    text += (i ? ",\"o" : "\"o") + std::to_string(i) + R"(": {"class": "tree", "count": 1})";
+  }
+  EXPECT_EQ(parse_task(text + "}}", "t.json").objects().size(), 1000U);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <mutex>
 
 #include "base/error.h"
+#include "env/env.h"
 #include "rl/algorithms.h"
 
 namespace lfgen::rl {
@@ -44,6 +45,12 @@ std::unique_ptr<Agent> make_agent(const AgentConfig& config, const env::Space& o
     return make_her_agent(config, observation_space, action_space, seed);
   }
   return make_reinforce_agent(config, observation_space, action_space, seed);
+}
+
+std::unique_ptr<Agent> make_agent_for(const AgentConfig& config, const env::Env& env,
+                                      std::uint64_t seed) {
+  if (config.algo == Algo::kHer) require_goal_env(env);
+  return make_agent(config, env.observation_space(), env.action_space(), seed);
 }
 
 }  // namespace lfgen::rl

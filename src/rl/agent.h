@@ -23,8 +23,9 @@
 #include "rl/config.h"
 
 namespace lfgen::env {
+class Env;
 class VecEnv;
-}
+}  // namespace lfgen::env
 
 namespace lfgen::rl {
 
@@ -91,6 +92,13 @@ class Agent {
 // lfgen::Error). The observation space must be a Box.
 std::unique_ptr<Agent> make_agent(const AgentConfig& config, const env::Space& observation_space,
                                   const env::Space& action_space, std::uint64_t seed);
+
+// make_agent for `env`'s spaces, refusing too what the agent would refuse only at its first
+// step: HER in an env that is not goal-conditioned. Commands call it on a probe env of each
+// fidelity they train in before any work, so that an agent config that cannot learn in an env
+// is refused before a search or earlier runs have spent their time, not after.
+std::unique_ptr<Agent> make_agent_for(const AgentConfig& config, const env::Env& env,
+                                      std::uint64_t seed);
 
 // Sets libtorch's intra-op threads and OpenBLAS's threads (process-wide), and raises glibc's
 // mmap/trim thresholds so that libtorch's short-lived tensors do not page-fault on every

@@ -59,7 +59,15 @@
 #include "rl/agent.h"
 #include "rl/config.h"
 
+namespace lfgen::env {
+class Env;
+}  // namespace lfgen::env
+
 namespace lfgen::rl {
+
+// Throws lfgen::Error, naming what HER needs, when `env` is not goal-conditioned
+// (env/goal_env.h: achieved and desired goals in the observation, compute_reward).
+void require_goal_env(const env::Env& env);
 
 // The concrete variant for these actions: auto is dqn for Discrete actions and ddpg for Box
 // ones; an explicit variant that cannot learn them throws lfgen::Error naming the fix.

@@ -20,7 +20,9 @@
 #include "base/files.h"
 #include "base/folder_lock.h"
 #include "base/json_diff.h"
+#include "base/json_parse.h"
 #include "base/kill_point.h"
+#include "base/quote.h"
 #include "base/random.h"
 #include "env/vec_env.h"
 #include "rl/checkpoint.h"
@@ -91,12 +93,13 @@ std::string read_file(const fs::path& path) {
   return lfgen::read_file(path.string());
 }
 
+// A file of the run (config.json, result.json), read as users' JSON is (base/json_parse.h).
 Json parse_json_file(const fs::path& path) {
+  const std::string text = read_file(path);
   try {
-    return Json::parse(read_file(path));
-  } catch (const nlohmann::json::exception& e) {
-    throw Error("'" + path.string() + "' is not valid JSON (" + e.what() +
-                "); delete the run directory to start again");
+    return parse_json(text, quote(path.string()));
+  } catch (const Error& e) {
+    throw Error(std::string(e.what()) + "; delete the run directory to start again");
   }
 }
 

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <sstream>
 #include <string>
@@ -466,6 +467,104 @@ TEST(CliTransferTest, MapsTheHandcraftedCurriculumToHf) {
       2);
 }
 
+// The curriculum files of the transfer test below: the handcrafted one, edited.
+std::string edited_curriculum(const std::string& dir, const std::string& name,
+                              const std::function<void(nlohmann::json&)>& edit) {
+  std::ifstream in(source_dir() + "/src/domains/crafter/handcrafted.json");
+  nlohmann::json j = nlohmann::json::parse(in);
+  edit(j);
+  const std::string path = dir + "/" + name + ".json";
+  std::ofstream(path) << j.dump();
+  return path;
+}
+
+// transfer maps an LF curriculum that ends on the LF target: an HF one, one of an unknown
+// fidelity, one whose last task is not valid or is not the target exit 2 with one line (each
+// used to give a document, its last task replaced by the HF target whatever it was).
+TEST(CliTransferTest, ACurriculumThatIsNotLfOrDoesNotEndOnTheTargetIsRefused) {
+  const std::string dir = temp_dir("transfer_refused");
+  using nlohmann::json;
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {edited_curriculum(dir, "hf", [](json& j) { j["fidelity"] = "hf"; }),
+       "it is an HF curriculum (\"fidelity\": \"hf\"), not an LF one"},
+      {edited_curriculum(dir, "mf", [](json& j) { j["fidelity"] = "mf"; }),
+       "a curriculum's \"fidelity\" is \"mf\"; valid: \"lf\", \"hf\""},
+      {edited_curriculum(dir, "task_fidelity", [](json& j) { j["tasks"][0]["fidelity"] = "hf"; }),
+       "tasks[0]: a task has the key 'fidelity'"},
+      {edited_curriculum(dir, "invalid_last",
+                         [](json& j) { j["tasks"][3]["objects"]["arena"]["width"] = 99; }),
+       "LF curriculum task 4 (the last): arena.width = 99 is outside its range"},
+      {edited_curriculum(dir, "not_target", [](json& j) { j["tasks"].erase(3); }),
+       "LF curriculum task 3 (the last) is craft"}};
+  for (const auto& [file, expect] : cases) {
+    const auto r = run_cli("transfer --spec src/domains/crafter/crafter.yaml --curriculum " + file);
+    EXPECT_EQ(r.status, 2) << file << ": " << r.err;
+    EXPECT_NE(r.err.find(expect), std::string::npos) << file << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.out, "") << file;
+  }
+}
+
+// --out '' (or -o '') names nothing: every command that takes one refuses it, exit 2, one line,
+// before any work (generate and transfer once printed instead; train once wrote nothing).
+TEST(CliErrorsTest, AnEmptyOutputPathIsRefusedByEveryCommand) {
+  const std::string dir = temp_dir("empty_out");
+  const std::string spec = " --spec src/domains/crafter/crafter.yaml ";
+  std::vector<std::string> commands = {
+      "generate" + spec + "-o ''", "generate" + spec + "--output ''",
+      "transfer" + spec + "--curriculum src/domains/crafter/handcrafted.json --out ''",
+      "render" + spec + "--fidelity lf -o ''", "plot " + dir + " -o ''"};
+#ifdef LFGEN_WITH_TORCH
+  commands.push_back("train" + spec + "--fidelity lf --steps 1000 --out ''");
+  commands.push_back("optimize" + spec + "--out ''");
+  commands.push_back("experiment configs/crafter.yaml --out ''");
+#endif
+  for (const auto& c : commands) {
+    const auto r = run_cli(c);
+    EXPECT_EQ(r.status, 2) << c << ": " << r.err;
+    EXPECT_NE(r.err.find("an empty path names no file or folder; give one"), std::string::npos)
+        << c << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c << ": " << r.err;
+    EXPECT_EQ(r.out, "") << c;
+  }
+}
+
+// Each reader of a JSON file the CLI takes (task, curriculum, layout) refuses a key given twice
+// and bytes after the document; the mapping's reader is tested in affine_map_test.
+TEST(CliErrorsTest, EveryJsonFileReaderRefusesRepeatedKeysAndTrailingBytes) {
+  const std::string dir = temp_dir("readers");
+  std::ifstream in(source_dir() + "/fuzz/seeds/layout/grid_target.json");
+  const std::string layout((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_EQ(layout.front(), '{');
+  std::ofstream(dir + "/layout.json") << layout;
+  std::ofstream(dir + "/layout_twice.json") << R"({"trees": [], )" << layout.substr(1);
+  std::ofstream(dir + "/layout_trailing.json") << layout << "\n[]";
+  const std::string rollout =
+      "rollout --spec src/domains/crafter/crafter.yaml --fidelity lf --steps 3 --layout " + dir;
+  ASSERT_EQ(run_cli(rollout + "/layout.json").status, 0);
+  auto r = run_cli(rollout + "/layout_twice.json");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("layout file '" + dir + "/layout_twice.json' has the key 'trees' twice"),
+            std::string::npos)
+      << r.err;
+  r = run_cli(rollout + "/layout_trailing.json");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("is not valid JSON"), std::string::npos) << r.err;
+  const std::string transfer =
+      "transfer --spec src/domains/crafter/crafter.yaml --curriculum " + dir;
+  std::ifstream hc(source_dir() + "/src/domains/crafter/handcrafted.json");
+  const std::string curriculum((std::istreambuf_iterator<char>(hc)),
+                               std::istreambuf_iterator<char>());
+  std::ofstream(dir + "/c_twice.json") << R"({"about": "x", )" << curriculum.substr(1);
+  std::ofstream(dir + "/c_trailing.json") << curriculum << "}";
+  r = run_cli(transfer + "/c_twice.json");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("has the key 'about' twice in one object"), std::string::npos) << r.err;
+  r = run_cli(transfer + "/c_trailing.json");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("is not valid JSON"), std::string::npos) << r.err;
+}
+
 #ifdef LFGEN_WITH_TORCH
 TEST(CliTrainTest, TrainsWritesARunAndDoesNothingTheSecondTime) {
   const std::string dir = temp_dir("train");
@@ -744,6 +843,72 @@ TEST(CliTrainTest, ConfigsTheMachineCannotHoldAreOneLineAndExitTwo) {
   EXPECT_EQ(std::filesystem::file_size(dir + "/envs.out"), 0U);  // nothing on stdout
   EXPECT_FALSE(std::filesystem::exists(dir + "/MUJOCO_LOG.TXT"));
 #endif
+}
+
+// A curriculum says the fidelity of its tasks: training it in the other one is refused before
+// anything is written (an LF curriculum's cells once trained as HF metres).
+TEST(CliTrainTest, ACurriculumOfTheOtherFidelityIsRefused) {
+  const std::string dir = temp_dir("train_fidelity");
+  const auto r = run_cli(
+      "train --spec src/domains/crafter/crafter.yaml --fidelity hf --curriculum "
+      "src/domains/crafter/handcrafted.json --steps 1000 --out " +
+      dir + "/run");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("src/domains/crafter/handcrafted.json: it is an LF curriculum "
+                       "(\"fidelity\": \"lf\"), not an HF one; train it with fidelity lf"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/run"));
+}
+
+// What used to be refused only once the search had run (minutes to hours) is refused before it:
+// a handcrafted file that is missing (or given without --baselines), an agent that cannot learn
+// in the LF env. Nothing is written: the output folder is not even made.
+TEST(CliOptimizeTest, BadBaselinesAndAgentsAreRefusedBeforeTheSearch) {
+  const std::string dir = temp_dir("optimize_before");
+  const std::string optimize = "optimize --spec src/domains/crafter/crafter.yaml --out " + dir;
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"/a --baselines --handcrafted /no/such/handcrafted.json", "/no/such/handcrafted.json"},
+      {"/b --handcrafted src/domains/crafter/handcrafted.json",
+       "a handcrafted curriculum is scored with the baselines only"},
+      {"/c --algo her", "her needs a goal-conditioned env"}};
+  for (const auto& [args, expect] : cases) {
+    const auto r = run_cli(optimize + args);
+    EXPECT_EQ(r.status, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(expect), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + args.substr(0, 2))) << args;
+  }
+}
+
+// The experiment's checks before any work: its handcrafted file, and each stage's agent in a probe
+// env of its fidelity (REINFORCE on the Panda's Box actions, HER in crafter's envs, which have no
+// goals). Each once came after the LF searches or the earlier HF runs had spent their time.
+TEST(CliExperimentTest, BadHandcraftedFilesAndAgentsAreRefusedBeforeAnyWork) {
+  const std::string dir = temp_dir("experiment_before");
+  const std::string crafter = source_dir() + "/src/domains/crafter/crafter.yaml";
+  const std::string pick_place = source_dir() + "/src/domains/pick_place/pick_place.yaml";
+  edited_curriculum(dir, "hf", [](nlohmann::json& j) { j["fidelity"] = "hf"; });
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"spec: " + crafter + "\nseeds: 1\nconditions: [handcrafted]\nhandcrafted: missing.json\n",
+       "handcrafted: cannot read '" + dir + "/missing.json': it does not exist"},
+      {"spec: " + crafter +
+           "\nseeds: 1\nconditions: [scratch, handcrafted]\nhandcrafted: hf.json\n",
+       "it is an HF curriculum"},
+      {"spec: " + pick_place + "\nseeds: 1\nconditions: [scratch]\nhf: {algo: reinforce}\n",
+       "hf: REINFORCE (the paper's) takes Discrete actions only"},
+      {"spec: " + crafter + "\nseeds: 1\nconditions: [lf_curriculum]\nlf: {algo: her}\n",
+       "lf: her needs a goal-conditioned env"}};
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const std::string config = dir + "/exp" + std::to_string(i) + ".yaml";
+    std::ofstream(config) << cases[i].first;
+    const std::string out = dir + "/out" + std::to_string(i);
+    const auto r = run_cli("experiment " + config + " --quiet --no-plot --out " + out);
+    EXPECT_EQ(r.status, 2) << i << ": " << r.err;
+    EXPECT_NE(r.err.find(cases[i].second), std::string::npos) << i << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << i;
+  }
 }
 
 TEST(CliExperimentTest, MissingConfigExitsTwo) {
