@@ -12,6 +12,7 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "base/quote.h"
+#include "experiment/config_yaml.h"
 #include "oomdp/spec.h"
 
 namespace lfgen::experiment {
@@ -22,8 +23,12 @@ constexpr Condition kAll[] = {Condition::kScratch, Condition::kLfCurriculum,
                               Condition::kLfCurriculumNoisy, Condition::kHandcrafted,
                               Condition::kRandom};
 
+}  // namespace
+
+namespace config_yaml {
+
 // "FILE:LINE: KEY: MSG", the file and key escaped; `msg` quotes what it repeats of the input.
-[[noreturn]] void fail(const std::string& file, const YAML::Node& n, const std::string& key,
+void fail(const std::string& file, const YAML::Node& n, const std::string& key,
                        const std::string& msg) {
   const int line = n.IsDefined() ? n.Mark().line + 1 : 0;
   throw Error(fmt::format("{}:{}: {}: {}", escape(file), line, escape(key), msg));
@@ -70,6 +75,12 @@ std::string resolve(const std::string& base_file, const std::string& p) {
   if (p.empty() || fs::path(p).is_absolute()) return p;
   return (fs::path(base_file).parent_path() / p).lexically_normal().string();
 }
+
+}  // namespace config_yaml
+
+using namespace config_yaml;
+
+namespace {
 
 StageConfig read_stage(const std::string& file, const YAML::Node& n, const std::string& where,
                        bool lf) {

@@ -52,4 +52,41 @@ void check_inputs(const std::string& dir, const Json& inputs, const std::string&
   }
 }
 
+void check_folder_config(const std::string& dir, const Json& config, const std::string& what,
+                         bool write) {
+  const std::string config_text = config.dump(2) + "\n";
+  const std::string config_path = (std::filesystem::path(dir) / "config.json").string();
+  if (std::filesystem::exists(config_path)) {
+    const std::string old_text = read_file(config_path);
+    if (old_text == config_text) return;
+    std::string why;
+    try {
+      why = describe_differences(parse_json(old_text, quote(config_path)), config);
+    } catch (const Error&) {
+      why = "its config.json is damaged";
+    }
+    if (why.empty()) why = "its config.json is laid out differently";
+    throw Error(fmt::format(
+        "'{}' holds {} made with another config ({}): use a new --out folder, or delete it to "
+        "start again",
+        dir, what, why));
+  }
+  if (write) write_file_atomic(config_path, config_text);
+}
+
+FolderLock lock_folder_for_ranks(const std::string& dir, Comm& comm) {
+  FolderLock lock;
+  std::string refused;
+  if (comm.rank() == 0) {
+    try {
+      lock = FolderLock(dir);
+    } catch (const Error& e) {
+      refused = e.what();
+    }
+  }
+  const std::string first = comm.all_gather({refused}).front();  // rank 0's
+  if (!first.empty()) throw Error(first);
+  return lock;
+}
+
 }  // namespace lfgen::experiment

@@ -8,7 +8,9 @@
 
 #include <string>
 
+#include "base/folder_lock.h"
 #include "base/json.h"
+#include "experiment/comm.h"
 #include "oomdp/spec.h"
 #include "rl/config.h"
 
@@ -27,5 +29,16 @@ Json experiment_inputs(const oomdp::Spec& spec, const rl::AgentFile& lf_agent,
 // message ("a search", "an experiment").
 void check_inputs(const std::string& dir, const Json& inputs, const std::string& what,
                   bool write = true);
+
+// The config a folder was made with: DIR/config.json is compared with `config` (dumped with an
+// indent of 2), or written when there is none (and `write`); another config is refused with an
+// lfgen::Error naming each difference and the remedy (a new --out folder, or delete it).
+void check_folder_config(const std::string& dir, const Json& config, const std::string& what,
+                         bool write = true);
+
+// One writer per folder: rank 0 locks DIR (base/folder_lock.h; every rank of one mpirun is one
+// writer) and tells the others whether it got it, so that all ranks throw the same lfgen::Error
+// together when it did not. The lock is held by the FolderLock returned on rank 0.
+FolderLock lock_folder_for_ranks(const std::string& dir, Comm& comm);
 
 }  // namespace lfgen::experiment

@@ -1,15 +1,11 @@
 #include "experiment/runner.h"
 
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <mutex>
-#include <sstream>
-#include <system_error>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -17,7 +13,6 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "base/folder_lock.h"
-#include "base/json_diff.h"
 #include "base/json_parse.h"
 #include "base/parallel.h"
 #include "base/quote.h"
@@ -27,6 +22,7 @@
 #include "curriculum/schema_transfer.h"
 #include "experiment/curriculum_trainer.h"
 #include "experiment/inputs.h"
+#include "experiment/run_files.h"
 #include "experiment/spec_optimize.h"
 #include "lfgen/lf_gen.h"
 #include "rl/agent.h"
@@ -109,90 +105,6 @@ RunData run_data_from_json(const Json& j) {
   d.hf_curriculum = j.at("hf_curriculum");
   d.train_result = rl::TrainResult::from_json(j.at("train_result"));
   return d;
-}
-
-// A run's CSV file (curve.csv, eval.csv): the header's column names and the rows of `task`.
-struct CsvRows {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  int col(const std::string& name, const fs::path& csv) const {
-    for (std::size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == name) return static_cast<int>(i);
-    }
-    throw Error(fmt::format("'{}' has no column '{}': delete the run folder to redo it",
-                            csv.string(), name));
-  }
-};
-
-std::vector<std::string> split_csv_line(const std::string& line) {
-  std::vector<std::string> cells;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) cells.push_back(cell);
-  return cells;
-}
-
-CsvRows task_rows(const fs::path& csv, int task) {
-  std::ifstream in(csv);
-  if (!in) throw Error(fmt::format("run file '{}' is missing", csv.string()));
-  CsvRows out;
-  std::string line;
-  std::getline(in, line);
-  out.header = split_csv_line(line);
-  const int c_task = out.col("task", csv);
-  while (std::getline(in, line)) {
-    auto cells = split_csv_line(line);
-    if (cells.size() != out.header.size()) {
-      throw Error(
-          fmt::format("'{}' has a damaged row: delete the run folder to redo it", csv.string()));
-    }
-    if (cells[c_task] == std::to_string(task)) out.rows.push_back(std::move(cells));
-  }
-  return out;
-}
-
-// A cell of a run's CSV file as a number; anything else is a damaged file, named.
-template <typename T>
-T cell(const std::string& text, const fs::path& csv) {
-  T v{};
-  const char* end = text.data() + text.size();
-  const auto [p, ec] = std::from_chars(text.data(), end, v);
-  if (ec != std::errc() || p != end) {
-    throw Error(fmt::format("'{}' has a damaged cell {}: delete the run folder to redo it",
-                            csv.string(), quote(text)));
-  }
-  return v;
-}
-
-// The target task's episodes from curve.csv, in the criterion's order, at their release step
-// less the offset (the target's first step).
-std::vector<CurvePoint> target_curve(const fs::path& csv, int target_index, long long offset) {
-  const CsvRows t = task_rows(csv, target_index);
-  const int c_step = t.col("release_step", csv), c_ret = t.col("return", csv),
-            c_succ = t.col("success", csv), c_len = t.col("length", csv);
-  std::vector<CurvePoint> out;
-  out.reserve(t.rows.size());
-  for (const auto& r : t.rows) {
-    out.push_back({cell<long long>(r[c_step], csv) - offset, cell<int>(r[c_succ], csv) != 0,
-                   cell<double>(r[c_ret], csv), cell<int>(r[c_len], csv)});
-  }
-  return out;
-}
-
-// The target task's evaluations from eval.csv.
-std::vector<EvalPoint> target_evals(const fs::path& csv, int target_index) {
-  const CsvRows t = task_rows(csv, target_index);
-  const int c_step = t.col("task_step", csv), c_s = t.col("success_rate", csv),
-            c_g = t.col("greedy_success_rate", csv), c_r = t.col("mean_return", csv),
-            c_gr = t.col("greedy_mean_return", csv);
-  std::vector<EvalPoint> out;
-  out.reserve(t.rows.size());
-  for (const auto& r : t.rows) {
-    out.push_back({cell<long long>(r[c_step], csv), cell<double>(r[c_s], csv),
-                   cell<double>(r[c_g], csv), cell<double>(r[c_r], csv),
-                   cell<double>(r[c_gr], csv)});
-  }
-  return out;
 }
 
 // curves.csv: for each condition, the mean and 95% band over seeds of the target's evaluated
@@ -284,46 +196,16 @@ class Experiment {
     }
   }
 
-  // One experiment per folder at a time: rank 0 holds the lock (every rank of one mpirun is one
-  // writer) and tells the others whether it got it, so that all ranks stop together if not.
-  void lock_folder() {
-    std::string refused;
-    if (comm_.rank() == 0) {
-      try {
-        lock_ = FolderLock(out_.string());
-      } catch (const Error& e) {
-        refused = e.what();
-      }
-    }
-    const std::string first = comm_.all_gather({refused}).front();  // rank 0's
-    if (!first.empty()) throw Error(first);
-  }
+  // One experiment per folder at a time (experiment/inputs.h).
+  void lock_folder() { lock_ = lock_folder_for_ranks(out_.string(), comm_); }
 
   // The config a folder was made with; another config in the same folder is refused.
   // Its inputs by content (the spec and the agent files, experiment/inputs.h) likewise.
   void check_folder() {
-    const Json config = cfg_.to_json();
-    const std::string config_text = config.dump(2) + "\n";
-    const fs::path config_path = out_ / "config.json";
-    if (fs::exists(config_path)) {
-      const std::string old_text = slurp(config_path);
-      if (old_text != config_text) {
-        std::string what;
-        try {
-          what = describe_differences(parse_json(old_text, quote(config_path.string())), config);
-        } catch (const Error&) {
-          what = "its config.json is damaged";
-        }
-        if (what.empty()) what = "its config.json is laid out differently";
-        throw Error(fmt::format(
-            "'{}' holds an experiment made with another config ({}): use a new --out folder, or "
-            "delete it to start again",
-            out_.string(), what));
-      }
-    }
+    check_folder_config(out_.string(), cfg_.to_json(), "an experiment", false);
     check_inputs(out_.string(), experiment_inputs(spec_, lf_agent_, hf_agent_), "an experiment",
                  comm_.rank() == 0);
-    if (comm_.rank() == 0) write_atomic(config_path, config_text);
+    if (comm_.rank() == 0) check_folder_config(out_.string(), cfg_.to_json(), "an experiment");
   }
 
   // 1. The LF curriculum searches (one, or one per seed), each kept in lf/seed_S/; every rank

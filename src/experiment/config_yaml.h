@@ -1,0 +1,29 @@
+// The checks every lfgen YAML config (the experiment's, the fidelity report's) reads its keys
+// through, so that each file's messages have one form: "FILE:LINE: KEY: problem; what is valid".
+// Each throws lfgen::Error.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+namespace lfgen::experiment::config_yaml {
+
+// Throws "FILE:LINE: KEY: MSG", the file and key escaped; `msg` quotes what it repeats of the
+// input.
+[[noreturn]] void fail(const std::string& file, const YAML::Node& n, const std::string& key,
+                       const std::string& msg);
+// A UTF-8 string scalar.
+std::string text(const std::string& file, const YAML::Node& n, const std::string& key);
+// `map` is a mapping whose keys are among `allowed`, each once; `where` is its key ("" at the
+// top level).
+void check_keys(const std::string& file, const YAML::Node& map, const std::string& where,
+                const std::vector<std::string>& allowed);
+// An integer in [min, max].
+long long integer(const std::string& file, const YAML::Node& n, const std::string& key,
+                  long long min, long long max);
+// `p` relative to the folder of `base_file` (absolute and empty paths unchanged).
+std::string resolve(const std::string& base_file, const std::string& p);
+
+}  // namespace lfgen::experiment::config_yaml
