@@ -17,6 +17,10 @@
 #                     (stop.source: evaluation): every task is evaluated, a target stops at its
 #                     threshold, and each run's time-to-threshold in summary.json is the
 #                     trainer's
+#   fidelity_resume   a tiny lfgen fidelity killed inside its runs (twice) and run again writes
+#                     the fidelity.json of an uninterrupted one, byte for byte (fidelity.md too,
+#                     less its wall-clock line); its steps to threshold are the trainer's; bad
+#                     inputs exit 2 with a one-line message
 #   concurrent_writers two lfgen train, two lfgen optimize and two lfgen experiment started
 #                     together on one --out: one writes the folder (the files of a run alone),
 #                     the other exits 2 naming the folder and the PID that holds it
@@ -166,6 +170,67 @@ for cond, per_seed in summary["runs"].items():
                 assert task["steps"] == expected, (cond, i, "did not stop at its threshold")
 PY
     check_trainer_threshold "$work/e/summary.json"
+    ;;
+  fidelity_resume)
+    # One update every 8192 steps, a checkpoint at each: 3 updates per run, 6 runs.
+    cat > "$work/fid_agent.yaml" <<YAML
+stop: {threshold: 0.1, min_episodes: 20}
+checkpoint_every: 8192
+YAML
+    cat > "$work/fidelity.yaml" <<YAML
+tasks: 3
+seed: 1
+lf: {agent: fid_agent.yaml, steps: 24576}
+hf: {agent: fid_agent.yaml, steps: 24576}
+YAML
+    args=(fidelity --spec "$src/src/domains/crafter/crafter.yaml" --config "$work/fidelity.yaml" --quiet)
+    "$lfgen" "${args[@]}" --out "$work/full" > /dev/null
+    for kill in train_update:5 train_update:4; do
+      LFGEN_KILL_AT=$kill "$lfgen" "${args[@]}" --out "$work/cut" > /dev/null 2>&1 \
+        && fail "lfgen fidelity was not killed at $kill"
+      [ -f "$work/cut/fidelity.json" ] && fail "the run killed at $kill wrote a report"
+    done
+    "$lfgen" "${args[@]}" --out "$work/cut" > /dev/null
+    cmp "$work/full/fidelity.json" "$work/cut/fidelity.json" || fail "resumed fidelity.json differs"
+    cmp <(grep -v "wall-clock" "$work/full/fidelity.md") <(grep -v "wall-clock" "$work/cut/fidelity.md") \
+      || fail "resumed fidelity.md differs"
+    /usr/bin/python3 - "$work/full/fidelity.json" <<'PY' || fail "fidelity.json is not the trainer's"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert len(r["tasks"]) == 3, r["tasks"]
+n = 0
+for t in r["tasks"]:
+    for f in ("lf", "hf"):
+        s = t[f]
+        if s["censored"]:
+            assert s["trainer_steps_to_threshold"] is None, (t["index"], f, s)
+        else:
+            assert s["trainer_steps_to_threshold"] == s["steps_to_threshold"], (t["index"], f, s)
+            n += 1
+assert n > 0, "no run reached the threshold: the check checked nothing"
+q = r["qualification"]
+assert q["tasks"] == 3 and q["lf_faster"] == sum(t["lf_faster"] for t in r["tasks"]), q
+assert "spearman" in r["difficulty_agreement"], r
+PY
+    # Finished: the same command trains nothing again.
+    before=$(stat -c %Y "$work/cut/runs/hf/task_0/result.json")
+    "$lfgen" "${args[@]}" --out "$work/cut" > /dev/null
+    [ "$(stat -c %Y "$work/cut/runs/hf/task_0/result.json")" = "$before" ] || fail "a finished run ran again"
+    cmp "$work/full/fidelity.json" "$work/cut/fidelity.json" || fail "re-run changed the report"
+    # Bad inputs: exit status 2 and one line naming the problem.
+    expect_2() {  # expect_2 PATTERN ARGS...
+      local pattern=$1; shift
+      set +e; "$lfgen" "$@" > /dev/null 2> "$work/err"; local rc=$?; set -e
+      [ "$rc" -eq 2 ] || fail "lfgen $* exited $rc, not 2"
+      [ "$(wc -l < "$work/err")" -eq 1 ] || fail "lfgen $* printed more than one line: $(cat "$work/err")"
+      grep -q -- "$pattern" "$work/err" || fail "lfgen $* did not say '$pattern': $(cat "$work/err")"
+    }
+    echo "taks: 3" > "$work/bad.yaml"
+    expect_2 "taks: unknown key" fidelity --spec "$src/src/domains/crafter/crafter.yaml" --config "$work/bad.yaml" --out "$work/bad"
+    expect_2 "does not exist" fidelity --spec "$work/none.yaml" --out "$work/bad"
+    expect_2 "does not exist" fidelity --spec "$src/src/domains/crafter/crafter.yaml" --config "$work/none.yaml" --out "$work/bad"
+    sed -e 's/seed: 1/seed: 2/' "$work/fidelity.yaml" > "$work/other.yaml"
+    expect_2 "another config" fidelity --spec "$src/src/domains/crafter/crafter.yaml" --config "$work/other.yaml" --out "$work/full"
     ;;
   concurrent_writers)
     # Each pair is started at the same moment; each run lasts seconds, the refusal comes within

@@ -110,10 +110,7 @@ FidelityRun run_from_json(const Json& j) {
   return r;
 }
 
-Measured steps_of(const FidelityRun& r) {
-  if (r.metrics.censored) return std::nullopt;
-  return static_cast<double>(r.metrics.time_to_threshold);
-}
+Measured steps_of(const FidelityRun& r) { return steps_to_threshold(r.metrics); }
 Measured seconds_of(const FidelityRun& r) {
   if (r.metrics.censored) return std::nullopt;
   return r.wall_seconds;
@@ -432,6 +429,11 @@ std::vector<oomdp::Task> draw_fidelity_tasks(const curriculum::TaskSpace& space,
     out.push_back(*chosen);
   }
   return out;
+}
+
+Measured steps_to_threshold(const RunMetrics& m) {
+  if (m.censored) return std::nullopt;
+  return static_cast<double>(m.time_to_threshold);
 }
 
 double qualified_fraction(const std::vector<FidelityPair>& pairs) {

@@ -47,6 +47,7 @@
 #include "curriculum/task_space.h"
 #include "experiment/agreement.h"
 #include "experiment/comm.h"
+#include "experiment/metrics.h"
 #include "experiment/runner.h"
 #include "oomdp/task.h"
 
@@ -79,6 +80,10 @@ FidelityConfig parse_fidelity_config(const std::string& yaml_text, const std::st
 // task space has fewer distinct tasks of a goal than the draw asks for.
 std::vector<oomdp::Task> draw_fidelity_tasks(const curriculum::TaskSpace& space, int n,
                                              std::uint64_t seed);
+
+// A run's steps to threshold as the agreement and the qualification take it (metrics.h's
+// time_to_threshold): nullopt when the run is censored.
+Measured steps_to_threshold(const RunMetrics& m);
 
 // One fidelity's measurement of a task: steps to threshold (nullopt when censored) or seconds.
 struct FidelityPair {
