@@ -1,6 +1,6 @@
-// lfgen.train, lfgen.optimize and lfgen.experiment: the pipeline's runs with the semantics of
-// `lfgen train`, `lfgen optimize` and `lfgen experiment` (the same library functions), the GIL
-// released while they run. Each returns the run's result document as a dict.
+// lfgen.train, lfgen.optimize, lfgen.experiment and lfgen.fidelity: the pipeline's runs with the
+// semantics of `lfgen train`, `lfgen optimize`, `lfgen experiment` and `lfgen fidelity` (the same
+// library functions), the GIL released while they run. Each returns the run's result document as a dict.
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
@@ -17,6 +17,7 @@
 #include "convert.h"
 #include "curriculum/curriculum.h"
 #ifdef LFGEN_WITH_TORCH
+#include "experiment/fidelity.h"
 #include "experiment/runner.h"
 #include "experiment/spec_optimize.h"
 #include "experiment/spec_train.h"
@@ -158,6 +159,18 @@ py::object run_experiment(const std::string& config, const std::string& out, int
   return to_py(summary);
 }
 
+py::object run_fidelity(const std::string& spec, const std::string& out, const std::string& config,
+                        int jobs, bool quiet) {
+  if (jobs < 1) throw Error("jobs must be at least 1, got " + std::to_string(jobs));
+  Json report;
+  {
+    py::gil_scoped_release release;
+    experiment::Comm one_process;
+    report = experiment::run_fidelity_file(spec, config, {out, jobs, quiet}, one_process).report;
+  }
+  return to_py(report);
+}
+
 #else
 // Built without libtorch (LFGEN_WITH_TORCH=OFF): the runs that train agents are refused.
 [[noreturn]] void no_torch() {
@@ -177,6 +190,9 @@ py::object optimize(const std::string&, const std::string&, std::uint64_t, int, 
   no_torch();
 }
 py::object run_experiment(const std::string&, const std::string&, int, bool) {
+  no_torch();
+}
+py::object run_fidelity(const std::string&, const std::string&, const std::string&, int, bool) {
   no_torch();
 }
 #endif
@@ -224,6 +240,14 @@ taking each line. The GIL is released while the search runs.)");
 (one process; no plot). Returns summary.json's document as a dict; out/summary.md holds the
 table. A finished experiment is not run again; a cut-off one resumes. jobs: runs trained in
 parallel. quiet: no progress lines. The GIL is released while it runs.)");
+  m.def("fidelity", &run_fidelity, py::arg("spec"), py::arg("out"), py::kw_only(),
+        py::arg("config") = "", py::arg("jobs") = 1, py::arg("quiet") = true,
+        R"(LF against HF on tasks drawn from the spec, as `lfgen fidelity --spec SPEC --out OUT`
+runs it (one process). config: fidelity config (YAML: tasks, seed, lf/hf algo, agent, steps);
+"" every default. Returns fidelity.json's document as a dict (per-task LF and HF steps to
+threshold, qualification, difficulty agreement with its interval); out/fidelity.md holds the
+table, out/timing.json the wall-clock qualification. A finished report is not run again; a
+cut-off one resumes. The GIL is released while it runs.)");
 }
 
 }  // namespace lfgen::python

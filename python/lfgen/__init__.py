@@ -13,6 +13,7 @@ The pipeline, with the CLI's semantics (GIL released while they run):
   train(spec, fidelity, ...) -> dict          `lfgen train`'s result.json
   optimize(spec, out, ...) -> dict            `lfgen optimize`'s curriculum.json
   experiment(config, out, ...) -> dict        `lfgen experiment`'s summary.json
+  fidelity(spec, out, ...) -> dict            `lfgen fidelity`'s fidelity.json
 Every refused input raises lfgen.Error (a ValueError) with the C++ message.
 """
 from ._lfgen import (
@@ -22,6 +23,7 @@ from ._lfgen import (
     derive_seed,
     env_names,
     experiment,
+    fidelity,
     generate,
     optimize,
     to_hf,
@@ -46,6 +48,7 @@ __all__ = [
     "derive_seed",
     "env_names",
     "experiment",
+    "fidelity",
     "generate",
     "make",
     "optimize",

@@ -36,11 +36,9 @@ void setup_fidelity(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--quiet", a->quiet, "no progress lines");
   cmd->callback([a] {
-    const experiment::FidelityConfig cfg = a->config.empty()
-                                               ? experiment::FidelityConfig{}
-                                               : experiment::load_fidelity_config(a->config);
     auto comm = make_comm();
-    const auto r = experiment::run_fidelity(a->spec, cfg, {a->out, a->jobs, a->quiet}, *comm);
+    const auto r =
+        experiment::run_fidelity_file(a->spec, a->config, {a->out, a->jobs, a->quiet}, *comm);
     if (comm->rank() != 0) return;
     std::cout << r.markdown << "\n";
     std::cout << "report: " << r.report_path << "\n";

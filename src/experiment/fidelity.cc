@@ -456,4 +456,11 @@ FidelityResult run_fidelity(const std::string& spec_path, const FidelityConfig& 
   return FidelityReport(spec_path, config, options, comm).run();
 }
 
+FidelityResult run_fidelity_file(const std::string& spec_path, const std::string& config_path,
+                                 const RunnerOptions& options, Comm& comm) {
+  const FidelityConfig cfg =
+      config_path.empty() ? FidelityConfig{} : load_fidelity_config(config_path);
+  return run_fidelity(spec_path, cfg, options, comm);
+}
+
 }  // namespace lfgen::experiment

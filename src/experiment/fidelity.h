@@ -102,5 +102,9 @@ struct FidelityResult {
 // `spec_path`: the spec file. Throws lfgen::Error for a bad spec, config, agent file or folder.
 FidelityResult run_fidelity(const std::string& spec_path, const FidelityConfig& config,
                             const RunnerOptions& options, Comm& comm);
+// What `lfgen fidelity` and Python's `lfgen.fidelity` run: the config file loaded (empty path:
+// every default), then run_fidelity.
+FidelityResult run_fidelity_file(const std::string& spec_path, const std::string& config_path,
+                                 const RunnerOptions& options, Comm& comm);
 
 }  // namespace lfgen::experiment
