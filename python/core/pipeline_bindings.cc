@@ -1,6 +1,7 @@
 // lfgen.train, lfgen.optimize, lfgen.experiment and lfgen.fidelity: the pipeline's runs with the
 // semantics of `lfgen train`, `lfgen optimize`, `lfgen experiment` and `lfgen fidelity` (the same
-// library functions), the GIL released while they run. Each returns the run's result document as a dict.
+// library functions), the GIL released while they run. Each returns the run's result document as a
+// dict.
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 

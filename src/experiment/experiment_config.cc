@@ -29,7 +29,7 @@ namespace config_yaml {
 
 // "FILE:LINE: KEY: MSG", the file and key escaped; `msg` quotes what it repeats of the input.
 void fail(const std::string& file, const YAML::Node& n, const std::string& key,
-                       const std::string& msg) {
+          const std::string& msg) {
   const int line = n.IsDefined() ? n.Mark().line + 1 : 0;
   throw Error(fmt::format("{}:{}: {}: {}", escape(file), line, escape(key), msg));
 }

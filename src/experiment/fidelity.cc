@@ -91,9 +91,8 @@ Json run_json(const FidelityRun& r) {
               {"budget", r.budget},
               {"steps_to_threshold", r.metrics.time_to_threshold},
               {"censored", r.metrics.censored},
-              {"trainer_steps_to_threshold", r.trainer_steps_to_threshold
-                                                 ? Json(*r.trainer_steps_to_threshold)
-                                                 : Json(nullptr)},
+              {"trainer_steps_to_threshold",
+               r.trainer_steps_to_threshold ? Json(*r.trainer_steps_to_threshold) : Json(nullptr)},
               {"wall_seconds", r.wall_seconds}};
 }
 
@@ -110,7 +109,9 @@ FidelityRun run_from_json(const Json& j) {
   return r;
 }
 
-Measured steps_of(const FidelityRun& r) { return steps_to_threshold(r.metrics); }
+Measured steps_of(const FidelityRun& r) {
+  return steps_to_threshold(r.metrics);
+}
 Measured seconds_of(const FidelityRun& r) {
   if (r.metrics.censored) return std::nullopt;
   return r.wall_seconds;
@@ -122,8 +123,8 @@ std::string number(double v) {
 
 class FidelityReport {
  public:
-  FidelityReport(const std::string& spec_path, const FidelityConfig& cfg,
-                 const RunnerOptions& opts, Comm& comm)
+  FidelityReport(const std::string& spec_path, const FidelityConfig& cfg, const RunnerOptions& opts,
+                 Comm& comm)
       : spec_path_(fs::absolute(spec_path).lexically_normal().string()),
         cfg_(cfg),
         opts_(opts),
@@ -142,8 +143,8 @@ class FidelityReport {
     const Json config = config_json();
     const bool writer = comm_.rank() == 0;
     check_folder_config(out_.string(), config, "a fidelity report", false);
-    check_inputs(out_.string(), experiment_inputs(spec_, lf_agent_, hf_agent_),
-                 "a fidelity report", writer);
+    check_inputs(out_.string(), experiment_inputs(spec_, lf_agent_, hf_agent_), "a fidelity report",
+                 writer);
     if (writer) check_folder_config(out_.string(), config, "a fidelity report");
     const auto space = curriculum::TaskSpace::for_spec(spec_, lf_);
     lf_tasks_ = draw_fidelity_tasks(space, cfg_.tasks, cfg_.seed);
@@ -286,11 +287,11 @@ class FidelityReport {
                                           {"ci95", Json::array({rho.ci_low, rho.ci_high})},
                                           {"n", rho.n},
                                           {"censored_ranked_last", true}};
-    const Json timing = Json{{"tasks", timing_tasks},
-                             {"qualification_seconds",
-                              Json{{"fraction", q_seconds},
-                                   {"lf_faster", static_cast<int>(std::lround(q_seconds * n))},
-                                   {"tasks", n}}}};
+    const Json timing = Json{
+        {"tasks", timing_tasks},
+        {"qualification_seconds", Json{{"fraction", q_seconds},
+                                       {"lf_faster", static_cast<int>(std::lround(q_seconds * n))},
+                                       {"tasks", n}}}};
 
     std::string md = fmt::format("# lfgen fidelity: {}\n\n", spec_.domain.name());
     md += fmt::format(

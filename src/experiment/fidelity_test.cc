@@ -104,6 +104,9 @@ TEST(FidelityTest, ConfigRefusesUnknownKeysAndOutOfRangeValues) {
   EXPECT_EQ(c.seed, 2u);
   EXPECT_EQ(c.hf.steps, 5000);
   EXPECT_FALSE(c.lf.steps.has_value());
+  EXPECT_EQ(
+      load_fidelity_config(std::string(LFGEN_SOURCE_DIR) + "/configs/crafter_fidelity.yaml").tasks,
+      30);
   auto message = [](const std::string& yaml) {
     try {
       parse_fidelity_config(yaml, "f.yaml");
