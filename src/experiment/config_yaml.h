@@ -10,6 +10,10 @@
 
 namespace lfgen::experiment::config_yaml {
 
+// A config file's text parsed: refused when larger than oomdp::kMaxSpecBytes, not UTF-8 or not
+// YAML. `what` names the config in messages ("an experiment config").
+YAML::Node load_root(const std::string& yaml_text, const std::string& path,
+                     const std::string& what);
 // Throws "FILE:LINE: KEY: MSG", the file and key escaped; `msg` quotes what it repeats of the
 // input.
 [[noreturn]] void fail(const std::string& file, const YAML::Node& n, const std::string& key,

@@ -76,6 +76,21 @@ std::string resolve(const std::string& base_file, const std::string& p) {
   return (fs::path(base_file).parent_path() / p).lexically_normal().string();
 }
 
+YAML::Node load_root(const std::string& yaml_text, const std::string& path,
+                     const std::string& what) {
+  if (yaml_text.size() > oomdp::kMaxSpecBytes) {
+    throw Error(fmt::format("{}: the config is {} bytes, more than the {} {} may be", escape(path),
+                            yaml_text.size(), oomdp::kMaxSpecBytes, what));
+  }
+  require_utf8(yaml_text, path);
+  try {
+    return YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw Error(
+        fmt::format("{}:{}: not valid YAML: {}", escape(path), e.mark.line + 1, escape(e.msg)));
+  }
+}
+
 }  // namespace config_yaml
 
 using namespace config_yaml;
@@ -177,20 +192,7 @@ Condition parse_condition(const std::string& s) {
 }
 
 ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std::string& path) {
-  if (yaml_text.size() > oomdp::kMaxSpecBytes) {
-    throw Error(
-        fmt::format("{}: the config is {} bytes, more than the {} an experiment config "
-                    "may be",
-                    escape(path), yaml_text.size(), oomdp::kMaxSpecBytes));
-  }
-  require_utf8(yaml_text, path);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw Error(
-        fmt::format("{}:{}: not valid YAML: {}", escape(path), e.mark.line + 1, escape(e.msg)));
-  }
+  const YAML::Node root = load_root(yaml_text, path, "an experiment config");
   ExperimentConfig c;
   c.path = path;
   try {

@@ -348,18 +348,7 @@ Json FidelityConfig::to_json() const {
 }
 
 FidelityConfig parse_fidelity_config(const std::string& yaml_text, const std::string& path) {
-  if (yaml_text.size() > oomdp::kMaxSpecBytes) {
-    throw Error(fmt::format("{}: the config is {} bytes, more than the {} a fidelity config may be",
-                            escape(path), yaml_text.size(), oomdp::kMaxSpecBytes));
-  }
-  require_utf8(yaml_text, path);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw Error(
-        fmt::format("{}:{}: not valid YAML: {}", escape(path), e.mark.line + 1, escape(e.msg)));
-  }
+  const YAML::Node root = load_root(yaml_text, path, "a fidelity config");
   FidelityConfig c;
   c.path = path;
   if (root.IsNull()) return c;  // an empty file: every default
