@@ -30,8 +30,8 @@ curriculum::Trainer make_curriculum_trainer(const CurriculumTrainerConfig& confi
     env::EnvRequest request{config.env_name, task, config.options};
     request.options.role =
         task == config.reference_task ? env::TaskRole::kTarget : env::TaskRole::kSource;
-    const TrainResult r =
-        rl::train(*agent, {rl::train_task(std::move(request), budget)}, config.stop, budget, run);
+    const TrainResult r = rl::train(*agent, {rl::train_task(std::move(request), budget)},
+                                    config.stop, budget, run);
     curriculum::TrainOutcome out;
     const TaskResult& t = r.tasks.front();
     out.reached = t.steps_to_threshold.has_value();
