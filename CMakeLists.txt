@@ -186,7 +186,8 @@ endif()
 # Install: every layer's library (exported as lfgen::<layer>), the public headers as
 # <lfgen/<layer folder>/...> (also reachable as "<layer folder>/..."), the CLI, the specs and a
 # CMake package. Not installed: tests' helpers, the CLI's sources, and rl/nets.h (libtorch's
-# modules; no installed header includes libtorch).
+# modules; no installed header includes libtorch), experiment/config_yaml.h (the configs' YAML
+# checks: yaml-cpp stays private).
 get_property(layer_targets GLOBAL PROPERTY LFGEN_LAYER_TARGETS)
 install(TARGETS ${layer_targets} EXPORT lfgenTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -198,7 +199,7 @@ endif()
 foreach(folder ${lfgen_installed_layers})
   install(DIRECTORY src/${folder}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lfgen/${folder}
           FILES_MATCHING PATTERN "*.h" PATTERN "*_test*" EXCLUDE PATTERN "test_util.h" EXCLUDE
-          PATTERN "suite_cases.h" EXCLUDE PATTERN "nets.h" EXCLUDE)
+          PATTERN "suite_cases.h" EXCLUDE PATTERN "nets.h" EXCLUDE PATTERN "config_yaml.h" EXCLUDE)
 endforeach()
 install(DIRECTORY src/domains/ DESTINATION ${CMAKE_INSTALL_DATADIR}/lfgen/specs
         FILES_MATCHING PATTERN "*.yaml" PATTERN "*.xml")
