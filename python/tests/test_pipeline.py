@@ -1,4 +1,5 @@
-"""lfgen.train, lfgen.optimize and lfgen.experiment: the CLI's results for the same seeds."""
+"""lfgen.train, lfgen.optimize, lfgen.experiment and lfgen.fidelity: the CLI's results for the
+same seeds."""
 import csv
 import json
 import os
@@ -110,6 +111,18 @@ def test_a_tiny_experiment_equals_the_cli_summary(tmp_path):
     assert (tmp_path / "py" / "summary.md").exists()
     with pytest.raises(lfgen.Error, match="does not exist|cannot"):
         lfgen.experiment(str(tmp_path / "none.yaml"), str(tmp_path / "x"))
+
+
+def test_a_tiny_fidelity_report_equals_the_cli_report(tmp_path):
+    config = tmp_path / "fidelity.yaml"
+    config.write_text("tasks: 2\nlf: {steps: 8192}\nhf: {steps: 8192}\n")
+    report = lfgen.fidelity(CRAFTER, str(tmp_path / "py"), config=str(config))
+    run_cli("fidelity", "--spec", CRAFTER, "--config", config, "--out", tmp_path / "cli", "--quiet")
+    with open(tmp_path / "cli" / "fidelity.json") as f:
+        assert report == json.load(f)
+    assert [t["goal"] for t in report["tasks"]] == ["navigate", "break"]
+    with pytest.raises(lfgen.Error, match="does not exist"):
+        lfgen.fidelity(str(tmp_path / "none.yaml"), str(tmp_path / "x"))
 
 
 def test_ctrl_c_stops_a_training_run(tmp_path):
