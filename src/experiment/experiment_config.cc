@@ -12,6 +12,7 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "base/quote.h"
+#include "experiment/config_yaml.h"
 #include "oomdp/spec.h"
 
 namespace lfgen::experiment {
@@ -22,9 +23,13 @@ constexpr Condition kAll[] = {Condition::kScratch, Condition::kLfCurriculum,
                               Condition::kLfCurriculumNoisy, Condition::kHandcrafted,
                               Condition::kRandom};
 
+}  // namespace
+
+namespace config_yaml {
+
 // "FILE:LINE: KEY: MSG", the file and key escaped; `msg` quotes what it repeats of the input.
-[[noreturn]] void fail(const std::string& file, const YAML::Node& n, const std::string& key,
-                       const std::string& msg) {
+void fail(const std::string& file, const YAML::Node& n, const std::string& key,
+          const std::string& msg) {
   const int line = n.IsDefined() ? n.Mark().line + 1 : 0;
   throw Error(fmt::format("{}:{}: {}: {}", escape(file), line, escape(key), msg));
 }
@@ -70,6 +75,27 @@ std::string resolve(const std::string& base_file, const std::string& p) {
   if (p.empty() || fs::path(p).is_absolute()) return p;
   return (fs::path(base_file).parent_path() / p).lexically_normal().string();
 }
+
+YAML::Node load_root(const std::string& yaml_text, const std::string& path,
+                     const std::string& what) {
+  if (yaml_text.size() > oomdp::kMaxSpecBytes) {
+    throw Error(fmt::format("{}: the config is {} bytes, more than the {} {} may be", escape(path),
+                            yaml_text.size(), oomdp::kMaxSpecBytes, what));
+  }
+  require_utf8(yaml_text, path);
+  try {
+    return YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw Error(
+        fmt::format("{}:{}: not valid YAML: {}", escape(path), e.mark.line + 1, escape(e.msg)));
+  }
+}
+
+}  // namespace config_yaml
+
+using namespace config_yaml;
+
+namespace {
 
 StageConfig read_stage(const std::string& file, const YAML::Node& n, const std::string& where,
                        bool lf) {
@@ -166,20 +192,7 @@ Condition parse_condition(const std::string& s) {
 }
 
 ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std::string& path) {
-  if (yaml_text.size() > oomdp::kMaxSpecBytes) {
-    throw Error(
-        fmt::format("{}: the config is {} bytes, more than the {} an experiment config "
-                    "may be",
-                    escape(path), yaml_text.size(), oomdp::kMaxSpecBytes));
-  }
-  require_utf8(yaml_text, path);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw Error(
-        fmt::format("{}:{}: not valid YAML: {}", escape(path), e.mark.line + 1, escape(e.msg)));
-  }
+  const YAML::Node root = load_root(yaml_text, path, "an experiment config");
   ExperimentConfig c;
   c.path = path;
   try {
