@@ -7,12 +7,15 @@
 # included (censored runs count at that budget); each HF source task stops at its threshold or
 # hf.source_steps.
 #
-# Provisional sizing, not yet run on this code (README, "The pick-and-place experiment"): in LF
-# the target is learnt along the floor task first (>= 0.9 after 30k target steps) and not from
-# scratch in 200k, at ~1k LF steps/s; in HF the paper's agent learnt the target along the push
-# task in ~550-640k HF steps at ~220 steps/s a core, and not from scratch in 1M. At that rate
-# one 1M-step run is ~75 core-minutes: 15 runs do not fit 3 hours on 2 cores unless the HF agent
-# is cheaper (issue 20, item 5) or most runs stop early at their threshold.
+# Sizing (issue 20, items 5-6; README, "The pick-and-place experiment"): in LF the target is
+# learnt along the floor task first (>= 0.9 after 30k target steps) and not from scratch in
+# 200k, at ~1k LF steps/s; the search's 19 nodes of up to 300k LF steps each are at most ~1.5
+# core-hours. In HF, 3 x 128 (configs/pick_place_hf_agent.yaml) runs ~590 HF steps per
+# core-second on the idle machine (a gradient step 3.1 ms, 0.4 of them per HF step, an action
+# 0.39 ms); the paper's agent learnt the target along the push task in ~550-640k HF steps on the
+# earlier arm and not from scratch in 1M. 15 runs of at most 1M HF steps are at most ~3.5 hours
+# of both cores, more than one session holds beside other work: the run goes on in the
+# background across sessions and resumes from its folder (checkpoints every 50k HF steps).
 spec: ../src/domains/pick_place/pick_place.yaml
 seeds: 3
 conditions: [scratch, lf_curriculum, lf_curriculum_noisy, handcrafted, random]

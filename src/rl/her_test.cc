@@ -359,6 +359,10 @@ TEST(HerDqn, LearnsBitFlipping) {
 // Measured on the env whose hand tracks the commanded step (greedy success of 50 episodes):
 // 6k steps, seeds 1-4: 0.74, 0.90, 0.64, 0.60; 12k, seed 1: 0.86; 20k, seeds 1 and 3: 0.88,
 // 0.88. (The earlier env, whose hand lagged 10-30% behind each command, gave 0.9 at 6k.)
+// What keeps it under 0.9 (12k steps, 200 greedy episodes: 168 succeed at the last step): every
+// one of the 200 brings the effector within 5 cm of the cube at some step; each failure then
+// strikes the cube, the goal itself, and pushes it out of reach (to the effector box's side or
+// off the table). A policy that stops beside the cube is still being learnt, not a broken env.
 TEST(HerLearn, DdpgReachesTheCube) {
   AgentConfig c;
   c.algo = Algo::kHer;
