@@ -65,9 +65,11 @@ fuzz: deps
 	fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
 # The main job: the paper's crafter experiment end to end on its default budget. Run again, it
-# resumes a cut-off experiment or, when finished, prints its table again.
+# resumes a cut-off experiment or, when finished, prints its table again. It builds only what it
+# runs, the CLI (not the test suite, the benchmarks or the Python package).
 RUN_OUT ?= runs/crafter
-run: build
+run: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target lfgen_cli
 	$(BUILD)/lfgen experiment configs/crafter.yaml --out $(RUN_OUT) --jobs $(JOBS)
 
 bench: build

@@ -1,22 +1,34 @@
 # The Python package `lfgen`, built for Debian's /usr/bin/python3 (the python3 first on PATH may
-# be another interpreter without Debian's numpy): the pybind11 extension `lfgen._lfgen` (core/)
-# and the pure-Python Gymnasium layer (lfgen/). The build assembles the package in
-# build/python/lfgen, so that `sys.path.insert(0, "build/python"); import lfgen` works;
-# `cmake --install` puts it into LFGEN_PYTHON_INSTALL_DIR (default: the interpreter's
-# site-packages under the install prefix), and `pip install .` (setup.py) runs this build.
+# be another interpreter without Debian's numpy): two pybind11 extensions (core/) and the
+# pure-Python Gymnasium layer (lfgen/). The build assembles the package in build/python/lfgen, so
+# that `sys.path.insert(0, "build/python"); import lfgen` works; `cmake --install` puts it into
+# LFGEN_PYTHON_INSTALL_DIR (default: the interpreter's site-packages under the install prefix),
+# and `pip install .` (setup.py) runs this build.
+#   lfgen._lfgen     envs, spaces, the spec's values, LF_Gen, transfer: lfgen::domains and
+#                    lfgen::curriculum, no libtorch (imported by `import lfgen`)
+#   lfgen._lfgen_rl  train, optimize, experiment, fidelity: lfgen::experiment and libtorch
+#                    (imported on their first use; libtorch alone takes about 2 s to load)
 set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for the lfgen module")
 set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for the lfgen module")
 find_package(pybind11 CONFIG REQUIRED)
 set(package_dir ${PROJECT_BINARY_DIR}/python/lfgen)
-file(GLOB core_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cc)
-pybind11_add_module(lfgen_python ${core_srcs})
+set(core ${CMAKE_CURRENT_SOURCE_DIR}/core)
+pybind11_add_module(lfgen_python ${core}/module.cc ${core}/convert.cc ${core}/env_bindings.cc
+                    ${core}/value_bindings.cc)
 set_target_properties(lfgen_python PROPERTIES OUTPUT_NAME _lfgen LIBRARY_OUTPUT_DIRECTORY ${package_dir})
+target_link_libraries(lfgen_python PRIVATE lfgen_domains lfgen_curriculum)
+pybind11_add_module(lfgen_python_rl ${core}/rl_module.cc ${core}/convert.cc
+                    ${core}/pipeline_bindings.cc)
+set_target_properties(lfgen_python_rl PROPERTIES OUTPUT_NAME _lfgen_rl
+                      LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 # The top of the layers (lfgen::experiment and everything below it).
-target_link_libraries(lfgen_python PRIVATE lfgen)
+target_link_libraries(lfgen_python_rl PRIVATE lfgen)
 if(TARGET lfgen_rl)
   # train, optimize and experiment need the RL agents; without them they raise lfgen.Error.
-  target_compile_definitions(lfgen_python PRIVATE LFGEN_WITH_TORCH=1)
+  target_compile_definitions(lfgen_python_rl PRIVATE LFGEN_WITH_TORCH=1)
 endif()
+# Building lfgen_python builds the whole package (setup.py builds that target).
+add_dependencies(lfgen_python lfgen_python_rl)
 
 # The pure-Python files (and the extension's type stubs), copied next to the extension at every
 # build.
@@ -43,7 +55,7 @@ if(NOT DEFINED LFGEN_PYTHON_INSTALL_DIR)
   set(LFGEN_PYTHON_INSTALL_DIR ${purelib} CACHE STRING
       "where cmake --install puts the Python package (relative: under the prefix)")
 endif()
-install(TARGETS lfgen_python LIBRARY DESTINATION ${LFGEN_PYTHON_INSTALL_DIR}/lfgen COMPONENT python)
+install(TARGETS lfgen_python lfgen_python_rl LIBRARY DESTINATION ${LFGEN_PYTHON_INSTALL_DIR}/lfgen COMPONENT python)
 install(FILES ${py_srcs} DESTINATION ${LFGEN_PYTHON_INSTALL_DIR}/lfgen COMPONENT python)
 
 if(LFGEN_BUILD_TESTS)

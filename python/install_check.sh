@@ -13,6 +13,7 @@ assert os.path.dirname(lfgen.__file__).startswith(os.environ["WHERE"]), lfgen.__
 env = lfgen.make(os.environ["SPEC"], "lf")
 obs, info = env.reset(seed=0)
 assert obs.shape == (35,) and obs.dtype == np.float32
+assert lfgen.train.__module__ == "lfgen._lfgen_rl"  # the pipeline extension is installed too
 print("ok", lfgen.__file__)'
 spec="$src/src/domains/crafter/crafter.yaml"
 for how in "$@"; do

@@ -12,6 +12,7 @@ packages=(
   libcairo2-dev
   pybind11-dev python3-dev python3-numpy python3-matplotlib python3-pytest
   python3-venv python3-pip python3-setuptools python3-wheel
+  python3-torch ffmpeg    # examples/ (PyTorch agents on lfgen.VectorEnv); lfgen render videos
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

@@ -32,3 +32,15 @@ if(LFGEN_WITH_TORCH)
     endif()
   endforeach()
 endif()
+
+# The documentation: every sh and python block of README.md and docs/*.md run as written (small
+# budgets where a block is marked, tests/docs/run_code_blocks.py), and every relative link and
+# anchor resolved.
+if(LFGEN_BUILD_PYTHON)
+  add_test(NAME docs_code_blocks
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_code_blocks.py
+                   --source ${PROJECT_SOURCE_DIR} --build ${PROJECT_BINARY_DIR})
+  set_tests_properties(docs_code_blocks PROPERTIES TIMEOUT 900)
+endif()
+add_test(NAME docs_links
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.py ${PROJECT_SOURCE_DIR})

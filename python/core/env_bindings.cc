@@ -248,7 +248,10 @@ class EnvCore {
 };
 
 // A batch of envs of a spec: lfgen.VectorEnv's core. Observations, rewards and flags live in
-// the C++ VecEnv's buffers; the numpy arrays handed out are views of them.
+// the C++ VecEnv's buffers; the numpy arrays handed out are views of them. It keeps each env's
+// current episode's actions (as EnvCore does), so that lfgen.VectorEnv can be pickled and
+// copied: state() and restore() (VecEnv::restore_env replays them from the episode's seed). The
+// per-env buffers grow to the longest episode and are reused, so steps allocate nothing then.
 class VecEnvCore {
  public:
   VecEnvCore(const std::string& spec_path, const std::string& fidelity, int num_envs,
@@ -275,19 +278,53 @@ class VecEnvCore {
     ep_success_.assign(num_envs, 0);
     ep_return_.assign(num_envs, 0.0);
     ep_length_.assign(num_envs, 0);
+    episode_actions_.resize(num_envs);
   }
 
   env::VecEnv& vec() { return *vec_; }
+
+  // Where the batch stands: (seed, [episode index per env], [current episode's actions per env,
+  // (steps, action size) float32], total steps).
+  py::tuple state() const {
+    const py::ssize_t dim = vec_->action_dim();
+    py::list episodes, actions;
+    for (int i = 0; i < vec_->num_envs(); ++i) {
+      episodes.append(vec_->episode_index(i));
+      const std::vector<float>& a = episode_actions_[i];
+      py::array_t<float> rows({static_cast<py::ssize_t>(a.size()) / dim, dim});
+      std::copy(a.begin(), a.end(), rows.mutable_data());
+      actions.append(rows);
+    }
+    return py::make_tuple(vec_->seed(), episodes, actions, vec_->total_steps());
+  }
+
+  // Puts a batch built with state()'s seed where state() says (before any step).
+  void restore(const py::list& episodes, const py::list& actions, long long total_steps) {
+    const int n = vec_->num_envs();
+    if (py::len(episodes) != std::size_t(n) || py::len(actions) != std::size_t(n)) {
+      throw Error("restore: " + std::to_string(n) + " episode indices and action arrays expected");
+    }
+    for (int i = 0; i < n; ++i) {
+      auto a = actions[i].cast<py::array_t<float, py::array::c_style | py::array::forcecast>>();
+      const std::span<const float> rows(a.data(), static_cast<std::size_t>(a.size()));
+      vec_->restore_env(i, episodes[i].cast<std::uint64_t>(), rows);
+      episode_actions_[i].assign(rows.begin(), rows.end());
+    }
+    vec_->set_total_steps(total_steps);
+    any_done_ = true;  // the episode buffers are cleared at the next step
+  }
   const env::SpecEnv& built() const { return built_; }
 
   void reset(std::uint64_t seed) {
     py::gil_scoped_release release;
     vec_->reset(seed);
+    for (auto& a : episode_actions_) a.clear();
   }
 
   void start_next_episodes() {
     py::gil_scoped_release release;
     vec_->start_next_episodes();
+    for (auto& a : episode_actions_) a.clear();
   }
 
   // Steps every env; returns how many episodes ended, whose statistics are then in the
@@ -297,6 +334,7 @@ class VecEnvCore {
     {
       py::gil_scoped_release release;
       vec_->step(actions_);
+      record_actions();
     }
     // The step info of the envs whose episode went on, as Gymnasium's vector envs batch it:
     // an ended episode's is its final_info, and the env's row of `success` is left 0.
@@ -351,11 +389,28 @@ class VecEnvCore {
         }
       }
       vec_->step(actions_);
+      record_actions();
     }
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 
  private:
+  // After a step: each env's row of actions_ joins its episode's actions, or, where the
+  // episode ended, its buffer is emptied for the next episode.
+  void record_actions() {
+    const auto dim = static_cast<std::size_t>(vec_->action_dim());
+    const auto terminated = vec_->terminated();
+    const auto truncated = vec_->truncated();
+    for (std::size_t i = 0; i < episode_actions_.size(); ++i) {
+      std::vector<float>& e = episode_actions_[i];
+      if (terminated[i] || truncated[i]) {
+        e.clear();
+      } else {
+        e.insert(e.end(), actions_.begin() + i * dim, actions_.begin() + (i + 1) * dim);
+      }
+    }
+  }
+
   template <typename T>
   void convert(const py::array& a) {
     const T* src = static_cast<const T*>(a.data());
@@ -414,6 +469,7 @@ class VecEnvCore {
   env::SpecEnv built_;
   std::unique_ptr<env::VecEnv> vec_;
   std::vector<float> actions_;
+  std::vector<std::vector<float>> episode_actions_;  // per env: steps x action size
   bool any_done_ = false;
 };
 
@@ -500,6 +556,9 @@ void bind_envs(py::module_& m) {
           },
           py::arg("index"), py::arg("width") = 480)
       .def("step", &VecEnvCore::step, py::arg("actions"))
+      .def("state", &VecEnvCore::state)
+      .def("restore", &VecEnvCore::restore, py::arg("episodes"), py::arg("actions"),
+           py::arg("total_steps"))
       .def("random_steps", &VecEnvCore::random_steps, py::arg("batches"), py::arg("seed") = 0)
       // Views of the C++ buffers, valid for the core's life; their contents change at each
       // step and reset.

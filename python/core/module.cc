@@ -1,5 +1,9 @@
 // _lfgen: the C++ half of the Python package `lfgen` (python/lfgen/ is the Gymnasium-shaped
-// half). Every lfgen::Error becomes lfgen.Error (a ValueError) carrying the C++ message.
+// half) without the RL layer: envs, spaces, the spec's values, LF_Gen and transfer. It does not
+// link libtorch (2 s to load), so that `import lfgen` and every subprocess worker that only
+// steps envs stay fast; the pipeline's runs are the module _lfgen_rl (rl_module.cc), which
+// lfgen/__init__.py imports on first use. Every lfgen::Error becomes lfgen.Error (a ValueError)
+// carrying the C++ message.
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
@@ -38,5 +42,4 @@ PYBIND11_MODULE(_lfgen, m) {
       "The registered env names.");
   lfgen::python::bind_values(m);
   lfgen::python::bind_envs(m);
-  lfgen::python::bind_pipeline(m);
 }

@@ -15,6 +15,9 @@ The pipeline, with the CLI's semantics (GIL released while they run):
   experiment(config, out, ...) -> dict        `lfgen experiment`'s summary.json
   fidelity(spec, out, ...) -> dict            `lfgen fidelity`'s fidelity.json
 Every refused input raises lfgen.Error (a ValueError) with the C++ message.
+
+`import lfgen` loads neither libtorch nor the RL layer: the four pipeline functions live in the
+extension lfgen._lfgen_rl, imported on the first use of any of them (about 2 s, libtorch's load).
 """
 from ._lfgen import (
     AffineMap,
@@ -22,12 +25,8 @@ from ._lfgen import (
     Task,
     derive_seed,
     env_names,
-    experiment,
-    fidelity,
     generate,
-    optimize,
     to_hf,
-    train,
     transfer,
 )
 from . import spaces
@@ -35,6 +34,25 @@ from ._gymnasium import EnvSpec
 from .envs import Env, GoalEnv, make
 from .spaces import HAVE_GYMNASIUM
 from .vector import VectorEnv
+
+_PIPELINE = ("experiment", "fidelity", "optimize", "train")
+
+
+def __getattr__(name):
+    """lfgen.train, optimize, experiment and fidelity: the extension _lfgen_rl's functions, that
+    module (and libtorch with it) imported on the first use of one."""
+    if name in _PIPELINE:
+        from . import _lfgen_rl
+
+        for n in _PIPELINE:
+            globals()[n] = getattr(_lfgen_rl, n)
+        return globals()[name]
+    raise AttributeError(f"module 'lfgen' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_PIPELINE))
+
 
 __all__ = [
     "AffineMap",

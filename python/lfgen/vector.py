@@ -28,9 +28,14 @@ Where it differs from Gymnasium's SyncVectorEnv over the same envs: reset(seed=S
 with derive_seed(S, i), not S + i, and takes no list of seeds; reset(options=...) takes only
 None or {} (no ``reset_mask``); the infos of reset() and of envs autoreset in a step do not
 carry the single envs' reset info; observations are the flat rows for goal envs too (no dict
-observations); there is no ``call``/``get_attr``/``set_attr``; it cannot be pickled (build
-another from ``spec.kwargs``); and it is a context manager, which Gymnasium's vector envs are
-not.
+observations); there is no ``call``/``get_attr``/``set_attr``; and it is a context manager,
+which Gymnasium's vector envs are not.
+
+Pickling and copying (pickle, copy.deepcopy, multiprocessing) work as lfgen.make's envs': the
+copy is built from the same arguments and seed, and each env is put back at its episode of its
+stream by replaying that episode's actions (the core keeps them), so the copy steps exactly as
+the original from there on. The last step's arrays are not carried over: the copy's rewards and
+flags read as after a reset until its first step.
 """
 import numpy as np
 
@@ -79,8 +84,8 @@ class VectorEnv(_gymnasium.VectorEnv):
             self._first_seed = (_entropy_seed(self.np_random), False)
         else:
             self._first_seed = (_check_seed(seed), True)
-        self._core = _lfgen._VecEnvCore(path, fidelity, int(num_envs), _task_arg(task),
-                                        self._first_seed[0], env_options)
+        self._build = (path, fidelity, int(num_envs), _task_arg(task), dict(env_options))
+        self._core = _lfgen._VecEnvCore(*self._build[:4], self._first_seed[0], self._build[4])
         info = self._core.info
         self.env_name = info["env_name"]
         self.fidelity = info["fidelity"]
@@ -97,13 +102,17 @@ class VectorEnv(_gymnasium.VectorEnv):
         if render_mode is not None:
             kwargs["render_mode"] = render_mode
         self.spec = _gymnasium.env_spec(self.env_name, self._core.max_episode_steps, kwargs, vector=True)
+        self._attach_views()
+        self.closed = False
+
+    def _attach_views(self):
+        """Read-only numpy views of the core's buffers (rebuilt with the core when unpickled)."""
         self._obs, self._rewards, self._terminated, self._truncated, self._final_obs = self._core.views()
         self._episode = self._core.episode_views()
         self._success, self._success_mask = self._core.step_info_views()
         for a in (self._obs, self._rewards, self._terminated, self._truncated, self._final_obs,
                   self._success, self._success_mask, *self._episode):
             a.flags.writeable = False
-        self.closed = False
 
     def reset(self, *, seed=None, options=None):
         """Starts episodes in every env; returns (observations, info). seed: the batch's new
@@ -160,9 +169,24 @@ class VectorEnv(_gymnasium.VectorEnv):
         self.close()
         return False
 
-    def __reduce__(self):
-        raise Error("an lfgen.VectorEnv cannot be pickled or copied; build another with "
-                    "lfgen.VectorEnv(**vec.spec.kwargs)")
+    # -- pickling and copying: rebuild the core, replay each env's current episode -----------
+    _VIEWS = ("_obs", "_rewards", "_terminated", "_truncated", "_final_obs", "_episode",
+              "_success", "_success_mask")
+
+    def __getstate__(self):
+        state = {k: v for k, v in self.__dict__.items() if k not in self._VIEWS}
+        state["_core"] = self._core.state()
+        return state
+
+    def __setstate__(self, state):
+        state = dict(state)
+        seed, episodes, actions, total_steps = state["_core"]
+        build = state["_build"]
+        core = _lfgen._VecEnvCore(*build[:4], seed, build[4])
+        core.restore(episodes, actions, total_steps)
+        state["_core"] = core
+        self.__dict__.update(state)
+        self._attach_views()
 
     @property
     def total_steps(self):

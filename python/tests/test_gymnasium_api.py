@@ -223,8 +223,6 @@ def test_vector_env_has_gymnasiums_surface():
         np.testing.assert_array_equal(twin.reset()[0], lfgen.VectorEnv(CRAFTER, "lf", num_envs=2, seed=1).reset()[0])
     assert vec.closed
     vec.close()  # twice is fine
-    with pytest.raises(lfgen.Error, match="pickled"):
-        pickle.dumps(vec)
 
 
 CASES = [(CRAFTER, "lf", 30), (CRAFTER, "hf", 40), (PICK_PLACE, "lf", 20), (PICK_PLACE, "hf", 25)]
@@ -269,6 +267,58 @@ def test_envs_pickle_and_copy_mid_episode_exactly(spec, fidelity, steps, how):
     # A copy is independent of its original.
     env.step(env.action_space.sample())
     assert twin.episode_steps != env.episode_steps or twin.state() != env.state()
+
+
+VEC_CASES = [(CRAFTER, "lf", 3, 17, {"max_steps": 7}), (CRAFTER, "hf", 2, 30, {}),
+             (PICK_PLACE, "lf", 2, 25, {"max_steps": 9}), (PICK_PLACE, "hf", 2, 12, {})]
+
+
+@pytest.mark.parametrize("spec, fidelity, n, steps, options", VEC_CASES)
+@pytest.mark.parametrize("how", ["pickle", "deepcopy"])
+def test_vector_envs_pickle_and_copy_mid_episode_exactly(spec, fidelity, n, steps, options, how):
+    duplicate = (lambda e: pickle.loads(pickle.dumps(e))) if how == "pickle" else copy.deepcopy
+    vec = lfgen.VectorEnv(spec, fidelity, num_envs=n, **options)  # unseeded: an entropy seed
+    fresh = duplicate(vec)  # before any reset: the same first reset
+    np.testing.assert_array_equal(fresh.reset()[0], vec.reset()[0])
+    vec.action_space.seed(1)
+    ended = 0
+    for _ in range(steps):  # past episode ends (7-step and 9-step episodes)
+        *_, term, trunc, _ = vec.step(vec.action_space.sample())
+        ended += int(np.sum(term | trunc))
+    assert ended > 0 or fidelity == "hf"
+    twin = duplicate(vec)
+    assert twin.total_steps == vec.total_steps and twin.num_envs == n
+    assert twin.np_random.bit_generator.state == vec.np_random.bit_generator.state
+    assert twin.action_space.np_random.bit_generator.state == vec.action_space.np_random.bit_generator.state
+    # The copy goes on exactly as the original: observations, rewards, flags, infos, through
+    # episode ends and a reset() that continues every env's stream.
+    for t in range(40):
+        if t == 30:
+            np.testing.assert_array_equal(vec.reset()[0], twin.reset()[0])
+        a = vec.action_space.sample()
+        out_a, out_b = vec.step(a), twin.step(a)
+        for x, y in zip(out_a[:4], out_b[:4]):
+            np.testing.assert_array_equal(x, y)
+        assert out_a[4].keys() == out_b[4].keys()
+        for k in ("success", "_success", "_final_obs"):
+            if k in out_a[4]:
+                np.testing.assert_array_equal(out_a[4][k], out_b[4][k])
+        if "episode" in out_a[4]:
+            for k in ("r", "l", "success"):
+                np.testing.assert_array_equal(out_a[4]["episode"][k], out_b[4]["episode"][k])
+    # A copy is independent of its original.
+    vec.step(vec.action_space.sample())
+    assert twin.total_steps == vec.total_steps - n
+
+
+def test_vector_env_copies_are_independent_and_keep_the_views_read_only():
+    vec = lfgen.VectorEnv(CRAFTER, "lf", num_envs=2, seed=3, copy=False)
+    vec.reset()
+    vec.step(np.array([1, 2]))
+    twin = copy.deepcopy(vec)
+    obs, *_ = twin.step(np.array([3, 3]))
+    assert not obs.flags.writeable
+    assert not np.shares_memory(obs, vec.step(np.array([3, 3]))[0])
 
 
 def test_a_copy_of_an_ended_episode_still_refuses_to_step():

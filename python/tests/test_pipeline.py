@@ -130,6 +130,7 @@ def test_ctrl_c_stops_a_training_run(tmp_path):
     # second or two, and the run directory left as a kill leaves it: run again, it finishes.
     code = (
         "import lfgen, sys\n"
+        "train = lfgen.train  # libtorch loaded (the pipeline's extension) before the clock starts\n"
         "print('started', flush=True)\n"
         f"lfgen.train({CRAFTER!r}, 'lf', algo='reinforce', steps=2_000_000, seed=1, out={str(tmp_path / 'run')!r})\n"
     )

@@ -181,12 +181,15 @@ def test_help_explains_make_and_the_pipeline():
     assert "same-step" in lfgen.vector.__doc__ and "autoreset" in lfgen.VectorEnv.__doc__.lower() + lfgen.vector.__doc__.lower()
 
 
-def test_the_type_stubs_name_exactly_what_the_extension_defines():
+@pytest.mark.parametrize("module", ["_lfgen", "_lfgen_rl"])
+def test_the_type_stubs_name_exactly_what_the_extension_defines(module):
     import ast
+    import importlib
 
-    stub = os.path.join(os.path.dirname(lfgen.__file__), "_lfgen.pyi")
+    stub = os.path.join(os.path.dirname(lfgen.__file__), module + ".pyi")
     with open(stub) as f:
         tree = ast.parse(f.read())
     stubbed = {n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
-    defined = {n for n in dir(lfgen._lfgen) if not n.startswith("__")}
+    ext = importlib.import_module("lfgen." + module)
+    defined = {n for n in dir(ext) if not n.startswith("__")}
     assert stubbed == defined

@@ -3,7 +3,7 @@ if(NOT LFGEN_WITH_TORCH)
   # Subcommands that train agents need lfgen_rl.
   list(REMOVE_ITEM cli_srcs ${CMAKE_CURRENT_SOURCE_DIR}/train.cc ${CMAKE_CURRENT_SOURCE_DIR}/optimize.cc
        ${CMAKE_CURRENT_SOURCE_DIR}/experiment.cc ${CMAKE_CURRENT_SOURCE_DIR}/mpi_comm.cc
-       ${CMAKE_CURRENT_SOURCE_DIR}/fidelity.cc)
+       ${CMAKE_CURRENT_SOURCE_DIR}/fidelity.cc ${CMAKE_CURRENT_SOURCE_DIR}/render_video.cc)
 endif()
 add_executable(lfgen_cli ${cli_srcs})
 set_target_properties(lfgen_cli PROPERTIES OUTPUT_NAME lfgen RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -28,10 +28,10 @@ BuiltEnv build_env(const EnvRequest& request) {
   return env::make_spec_env(spec, r);
 }
 
-void add_env_request_options(CLI::App& cmd, EnvRequest& request) {
-  cmd.add_option("--spec", request.spec_path, "spec file (YAML)")->required();
+void add_env_request_options(CLI::App& cmd, EnvRequest& request, bool required) {
+  cmd.add_option("--spec", request.spec_path, "spec file (YAML)")->required(required);
   cmd.add_option("--fidelity", request.fidelity, "lf or hf")
-      ->required()
+      ->required(required)
       ->check(CLI::IsMember({"lf", "hf"}));
   cmd.add_option("--task", request.task_path,
                  "task file (JSON); default: the target task of that fidelity");

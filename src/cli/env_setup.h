@@ -29,7 +29,8 @@ using BuiltEnv = env::SpecEnv;
 // layout, options; a task the env cannot build).
 BuiltEnv build_env(const EnvRequest& request);
 
-// Adds --spec, --fidelity, --task and --layout, filling `request`.
-void add_env_request_options(CLI::App& cmd, EnvRequest& request);
+// Adds --spec, --fidelity, --task and --layout, filling `request`; `required`: --spec and
+// --fidelity must be given (render checks them itself: --policy needs neither).
+void add_env_request_options(CLI::App& cmd, EnvRequest& request, bool required = true);
 
 }  // namespace lfgen::cli

@@ -96,4 +96,26 @@ void VecEnv::step(std::span<const float> actions) {
   total_steps_ += num_envs();
 }
 
+void VecEnv::restore_env(int i, std::uint64_t episode, std::span<const float> actions) {
+  if (i < 0 || i >= num_envs() || actions.size() % std::size_t(act_dim_) != 0) {
+    throw Error("VecEnv::restore_env: env " + std::to_string(i) + " of " +
+                std::to_string(num_envs()) + ", " + std::to_string(actions.size()) +
+                " action floats (a multiple of " + std::to_string(act_dim_) + " expected)");
+  }
+  clear_step_results();
+  episode_index_[i] = episode;
+  reset_env(i);
+  std::span<float> obs = std::span<float>(obs_).subspan(std::size_t(i) * obs_dim_, obs_dim_);
+  for (std::size_t t = 0; t < actions.size(); t += act_dim_) {
+    const StepResult r = envs_[i]->step(actions.subspan(t, act_dim_), obs);
+    ep_return_[i] += r.reward;
+    ++ep_length_[i];
+    if (r.done()) {
+      throw Error("VecEnv::restore_env: env " + std::to_string(i) + "'s episode ended at step " +
+                  std::to_string(ep_length_[i]) + " of the " +
+                  std::to_string(actions.size() / act_dim_) + " replayed");
+    }
+  }
+}
+
 }  // namespace lfgen::env

@@ -65,6 +65,19 @@ class VecEnv {
   Env& env(int i) { return *envs_[i]; }
   long long total_steps() const { return total_steps_; }
 
+  // Copying a batch (lfgen.VectorEnv's pickling): an env cannot hand its state out, but every
+  // draw of an episode comes from the episode's seed, so a copy built with the same seed puts
+  // env i back at its episode of the stream and replays the actions that episode has taken.
+  std::uint64_t seed() const { return seed_; }
+  // Env i's episode counter: its current episode is seeded derive_seed(derive_seed(seed, i), k).
+  std::uint64_t episode_index(int i) const { return episode_index_[i]; }
+  // Resets env i to episode `episode` of its stream and steps it with `actions` (steps x
+  // action_dim floats, taken in that episode: none may end it, else lfgen::Error), as they were
+  // taken; its observation row and episode statistics follow. The last step's results (rewards,
+  // flags, finished()) are cleared. Allocates nothing.
+  void restore_env(int i, std::uint64_t episode, std::span<const float> actions);
+  void set_total_steps(long long n) { total_steps_ = n; }
+
  private:
   void reset_env(int i);
   void clear_step_results();

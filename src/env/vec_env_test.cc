@@ -176,5 +176,50 @@ TEST(VecEnv, SuccessesAreEachEnvsStepSuccess) {
   for (int i = 0; i < 4; ++i) EXPECT_EQ(vec.successes()[i], 0);
 }
 
+TEST(VecEnv, RestoreEnvPutsACopyWhereTheBatchStands) {
+  // Steps with different actions per env, past episode ends, keeping each env's current
+  // episode's actions as lfgen.VectorEnv's pickling does; a batch built with the same seed and
+  // restored env by env then steps exactly as the original does.
+  VecEnv a(grid_envs(3, 7), 11);
+  Rng rng(4);
+  std::vector<float> actions(3);
+  std::vector<std::vector<float>> episode(3);
+  for (int t = 0; t < 17; ++t) {
+    for (auto& x : actions) x = static_cast<float>(rng.below(5));
+    a.step(actions);
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (a.terminated()[i] || a.truncated()[i]) {
+        episode[i].clear();
+      } else {
+        episode[i].push_back(actions[i]);
+      }
+    }
+  }
+  VecEnv b(grid_envs(3, 7), a.seed());
+  for (int i = 0; i < 3; ++i) b.restore_env(i, a.episode_index(i), episode[i]);
+  b.set_total_steps(a.total_steps());
+  EXPECT_TRUE(
+      std::equal(a.observations().begin(), a.observations().end(), b.observations().begin()));
+  EXPECT_EQ(a.episode_index(0), 2U);  // 17 steps of 7-step episodes: the third one
+  for (int t = 0; t < 20; ++t) {
+    for (auto& x : actions) x = static_cast<float>(rng.below(5));
+    a.step(actions);
+    b.step(actions);
+    ASSERT_TRUE(
+        std::equal(a.observations().begin(), a.observations().end(), b.observations().begin()))
+        << "step " << t;
+    ASSERT_EQ(a.finished().size(), b.finished().size());
+    for (std::size_t k = 0; k < a.finished().size(); ++k) {
+      EXPECT_EQ(a.finished()[k].length, b.finished()[k].length);
+      EXPECT_EQ(a.finished()[k].episode_return, b.finished()[k].episode_return);
+    }
+  }
+  EXPECT_EQ(a.total_steps(), b.total_steps());
+  // Actions that end the episode are not an episode's steps so far.
+  const std::vector<float> eight(8, 1.0F);
+  EXPECT_THROW(b.restore_env(0, 0, eight), Error);
+  EXPECT_THROW(b.restore_env(3, 0, {}), Error);
+}
+
 }  // namespace
 }  // namespace lfgen::env

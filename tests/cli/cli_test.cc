@@ -444,6 +444,89 @@ TEST(CliRenderTest, DrawsThePickAndPlaceScene) {
   }
 }
 
+// Width and height from a PNG's IHDR chunk (bytes 16..23, big-endian).
+std::pair<int, int> png_size(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char h[24] = {};
+  in.read(reinterpret_cast<char*>(h), 24);
+  auto be = [&](int i) { return (h[i] << 24) | (h[i + 1] << 16) | (h[i + 2] << 8) | h[i + 3]; };
+  return {be(16), be(20)};
+}
+
+TEST(CliRenderTest, TheArmsMujocoViewIsAsWideAsThePictureAndThreeQuartersOfItHigh) {
+  // The MuJoCo view sits under the cairo views, W x 3W/4: at least 480 x 360 from --width 480
+  // on (it was 143 px high beside them at the default width).
+  const std::string dir = temp_dir("render_mujoco_size");
+  for (int width : {480, 640, 960}) {
+    const std::string png = dir + "/hf" + std::to_string(width) + ".png";
+    const auto r = run_cli(
+        "render --spec src/domains/pick_place/pick_place.yaml --fidelity hf "
+        "--seed 2 --width " +
+        std::to_string(width) + " -o " + png);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto [w, h] = png_size(png);
+    EXPECT_EQ(w, width);
+    EXPECT_GE(h, width * 3 / 4 + width / 4) << "the views and the MuJoCo view below them";
+  }
+}
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+#ifdef LFGEN_WITH_TORCH
+TEST(CliRenderTest, PlaysATrainedPolicyIntoAnMp4OrAGif) {
+  const std::string dir = temp_dir("render_policy");
+  std::ofstream(dir + "/task.json")
+      << R"({"goal": "navigate", "objects": {"arena": {"class": "wall", "width": 5, "height": 5},
+             "trees": {"class": "tree", "count": 1}}})";
+  const auto t = run_cli("train --spec src/domains/crafter/crafter.yaml --fidelity lf --task " +
+                         dir + "/task.json --steps 8192 --seed 1 --out " + dir + "/run");
+  ASSERT_EQ(t.status, 0) << t.err;
+  const auto gif =
+      run_cli("render --policy " + dir + "/run --episodes 2 --width 200 -o " + dir + "/a.gif");
+  ASSERT_EQ(gif.status, 0) << gif.err;
+  const auto j = nlohmann::json::parse(gif.out);
+  EXPECT_EQ(j["env"], "crafter_grid");
+  EXPECT_EQ(j["policy"], "greedy");
+  ASSERT_EQ(j["episodes"].size(), 2U);
+  EXPECT_EQ(read_bytes(dir + "/a.gif").substr(0, 6), "GIF89a");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/a.gif.partial"));
+  // Greedy and seeded: the same episodes again; stochastic into an MP4.
+  const auto again =
+      run_cli("render --policy " + dir + "/run --episodes 2 --width 200 -o " + dir + "/b.gif");
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(nlohmann::json::parse(again.out)["episodes"], j["episodes"]);
+  EXPECT_EQ(read_bytes(dir + "/a.gif"), read_bytes(dir + "/b.gif"));
+  const auto mp4 =
+      run_cli("render --policy " + dir + "/run --stochastic --fps 20 -o " + dir + "/a.mp4");
+  ASSERT_EQ(mp4.status, 0) << mp4.err;
+  EXPECT_EQ(nlohmann::json::parse(mp4.out)["policy"], "stochastic");
+  EXPECT_EQ(read_bytes(dir + "/a.mp4").substr(4, 4), "ftyp");
+}
+
+TEST(CliRenderTest, AVideoWithoutAPolicyOrAPolicyWithoutARunIsRefused) {
+  const std::string dir = temp_dir("render_policy_bad");
+  std::ofstream(dir + "/old.mp4") << "old";
+  struct Case {
+    std::string args, message;
+  };
+  for (const Case& c :
+       {Case{"--policy " + dir + "/none -o " + dir + "/old.mp4", "config.json"},
+        Case{"--spec src/domains/crafter/crafter.yaml --fidelity lf -o " + dir + "/old.mp4",
+             "--policy"},
+        Case{"--policy " + dir + " --spec src/domains/crafter/crafter.yaml -o " + dir + "/v.mp4",
+             "leave out --spec"},
+        Case{"-o " + dir + "/x.png", "--spec and --fidelity"}}) {
+    const auto r = run_cli("render " + c.args);
+    EXPECT_EQ(r.status, 2) << c.args;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << ": " << r.err;
+  }
+  EXPECT_EQ(read_bytes(dir + "/old.mp4"), "old");
+}
+#endif
+
 TEST(CliTransferTest, MapsTheHandcraftedCurriculumToHf) {
   const auto r = run_cli(
       "transfer --spec src/domains/crafter/crafter.yaml --curriculum "

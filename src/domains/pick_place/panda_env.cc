@@ -23,7 +23,9 @@ constexpr double kJointMargin = 0.05;  // rad: IK targets stay this far inside t
 constexpr double kStartHeight = 0.15;  // m: the effector's start above the table, at most
 constexpr double kMinGap = 0.045;      // m: cube centres at least this far apart along x or y
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kPanelAspect = 4.0 / 3.0;  // MuJoCo's picture: width / height
+// MuJoCo's picture: width / height. It spans the picture's width under the cairo views, so that
+// `lfgen render --width W` gives a MuJoCo view of W x 3W/4 pixels (640 x 480 by default).
+constexpr double kPanelAspect = 4.0 / 3.0;
 
 double dist3(std::span<const float> a, std::span<const float> b) {
   double s = 0.0;
@@ -515,7 +517,7 @@ Json PandaEnv::state_json() const {
 
 env::WorldBox PandaEnv::world_box() const {
   env::WorldBox b = views().world_box();
-  b.x1 += kPanelAspect * (b.y1 - b.y0);  // room for MuJoCo's picture
+  b.y0 -= (b.x1 - b.x0) / kPanelAspect;  // room for MuJoCo's picture below the views
   return b;
 }
 
@@ -564,17 +566,17 @@ void PandaEnv::draw(env::Canvas& canvas, bool /*beams*/) const {
   const double* e = d->site_xpos + 3 * pm_->tcp_site;
   v.fill_disc(canvas, e[0], e[1], e[2], 0.007, tcp);
   v.captions(canvas);
-  // MuJoCo's picture, at the canvas's resolution, right of the views.
+  // MuJoCo's picture, at the canvas's resolution, below the views and as wide as they are.
   const env::WorldBox b = v.world_box();
-  const double h = b.y1 - b.y0, w = kPanelAspect * h;
+  const double w = b.x1 - b.x0, h = w / kPanelAspect;
   int width_px = std::max(1, static_cast<int>(w * canvas.pixels_per_unit()));
   int height_px = std::max(1, static_cast<int>(h * canvas.pixels_per_unit()));
   std::vector<unsigned char> rgb;
   std::string why;
   if (render_scene(m, d, width_px, height_px, rgb, &why)) {
-    canvas.image(b.x1, b.y0, w, h, rgb.data(), width_px, height_px);
+    canvas.image(b.x0, b.y0 - h, w, h, rgb.data(), width_px, height_px);
   } else {
-    canvas.text(b.x1 + 0.02 * w, b.y0 + 0.5 * h, "no MuJoCo view: " + why, env::Color{0.4, 0, 0},
+    canvas.text(b.x0 + 0.02 * w, b.y0 - 0.5 * h, "no MuJoCo view: " + why, env::Color{0.4, 0, 0},
                 11.0);
   }
 }
