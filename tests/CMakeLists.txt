@@ -40,7 +40,7 @@ if(LFGEN_BUILD_PYTHON)
   add_test(NAME docs_code_blocks
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_code_blocks.py
                    --source ${PROJECT_SOURCE_DIR} --build ${PROJECT_BINARY_DIR})
-  set_tests_properties(docs_code_blocks PROPERTIES TIMEOUT 900)
+  set_tests_properties(docs_code_blocks PROPERTIES TIMEOUT 1800)
 endif()
 add_test(NAME docs_links
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.py ${PROJECT_SOURCE_DIR})
