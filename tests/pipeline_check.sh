@@ -17,10 +17,15 @@
 #                     (stop.source: evaluation): every task is evaluated, a target stops at its
 #                     threshold, and each run's time-to-threshold in summary.json is the
 #                     trainer's
-#   fidelity_resume   a tiny lfgen fidelity killed inside its runs (twice) and run again writes
-#                     the fidelity.json of an uninterrupted one, byte for byte (fidelity.md too,
-#                     less its wall-clock line); its steps to threshold are the trainer's; bad
-#                     inputs exit 2 with a one-line message
+#   fidelity_resume   a tiny lfgen fidelity (with transfer pairs) killed inside its runs (twice)
+#                     and run again writes the fidelity.json of an uninterrupted one, byte for
+#                     byte (fidelity.md too, less its wall-clock line); its steps to threshold
+#                     are the trainer's; bad inputs exit 2 with a one-line message
+#   fidelity_calibrate a tiny lfgen fidelity --calibrate: each candidate X's LF runs in its own
+#                     folder, the HF runs trained once, calibration.json names the best X with its
+#                     interval; killed inside a candidate and run again it writes the same files;
+#                     lfgen generate --discretization takes the X back; bad values exit 2 before
+#                     any work
 #   concurrent_writers two lfgen train, two lfgen optimize and two lfgen experiment started
 #                     together on one --out: one writes the folder (the files of a run alone),
 #                     the other exits 2 naming the folder and the PID that holds it
@@ -180,8 +185,9 @@ YAML
     cat > "$work/fidelity.yaml" <<YAML
 tasks: 3
 seed: 1
-lf: {agent: fid_agent.yaml, steps: 24576}
-hf: {agent: fid_agent.yaml, steps: 24576}
+transfer: 2
+lf: {agent: fid_agent.yaml, steps: 24576, source_steps: 16384}
+hf: {agent: fid_agent.yaml, steps: 24576, source_steps: 16384}
 YAML
     args=(fidelity --spec "$src/src/domains/crafter/crafter.yaml" --config "$work/fidelity.yaml" --quiet)
     "$lfgen" "${args[@]}" --out "$work/full" > /dev/null
@@ -211,6 +217,28 @@ assert n > 0, "no run reached the threshold: the check checked nothing"
 q = r["qualification"]
 assert q["tasks"] == 3 and q["lf_faster"] == sum(t["lf_faster"] for t in r["tasks"]), q
 assert "spearman" in r["difficulty_agreement"], r
+# Transfer pairs: sources 0 and 1 (j * 3 / 2), each the source's steps and then the target's,
+# the target's steps to threshold the trainer's, the cost counting the source's steps.
+a = r["transfer_agreement"]
+assert [p["source"] for p in a["pairs"]] == [0, 1], a["pairs"]
+assert a["n"] == 2 and a["source_budgets"] == {"lf": 16384, "hf": 16384}, a
+m = 0
+for p in a["pairs"]:
+    for f in ("lf", "hf"):
+        s = p[f]
+        assert 0 < s["source_steps"] <= 16384, (p, f)
+        if s["censored"]:
+            assert s["trainer_steps_to_threshold"] is None and s["steps_to_threshold_with_source"] is None, (p, f)
+            assert not s["helps"], (p, f)
+        else:
+            assert s["trainer_steps_to_threshold"] == s["target_steps_to_threshold"], (p, f)
+            assert s["steps_to_threshold_with_source"] == s["source_steps"] + s["target_steps_to_threshold"], (p, f)
+            m += 1
+assert m > 0, "no transfer pair reached the threshold: the check checked nothing"
+for f in ("lf", "hf"):
+    t = a["scratch"][f]
+    assert t["censored"] or t["trainer_steps_to_threshold"] == t["steps_to_threshold"], (f, t)
+assert a["helps"]["agree"] == sum(p["lf"]["helps"] == p["hf"]["helps"] for p in a["pairs"]), a
 PY
     # Finished: the same command trains nothing again.
     before=$(stat -c %Y "$work/cut/runs/hf/task_0/result.json")
@@ -231,6 +259,95 @@ PY
     expect_2 "does not exist" fidelity --spec "$src/src/domains/crafter/crafter.yaml" --config "$work/none.yaml" --out "$work/bad"
     sed -e 's/seed: 1/seed: 2/' "$work/fidelity.yaml" > "$work/other.yaml"
     expect_2 "another config" fidelity --spec "$src/src/domains/crafter/crafter.yaml" --config "$work/other.yaml" --out "$work/full"
+    ;;
+  fidelity_calibrate)
+    cat > "$work/fid_agent.yaml" <<YAML
+stop: {threshold: 0.1, min_episodes: 20}
+checkpoint_every: 8192
+YAML
+    cat > "$work/fidelity.yaml" <<YAML
+tasks: 3
+seed: 1
+transfer: 1
+lf: {agent: fid_agent.yaml, steps: 16384, source_steps: 8192}
+hf: {agent: fid_agent.yaml, steps: 16384, source_steps: 8192}
+YAML
+    spec="$src/src/domains/crafter/crafter.yaml"
+    args=(fidelity --spec "$spec" --config "$work/fidelity.yaml" --quiet --no-plot
+          --calibrate "wall.width+wall.height=0.25,0.2")
+    "$lfgen" "${args[@]}" --out "$work/full" > /dev/null
+    cand="$work/full/calibrate/wall.width+wall.height=0.2"
+    [ -f "$cand/runs/lf/task_0/result.json" ] || fail "the candidate's LF runs are not in its folder"
+    [ -f "$cand/runs/lf/transfer_0/result.json" ] || fail "the candidate's transfer pair is not in its folder"
+    [ -e "$cand/runs/hf" ] && fail "the candidate trained HF runs of its own"
+    [ -e "$work/full/calibrate/wall.width+wall.height=0.25" ] && fail "the spec's own X ran again"
+    /usr/bin/python3 - "$work/full" <<'PY' || fail "calibration.json is not as documented"
+import json, os, sys
+d = sys.argv[1]
+c = json.load(open(os.path.join(d, "calibration.json")))
+assert c["parameters"] == "wall.width+wall.height", c
+assert c["spec_x"] == {"wall.width": 0.25, "wall.height": 0.25}, c
+# Transfer agreement when a candidate has it defined (the tiny budgets may censor every pair).
+defined = any(k["transfer_agreement"]["spearman"] is not None for k in c["candidates"])
+assert c["criterion"] == ("transfer_agreement" if defined else "difficulty_agreement"), c
+assert c["best"] is not None, "no X chosen: the check checked nothing"
+assert [k["x"] for k in c["candidates"]] == [0.25, 0.2], c
+main = json.load(open(os.path.join(d, "fidelity.json")))
+cand = json.load(open(os.path.join(d, "calibrate", "wall.width+wall.height=0.2", "fidelity.json")))
+assert c["candidates"][0]["difficulty_agreement"] == main["difficulty_agreement"], c
+assert c["candidates"][1]["difficulty_agreement"] == cand["difficulty_agreement"], c
+assert cand["discretization"] == {"wall.width": 0.2, "wall.height": 0.2}, cand
+# The HF side is the same runs: every HF figure of the candidate is the main report's.
+for a, b in zip(main["tasks"], cand["tasks"]):
+    assert a["hf"] == b["hf"] and a["hf_task"] == b["hf_task"], (a, b)
+    assert a["lf_task"] != b["lf_task"], (a, b)  # other LF cells
+for a, b in zip(main["transfer_agreement"]["pairs"], cand["transfer_agreement"]["pairs"]):
+    assert a["hf"] == b["hf"], (a, b)
+best = c["best"]["x"]
+assert best in (0.25, 0.2), c
+rhos = [k[c["criterion"]]["spearman"] for k in c["candidates"]]
+assert c["best"]["agreement"]["spearman"] == max(r for r in rhos if r is not None), c
+assert c["generate"].endswith("--discretization wall.width+wall.height=%g" % best), c
+PY
+    # Killed before the candidate, then inside its LF runs (the main report's runs are read
+    # back, not trained, so the 3rd update is the candidate's), and run again: the same files.
+    for kill in fidelity_candidate:1 train_update:3; do
+      LFGEN_KILL_AT=$kill "$lfgen" "${args[@]}" --out "$work/cut" > /dev/null 2>&1 \
+        && fail "lfgen fidelity --calibrate was not killed at $kill"
+      [ -f "$work/cut/calibration.json" ] && fail "the run killed at $kill wrote calibration.json"
+    done
+    [ -f "$work/cut/calibrate/wall.width+wall.height=0.2/runs/lf/task_0/config.json" ] \
+      || fail "the second kill did not land inside the candidate's runs"
+    "$lfgen" "${args[@]}" --out "$work/cut" > /dev/null
+    for f in calibration.json fidelity.json "calibrate/wall.width+wall.height=0.2/fidelity.json"; do
+      cmp "$work/full/$f" "$work/cut/$f" || fail "resumed $f differs"
+    done
+    cmp "$work/full/calibration.md" "$work/cut/calibration.md" || fail "resumed calibration.md differs"
+    # The chosen X back into LF_Gen.
+    best=$(/usr/bin/python3 -c "import json,sys; print('%g' % json.load(open(sys.argv[1]))['best']['x'])" "$work/full/calibration.json")
+    "$lfgen" generate "$spec" --discretization "wall.width+wall.height=$best" -o "$work/gen.json"
+    /usr/bin/python3 - "$work/gen.json" "$best" <<'PY' || fail "generate did not take the X"
+import json, sys
+g = json.load(open(sys.argv[1]))
+x = float(sys.argv[2])
+assert g["mapping"]["arena"]["width"]["k"] == x and g["mapping"]["arena"]["height"]["k"] == x, g["mapping"]
+assert g["lf"]["classes"]["wall"]["width"]["range"][1] == round(3.0 / x), g["lf"]["classes"]["wall"]
+PY
+    expect_2() {  # expect_2 PATTERN ARGS...
+      local pattern=$1; shift
+      set +e; "$lfgen" "$@" > /dev/null 2> "$work/err"; local rc=$?; set -e
+      [ "$rc" -eq 2 ] || fail "lfgen $* exited $rc, not 2"
+      [ "$(wc -l < "$work/err")" -eq 1 ] || fail "lfgen $* printed more than one line: $(cat "$work/err")"
+      grep -q -- "$pattern" "$work/err" || fail "lfgen $* did not say '$pattern': $(cat "$work/err")"
+    }
+    base=(fidelity --spec "$spec" --config "$work/fidelity.yaml" --quiet --no-plot --out "$work/bad")
+    expect_2 "is not a number" "${base[@]}" --calibrate "wall.width=0.25,x"
+    expect_2 "no such CLASS.PARAM" "${base[@]}" --calibrate "wall.depth=0.25"
+    expect_2 "no '='" "${base[@]}" --calibrate "wall.width"
+    expect_2 "wall.width = 5" "${base[@]}" --calibrate "wall.width=0.25,5"
+    [ -e "$work/bad" ] && fail "a refused --calibrate created its folder"
+    expect_2 "one value" generate "$spec" --discretization "wall.width=0.25,0.5"
+    expect_2 "kept as it is" generate "$spec" --discretization "tree.count=1"
     ;;
   concurrent_writers)
     # Each pair is started at the same moment; each run lasts seconds, the refusal comes within

@@ -159,13 +159,16 @@ py::object run_experiment(const std::string& config, const std::string& out, int
 }
 
 py::object run_fidelity(const std::string& spec, const std::string& out, const std::string& config,
-                        int jobs, bool quiet) {
+                        int jobs, bool quiet, const std::string& calibrate) {
   if (jobs < 1) throw Error("jobs must be at least 1, got " + std::to_string(jobs));
   Json report;
   {
     py::gil_scoped_release release;
     experiment::Comm one_process;
-    report = experiment::run_fidelity_file(spec, config, {out, jobs, quiet}, one_process).report;
+    auto r =
+        experiment::run_fidelity_file(spec, config, {out, jobs, quiet}, one_process, calibrate);
+    report = std::move(r.report);
+    if (!calibrate.empty()) report["calibration"] = std::move(r.calibration);
   }
   return to_py(report);
 }
@@ -191,7 +194,8 @@ py::object optimize(const std::string&, const std::string&, std::uint64_t, int, 
 py::object run_experiment(const std::string&, const std::string&, int, bool) {
   no_torch();
 }
-py::object run_fidelity(const std::string&, const std::string&, const std::string&, int, bool) {
+py::object run_fidelity(const std::string&, const std::string&, const std::string&, int, bool,
+                        const std::string&) {
   no_torch();
 }
 #endif
@@ -241,12 +245,15 @@ table. A finished experiment is not run again; a cut-off one resumes. jobs: runs
 parallel. quiet: no progress lines. The GIL is released while it runs.)");
   m.def("fidelity", &run_fidelity, py::arg("spec"), py::arg("out"), py::kw_only(),
         py::arg("config") = "", py::arg("jobs") = 1, py::arg("quiet") = true,
+        py::arg("calibrate") = "",
         R"(LF against HF on tasks drawn from the spec, as `lfgen fidelity --spec SPEC --out OUT`
-runs it (one process). config: fidelity config (YAML: tasks, seed, lf/hf algo, agent, steps);
-"" every default. Returns fidelity.json's document as a dict (per-task LF and HF steps to
-threshold, qualification, difficulty agreement with its interval); out/fidelity.md holds the
-table, out/timing.json the wall-clock qualification. A finished report is not run again; a
-cut-off one resumes. The GIL is released while it runs.)");
+runs it (one process; no plot). config: fidelity config (YAML: tasks, seed, transfer, lf/hf
+algo, agent, steps, source_steps); "" every default. Returns fidelity.json's document as a dict
+(per-task LF and HF steps to threshold, qualification, difficulty and transfer agreement with
+their intervals); out/fidelity.md holds the tables, out/timing.json the wall-clock
+qualification. calibrate: "CLASS.PARAM=X1,X2,..." as `--calibrate`; the document then also has
+"calibration", calibration.json's. A finished report is not run again; a cut-off one resumes.
+The GIL is released while it runs.)");
 }
 
 }  // namespace lfgen::python

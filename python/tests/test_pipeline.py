@@ -115,12 +115,23 @@ def test_a_tiny_experiment_equals_the_cli_summary(tmp_path):
 
 def test_a_tiny_fidelity_report_equals_the_cli_report(tmp_path):
     config = tmp_path / "fidelity.yaml"
-    config.write_text("tasks: 2\nlf: {steps: 8192}\nhf: {steps: 8192}\n")
+    config.write_text("tasks: 2\nlf: {steps: 8192, source_steps: 4096}\n"
+                      "hf: {steps: 8192, source_steps: 4096}\n")
     report = lfgen.fidelity(CRAFTER, str(tmp_path / "py"), config=str(config))
-    run_cli("fidelity", "--spec", CRAFTER, "--config", config, "--out", tmp_path / "cli", "--quiet")
+    run_cli("fidelity", "--spec", CRAFTER, "--config", config, "--out", tmp_path / "cli", "--quiet",
+            "--no-plot")
     with open(tmp_path / "cli" / "fidelity.json") as f:
         assert report == json.load(f)
     assert [t["goal"] for t in report["tasks"]] == ["navigate", "break"]
+    assert [p["source"] for p in report["transfer_agreement"]["pairs"]] == [0, 1]
+    # Calibration: the report's document with calibration.json's added.
+    cal = lfgen.fidelity(CRAFTER, str(tmp_path / "py"), config=str(config),
+                         calibrate="wall.width+wall.height=0.2")
+    with open(tmp_path / "py" / "calibration.json") as f:
+        assert cal.pop("calibration") == json.load(f)
+    assert cal == report
+    with pytest.raises(lfgen.Error, match="is not a number"):
+        lfgen.fidelity(CRAFTER, str(tmp_path / "py"), config=str(config), calibrate="wall.width=x")
     with pytest.raises(lfgen.Error, match="does not exist"):
         lfgen.fidelity(str(tmp_path / "none.yaml"), str(tmp_path / "x"))
 

@@ -8,7 +8,8 @@
 namespace lfgen {
 
 // The names in use: "train_update" (rl/train.cc, after each update), "search_node"
-// (curriculum/beam_search.cc, after a node's result is on disk).
+// (curriculum/beam_search.cc, after a node's result is on disk), "fidelity_candidate"
+// (experiment/fidelity.cc, before a calibration candidate's runs).
 void kill_point(const char* name);
 
 }  // namespace lfgen

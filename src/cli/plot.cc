@@ -1,4 +1,5 @@
-// lfgen plot DIR -o CURVES.png: redraws an experiment's learning curves.
+// lfgen plot DIR -o PICTURE.png: redraws an experiment's learning curves, or a fidelity report's
+// scatter.
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -20,8 +21,13 @@
 
 namespace lfgen::cli {
 
-void draw_curves(const std::string& dir, const std::string& png) {
-  namespace fs = std::filesystem;
+namespace {
+
+namespace fs = std::filesystem;
+
+// Runs tools/plot.py DIR -o PNG EXTRA...; its refusals become lfgen::Error.
+void run_plot_script(const std::string& dir, const std::string& png,
+                     const std::vector<std::string>& extra) {
   std::string script;
   if (const char* env = std::getenv("LFGEN_PLOT_SCRIPT")) script = env;
   if (script.empty()) {
@@ -37,14 +43,11 @@ void draw_curves(const std::string& dir, const std::string& png) {
   if (script.empty() || !fs::exists(script)) {
     throw Error("tools/plot.py not found: set LFGEN_PLOT_SCRIPT to its path");
   }
-  if (!fs::exists(fs::path(dir) / "curves.csv")) {
-    throw Error(fmt::format("{} has no curves.csv: run `lfgen experiment CONFIG --out {}` first",
-                            quote(dir), escape(dir)));
-  }
   // Run without a shell: the paths are passed as they are, whatever characters they hold. Its
   // stderr is read here, so that what it says becomes lfgen's one line.
   const std::string python = "/usr/bin/python3";
   std::vector<std::string> args = {python, script, dir, "-o", png};
+  args.insert(args.end(), extra.begin(), extra.end());
   std::vector<char*> argv;
   argv.reserve(args.size() + 1);
   for (auto& a : args) argv.push_back(a.data());
@@ -86,15 +89,46 @@ void draw_curves(const std::string& dir, const std::string& png) {
       quote(script), quote(dir), quote(png), last.empty() ? "" : ": " + escape(last)));
 }
 
+}  // namespace
+
+void draw_curves(const std::string& dir, const std::string& png) {
+  if (!fs::exists(fs::path(dir) / "curves.csv")) {
+    throw Error(fmt::format("{} has no curves.csv: run `lfgen experiment CONFIG --out {}` first",
+                            quote(dir), escape(dir)));
+  }
+  run_plot_script(dir, png, {});
+}
+
+void draw_fidelity_scatter(const std::string& dir, const std::string& png) {
+  if (!fs::exists(fs::path(dir) / "fidelity.json")) {
+    throw Error(
+        fmt::format("{} has no fidelity.json: run `lfgen fidelity --spec SPEC --out {}` first",
+                    quote(dir), escape(dir)));
+  }
+  run_plot_script(dir, png, {"--fidelity"});
+}
+
 namespace {
 
 void setup_plot(CLI::App& app) {
-  auto* cmd = app.add_subcommand("plot", "redraw an experiment's learning curves");
+  auto* cmd = app.add_subcommand(
+      "plot", "redraw an experiment's learning curves or a fidelity report's scatter");
   auto dir = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
-  cmd->add_option("--dir,dir", *dir, "experiment folder; also as the first argument")->required();
+  cmd->add_option("--dir,dir", *dir,
+                  "experiment or fidelity folder (its curves.csv, else its fidelity.json); also "
+                  "as the first argument")
+      ->required();
   add_output_option(*cmd, "-o,--output,--out", *out, "PNG to write")->required();
-  cmd->callback([dir, out] { draw_curves(*dir, *out); });
+  cmd->callback([dir, out] {
+    // A folder with a fidelity report and no experiment's curves is a fidelity folder.
+    if (!fs::exists(fs::path(*dir) / "curves.csv") &&
+        fs::exists(fs::path(*dir) / "fidelity.json")) {
+      draw_fidelity_scatter(*dir, *out);
+    } else {
+      draw_curves(*dir, *out);
+    }
+  });
 }
 
 }  // namespace

@@ -8,7 +8,12 @@
 //     a censored run counts as slower than any run that reached its threshold, two censored runs
 //     as neither faster;
 //   - difficulty agreement: Spearman's rho between LF and HF steps to threshold, censored tasks
-//     ranked last, with a bootstrap 95% interval (experiment/agreement.h).
+//     ranked last, with a bootstrap 95% interval (experiment/agreement.h);
+//   - transfer agreement: pairs (source task, then the target), each trained from a fresh agent
+//     in both fidelities, against the target from scratch: the LF gain of each source against
+//     the HF gain of its HF twin (the quantity the curriculum search relies on; see
+//     transfer_gain below), their rank correlation with its interval, and how often the two
+//     fidelities agree that the source helps.
 // Every run is a directory, kept; a finished one is read back, a cut-off one resumes, so the
 // same command after a kill finishes the report. Runs go to a thread pool (`jobs`) and over the
 // ranks of a Comm (MPI); rank 0 writes the report.
@@ -16,9 +21,13 @@
 // The config (YAML; every key checked; paths relative to the config file):
 //   tasks: 30                     # tasks drawn (1..kMaxFidelityTasks)
 //   seed: 0                       # draws the tasks and seeds each task's training
-//   lf: {algo: ppo, agent: lf_agent.yaml, steps: 200000}    # budget per LF run; default: the
-//                                                           # spec's curriculum target_steps
-//   hf: {algo: ppo, agent: hf_agent.yaml, steps: 2000000}   # budget per HF run (default 2M)
+//   transfer: 15                  # source tasks paired with the target (0..tasks; default:
+//                                 # tasks): pair j's source is drawn task j * tasks / transfer
+//   lf: {algo: ppo, agent: lf_agent.yaml, steps: 200000, source_steps: 200000}
+//   hf: {algo: ppo, agent: hf_agent.yaml, steps: 2000000, source_steps: 500000}
+// steps: the budget of each run's task (a drawn task, the target, or a pair's target; default
+// LF: the spec's curriculum target_steps, HF: 2M); source_steps: a pair's source task's budget
+// (default LF: the spec's curriculum source_steps, as the search's; HF: 2M, the experiment's).
 // The stop criterion of each fidelity is its agent file's (rl/config.h); each run stops when it
 // holds.
 //
@@ -32,7 +41,9 @@
 // Output folder:
 //   config.json  inputs.json     the config as resolved, the spec and agent files by content
 //   tasks.json                   the drawn tasks, LF and HF
-//   runs/lf/task_K/ runs/hf/task_K/   each a run directory (rl/train.h)
+//   runs/lf/task_K/ runs/hf/task_K/   each a run directory (rl/train.h): task K from scratch
+//   runs/F/target/                the target from scratch (with transfer pairs)
+//   runs/F/transfer_K/            task K, then the target (a transfer pair)
 //   fidelity.json  fidelity.md   the report (fidelity.json holds no wall-clock number: the same
 //                                inputs give the same bytes, resumed or not)
 //   timing.json                  wall-clock seconds per run and the qualification in seconds
@@ -55,17 +66,21 @@ namespace lfgen::experiment {
 
 inline constexpr int kMaxFidelityTasks = 10000;
 inline constexpr long long kFidelityHfDefaultSteps = 2'000'000;
+// The experiment's default HF source budget (experiment_config.h, hf.source_steps).
+inline constexpr long long kFidelityHfDefaultSourceSteps = 2'000'000;
 
 struct FidelityStage {
   std::string algo = "ppo";  // ppo | reinforce | her
   std::string agent_file;    // empty: the defaults of the algorithm and fidelity
   std::optional<long long> steps;
+  std::optional<long long> source_steps;  // a transfer pair's source budget
 };
 
 struct FidelityConfig {
   std::string path;  // the config file ("" when none: every default)
   int tasks = 10;
   std::uint64_t seed = 0;
+  std::optional<int> transfer;  // source tasks paired with the target (default: every task)
   FidelityStage lf, hf;
 
   Json to_json() const;
@@ -93,18 +108,58 @@ struct FidelityPair {
 // pairs.
 double qualified_fraction(const std::vector<FidelityPair>& pairs);
 
+// Transfer agreement. A pair is (source task, then the target), trained from a fresh agent: the
+// source until its stop criterion or its budget, then the target until its criterion. Its cost
+// is its steps to the target's threshold counting the source's steps (RunMetrics'
+// time_to_threshold_with_offset: the beam search's score of a one-task curriculum in LF, the
+// experiment's time-to-threshold with offset in HF); nullopt when the target never reached it.
+Measured curriculum_cost(const RunMetrics& with_source);
+struct TransferGain {
+  Measured cost;
+  Measured gain_steps;  // scratch - cost; nullopt when either is censored
+  Measured ratio;       // cost / scratch (the experiment's ratio to scratch); nullopt likewise
+  bool helps = false;   // cost < scratch, a censored one slower than any other (as qualification)
+};
+TransferGain transfer_gain(const RunMetrics& with_source, const Measured& scratch);
+struct TransferAgreement {
+  // Spearman's rho between the LF and the HF gains of the pairs (censored pairs ranked as the
+  // smallest gains), with its bootstrap 95% interval: the gains of one fidelity share one
+  // scratch, so their ranks are the costs' reversed, and rho is the costs' rho.
+  Correlation rho;
+  int lf_helps = 0, hf_helps = 0;  // pairs whose source helps, in each fidelity
+  int agree = 0;                   // pairs where the two fidelities agree on helps
+};
+TransferAgreement transfer_agreement(const std::vector<TransferGain>& lf,
+                                     const std::vector<TransferGain>& hf, std::uint64_t seed);
+
 struct FidelityResult {
   Json report;           // fidelity.json's content (rank 0; empty elsewhere)
   std::string markdown;  // fidelity.md's content
   std::string report_path;
+  Json calibration;  // calibration.json's content (with `calibrate`; else null)
+  std::string calibration_markdown;
 };
 
-// `spec_path`: the spec file. Throws lfgen::Error for a bad spec, config, agent file or folder.
+// `spec_path`: the spec file. Throws lfgen::Error for a bad spec, config, agent file, folder or
+// `calibrate`, before any run.
+//
+// Calibration (`calibrate`: "PARAM=X1,X2,..." as lfgen/discretization_option.h parses it; empty:
+// none): after the report, the LF side again for each candidate X (LF_Gen run on the spec with
+// that X for PARAM) on the LF twins of the same HF tasks (each drawn task's HF twin mapped back
+// through the candidate's mapping), the HF runs read back from the report's: OUT/calibrate/
+// PARAM=X/ holds each candidate's LF runs and its fidelity.json and fidelity.md (a candidate
+// equal to the spec's X is the report itself). OUT/calibration.json and calibration.md list
+// every candidate's qualification and agreements with their intervals and the best X (by
+// transfer agreement when there are transfer pairs, else by difficulty agreement), whether its
+// interval separates it from the runner-up, and the `lfgen generate --discretization` that
+// takes it.
 FidelityResult run_fidelity(const std::string& spec_path, const FidelityConfig& config,
-                            const RunnerOptions& options, Comm& comm);
+                            const RunnerOptions& options, Comm& comm,
+                            const std::string& calibrate = "");
 // What `lfgen fidelity` and Python's `lfgen.fidelity` run: the config file loaded (empty path:
 // every default), then run_fidelity.
 FidelityResult run_fidelity_file(const std::string& spec_path, const std::string& config_path,
-                                 const RunnerOptions& options, Comm& comm);
+                                 const RunnerOptions& options, Comm& comm,
+                                 const std::string& calibrate = "");
 
 }  // namespace lfgen::experiment

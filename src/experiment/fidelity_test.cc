@@ -56,6 +56,80 @@ TEST(FidelityTest, DifficultyAgreementOfSyntheticRunsIsTheirKnownRankCorrelation
   EXPECT_NEAR(spearman(lf, measured({60, 50, 40, 30, 20, 10})), -1.0, 1e-12);
 }
 
+// A pair's run: `source` steps on the source task, then the target learning at `learn_at`.
+RunMetrics pair_run(long long source, int learn_at) {
+  return run_metrics(curve(200, learn_at), {}, source, 20000, criterion());
+}
+
+TEST(FidelityTest, TransferAgreementOfSyntheticPairsIsTheirKnownRankCorrelation) {
+  // Scratch: the target learns at episode 60 in LF (6900 steps), at 40 in HF (4900 steps).
+  const Measured lf_scratch =
+      steps_to_threshold(run_metrics(curve(200, 60), {}, 0, 20000, criterion()));
+  const Measured hf_scratch =
+      steps_to_threshold(run_metrics(curve(200, 40), {}, 0, 20000, criterion()));
+  ASSERT_EQ(lf_scratch, 6900.0);
+  ASSERT_EQ(hf_scratch, 4900.0);
+  // LF gains in the order of the sources 0..5 (costs 1000 apart); HF swaps neighbours, as in the
+  // difficulty test: rho = 29/35.
+  std::vector<TransferGain> lf, hf;
+  const std::vector<int> hf_order = {1, 0, 3, 2, 5, 4};
+  for (int i = 0; i < 6; ++i) {
+    lf.push_back(transfer_gain(pair_run(1000LL * i, 10), lf_scratch));  // cost 1900 + 1000 i
+    hf.push_back(transfer_gain(pair_run(1000LL * hf_order[i], 20), hf_scratch));  // 2900 + ...
+  }
+  EXPECT_EQ(lf[0].cost, 1900.0);  // source steps counted, as the search's score counts them
+  EXPECT_EQ(lf[0].gain_steps, 5000.0);
+  EXPECT_NEAR(*lf[0].ratio, 1900.0 / 6900.0, 1e-12);
+  EXPECT_EQ(lf[5].cost, 6900.0);
+  EXPECT_FALSE(lf[5].helps);  // a tie with scratch (6900) is no help
+  EXPECT_EQ(hf[4].cost, 7900.0);
+  EXPECT_FALSE(hf[4].helps);  // costs more than HF's scratch
+  EXPECT_LT(*hf[4].gain_steps, 0.0);
+  const TransferAgreement a = transfer_agreement(lf, hf, 3);
+  EXPECT_NEAR(a.rho.rho, 29.0 / 35.0, 1e-12);
+  EXPECT_EQ(a.rho.n, 6);
+  EXPECT_LE(a.rho.ci_low, a.rho.rho);
+  EXPECT_GE(a.rho.ci_high, a.rho.rho);
+  // The rho of the gains themselves (scratch - cost) is the same.
+  std::vector<Measured> lf_gain, hf_gain;
+  for (int i = 0; i < 6; ++i) {
+    lf_gain.push_back(lf[i].gain_steps);
+    hf_gain.push_back(hf[i].gain_steps);
+  }
+  EXPECT_NEAR(spearman(lf_gain, hf_gain), a.rho.rho, 1e-12);
+  // Helps: in LF sources 0-4 (source 5 ties with scratch); in HF (costs 3900, 2900, 5900, 4900,
+  // 7900, 6900 against 4900) sources 0 and 1; they agree on sources 0, 1 and 5.
+  EXPECT_EQ(a.lf_helps, 5);
+  EXPECT_EQ(a.hf_helps, 2);
+  EXPECT_EQ(a.agree, 3);
+  // Reversed HF order: rho = -1.
+  std::vector<TransferGain> reversed;
+  for (int i = 0; i < 6; ++i)
+    reversed.push_back(transfer_gain(pair_run(1000LL * (5 - i), 20), hf_scratch));
+  EXPECT_NEAR(transfer_agreement(lf, reversed, 3).rho.rho, -1.0, 1e-12);
+}
+
+TEST(FidelityTest, CensoredTransferPairsRankAsTheSmallestGains) {
+  // The LF target is censored from scratch: every pair that reaches it helps, with no ratio.
+  const Measured lf_scratch = std::nullopt;
+  const TransferGain reached = transfer_gain(pair_run(500, 10), lf_scratch);
+  EXPECT_TRUE(reached.helps);
+  EXPECT_FALSE(reached.gain_steps.has_value());
+  EXPECT_FALSE(reached.ratio.has_value());
+  const TransferGain never = transfer_gain(pair_run(500, -1), lf_scratch);
+  EXPECT_FALSE(never.cost.has_value());
+  EXPECT_FALSE(never.helps);
+  // HF: pair 1 censored, ranked after the others: HF ranks 1, 3, 2 against LF's 1, 2, 3.
+  const Measured hf_scratch = 100000.0;
+  const std::vector<TransferGain> lf = {transfer_gain(pair_run(0, 10), lf_scratch),
+                                        transfer_gain(pair_run(1000, 10), lf_scratch),
+                                        transfer_gain(pair_run(2000, 10), lf_scratch)};
+  const std::vector<TransferGain> hf = {transfer_gain(pair_run(0, 10), hf_scratch),
+                                        transfer_gain(pair_run(0, -1), hf_scratch),
+                                        transfer_gain(pair_run(2000, 10), hf_scratch)};
+  EXPECT_NEAR(transfer_agreement(lf, hf, 1).rho.rho, 0.5, 1e-12);
+}
+
 TEST(FidelityTest, CensoredRunsRankLastInTheAgreement) {
   // Task 2 never learns in HF (censored, ranked last); the order is otherwise the same.
   const auto lf = measured({10, 20, 30, 40});
@@ -115,8 +189,15 @@ TEST(FidelityTest, ConfigRefusesUnknownKeysAndOutOfRangeValues) {
     }
     return std::string("(accepted)");
   };
-  EXPECT_NE(message("task: 4\n").find("unknown key; valid keys here: tasks, seed, lf, hf"),
+  EXPECT_NE(
+      message("task: 4\n").find("unknown key; valid keys here: tasks, seed, transfer, lf, hf"),
+      std::string::npos);
+  EXPECT_NE(message("tasks: 4\ntransfer: 5\n").find("transfer: 5 source tasks, more than the 4"),
             std::string::npos);
+  EXPECT_EQ(parse_fidelity_config("tasks: 4\n", "f.yaml").to_json()["transfer"], 4);
+  EXPECT_EQ(parse_fidelity_config("tasks: 4\ntransfer: 0\nlf: {source_steps: 7}\n", "f.yaml")
+                .lf.source_steps,
+            7);
   EXPECT_NE(message("tasks: 0\n").find("tasks: must be an integer in 1..10000"), std::string::npos);
   EXPECT_NE(message("lf: {algo: dqn}\n").find("lf.algo"), std::string::npos);
   EXPECT_NE(message("lf: {steps: 1.5}\n").find("lf.steps"), std::string::npos);

@@ -19,6 +19,9 @@ rl::TrainResult train_on_spec(const oomdp::Spec& spec, const SpecTrainRequest& r
   if (const std::string why = oomdp::step_budget_problem(request.steps); !why.empty()) {
     throw Error("steps: " + why);
   }
+  if (const std::string why = oomdp::step_budget_problem(request.source_steps); !why.empty()) {
+    throw Error("source steps: " + why);
+  }
   const rl::Algo algo = rl::parse_algo(request.algo);
   const oomdp::Fidelity fidelity = request.fidelity;
   const bool lf = fidelity == oomdp::Fidelity::kLow;
@@ -55,7 +58,9 @@ rl::TrainResult train_on_spec(const oomdp::Spec& spec, const SpecTrainRequest& r
     env::EnvRequest& r = requests[i];
     const bool source = r.options.role == env::TaskRole::kSource;
     long long budget = kHfDefaultSteps;
-    if (request.steps > 0) {
+    if (source && request.source_steps > 0) {
+      budget = request.source_steps;
+    } else if (request.steps > 0) {
       budget = request.steps;
     } else if (lf) {
       budget = source ? spec.curriculum.source_steps : spec.curriculum.target_steps;

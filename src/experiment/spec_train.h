@@ -30,8 +30,9 @@ struct SpecTrainRequest {
   std::optional<oomdp::Task> task;
   std::optional<curriculum::Curriculum> curriculum;
   std::string tasks_name = "task";
-  std::string algo = "ppo";  // ppo | reinforce
-  long long steps = 0;       // budget of each task; 0: the defaults above
+  std::string algo = "ppo";    // ppo | reinforce
+  long long steps = 0;         // budget of each task; 0: the defaults above
+  long long source_steps = 0;  // budget of each source task when > 0 (else `steps`)
   // Seeds the agent (derive_seed(seed, 1)) and the envs (derive_seed(seed, 2)).
   std::uint64_t seed = 0;
   std::string config_path;  // agent file (YAML); empty: the defaults of algo and fidelity

@@ -34,6 +34,22 @@ TEST(CliGenerateTest, PrintsTheLfTaskOfTheCrafterSpec) {
   EXPECT_EQ(doc["mapping"]["trees"]["count"]["k"], 1);
 }
 
+TEST(CliGenerateTest, DiscretizationOptionReplacesTheSpecsX) {
+  // The X that `lfgen fidelity --calibrate` chose, taken back: HF 1..3 m at 0.5 m per cell.
+  const auto r = run_cli(
+      "generate src/domains/crafter/crafter.yaml --discretization wall.width+wall.height=0.5");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["lf"]["classes"]["wall"]["width"]["range"], nlohmann::json::array({2, 6}));
+  EXPECT_EQ(doc["lf"]["target"]["objects"]["arena"]["height"], 6);
+  EXPECT_EQ(doc["mapping"]["arena"]["width"]["k"], 0.5);
+  const auto bad =
+      run_cli("generate src/domains/crafter/crafter.yaml --discretization wall.width=0");
+  EXPECT_EQ(bad.status, 2) << bad.err;
+  EXPECT_NE(bad.err.find("--discretization: wall.width = 0"), std::string::npos) << bad.err;
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+}
+
 TEST(CliGenerateTest, WritesTheSameDocumentWithDashO) {
   const std::string dir = temp_dir("generate_o");
   const auto printed = run_cli("generate src/domains/pick_place/pick_place.yaml");
@@ -208,6 +224,64 @@ TEST(CliPlotTest, DamagedCurvesAndBadOutputsAreOneLineAndExitTwo) {
   check(run_cli("plot " + good + " -o " + dir + "/no/such/out.png"), "missing folder",
         "does not exist");
   check(run_cli("plot " + good + " -o " + good), "onto a folder", "is a folder");
+}
+
+TEST(CliPlotTest, AFidelityFolderGetsItsScatter) {
+  // A fidelity.json as lfgen fidelity writes it (two tasks, one censored in HF; one pair).
+  const std::string dir = temp_dir("plot_fidelity");
+  auto side = [](long long steps, bool censored) {
+    return nlohmann::json{{"budget", 1000},
+                          {"steps_to_threshold", steps},
+                          {"censored", censored},
+                          {"trainer_steps_to_threshold", nullptr}};
+  };
+  auto pair_side = [](long long source, long long target, bool censored) {
+    return nlohmann::json{{"source_steps", source},
+                          {"target_budget", 1000},
+                          {"target_steps_to_threshold", target},
+                          {"censored", censored},
+                          {"steps_to_threshold_with_source",
+                           censored ? nlohmann::json(nullptr) : nlohmann::json(source + target)}};
+  };
+  const nlohmann::json agreement = {{"spearman", 1.0}, {"ci95", {nullptr, nullptr}}, {"n", 2}};
+  nlohmann::json doc = {
+      {"domain", "crafter"},
+      {"tasks",
+       {{{"goal", "navigate"}, {"lf", side(100, false)}, {"hf", side(300, false)}},
+        {{"goal", "craft"}, {"lf", side(500, false)}, {"hf", side(1000, true)}}}},
+      {"difficulty_agreement", agreement},
+      {"transfer_agreement",
+       {{"pairs",
+         {{{"goal", "navigate"},
+           {"lf", pair_side(100, 200, false)},
+           {"hf", pair_side(300, 1000, true)}}}},
+        {"scratch", {{"lf", side(800, false)}, {"hf", side(900, false)}}},
+        {"spearman", nullptr},
+        {"ci95", {nullptr, nullptr}},
+        {"n", 1}}}};
+  std::ofstream(dir + "/fidelity.json") << doc.dump();
+  const auto ok = run_cli("plot " + dir + " -o " + dir + "/fidelity.png");
+  ASSERT_EQ(ok.status, 0) << ok.err;
+  std::ifstream in(dir + "/fidelity.png", std::ios::binary);
+  std::string png((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  // Damaged: one line, exit 2, no picture.
+  doc["tasks"][0].erase("hf");
+  std::ofstream(dir + "/fidelity.json") << doc.dump();
+  auto r = run_cli("plot " + dir + " -o " + dir + "/damaged.png");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("is not the fidelity.json lfgen writes"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/damaged.png"));
+  std::ofstream(dir + "/fidelity.json") << "{not json";
+  r = run_cli("plot " + dir + " -o " + dir + "/damaged.png");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("not JSON"), std::string::npos) << r.err;
+  // Neither an experiment's nor a fidelity folder.
+  const std::string empty = temp_dir("plot_neither");
+  r = run_cli("plot " + empty + " -o " + empty + "/x.png");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("has no curves.csv"), std::string::npos) << r.err;
 }
 
 TEST(CliPlotTest, APictureThatCannotBeWrittenLeavesTheOldOneWhole) {
