@@ -189,8 +189,13 @@ transfer: 2
 lf: {agent: fid_agent.yaml, steps: 24576, source_steps: 16384}
 hf: {agent: fid_agent.yaml, steps: 24576, source_steps: 16384}
 YAML
-    args=(fidelity --spec "$src/src/domains/crafter/crafter.yaml" --config "$work/fidelity.yaml" --quiet)
+    # The crafter spec with a navigate target, so that the tiny budgets reach the target in
+    # the transfer pairs (the craft target takes ~3e5 steps).
+    sed -e 's/^  goal: craft$/  goal: navigate/' "$src/src/domains/crafter/crafter.yaml" > "$work/nav.yaml"
+    grep -q "^  goal: navigate$" "$work/nav.yaml" || fail "the navigate spec was not made"
+    args=(fidelity --spec "$work/nav.yaml" --config "$work/fidelity.yaml" --quiet)
     "$lfgen" "${args[@]}" --out "$work/full" > /dev/null
+    [ "$(head -c 4 "$work/full/fidelity.png" | tail -c 3)" = "PNG" ] || fail "no fidelity.png"
     for kill in train_update:5 train_update:4; do
       LFGEN_KILL_AT=$kill "$lfgen" "${args[@]}" --out "$work/cut" > /dev/null 2>&1 \
         && fail "lfgen fidelity was not killed at $kill"

@@ -121,6 +121,7 @@ struct FidelityRun {
   // the report uses, metrics.offset the steps spent on the source task first (kTransfer).
   RunMetrics metrics;
   std::optional<long long> trainer_steps_to_threshold;  // the trainer's, of the last task
+  double final_success = 0.0;  // the trainer's final success rate of the last task
   double wall_seconds = 0.0;
 };
 
@@ -134,6 +135,7 @@ Json run_json(const FidelityRun& r) {
               {"censored", r.metrics.censored},
               {"trainer_steps_to_threshold",
                r.trainer_steps_to_threshold ? Json(*r.trainer_steps_to_threshold) : Json(nullptr)},
+              {"final_success", r.final_success},
               {"wall_seconds", r.wall_seconds}};
 }
 
@@ -148,6 +150,7 @@ FidelityRun run_from_json(const Json& j) {
   r.metrics.censored = j.at("censored").get<bool>();
   if (!j.at("trainer_steps_to_threshold").is_null())
     r.trainer_steps_to_threshold = j.at("trainer_steps_to_threshold").get<long long>();
+  r.final_success = j.at("final_success").get<double>();
   r.wall_seconds = j.at("wall_seconds").get<double>();
   return r;
 }
@@ -394,6 +397,7 @@ class FidelityReport {
     mcfg.stop = file.stop;
     r.metrics = run_metrics(curve, evals, offset, r.budget, mcfg);
     r.trainer_steps_to_threshold = result.tasks.back().steps_to_threshold;
+    r.final_success = result.tasks.back().final_success_rate;
     r.wall_seconds = result.wall_seconds;
     return r;
   }
@@ -545,12 +549,15 @@ class FidelityReport {
           {"steps_to_threshold_with_source", measured_json(g.cost)},
           {"gain_steps", measured_json(g.gain_steps)},
           {"ratio_to_scratch", measured_json(g.ratio)},
-          {"helps", g.helps}};
+          {"helps", g.helps},
+          {"target_final_success", g.target_success}};
     };
     std::vector<TransferGain> lf_gains, hf_gains;
     for (int i = 0; i < pairs_; ++i) {
-      lf_gains.push_back(transfer_gain(lf_transfer[i].metrics, lf_scratch));
-      hf_gains.push_back(transfer_gain(hf_transfer[i].metrics, hf_scratch));
+      lf_gains.push_back(
+          transfer_gain(lf_transfer[i].metrics, lf_scratch, lf_transfer[i].final_success));
+      hf_gains.push_back(
+          transfer_gain(hf_transfer[i].metrics, hf_scratch, hf_transfer[i].final_success));
       pairs.push_back(Json{{"source", source_task(i)},
                            {"goal", lf_tasks_[source_task(i)].goal()},
                            {"lf", side(lf_transfer[i], lf_gains.back())},
@@ -560,6 +567,8 @@ class FidelityReport {
                                   {"hf_seconds", hf_transfer[i].wall_seconds}});
     }
     const TransferAgreement a = transfer_agreement(lf_gains, hf_gains, cfg_.seed);
+    const std::vector<Measured> lf_rank = search_ranks(lf_gains);
+    for (int i = 0; i < pairs_; ++i) pairs[i]["lf"]["search_rank"] = *lf_rank[i];
     auto target_json = [](const FidelityRun& r) {
       return Json{
           {"budget", r.budget},
@@ -595,8 +604,10 @@ class FidelityReport {
         "ratio the cost over scratch's (the experiment's ratio to scratch).\n\n",
         pairs_, lf_source_steps_, hf_source_steps_, scratch_cell(lf_target),
         scratch_cell(hf_target));
-    md += "| source | goal | LF cost | LF ratio | HF cost | HF ratio | helps (LF, HF) |\n";
-    md += "|---:|---|---:|---:|---:|---:|:---:|\n";
+    md +=
+        "| source | goal | LF cost | LF target success | LF search rank | HF cost | HF ratio | "
+        "helps (LF, HF) |\n";
+    md += "|---:|---|---:|---:|---:|---:|---:|:---:|\n";
     auto cost_cell = [](const FidelityRun& r, const TransferGain& g) {
       return g.cost ? fmt::format("{:.0f}", *g.cost)
                     : fmt::format("> {} (censored)", r.metrics.offset + r.budget);
@@ -605,16 +616,18 @@ class FidelityReport {
       return g.ratio ? fmt::format("{:.2f}", *g.ratio) : std::string("—");
     };
     for (int i = 0; i < pairs_; ++i) {
-      md += fmt::format("| {} | {} | {} | {} | {} | {} | {}, {} |\n", source_task(i),
+      md += fmt::format("| {} | {} | {} | {:.2f} | {:g} | {} | {} | {}, {} |\n", source_task(i),
                         lf_tasks_[source_task(i)].goal(), cost_cell(lf_transfer[i], lf_gains[i]),
-                        ratio_cell(lf_gains[i]), cost_cell(hf_transfer[i], hf_gains[i]),
-                        ratio_cell(hf_gains[i]), lf_gains[i].helps ? "yes" : "no",
-                        hf_gains[i].helps ? "yes" : "no");
+                        lf_gains[i].target_success, *lf_rank[i],
+                        cost_cell(hf_transfer[i], hf_gains[i]), ratio_cell(hf_gains[i]),
+                        lf_gains[i].helps ? "yes" : "no", hf_gains[i].helps ? "yes" : "no");
     }
     md += fmt::format(
         "\nTransfer agreement: Spearman's rho between the LF and HF gains of the {} source "
-        "tasks = {} (95% bootstrap interval [{}, {}]; censored pairs ranked as the smallest "
-        "gains). The source helps (costs fewer steps than scratch) in {} pairs in LF, {} in HF; "
+        "tasks = {} (95% bootstrap interval [{}, {}]; LF gains in the curriculum search's order: "
+        "pairs that reached the target by cost, then the others by the target's final success; "
+        "HF pairs that never reached it ranked as the smallest gains). The source helps (costs "
+        "fewer steps than scratch) in {} pairs in LF, {} in HF; "
         "the two fidelities agree on it in {} of {}.\n",
         a.rho.n, number(a.rho.rho), number(a.rho.ci_low), number(a.rho.ci_high), a.lf_helps,
         a.hf_helps, a.agree, pairs_);
@@ -741,7 +754,8 @@ Measured curriculum_cost(const RunMetrics& m) {
   return static_cast<double>(m.time_to_threshold_with_offset());
 }
 
-TransferGain transfer_gain(const RunMetrics& with_source, const Measured& scratch) {
+TransferGain transfer_gain(const RunMetrics& with_source, const Measured& scratch,
+                           double target_success) {
   TransferGain g;
   g.cost = curriculum_cost(with_source);
   g.helps = qualified_fraction({{g.cost, scratch}}) == 1.0;
@@ -749,24 +763,48 @@ TransferGain transfer_gain(const RunMetrics& with_source, const Measured& scratc
     g.gain_steps = *scratch - *g.cost;
     if (*scratch > 0) g.ratio = *g.cost / *scratch;
   }
+  g.target_success = target_success;
+  g.steps = with_source.offset + with_source.time_to_threshold;
   return g;
+}
+
+std::vector<Measured> search_ranks(const std::vector<TransferGain>& gains) {
+  // beam_search.cc's better(), without its node-id tie break: equal pairs tie.
+  auto better = [](const TransferGain& a, const TransferGain& b) {
+    if (a.cost.has_value() != b.cost.has_value()) return a.cost.has_value();
+    if (a.cost) return *a.cost < *b.cost;
+    if (a.target_success != b.target_success) return a.target_success > b.target_success;
+    return a.steps < b.steps;
+  };
+  std::vector<Measured> out;
+  for (std::size_t i = 0; i < gains.size(); ++i) {
+    double above = 0, equal = 0;
+    for (std::size_t j = 0; j < gains.size(); ++j) {
+      if (better(gains[j], gains[i])) {
+        ++above;
+      } else if (!better(gains[i], gains[j])) {
+        ++equal;  // i itself included
+      }
+    }
+    out.push_back(above + (equal + 1.0) / 2.0);
+  }
+  return out;
 }
 
 TransferAgreement transfer_agreement(const std::vector<TransferGain>& lf,
                                      const std::vector<TransferGain>& hf, std::uint64_t seed) {
   LFGEN_CHECK(lf.size() == hf.size());
   TransferAgreement a;
-  std::vector<Measured> lf_cost, hf_cost;
+  std::vector<Measured> hf_cost;
   for (std::size_t i = 0; i < lf.size(); ++i) {
-    lf_cost.push_back(lf[i].cost);
     hf_cost.push_back(hf[i].cost);
     a.lf_helps += lf[i].helps ? 1 : 0;
     a.hf_helps += hf[i].helps ? 1 : 0;
     a.agree += lf[i].helps == hf[i].helps ? 1 : 0;
   }
   // Gain = scratch - cost with one scratch per fidelity: the gains rank in the reverse order of
-  // the costs in both fidelities, so their rho is the costs'.
-  a.rho = spearman_with_interval(lf_cost, hf_cost, seed);
+  // the costs (in LF of the search's ranks), so their rho is the costs'.
+  a.rho = spearman_with_interval(search_ranks(lf), hf_cost, seed);
   return a;
 }
 

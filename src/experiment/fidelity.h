@@ -10,10 +10,11 @@
 //   - difficulty agreement: Spearman's rho between LF and HF steps to threshold, censored tasks
 //     ranked last, with a bootstrap 95% interval (experiment/agreement.h);
 //   - transfer agreement: pairs (source task, then the target), each trained from a fresh agent
-//     in both fidelities, against the target from scratch: the LF gain of each source against
-//     the HF gain of its HF twin (the quantity the curriculum search relies on; see
-//     transfer_gain below), their rank correlation with its interval, and how often the two
-//     fidelities agree that the source helps.
+//     in both fidelities, against the target from scratch: the LF gain of each source (in the
+//     order the curriculum search ranks one-task curricula by) against the HF gain of its HF
+//     twin (the experiment's time-to-threshold with the source's steps), their rank correlation
+//     with its interval, and how often the two fidelities agree that the source helps (see
+//     transfer_gain below).
 // Every run is a directory, kept; a finished one is read back, a cut-off one resumes, so the
 // same command after a kill finishes the report. Runs go to a thread pool (`jobs`) and over the
 // ranks of a Comm (MPI); rank 0 writes the report.
@@ -119,12 +120,24 @@ struct TransferGain {
   Measured gain_steps;  // scratch - cost; nullopt when either is censored
   Measured ratio;       // cost / scratch (the experiment's ratio to scratch); nullopt likewise
   bool helps = false;   // cost < scratch, a censored one slower than any other (as qualification)
+  // What the search ranks pairs that never reached the target by: the target's final success
+  // rate (the trainer's, rl/train.h TaskResult::final_success_rate) and the steps spent.
+  double target_success = 0.0;
+  long long steps = 0;  // source + target steps
 };
-TransferGain transfer_gain(const RunMetrics& with_source, const Measured& scratch);
+TransferGain transfer_gain(const RunMetrics& with_source, const Measured& scratch,
+                           double target_success = 0.0);
+// Each pair's rank (1 = the best; ties averaged) in the beam search's order of one-task
+// curricula (curriculum/beam_search.cc): those that reached the target first, fewest steps
+// first; then the others, highest target success first, then fewest steps. The gain the search
+// relies on is this order: a pair that never reached the target still gains more than another
+// when it left the target closer to its threshold.
+std::vector<Measured> search_ranks(const std::vector<TransferGain>& gains);
 struct TransferAgreement {
-  // Spearman's rho between the LF and the HF gains of the pairs (censored pairs ranked as the
-  // smallest gains), with its bootstrap 95% interval: the gains of one fidelity share one
-  // scratch, so their ranks are the costs' reversed, and rho is the costs' rho.
+  // Spearman's rho between the LF gains (the search's order, search_ranks) and the HF gains
+  // (the experiment's: cost, censored pairs ranked as the smallest gains) of the pairs, with its
+  // bootstrap 95% interval. The gains of one fidelity share one scratch, so their ranks are the
+  // costs' reversed (in LF the search's ranks), and rho is the costs' rho.
   Correlation rho;
   int lf_helps = 0, hf_helps = 0;  // pairs whose source helps, in each fidelity
   int agree = 0;                   // pairs where the two fidelities agree on helps

@@ -130,6 +130,39 @@ TEST(FidelityTest, CensoredTransferPairsRankAsTheSmallestGains) {
   EXPECT_NEAR(transfer_agreement(lf, hf, 1).rho.rho, 0.5, 1e-12);
 }
 
+TEST(FidelityTest, UnreachedLfPairsRankAsTheSearchRanksThem) {
+  // The beam search's order: reached first (fewest steps), then by the target's final success,
+  // then by steps.
+  const Measured scratch = std::nullopt;
+  const std::vector<TransferGain> lf = {
+      transfer_gain(pair_run(500, -1), scratch, 0.10),   // unreached, low success: rank 5
+      transfer_gain(pair_run(3000, 10), scratch, 0.90),  // reached, cost 4900: rank 2
+      transfer_gain(pair_run(900, -1), scratch, 0.70),   // unreached, 0.7, more steps: rank 4
+      transfer_gain(pair_run(0, 10), scratch, 0.90),     // reached, cost 1900: rank 1
+      transfer_gain(pair_run(100, -1), scratch, 0.70),   // unreached, 0.7, fewer steps: rank 3
+      transfer_gain(pair_run(100, -1), scratch, 0.70),   // the same: ties with the one above
+  };
+  const auto r = search_ranks(lf);
+  EXPECT_EQ(r, (std::vector<Measured>{6.0, 2.0, 5.0, 1.0, 3.5, 3.5}));
+  // Against HF costs in the same order, rho = 1 (the ties aside); in reversed order, -1.
+  const Measured hf_scratch = 1e6;
+  std::vector<TransferGain> hf, reversed;
+  for (double rank : {6.0, 2.0, 5.0, 1.0, 3.5, 3.5}) {
+    hf.push_back(transfer_gain(pair_run(static_cast<long long>(rank * 1000), 10), hf_scratch));
+    reversed.push_back(
+        transfer_gain(pair_run(static_cast<long long>((7 - rank) * 1000), 10), hf_scratch));
+  }
+  EXPECT_NEAR(transfer_agreement(lf, hf, 2).rho.rho, 1.0, 1e-12);
+  EXPECT_NEAR(transfer_agreement(lf, reversed, 2).rho.rho, -1.0, 1e-12);
+  // Censored last without the search's order, the four unreached pairs would tie: not rho 1.
+  std::vector<Measured> lf_cost, hf_cost;
+  for (std::size_t i = 0; i < lf.size(); ++i) {
+    lf_cost.push_back(lf[i].cost);
+    hf_cost.push_back(hf[i].cost);
+  }
+  EXPECT_LT(spearman(lf_cost, hf_cost), 0.99);
+}
+
 TEST(FidelityTest, CensoredRunsRankLastInTheAgreement) {
   // Task 2 never learns in HF (censored, ranked last); the order is otherwise the same.
   const auto lf = measured({10, 20, 30, 40});
