@@ -350,6 +350,9 @@ PY
     expect_2 "no such CLASS.PARAM" "${base[@]}" --calibrate "wall.depth=0.25"
     expect_2 "no '='" "${base[@]}" --calibrate "wall.width"
     expect_2 "wall.width = 5" "${base[@]}" --calibrate "wall.width=0.25,5"
+    # A candidate under which a drawn task's LF twin is not a valid task (task 1's 1.75 m x 3 m
+    # arena becomes 2 x 4 cells at 0.75 m per cell).
+    expect_2 "choose another X" "${base[@]}" --calibrate "wall.width+wall.height=0.25,0.75"
     [ -e "$work/bad" ] && fail "a refused --calibrate created its folder"
     expect_2 "one value" generate "$spec" --discretization "wall.width=0.25,0.5"
     expect_2 "kept as it is" generate "$spec" --discretization "tree.count=1"

@@ -956,7 +956,6 @@ FidelityResult run_fidelity(const std::string& spec_path, const FidelityConfig& 
       candidate_options.push_back(o);
     }
   }
-  prepare_output_dir(options.out_dir);
   FidelityReport main(spec_path, config, options, comm);
   main.prepare();
   std::vector<bool> is_spec_x;
@@ -978,6 +977,7 @@ FidelityResult run_fidelity(const std::string& spec_path, const FidelityConfig& 
       candidates.back()->prepare();
     }
   }
+  prepare_output_dir(options.out_dir);
   FidelityResult result = main.run();
   if (!option) return result;
   // Each candidate's LF runs (its HF runs are the main report's, read back); the spec's own X
