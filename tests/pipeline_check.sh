@@ -24,6 +24,9 @@
 #   concurrent_writers two lfgen train, two lfgen optimize and two lfgen experiment started
 #                     together on one --out: one writes the folder (the files of a run alone),
 #                     the other exits 2 naming the folder and the PID that holds it
+#   declared_domain   the treasure domain (a spec and no C++; LF env declared_grid): generate,
+#                     rollout, render, a tiny optimize and transfer work on it, the same seed
+#                     gives the same rollout, and a bad declaration exits 2 naming file and line
 set -euo pipefail
 lfgen=$1 src=$2 work=$3 check=$4
 rm -rf "$work" && mkdir -p "$work"
@@ -67,6 +70,32 @@ PY
 }
 
 case "$check" in
+  declared_domain)
+    spec=$src/src/domains/treasure/treasure.yaml
+    "$lfgen" generate "$spec" -o "$work/gen.json" > /dev/null || fail "generate"
+    /usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['lf']['target']['objects']['arena']['width'] == 12, d" "$work/gen.json" \
+      || fail "generate's LF target is not 12 cells wide"
+    "$lfgen" rollout --spec "$spec" --fidelity lf --steps 300 --seed 4 > "$work/r1.json" || fail "rollout"
+    "$lfgen" rollout --spec "$spec" --fidelity lf --steps 300 --seed 4 > "$work/r2.json" || fail "rollout"
+    /usr/bin/python3 -c "import json,sys; a,b=(json.load(open(p)) for p in sys.argv[1:]); [d.pop('steps_per_second', None) for d in (a,b)]; sys.exit(a!=b)" \
+      "$work/r1.json" "$work/r2.json" || fail "the same seed gave another rollout"
+    "$lfgen" rollout --spec "$spec" --fidelity lf --steps 5 --trace > "$work/trace.jsonl" || fail "rollout --trace"
+    "$lfgen" render --spec "$spec" --fidelity lf -o "$work/treasure.png" > /dev/null || fail "render"
+    [ -s "$work/treasure.png" ] || fail "render wrote no picture"
+    "$lfgen" optimize --spec "$spec" --candidates 2 --width 1 --depth 1 --source-steps 8000 \
+      --target-steps 16000 --seed 1 --out "$work/opt" > /dev/null 2>&1 || fail "optimize"
+    [ -s "$work/opt/curriculum.json" ] || fail "optimize wrote no curriculum.json"
+    "$lfgen" transfer --spec "$spec" --curriculum "$work/opt/curriculum.json" -o "$work/hf.json" > /dev/null \
+      || fail "transfer"
+    sed 's/classes: \[room, key, chest\]/classes: [room, key, chests]/' "$spec" > "$work/bad.yaml"
+    set +e
+    "$lfgen" generate "$work/bad.yaml" > /dev/null 2> "$work/bad.err"
+    rc=$?
+    set -e
+    [ "$rc" -eq 2 ] || fail "a bad declaration exited $rc, not 2"
+    grep -q "bad.yaml:[0-9]*: lf_dynamics.observation.classes: 'chests' names no class" "$work/bad.err" \
+      || fail "bad declaration message: $(cat "$work/bad.err")"
+    ;;
   optimize_jobs)
     args=(--spec "$src/src/domains/crafter/crafter.yaml" --candidates 3 --width 2 --depth 2
           --source-steps 20000 --target-steps 40000)

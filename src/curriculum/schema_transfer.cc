@@ -64,8 +64,10 @@ Curriculum transfer(const Curriculum& lf, const oomdp::Spec& spec, const LfGenRe
 }
 
 HfBuildable hf_buildable(const oomdp::Spec& spec) {
-  const std::string hf_env = spec.domain.env_name(oomdp::Fidelity::kHigh);
-  if (!env::Registry::global().contains(hf_env)) return {};
+  // A domain without an HF env (envs: {lf: ...} only) has nothing to check its HF tasks with.
+  const auto it = spec.domain.envs().find("hf");
+  if (it == spec.domain.envs().end() || !env::Registry::global().contains(it->second)) return {};
+  const std::string hf_env = it->second;
   const env::EnvOptions opts = env::spec_env_options(spec, oomdp::Fidelity::kHigh);
   return [hf_env, opts](const oomdp::Task& t) { return env::can_build(hf_env, t, opts); };
 }

@@ -14,10 +14,13 @@ TaskSpace::TaskSpace(oomdp::Spec spec, LfGenResult lf, BuildablePredicate builda
 
 TaskSpace TaskSpace::for_spec(oomdp::Spec spec, LfGenResult lf) {
   const std::string lf_env = spec.domain.env_name(oomdp::Fidelity::kLow);
-  const std::string hf_env = spec.domain.env_name(oomdp::Fidelity::kHigh);
+  // A domain may have no HF env (envs: {lf: ...} only, e.g. a declared domain): its tasks are
+  // then checked in LF alone.
+  const auto hf_it = spec.domain.envs().find("hf");
+  const std::string hf_env = hf_it == spec.domain.envs().end() ? "" : hf_it->second;
   const auto lf_opts = env::spec_env_options(spec, oomdp::Fidelity::kLow);
   const auto hf_opts = env::spec_env_options(spec, oomdp::Fidelity::kHigh);
-  const bool has_hf = env::Registry::global().contains(hf_env);
+  const bool has_hf = !hf_env.empty() && env::Registry::global().contains(hf_env);
   const AffineMap mapping = lf.mapping;
   auto buildable = [=](const oomdp::Task& t) {
     return env::can_build(lf_env, t, lf_opts) && !env::goal_holds_at_reset(lf_env, t, lf_opts) &&

@@ -6,6 +6,7 @@
 # all a program does to hold every built-in env, statically or not.
 #
 # A new domain: its folder (copy template/) and one line here.
+lfgen_domain(declared)
 lfgen_domain(crafter)
 lfgen_domain(pick_place)
 lfgen_domain(template NAMESPACE template_domain)

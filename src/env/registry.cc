@@ -125,6 +125,7 @@ EnvOptions spec_env_options(const oomdp::Spec& spec, oomdp::Fidelity f) {
   if (auto it = spec.env_options.find(oomdp::fidelity_name(f)); it != spec.env_options.end()) {
     o.values = it->second;
   }
+  if (f == oomdp::Fidelity::kLow) o.dynamics = spec.lf_dynamics;
   return o;
 }
 

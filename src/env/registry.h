@@ -32,6 +32,9 @@ struct EnvOptions {
   std::map<std::string, double> values;
   Json layout;  // null: random placement
   TaskRole role = TaskRole::kTarget;
+  // The spec's declarative LF dynamics (oomdp/lf_dynamics.h), which the declared_grid env runs;
+  // spec_env_options sets it for the LF env. Null: none (other envs ignore it).
+  std::shared_ptr<const oomdp::LfDynamics> dynamics;
 };
 
 struct OptionInfo {

@@ -73,4 +73,13 @@ class Domain {
 void to_json(Json& j, const Domain& d);
 Domain domain_from_json(const Json& j);
 
+// "class.param", e.g. {"wall", "width"}.
+struct ParamRef {
+  std::string cls;
+  std::string param;
+  std::string str() const { return cls + "." + param; }
+  bool operator==(const ParamRef&) const = default;
+  auto operator<=>(const ParamRef&) const = default;  // NOLINT(modernize-use-nullptr): tidy 14 bug
+};
+
 }  // namespace lfgen::oomdp

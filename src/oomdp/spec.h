@@ -7,10 +7,12 @@
 
 #include <cstddef>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "oomdp/domain.h"
+#include "oomdp/lf_dynamics.h"
 #include "oomdp/task.h"
 
 namespace lfgen::oomdp {
@@ -38,15 +40,6 @@ inline constexpr long long kMaxSteps = 1'000'000'000'000'000;  // per task budge
 // experiment config, which prefix the file, line and key.
 std::string search_limits_problem(long long candidates, long long beam_width, long long depth);
 std::string step_budget_problem(long long steps);
-
-// "class.param", e.g. {"wall", "width"}.
-struct ParamRef {
-  std::string cls;
-  std::string param;
-  std::string str() const { return cls + "." + param; }
-  bool operator==(const ParamRef&) const = default;
-  auto operator<=>(const ParamRef&) const = default;  // NOLINT(modernize-use-nullptr): tidy 14 bug
-};
 
 // LF_Gen's inputs (paper, Algorithm 1): n, the largest cardinality kept as is, and X[c, p], the
 // HF units per LF unit for each parameter that needs discretization.
@@ -111,6 +104,9 @@ struct Spec {
   CurriculumSpec curriculum;
   // Env options per fidelity ("lf", "hf"): name -> value. The env checks the names.
   std::map<std::string, std::map<std::string, double>> env_options;
+  // The declarative LF dynamics (`lf_dynamics:`, oomdp/lf_dynamics.h), null when the spec has
+  // none; the declared_grid env runs it.
+  std::shared_ptr<const LfDynamics> lf_dynamics;
 };
 
 // What the spec says, as JSON, its path left out: the domain, the target, LF_Gen's inputs, the

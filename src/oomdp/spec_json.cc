@@ -44,6 +44,8 @@ Json spec_content_json(const Spec& spec) {
     env[fidelity] = std::move(o);
   }
   j["env"] = std::move(env);
+  // Only when present, so that the content of a spec without one is what it always was.
+  if (spec.lf_dynamics) j["lf_dynamics"] = Json::parse(spec.lf_dynamics->source);
   return j;
 }
 

@@ -8,8 +8,8 @@
 #include <gtest/gtest.h>
 
 #include "base/error.h"
-#include "domains/crafter/grid_packing.h"
 #include "domains/crafter/test_util.h"
+#include "domains/declared/grid_packing.h"
 
 namespace lfgen::domains::crafter {
 namespace {

@@ -4,8 +4,8 @@
 #include <nlohmann/json.hpp>
 
 #include "domains/crafter/crafter.h"
-#include "domains/crafter/grid_packing.h"
 #include "domains/crafter/test_util.h"
+#include "domains/declared/grid_packing.h"
 #include "env/registry.h"
 #include "lfgen/lf_gen.h"
 #include "oomdp/spec.h"

@@ -23,7 +23,7 @@
 #include <utility>
 #include <vector>
 
-namespace lfgen::domains::crafter {
+namespace lfgen::domains::declared {
 
 struct GridPacking {
   int capacity = 0;  // the most items the arena holds
@@ -44,4 +44,4 @@ inline int reference_packing_capacity(int width, int height) {
   return ((width + 1) / 2) * ((height + 1) / 2);
 }
 
-}  // namespace lfgen::domains::crafter
+}  // namespace lfgen::domains::declared

@@ -1,0 +1,165 @@
+// A spec's declarative LF dynamics (its `lf_dynamics:` section, or the file it names): a 2D
+// gridworld described in the spec's own classes and LF parameters, which the `declared_grid`
+// env (src/domains/declared/) runs, so that a new domain's LF env needs no C++. The reference
+// of every key is docs/lf_dynamics.md; the spec loader checks each of them (an unknown key, a
+// class or parameter that does not exist, a rule that can never fire, a goal that is not in
+// `goals`: file, line, key and what would be valid).
+//
+// This header holds the declaration as the loader compiled it: expressions are flat stack
+// programs over constants, task parameters (by index into `params`), counters and the faced
+// cell; effects and rules are small structs. The env binds the parameters to a task's values
+// once, at construction, and then only walks these tables.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "oomdp/domain.h"
+
+namespace lfgen::oomdp {
+
+// Largest grid side a declaration may ask for (cells, border excluded), most entities of one
+// task and most counters: what the env's fixed-size episode state holds.
+inline constexpr int kMaxDeclaredSide = 62;
+inline constexpr int kMaxDeclaredEntities = 256;
+inline constexpr int kMaxDeclaredCounters = 32;
+// Deepest value stack an expression may need (checked when it is compiled).
+inline constexpr int kMaxExprStack = 16;
+
+// A cell's kind: 0 empty, 1 the border's class, 2 + i the i-th entity class.
+inline constexpr int kKindEmpty = 0;
+inline constexpr int kKindBorder = 1;
+
+enum class ExprOp : std::uint8_t {
+  kConst,    // push value
+  kParam,    // push the task's total of params[index] (bound to a constant by the env)
+  kCounter,  // push counters[index]
+  kFaced,    // push 1 when the faced cell's kind is in `mask` (bit k: kind k), else 0
+  kAdd,
+  kSub,
+  kMul,
+  kDiv,
+  kLt,
+  kLe,
+  kGt,
+  kGe,
+  kEq,
+  kNe,
+  kAnd,
+  kOr,
+  kMin,
+  kMax,  // pop 2, push 1
+  kNot,
+  kNeg,  // pop 1, push 1
+};
+
+struct ExprInstr {
+  ExprOp op = ExprOp::kConst;
+  double value = 0.0;
+  int index = 0;
+  std::uint64_t mask = 0;
+};
+
+// An expression, e.g. "wood >= min(2, tree.count) and stone >= 1". Booleans are 0 / 1.
+struct Expr {
+  std::vector<ExprInstr> code;  // empty: the constant 1 (true)
+  std::string text;             // as written, for messages
+  bool reads_faced() const;
+  bool reads_counters() const;
+};
+
+enum class EffectKind : std::uint8_t {
+  kMoveForward,  // one cell along the heading, when that cell is empty
+  kTurn,         // heading += amount (quarter turns, counter-clockwise)
+  kRemoveFaced,  // the faced cell's entity is removed
+  kSet,          // counters[index] = value
+  kAdd,          // counters[index] += value (value negated for -=)
+  kEvent,        // event `index` is raised when `value` holds (an empty value: always)
+};
+
+struct Effect {
+  EffectKind kind = EffectKind::kSet;
+  int index = 0;
+  int amount = 0;
+  Expr value;
+};
+
+// A rule of an action: when `when` holds (evaluated before any effect), its effects run in order.
+// An action's first rule whose condition holds fires, and only it.
+struct Rule {
+  Expr when;
+  std::vector<Effect> effects;
+};
+
+struct DeclaredAction {
+  std::string name;
+  std::vector<Rule> rules;
+};
+
+struct DeclaredEntity {
+  std::string cls;     // a class of the domain
+  Expr count;          // how many a task places (an integer expression of task parameters)
+  int max = 64;        // the most a task may ask for
+  std::string layout;  // its list's key in a fixed layout, e.g. "trees"
+  std::string shape = "square";  // drawing: square or circle
+  double color[3] = {0.5, 0.5, 0.5};
+};
+
+struct DeclaredCounter {
+  std::string name;
+  Expr init;     // from task parameters; empty: 0
+  int max = 64;  // the most `init` may be for a task to build
+};
+
+struct DeclaredEvent {
+  std::string name;
+  std::string option;  // env option that sets its reward
+  double reward = 0.0;
+  bool source_tasks_only = false;
+};
+
+struct LfDynamics {
+  std::string file;  // where the declaration was read from (messages)
+  // Grid: width x height interior cells from two parameters, within [min_side, max_side], inside
+  // a border of cells of class `border`.
+  std::vector<ParamRef> params;  // every parameter an expression names (ExprOp::kParam)
+  int width_param = 0, height_param = 0;
+  int min_side = 1, max_side = kMaxDeclaredSide;
+  std::string border;
+  std::vector<DeclaredEntity> entities;  // in placement order
+  // Placement: each entity on a uniform empty interior cell (sharing no edge with an entity when
+  // `spaced`), redrawn up to `attempts` times until the free cells are connected and every
+  // entity has a free neighbour (`connected`); then `fallback` ("packing": the densest layout,
+  // as crafter_grid; "none": the task cannot be built). The agent on a uniform free cell.
+  bool spaced = false;
+  bool connected = false;
+  int attempts = 1;
+  bool packing_fallback = false;
+  int headings = 4;
+  std::vector<DeclaredCounter> counters;
+  std::vector<DeclaredAction> actions;
+  // Observation: `beams` beams (0, 4 or 8) from the agent, beam 0 along the heading, then
+  // counter-clockwise, one slot per class of `beam_kinds`: 1 - d / beam_range at the first
+  // occupied cell when its kind is among them; then the counters of `observed_counters`.
+  int beams = 0;
+  double beam_range = 1.0;
+  std::vector<int> beam_kinds;
+  std::vector<int> observed_counters;
+  double counter_high = 64.0;
+  // Goals: a predicate per goal of the domain (in the domain's goal order), checked after every
+  // step; the step that reaches it ends the episode.
+  std::vector<std::string> goal_names;
+  std::vector<Expr> goals;
+  // Rewards: the goal's when the goal holds, else the last raised event's, else the step's.
+  std::string step_option = "step_reward", goal_option = "goal_reward";
+  double step_reward = -1.0, goal_reward = 1.0;
+  std::vector<DeclaredEvent> events;
+  int max_steps = 100;
+  std::string source;  // the declaration as written, as JSON text (spec_content_json)
+
+  // The entity index of `cls`, -1 when none.
+  int entity_of(const std::string& cls) const;
+};
+
+}  // namespace lfgen::oomdp
