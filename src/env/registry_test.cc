@@ -13,10 +13,10 @@ namespace {
 TEST(Registry, HoldsTheBuiltInEnvs) {
   const auto names = Registry::global().names();
   for (const char* n : {"crafter_grid", "crafter_turtlebot", "pick_place_grid", "panda_pick_place",
-                        "template_line", "template_track"}) {
+                        "template_line", "template_track", "declared_grid"}) {
     EXPECT_TRUE(Registry::global().contains(n)) << n;
   }
-  EXPECT_EQ(names.size(), 6u);
+  EXPECT_EQ(names.size(), 7u);
 }
 
 TEST(Registry, UnknownNamesAndDuplicatesAreErrors) {

@@ -13,6 +13,7 @@
 namespace lfgen::domains::crafter {
 namespace {
 
+using declared::reference_packing_capacity;
 using testing::act;
 
 const oomdp::Spec& spec() {
