@@ -77,7 +77,7 @@ case "$check" in
       || fail "generate's LF target is not 12 cells wide"
     "$lfgen" rollout --spec "$spec" --fidelity lf --steps 300 --seed 4 > "$work/r1.json" || fail "rollout"
     "$lfgen" rollout --spec "$spec" --fidelity lf --steps 300 --seed 4 > "$work/r2.json" || fail "rollout"
-    /usr/bin/python3 -c "import json,sys; a,b=(json.load(open(p)) for p in sys.argv[1:]); [d.pop('steps_per_second', None) for d in (a,b)]; sys.exit(a!=b)" \
+    /usr/bin/python3 -c "import json,sys; a,b=(json.load(open(p)) for p in sys.argv[1:]); [d.pop(k, None) for d in (a,b) for k in ('steps_per_second', 'seconds')]; sys.exit(a!=b)" \
       "$work/r1.json" "$work/r2.json" || fail "the same seed gave another rollout"
     "$lfgen" rollout --spec "$spec" --fidelity lf --steps 5 --trace > "$work/trace.jsonl" || fail "rollout --trace"
     "$lfgen" render --spec "$spec" --fidelity lf -o "$work/treasure.png" > /dev/null || fail "render"
@@ -95,6 +95,21 @@ case "$check" in
     [ "$rc" -eq 2 ] || fail "a bad declaration exited $rc, not 2"
     grep -q "bad.yaml:[0-9]*: lf_dynamics.observation.classes: 'chests' names no class" "$work/bad.err" \
       || fail "bad declaration message: $(cat "$work/bad.err")"
+    # crafter on its declaration (declared_grid) searches the same curriculum as on crafter_grid:
+    # the same draws, the same LF training, the same scores.
+    sed -e 's/lf: crafter_grid}/lf: declared_grid}/' "$src/src/domains/crafter/crafter.yaml" > "$work/crafter_declared.yaml"
+    echo "lf_dynamics: $src/src/domains/crafter/declared/lf_dynamics.yaml" >> "$work/crafter_declared.yaml"
+    args=(--candidates 2 --width 1 --depth 1 --source-steps 10000 --target-steps 20000 --seed 2)
+    "$lfgen" optimize --spec "$src/src/domains/crafter/crafter.yaml" "${args[@]}" --out "$work/hand" > /dev/null 2>&1 \
+      || fail "optimize on crafter_grid"
+    "$lfgen" optimize --spec "$work/crafter_declared.yaml" "${args[@]}" --out "$work/declared" > /dev/null 2>&1 \
+      || fail "optimize on declared_grid"
+    /usr/bin/python3 - "$work/hand/curriculum.json" "$work/declared/curriculum.json" <<'PY' || fail "the declared crafter searched another curriculum"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+assert a["search"]["nodes"], "the search stored no node: the check checked nothing"
+assert a == b, "curriculum.json differs"
+PY
     ;;
   optimize_jobs)
     args=(--spec "$src/src/domains/crafter/crafter.yaml" --candidates 3 --width 2 --depth 2

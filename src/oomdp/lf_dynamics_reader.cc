@@ -118,7 +118,17 @@ class ExprCompiler {
   }
   void binary(Expr& e, ExprOp op) { emit(e, {op}, -1); }
 
+  // Bounds the parser's recursion (a spec may hold "((((..." a megabyte deep).
+  struct Nest {
+    ExprCompiler& c;
+    explicit Nest(ExprCompiler& compiler) : c(compiler) {
+      if (++c.nest_ > 64) c.fail("it nests deeper than 64 levels; split it");
+    }
+    ~Nest() { --c.nest_; }
+  };
+
   void parse_or(Expr& e) {
+    const Nest nest(*this);
     parse_and(e);
     while (accept("or")) {
       parse_and(e);
@@ -133,6 +143,7 @@ class ExprCompiler {
     }
   }
   void parse_not(Expr& e) {
+    const Nest nest(*this);
     if (accept("not")) {
       parse_not(e);
       emit(e, {ExprOp::kNot}, 0);
@@ -182,6 +193,7 @@ class ExprCompiler {
     }
   }
   void parse_unary(Expr& e) {
+    const Nest nest(*this);
     if (accept("-")) {
       parse_unary(e);
       emit(e, {ExprOp::kNeg}, 0);
@@ -302,9 +314,10 @@ class ExprCompiler {
 
   int counter_index(const std::string& n) {
     if (!names_.counters_allowed) {
-      fail(fmt::format("{} is not class.parameter: grid sizes, entity counts and counters' "
-                       "initial values read task parameters only, not counters",
-                       quote(n)));
+      fail(
+          fmt::format("{} is not class.parameter: grid sizes, entity counts and counters' "
+                      "initial values read task parameters only, not counters",
+                      quote(n)));
     }
     std::vector<std::string> names;
     for (std::size_t i = 0; i < names_.dyn->counters.size(); ++i) {
@@ -326,6 +339,7 @@ class ExprCompiler {
   std::string text_;
   std::size_t pos_ = 0;
   int depth_ = 0, max_depth_ = 0;
+  int nest_ = 0;
 };
 
 // An expression's value when it reads neither the state nor parameters; nullopt otherwise.

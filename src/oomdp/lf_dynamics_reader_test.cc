@@ -156,12 +156,19 @@ TEST(LfDynamics, RefusesMalformedExpressionsAndEffects) {
   expect_refused("- do: [move forward]", "- do: [move backward]",
                  {"lf_dynamics.actions.forward.do", "'move backward' is not an effect",
                   "move forward, turn left"});
-  expect_refused("count: tree.count", "count: tree.count + wood",
-                 {"lf_dynamics.entities.count", "'wood' is not class.parameter", "task parameters only"});
+  expect_refused(
+      "count: tree.count", "count: tree.count + wood",
+      {"lf_dynamics.entities.count", "'wood' is not class.parameter", "task parameters only"});
   expect_refused("{spacing: no_shared_edge, connected: true, attempts: 64, fallback: packing}",
                  "{spacing: no_shared_edge, connected: true, attempts: 64}",
                  {"lf_dynamics.placement.fallback", "fallback: packing"});
   expect_refused("beams: 8,", "beams: 6,", {"lf_dynamics.observation.beams", "must be 8"});
+  expect_refused("craft: crafted >= 1", "craft: " + std::string(5000, '(') + "1",
+                 {"lf_dynamics.goals.craft", "nests deeper than 64 levels"});
+  expect_refused("craft: crafted >= 1",
+                 "craft: crafted + (1 + (1 + (1 + (1 + (1 + (1 + (1 + (1 + (1 + (1 + (1 + (1 + "
+                 "(1 + (1 + (1 + (1 + 1))))))))))))))))",
+                 {"nests deeper than 16 values"});
 }
 
 TEST(LfDynamics, RefusesAMissingFile) {
