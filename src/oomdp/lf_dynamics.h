@@ -54,6 +54,43 @@ enum class ExprOp : std::uint8_t {
   kNeg,  // pop 1, push 1
 };
 
+// The value of a two-operand op (kAdd .. kMax; 0 for any other): one definition for the env's
+// interpreter and the reader's constant folding. Division by 0 gives 0; booleans are 0 / 1.
+inline double apply_binary(ExprOp op, double a, double b) {
+  switch (op) {
+    case ExprOp::kAdd:
+      return a + b;
+    case ExprOp::kSub:
+      return a - b;
+    case ExprOp::kMul:
+      return a * b;
+    case ExprOp::kDiv:
+      return b != 0.0 ? a / b : 0.0;
+    case ExprOp::kLt:
+      return a < b;
+    case ExprOp::kLe:
+      return a <= b;
+    case ExprOp::kGt:
+      return a > b;
+    case ExprOp::kGe:
+      return a >= b;
+    case ExprOp::kEq:
+      return a == b;
+    case ExprOp::kNe:
+      return a != b;
+    case ExprOp::kAnd:
+      return a != 0.0 && b != 0.0;
+    case ExprOp::kOr:
+      return a != 0.0 || b != 0.0;
+    case ExprOp::kMin:
+      return b < a ? b : a;
+    case ExprOp::kMax:
+      return a < b ? b : a;
+    default:
+      return 0.0;
+  }
+}
+
 struct ExprInstr {
   ExprOp op = ExprOp::kConst;
   double value = 0.0;

@@ -361,55 +361,8 @@ std::optional<double> constant_value(const Expr& e) {
           stack[n - 1] = i.op == ExprOp::kNot ? (stack[n - 1] == 0.0) : -stack[n - 1];
           break;
         }
-        const double b = stack[--n], a = stack[n - 1];
-        double v = 0.0;
-        switch (i.op) {
-          case ExprOp::kAdd:
-            v = a + b;
-            break;
-          case ExprOp::kSub:
-            v = a - b;
-            break;
-          case ExprOp::kMul:
-            v = a * b;
-            break;
-          case ExprOp::kDiv:
-            v = b != 0.0 ? a / b : 0.0;
-            break;
-          case ExprOp::kLt:
-            v = a < b;
-            break;
-          case ExprOp::kLe:
-            v = a <= b;
-            break;
-          case ExprOp::kGt:
-            v = a > b;
-            break;
-          case ExprOp::kGe:
-            v = a >= b;
-            break;
-          case ExprOp::kEq:
-            v = a == b;
-            break;
-          case ExprOp::kNe:
-            v = a != b;
-            break;
-          case ExprOp::kAnd:
-            v = a != 0.0 && b != 0.0;
-            break;
-          case ExprOp::kOr:
-            v = a != 0.0 || b != 0.0;
-            break;
-          case ExprOp::kMin:
-            v = std::min(a, b);
-            break;
-          case ExprOp::kMax:
-            v = std::max(a, b);
-            break;
-          default:
-            break;
-        }
-        stack[n - 1] = v;
+        const double b = stack[--n];
+        stack[n - 1] = apply_binary(i.op, stack[n - 1], b);
       }
     }
   }

@@ -123,55 +123,8 @@ double DeclaredEnv::eval(Prog p) const {
         st[n - 1] = -st[n - 1];
         break;
       default: {
-        const double b = st[--n], a = st[n - 1];
-        double v = 0.0;
-        switch (i->op) {
-          case ExprOp::kAdd:
-            v = a + b;
-            break;
-          case ExprOp::kSub:
-            v = a - b;
-            break;
-          case ExprOp::kMul:
-            v = a * b;
-            break;
-          case ExprOp::kDiv:
-            v = b != 0.0 ? a / b : 0.0;
-            break;
-          case ExprOp::kLt:
-            v = a < b;
-            break;
-          case ExprOp::kLe:
-            v = a <= b;
-            break;
-          case ExprOp::kGt:
-            v = a > b;
-            break;
-          case ExprOp::kGe:
-            v = a >= b;
-            break;
-          case ExprOp::kEq:
-            v = a == b;
-            break;
-          case ExprOp::kNe:
-            v = a != b;
-            break;
-          case ExprOp::kAnd:
-            v = a != 0.0 && b != 0.0;
-            break;
-          case ExprOp::kOr:
-            v = a != 0.0 || b != 0.0;
-            break;
-          case ExprOp::kMin:
-            v = std::min(a, b);
-            break;
-          case ExprOp::kMax:
-            v = std::max(a, b);
-            break;
-          default:
-            break;
-        }
-        st[n - 1] = v;
+        const double b = st[--n];
+        st[n - 1] = oomdp::apply_binary(i->op, st[n - 1], b);
       }
     }
   }
