@@ -28,11 +28,33 @@ bool Expr::reads_counters() const {
   return false;
 }
 
+bool Expr::reads_bodies() const {
+  for (const auto& i : code) {
+    if (i.op == ExprOp::kPos || i.op == ExprOp::kStart || i.op == ExprOp::kHeld) return true;
+  }
+  return false;
+}
+
 int LfDynamics::entity_of(const std::string& cls) const {
   for (std::size_t i = 0; i < entities.size(); ++i) {
     if (entities[i].cls == cls) return static_cast<int>(i);
   }
   return -1;
+}
+
+int LfDynamics::entity_named(const std::string& name) const {
+  for (std::size_t i = 0; i < entities.size(); ++i) {
+    if (entities[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::uint64_t LfDynamics::kinds_of_class(const std::string& cls) const {
+  std::uint64_t mask = 0;
+  for (std::size_t i = 0; i < entities.size(); ++i) {
+    if (entities[i].cls == cls && entities[i].occupies) mask |= 1ULL << (2 + i);
+  }
+  return mask;
 }
 
 namespace {
@@ -244,12 +266,81 @@ class ExprCompiler {
       parse_faced(e);
       return;
     }
+    if (n == "held") {
+      parse_held(e);
+      return;
+    }
+    if (n == "x" || n == "y" || n == "z" || n == "x0" || n == "y0" || n == "z0") {
+      parse_position(e, n);
+      return;
+    }
     if (accept(".")) {
       const std::string p = name();
       emit(e, {ExprOp::kParam, 0.0, param_index(n, p)}, 1);
       return;
     }
     emit(e, {ExprOp::kCounter, 0.0, counter_index(n)}, 1);
+  }
+
+  // The names of the entities an expression may name by name: the tokens (non-occupying).
+  std::string token_names() const {
+    std::vector<std::string> names;
+    for (const auto& ent : names_.dyn->entities) {
+      if (!ent.occupies) names.push_back(ent.name);
+    }
+    return names.empty() ? std::string("(none: no entity has occupies: false)") : join(names);
+  }
+
+  // The token named by the next name, or -1 for `agent` when `agent_ok`.
+  int token(bool agent_ok, const std::string& what) {
+    const std::string c = name();
+    if (agent_ok && c == "agent") return -1;
+    const int k = names_.dyn->entity_named(c);
+    if (k < 0 || names_.dyn->entities[k].occupies) {
+      fail(fmt::format("{} {}; {} names {}{}", quote(c),
+                       k < 0 ? "names no entity" : "occupies its cell (only tokens move)", what,
+                       agent_ok ? "agent or " : "", token_names()));
+    }
+    return k;
+  }
+
+  void state_only(const std::string& fn) {
+    if (!names_.counters_allowed) {
+      fail(fn + "(...) reads the episode's state, which is not known here; use parameters");
+    }
+  }
+
+  // x(E), y(E), z(E): a coordinate (cells) of the agent or of a token's first instance; x0(E),
+  // y0(E), z0(E): the same where it was placed at reset.
+  void parse_position(Expr& e, const std::string& fn) {
+    state_only(fn);
+    if (!accept("(")) fail(fn + " takes an entity: " + fn + "(agent) or " + fn + "(cube)");
+    const int axis = fn[0] - 'x';
+    if (axis >= names_.dyn->dims) fail(fn + "(...) needs a 3D grid (grid.size of three)");
+    const int body = token(true, fn + "(...)");
+    if (!accept(")")) fail("a ')' is missing after " + fn + "(...");
+    const ExprOp op = fn.size() == 2 ? ExprOp::kStart : ExprOp::kPos;
+    emit(e, {op, 0.0, body, static_cast<std::uint64_t>(axis)}, 1);
+  }
+
+  // held(E, ...) or held(any): whether the agent holds an instance of one of these tokens.
+  void parse_held(Expr& e) {
+    state_only("held");
+    if (!accept("(")) fail("held takes tokens: held(cube) or held(any)");
+    std::uint64_t mask = 0;
+    do {
+      skip();
+      if (accept("any")) {
+        for (std::size_t i = 0; i < names_.dyn->entities.size(); ++i) {
+          if (!names_.dyn->entities[i].occupies) mask |= 1ULL << i;
+        }
+        continue;
+      }
+      mask |= 1ULL << token(false, "held(...)");
+    } while (accept(","));
+    if (!accept(")")) fail("a ')' is missing after held(...");
+    if (mask == 0) fail("held(any) can never hold: no entity has occupies: false");
+    emit(e, {ExprOp::kHeld, 0.0, 0, mask}, 1);
   }
 
   // faced(cls, ...) or faced(any): whether the cell in front of the agent holds one of them.
@@ -265,24 +356,31 @@ class ExprCompiler {
     do {
       const std::string c = name();
       if (c == "any") {
-        for (std::size_t i = 0; i < names_.dyn->entities.size(); ++i) mask |= 1ULL << (2 + i);
+        for (std::size_t i = 0; i < names_.dyn->entities.size(); ++i) {
+          if (names_.dyn->entities[i].occupies) mask |= 1ULL << (2 + i);
+        }
         continue;
       }
       std::vector<std::string> on_grid;
       if (!names_.dyn->border.empty()) on_grid.push_back(names_.dyn->border);
-      for (const auto& ent : names_.dyn->entities) on_grid.push_back(ent.cls);
+      for (const auto& ent : names_.dyn->entities) {
+        if (ent.occupies && !ent.cls.empty() &&
+            std::find(on_grid.begin(), on_grid.end(), ent.cls) == on_grid.end()) {
+          on_grid.push_back(ent.cls);
+        }
+      }
       on_grid.push_back("any");
       if (names_.domain->find_class(c) == nullptr) {
         fail(fmt::format("{} names no class; on the grid are: {}", quote(c), join(on_grid)));
       }
       if (c == names_.dyn->border) {
         mask |= 1ULL << kKindBorder;
-      } else if (const int k = names_.dyn->entity_of(c); k >= 0) {
-        mask |= 1ULL << (2 + k);
+      } else if (const std::uint64_t kinds = names_.dyn->kinds_of_class(c); kinds != 0) {
+        mask |= kinds;
       } else {
         fail(fmt::format(
-            "class {} is never on the grid (it is neither grid.border nor an entity), so this "
-            "can never hold; on the grid are: {}",
+            "class {} is never on the grid (it is neither grid.border nor an entity that "
+            "occupies a cell), so this can never hold; on the grid are: {}",
             quote(c), join(on_grid)));
       }
     } while (accept(","));
@@ -383,11 +481,12 @@ class DynamicsReader {
     r_.require_map(root, "lf_dynamics", "see docs/lf_dynamics.md");
     r_.check_keys(root, "lf_dynamics",
                   {"grid", "entities", "placement", "agent", "actions", "observation", "goals",
-                   "rewards", "max_steps"});
+                   "rewards", "max_steps", "terminates_on_goal"});
     d_.file = r_.file();
     d_.source = yaml_json(root).dump();
     read_grid(r_.require(root, "grid", "lf_dynamics",
                          "e.g. grid: {size: [wall.width, wall.height], border: wall}"));
+    if (d_.dims == 3) d_.headings = 0;  // a 3D agent moves along the axes
     read_entities(root["entities"]);
     read_placement(root["placement"]);
     read_agent(root["agent"]);
@@ -405,7 +504,16 @@ class DynamicsReader {
         r_.fail(m, "lf_dynamics.max_steps", "must be an integer in 1..100000");
       d_.max_steps = static_cast<int>(v);
     }
+    if (const YAML::Node t = root["terminates_on_goal"]; t.IsDefined()) {
+      d_.terminates_on_goal = r_.boolean(t, "lf_dynamics.terminates_on_goal");
+    }
     check_events();
+    if (d_.goal_conditioned && !d_.events.empty()) {
+      r_.fail(event_nodes_.front(), "lf_dynamics.rewards.events." + d_.events.front().name,
+              "a goal-conditioned declaration (goal vectors) rewards only the goal and the step, "
+              "so that the reward is a function of the goals (hindsight relabelling); drop the "
+              "events");
+    }
     return std::make_shared<const LfDynamics>(std::move(d_));
   }
 
@@ -433,15 +541,16 @@ class DynamicsReader {
   void read_grid(const YAML::Node& g) {
     const std::string k = "lf_dynamics.grid";
     r_.require_map(g, k, "e.g. grid: {size: [wall.width, wall.height], border: wall}");
-    r_.check_keys(g, k, {"size", "limits", "border"});
+    r_.check_keys(g, k, {"size", "limits", "border", "cell_size"});
     const YAML::Node size = r_.require(g, "size", k, "size: [wall.width, wall.height]");
-    if (!size.IsSequence() || size.size() != 2) {
+    if (!size.IsSequence() || (size.size() != 2 && size.size() != 3)) {
       r_.fail(size, k + ".size",
-              "must list two parameters, width and height in cells, e.g. [wall.width, "
-              "wall.height] (grids are 2D)");
+              "must list two parameters (width, height: a 2D grid) or three (length, width, "
+              "height: a 3D grid) in cells, e.g. [wall.width, wall.height]");
     }
-    int axes[2] = {0, 0};
-    for (int a = 0; a < 2; ++a) {
+    d_.dims = static_cast<int>(size.size());
+    int axes[3] = {0, 0, -1};
+    for (int a = 0; a < d_.dims; ++a) {
       const Expr e = compile(size[a], k + ".size", false);
       if (e.code.size() != 1 || e.code[0].op != ExprOp::kParam) {
         r_.fail(size[a], k + ".size", "each side must be one parameter, class.parameter");
@@ -450,6 +559,7 @@ class DynamicsReader {
     }
     d_.width_param = axes[0];
     d_.height_param = axes[1];
+    d_.depth_param = axes[2];
     if (const YAML::Node l = g["limits"]; l.IsDefined()) {
       if (!l.IsSequence() || l.size() != 2) {
         r_.fail(l, k + ".limits", "must be [lo, hi], the sides (cells) a task may have");
@@ -459,10 +569,12 @@ class DynamicsReader {
     }
     if (const YAML::Node b = g["border"]; b.IsDefined()) {
       d_.border = known_class(b, k + ".border").name;
-    } else {
-      r_.fail(g, k + ".border",
-              "missing; name the class of the border's cells (e.g. border: wall), which the "
-              "beams see");
+    }
+    if (const YAML::Node c = g["cell_size"]; c.IsDefined()) {
+      d_.cell_size = r_.number(c, k + ".cell_size");
+      if (!(d_.cell_size > 0.0) || d_.cell_size > 1000.0) {
+        r_.fail(c, k + ".cell_size", "must be a length in metres in (0, 1000], e.g. 0.05");
+      }
     }
   }
 
@@ -474,18 +586,37 @@ class DynamicsReader {
     }
     for (const auto& e : list) {
       r_.require_map(e, k, "e.g. {class: tree, count: tree.count, layout: trees}");
-      r_.check_keys(e, k, {"class", "count", "max", "layout", "shape", "color"});
+      r_.check_keys(e, k,
+                    {"class", "count", "max", "layout", "shape", "color", "name", "occupies", "on",
+                     "keeps_connected", "optional", "apart_from", "otherwise", "falls"});
       DeclaredEntity ent;
-      const YAML::Node cn = r_.require(e, "class", k, "name the entity's class");
-      ent.cls = known_class(cn, k + ".class").name;
-      if (ent.cls == d_.border || d_.entity_of(ent.cls) >= 0) {
-        r_.fail(cn, k + ".class", quote(ent.cls) + " is already on the grid; list a class once");
+      if (const YAML::Node cn = e["class"]; cn.IsDefined()) {
+        ent.cls = known_class(cn, k + ".class").name;
+        if (ent.cls == d_.border) {
+          r_.fail(cn, k + ".class", quote(ent.cls) + " is grid.border's class; list it once");
+        }
+      } else if (!e["name"].IsDefined()) {
+        r_.fail(e, k + ".class",
+                "missing; give the entity's class (class: tree), or a name (name: target) for "
+                "an entity that is no object of the domain");
+      }
+      ent.name = e["name"].IsDefined() ? r_.string(e["name"], k + ".name") : ent.cls;
+      if (d_.entity_named(ent.name) >= 0) {
+        r_.fail(e["name"].IsDefined() ? e["name"] : e["class"],
+                k + (e["name"].IsDefined() ? ".name" : ".class"),
+                quote(ent.name) +
+                    " is already an entity; list a class once, or give each entity of a class "
+                    "its own name");
+      }
+      if (ent.name == "agent" || ent.name == "any") {
+        r_.fail(e["name"], k + ".name", quote(ent.name) + " is a word of the expressions");
       }
       ent.count = compile(r_.require(e, "count", k, "e.g. count: tree.count"), k + ".count", false);
       if (const YAML::Node m = e["max"]; m.IsDefined()) {
         ent.max = small_int(m, k + ".max", 0, kMaxDeclaredEntities);
       }
-      ent.layout = e["layout"].IsDefined() ? r_.string(e["layout"], k + ".layout") : ent.cls;
+      read_entity_placement(e, k, ent);
+      ent.layout = e["layout"].IsDefined() ? r_.string(e["layout"], k + ".layout") : ent.name;
       if (ent.layout == "agent") r_.fail(e["layout"], k + ".layout", "'agent' is the agent's key");
       for (const auto& other : d_.entities) {
         if (other.layout == ent.layout) {
@@ -507,8 +638,106 @@ class DynamicsReader {
             r_.fail(c[i], k + ".color", "must lie in [0, 1]");
         }
       }
-      if (d_.entities.size() + 2 >= 64) r_.fail(e, k, "at most 62 entity classes");
+      if (d_.entities.size() + 2 >= 64) r_.fail(e, k, "at most 62 entities");
       d_.entities.push_back(std::move(ent));
+    }
+  }
+
+  // A token named by `n` (its index), placed before the entity being read or (self_ok) that
+  // entity itself, which is at index d_.entities.size().
+  int earlier_token(const YAML::Node& n, const std::string& key, const DeclaredEntity* self) {
+    const std::string name = r_.string(n, key);
+    if (self != nullptr && name == self->name) return static_cast<int>(d_.entities.size());
+    const int t = d_.entity_named(name);
+    std::vector<std::string> tokens;
+    for (const auto& ent : d_.entities) {
+      if (!ent.occupies) tokens.push_back(ent.name);
+    }
+    if (t < 0 || d_.entities[t].occupies) {
+      r_.fail(
+          n, key,
+          fmt::format("{} {}; it must name an entity with occupies: false listed before: {}",
+                      quote(name), t < 0 ? "names no entity listed before" : "occupies its cell",
+                      tokens.empty() ? std::string("(none)") : join(tokens)));
+    }
+    return t;
+  }
+
+  // An entity's placement keys: occupies, on, keeps_connected, optional, apart_from, otherwise,
+  // falls.
+  void read_entity_placement(const YAML::Node& e, const std::string& k, DeclaredEntity& ent) {
+    if (const YAML::Node o = e["occupies"]; o.IsDefined()) {
+      ent.occupies = r_.boolean(o, k + ".occupies");
+    }
+    if (ent.occupies) {
+      for (const auto& other : d_.entities) {
+        if (!other.occupies) {
+          r_.fail(e, k + ".occupies",
+                  fmt::format("{} occupies its cell but comes after {}, which does not; list the "
+                              "entities that occupy cells first",
+                              quote(ent.name), quote(other.name)));
+        }
+      }
+    }
+    if (const YAML::Node on = e["on"]; on.IsDefined()) {
+      const std::string key = k + ".on";
+      if (on.IsMap()) {
+        r_.check_keys(on, key, {"floor_probability"});
+        const YAML::Node p = r_.require(on, "floor_probability", key, "{floor_probability: 0.3}");
+        ent.floor_probability = r_.number(p, key + ".floor_probability");
+        if (!(ent.floor_probability >= 0.0 && ent.floor_probability <= 1.0)) {
+          r_.fail(p, key + ".floor_probability", "must be a probability in [0, 1]");
+        }
+        ent.region = Region::kFloorOrLayer;
+      } else {
+        const std::string v = r_.string(on, key);
+        if (v == "any") {
+          ent.region = Region::kAny;
+        } else if (v == "floor") {
+          ent.region = Region::kFloor;
+        } else {
+          r_.fail(on, key,
+                  quote(v) + " is not a region; valid: any, floor, {floor_probability: P}");
+        }
+      }
+      if (ent.region != Region::kAny && d_.dims != 3) {
+        r_.fail(on, key, "the floor is the z = 0 layer of a 3D grid (grid.size of three)");
+      }
+    }
+    if (const YAML::Node c = e["keeps_connected"]; c.IsDefined()) {
+      ent.keeps_connected = r_.boolean(c, k + ".keeps_connected");
+    }
+    if (const YAML::Node o = e["optional"]; o.IsDefined()) {
+      ent.optional = r_.boolean(o, k + ".optional");
+    }
+    if (!ent.occupies && (ent.keeps_connected || ent.optional)) {
+      r_.fail(e, k + (ent.keeps_connected ? ".keeps_connected" : ".optional"),
+              "only an entity that occupies its cell can disconnect the grid or be left out");
+    }
+    if (ent.keeps_connected && !ent.optional) {
+      r_.fail(e["keeps_connected"], k + ".keeps_connected",
+              "a grid may have no cell that keeps it connected (a 1 x 1 floor); say what "
+              "happens then with optional: true (the entity is left out)");
+    }
+    if (const YAML::Node a = e["apart_from"]; a.IsDefined()) {
+      if (ent.occupies) {
+        r_.fail(a, k + ".apart_from", "an occupying entity is apart from everything already");
+      }
+      if (!a.IsSequence()) r_.fail(a, k + ".apart_from", "must list entities, e.g. [cube]");
+      for (const auto& n : a) ent.apart_from.push_back(earlier_token(n, k + ".apart_from", &ent));
+    }
+    if (const YAML::Node o = e["otherwise"]; o.IsDefined()) {
+      if (ent.occupies) {
+        r_.fail(o, k + ".otherwise", "an occupying entity cannot share another's cell");
+      }
+      ent.otherwise = earlier_token(o, k + ".otherwise", nullptr);
+    }
+    if (const YAML::Node f = e["falls"]; f.IsDefined()) {
+      ent.falls = r_.boolean(f, k + ".falls");
+      if (ent.falls && (ent.occupies || d_.dims != 3)) {
+        r_.fail(f, k + ".falls",
+                "only a token (occupies: false) of a 3D grid falls, when the agent releases it");
+      }
     }
   }
 
@@ -542,6 +771,9 @@ class DynamicsReader {
                 "can fail; without them every draw succeeds: use fallback: none");
       }
     }
+    if ((d_.spaced || d_.connected) && d_.dims == 3) {
+      r_.fail(p, k, "spacing: no_shared_edge and connected: true are for 2D grids");
+    }
     if ((d_.spaced || d_.connected) && !d_.packing_fallback) {
       r_.fail(p, k + ".fallback",
               "with spacing: no_shared_edge or connected: true a random draw can fail every "
@@ -553,11 +785,29 @@ class DynamicsReader {
     const std::string k = "lf_dynamics.agent";
     if (!a.IsDefined()) return;
     r_.require_map(a, k, "e.g. agent: {headings: 4, counters: {wood: {init: agent.wood}}}");
-    r_.check_keys(a, k, {"headings", "counters"});
+    r_.check_keys(a, k, {"headings", "counters", "start"});
     if (const YAML::Node h = a["headings"]; h.IsDefined()) {
       d_.headings = small_int(h, k + ".headings", 0, 4);
       if (d_.headings != 0 && d_.headings != 4) {
         r_.fail(h, k + ".headings", "must be 4 (quarter turns) or 0 (no heading)");
+      }
+      if (d_.headings != 0 && d_.dims == 3) {
+        r_.fail(h, k + ".headings",
+                "an agent of a 3D grid has no heading (headings: 0); it moves along the axes");
+      }
+    }
+    if (const YAML::Node st = a["start"]; st.IsDefined()) {
+      const std::string sk = k + ".start";
+      r_.require_map(st, sk, "e.g. start: {apart_from: [cube], otherwise: cube}");
+      r_.check_keys(st, sk, {"apart_from", "otherwise"});
+      if (const YAML::Node ap = st["apart_from"]; ap.IsDefined()) {
+        if (!ap.IsSequence()) r_.fail(ap, sk + ".apart_from", "must list entities, e.g. [cube]");
+        for (const auto& n : ap) {
+          d_.agent_apart_from.push_back(earlier_token(n, sk + ".apart_from", nullptr));
+        }
+      }
+      if (const YAML::Node o = st["otherwise"]; o.IsDefined()) {
+        d_.agent_otherwise = earlier_token(o, sk + ".otherwise", nullptr);
       }
     }
     const YAML::Node cs = a["counters"];
@@ -569,7 +819,9 @@ class DynamicsReader {
       const std::string ck = k + ".counters." + name;
       if (!seen.insert(name).second) r_.fail(kv.first, ck, "given twice");
       if (name == "faced" || name == "min" || name == "max" || name == "and" || name == "or" ||
-          name == "not" || name == "true" || name == "false" || name == "any") {
+          name == "not" || name == "true" || name == "false" || name == "any" || name == "held" ||
+          name == "agent" || name == "x" || name == "y" || name == "z" || name == "x0" ||
+          name == "y0" || name == "z0") {
         r_.fail(kv.first, ck, quote(name) + " is a word of the expressions; choose another name");
       }
       if (d_.counters.size() >= static_cast<std::size_t>(kMaxDeclaredCounters)) {
@@ -625,6 +877,36 @@ class DynamicsReader {
       e.kind = EffectKind::kRemoveFaced;
       return e;
     }
+    static const char* const kAxes[6] = {"move +x", "move -x", "move +y",
+                                         "move -y", "move +z", "move -z"};
+    for (int a = 0; a < 6; ++a) {
+      if (s != kAxes[a]) continue;
+      if (a >= 4 && d_.dims != 3) r_.fail(n, key, "moves along z need a 3D grid");
+      e.kind = EffectKind::kMoveAxis;
+      e.amount = a;
+      return e;
+    }
+    if (s.rfind("grasp ", 0) == 0) {
+      e.kind = EffectKind::kGrasp;
+      const std::string name = words(6);
+      const int t = d_.entity_named(name);
+      if (t < 0 || d_.entities[t].occupies) {
+        std::vector<std::string> tokens;
+        for (const auto& ent : d_.entities) {
+          if (!ent.occupies) tokens.push_back(ent.name);
+        }
+        r_.fail(n, key,
+                fmt::format("grasp {}: {}; the agent can hold an entity with occupies: false: {}",
+                            name, t < 0 ? "no such entity" : "it occupies its cell",
+                            tokens.empty() ? std::string("(none)") : join(tokens)));
+      }
+      e.index = t;
+      return e;
+    }
+    if (s == "release") {
+      e.kind = EffectKind::kRelease;
+      return e;
+    }
     if (s.rfind("event ", 0) == 0) {
       e.kind = EffectKind::kEvent;
       std::string rest = words(6);
@@ -658,8 +940,8 @@ class DynamicsReader {
     }
     r_.fail(n, key,
             fmt::format("{} is not an effect; valid: move forward, turn left, turn right, remove "
-                        "faced, COUNTER += EXPR, COUNTER -= EXPR, COUNTER = EXPR, event NAME [if "
-                        "EXPR]",
+                        "faced, move +x (-x, +y, -y, +z, -z), grasp ENTITY, release, COUNTER += "
+                        "EXPR, COUNTER -= EXPR, COUNTER = EXPR, event NAME [if EXPR]",
                         quote(s)));
   }
 
@@ -716,8 +998,11 @@ class DynamicsReader {
     if (!obs.IsSequence()) r_.fail(obs, k, "must be a list of blocks, e.g. [{beams: 8, ...}]");
     bool beams = false, counters = false;
     for (const auto& b : obs) {
-      r_.require_map(b, k, "a block is {beams: N, range: R, classes: [...]} or {counters: [...]}");
+      r_.require_map(b, k,
+                     "a block is {beams: N, range: R, classes: [...]}, {counters: [...]}, "
+                     "{positions: [...]} or {flags: [...]}");
       if (b["beams"].IsDefined()) {
+        d_.blocks.push_back({ObsBlockKind::kBeams, {}, {}});
         r_.check_keys(b, k, {"beams", "range", "classes"});
         if (beams) r_.fail(b, k, "one beams block at most");
         beams = true;
@@ -736,19 +1021,47 @@ class DynamicsReader {
         }
         for (const auto& c : cl) {
           const std::string name = known_class(c, k + ".classes").name;
-          int kind = name == d_.border ? kKindBorder : d_.entity_of(name) + 2;
-          if (kind < kKindBorder) {
+          const std::uint64_t kinds =
+              name == d_.border ? (1ULL << kKindBorder) : d_.kinds_of_class(name);
+          if (kinds == 0) {
             r_.fail(c, k + ".classes",
                     quote(name) +
-                        " is never on the grid (neither grid.border nor an entity), so "
-                        "its slot would always be 0");
+                        " is never on the grid (neither grid.border nor an entity that occupies "
+                        "a cell), so its slot would always be 0");
           }
-          for (int seen : d_.beam_kinds) {
-            if (seen == kind) r_.fail(c, k + ".classes", quote(name) + " is listed twice");
+          for (std::uint64_t seen : d_.beam_slots) {
+            if (seen == kinds) r_.fail(c, k + ".classes", quote(name) + " is listed twice");
           }
-          d_.beam_kinds.push_back(kind);
+          d_.beam_slots.push_back(kinds);
         }
+      } else if (b["positions"].IsDefined()) {
+        r_.check_keys(b, k, {"positions"});
+        const YAML::Node pl = b["positions"];
+        if (!pl.IsSequence() || pl.size() == 0) {
+          r_.fail(pl, k + ".positions", "must list the agent or entities, e.g. [agent, cube]");
+        }
+        if (d_.cell_size == 0.0) {
+          r_.fail(b, k + ".positions",
+                  "positions are in metres: give grid.cell_size (metres per cell)");
+        }
+        ObsBlock block{ObsBlockKind::kPositions, {}, {}};
+        for (const auto& n : pl) {
+          const std::string name = r_.string(n, k + ".positions");
+          block.bodies.push_back(name == "agent" ? -1
+                                                 : earlier_token(n, k + ".positions", nullptr));
+        }
+        d_.blocks.push_back(std::move(block));
+      } else if (b["flags"].IsDefined()) {
+        r_.check_keys(b, k, {"flags"});
+        const YAML::Node fl = b["flags"];
+        if (!fl.IsSequence() || fl.size() == 0) {
+          r_.fail(fl, k + ".flags", "must list expressions, e.g. [closed, \"held(cube)\"]");
+        }
+        ObsBlock block{ObsBlockKind::kFlags, {}, {}};
+        for (const auto& n : fl) block.flags.push_back(compile(n, k + ".flags", true));
+        d_.blocks.push_back(std::move(block));
       } else if (b["counters"].IsDefined()) {
+        d_.blocks.push_back({ObsBlockKind::kCounters, {}, {}});
         r_.check_keys(b, k, {"counters", "high"});
         if (counters) r_.fail(b, k, "one counters block at most");
         counters = true;
@@ -763,16 +1076,18 @@ class DynamicsReader {
           if (!(d_.counter_high > 0)) r_.fail(h, k + ".high", "must be > 0");
         }
       } else {
-        r_.fail(b, k, "unknown block; valid blocks: beams, counters");
+        r_.fail(b, k, "unknown block; valid blocks: beams, counters, positions, flags");
       }
     }
-    if (d_.beams == 0 && d_.observed_counters.empty()) r_.fail(obs, k, "the observation is empty");
+    if (d_.blocks.empty()) r_.fail(obs, k, "the observation is empty");
   }
 
   void read_goals(const YAML::Node& g) {
     const std::string k = "lf_dynamics.goals";
     r_.require_map(g, k, "map each goal of the spec's goals to a predicate");
     std::map<std::string, Expr> by_goal;
+    std::map<std::string, GoalVectors> vectors;
+    int kinds[2] = {0, 0};  // predicates, goal vectors
     for (const auto& kv : g) {
       const std::string goal = r_.key(kv.first, k);
       if (!domain_.has_goal(goal)) {
@@ -780,12 +1095,36 @@ class DynamicsReader {
                 fmt::format("{} is not in goals; valid: {}", quote(goal), join(domain_.goals())));
       }
       if (by_goal.count(goal)) r_.fail(kv.first, k + "." + goal, "given twice");
+      if (kv.second.IsMap()) {
+        if (kinds[0] > 0) {
+          r_.fail(kv.second, k + "." + goal,
+                  "goals are all predicates or all goal vectors {achieved, desired} (the "
+                  "observation's layout may not change with the task's goal)");
+        }
+        ++kinds[1];
+        vectors[goal] = read_goal_vectors(kv.second, k + "." + goal);
+        const GoalVectors& first = vectors.begin()->second;
+        if (vectors[goal].achieved.size() != first.achieved.size()) {
+          r_.fail(kv.second, k + "." + goal,
+                  fmt::format("has {} components and another goal {}: every goal's vectors have "
+                              "the same size (the observation's layout)",
+                              vectors[goal].achieved.size(), first.achieved.size()));
+        }
+        by_goal[goal] = Expr{};
+        continue;
+      }
+      if (kinds[1] > 0) {
+        r_.fail(kv.second, k + "." + goal,
+                "goals are all predicates or all goal vectors {achieved, desired}");
+      }
+      ++kinds[0];
       Expr e = compile(kv.second, k + "." + goal, true);
       if (const auto v = constant_value(e); v && *v == 0.0) {
         r_.fail(kv.second, k + "." + goal, "always false: the goal could never be reached");
       }
       by_goal[goal] = std::move(e);
     }
+    d_.goal_conditioned = kinds[1] > 0;
     for (const auto& goal : domain_.goals()) {
       auto it = by_goal.find(goal);
       if (it == by_goal.end()) {
@@ -793,7 +1132,78 @@ class DynamicsReader {
       }
       d_.goal_names.push_back(goal);
       d_.goals.push_back(it->second);
+      if (d_.goal_conditioned) d_.goal_vectors.push_back(vectors[goal]);
     }
+  }
+
+  // {achieved: V, desired: V, match: [...], tolerance: T}; V is an entity (agent or a token: its
+  // position) or a list of expressions in cells.
+  GoalVectors read_goal_vectors(const YAML::Node& n, const std::string& k) {
+    r_.check_keys(n, k, {"achieved", "desired", "match", "tolerance"});
+    if (d_.cell_size == 0.0) {
+      r_.fail(n, k, "goal vectors are written in metres: give grid.cell_size (metres per cell)");
+    }
+    GoalVectors v;
+    auto vec = [&](const char* which, std::vector<Expr>& out) {
+      const std::string key = k + "." + which;
+      const YAML::Node x =
+          r_.require(n, which, k, "an entity (agent, cube) or a list of expressions in cells");
+      if (x.IsScalar()) {
+        const std::string name = r_.string(x, key);
+        if (name != "agent") earlier_token(x, key, nullptr);
+        static const char* const kAxes[3] = {"x", "y", "z"};
+        for (int a = 0; a < d_.dims; ++a) {
+          ExprCompiler c(r_, x, key, Names{&domain_, &d_, true});
+          out.push_back(c.compile(std::string(kAxes[a]) + "(" + name + ")"));
+        }
+        return;
+      }
+      if (!x.IsSequence() || x.size() == 0 || x.size() > 16) {
+        r_.fail(x, key, "must be an entity or a list of 1 to 16 expressions");
+      }
+      for (const auto& e : x) out.push_back(compile(e, key, true));
+    };
+    vec("achieved", v.achieved);
+    vec("desired", v.desired);
+    if (v.achieved.size() != v.desired.size()) {
+      r_.fail(n, k,
+              fmt::format("achieved has {} components and desired {}; they must match",
+                          v.achieved.size(), v.desired.size()));
+    }
+    v.match.assign(v.achieved.size(), GoalMatch::kEqual);
+    if (const YAML::Node m = n["match"]; m.IsDefined()) {
+      if (!m.IsSequence() || m.size() != v.achieved.size()) {
+        r_.fail(m, k + ".match",
+                fmt::format("must list {} tests, one per component: equal, at_least, at_most or "
+                            "any",
+                            v.achieved.size()));
+      }
+      bool tested = false;
+      for (std::size_t i = 0; i < m.size(); ++i) {
+        const std::string t = r_.string(m[i], k + ".match");
+        if (t == "equal") {
+          v.match[i] = GoalMatch::kEqual;
+        } else if (t == "at_least") {
+          v.match[i] = GoalMatch::kAtLeast;
+        } else if (t == "at_most") {
+          v.match[i] = GoalMatch::kAtMost;
+        } else if (t == "any") {
+          v.match[i] = GoalMatch::kAny;
+        } else {
+          r_.fail(m[i], k + ".match",
+                  quote(t) + " is not a test; valid: equal, at_least, at_most, any");
+        }
+        tested |= v.match[i] != GoalMatch::kAny;
+      }
+      if (!tested) r_.fail(m, k + ".match", "every component is 'any': the goal always holds");
+    }
+    if (const YAML::Node t = n["tolerance"]; t.IsDefined()) {
+      v.tolerance = r_.number(t, k + ".tolerance");
+      if (!(v.tolerance > 0.0) || v.tolerance > 1e6) {
+        r_.fail(t, k + ".tolerance", "must be a number of cells in (0, 1e6], e.g. 0.5");
+      }
+    }
+    return v;
   }
 
   void read_rewards(const YAML::Node& rw) {

@@ -70,8 +70,11 @@ env::EnvInfo DeclaredEnv::info() {
     meta.name = kName;
     meta.options = options_of(*options.dynamics);
     const auto resolved = env::resolve_options(meta, options);
-    return std::make_unique<DeclaredEnv>(options.dynamics, task, resolved, options.layout,
-                                         options.role);
+    DeclaredEnv env(options.dynamics, task, resolved, options.layout, options.role);
+    if (options.dynamics->goal_conditioned) {
+      return std::make_unique<DeclaredGoalEnv>(std::move(env));
+    }
+    return std::make_unique<DeclaredEnv>(std::move(env));
   };
   i.goal_holds_at_reset = [](const oomdp::Task& task, const env::EnvOptions& options) {
     return options.dynamics && goal_holds_at_reset(*options.dynamics, task);
@@ -94,6 +97,9 @@ DeclaredEnv::Prog DeclaredEnv::bind(const oomdp::Expr& e, const std::vector<doub
       b.op = ExprOp::kConst;
       b.value = params[i.index];
     }
+    if (i.op == ExprOp::kPos || i.op == ExprOp::kStart) {
+      b.index = static_cast<std::int16_t>(body_of(i.index));
+    }
     code_.push_back(b);
   }
   p.end = static_cast<std::int32_t>(code_.size());
@@ -115,6 +121,15 @@ double DeclaredEnv::eval(Prog p) const {
         break;
       case ExprOp::kFaced:
         st[n++] = (i->mask >> grid_[front()]) & 1ULL ? 1.0 : 0.0;
+        break;
+      case ExprOp::kPos:
+        st[n++] = bodies_[i->index].p[i->mask];
+        break;
+      case ExprOp::kStart:
+        st[n++] = start_[i->index].p[i->mask];
+        break;
+      case ExprOp::kHeld:
+        st[n++] = held_ >= 0 && ((i->mask >> body_entity_[held_]) & 1ULL) ? 1.0 : 0.0;
         break;
       case ExprOp::kNot:
         st[n - 1] = st[n - 1] == 0.0 ? 1.0 : 0.0;
@@ -154,7 +169,7 @@ int goal_index(const oomdp::LfDynamics& d, const oomdp::Task& task) {
 
 bool DeclaredEnv::goal_holds_at_reset(const oomdp::LfDynamics& d, const oomdp::Task& task) {
   const oomdp::Expr& goal = d.goals[goal_index(d, task)];
-  if (goal.reads_faced()) return false;
+  if (d.goal_conditioned || goal.reads_faced() || goal.reads_bodies()) return false;
   // Evaluate with the counters' initial values: a tiny env-free interpreter of the same tables.
   const std::vector<double> params = param_values(d, task);
   auto eval = [&](const oomdp::Expr& e, const std::vector<double>& counters) {
@@ -240,6 +255,17 @@ bool DeclaredEnv::goal_holds_at_reset(const oomdp::LfDynamics& d, const oomdp::T
   return eval(goal, counters) != 0.0;
 }
 
+int DeclaredEnv::body_of(int entity) const {
+  if (entity < 0) return 0;
+  if (counts_[entity] == 0) {
+    throw Error(fmt::format(
+        "{}: the declaration reads where {} is, so a task must place at least one; this one "
+        "places none ({} = 0)",
+        kName, quote(dyn_->entities[entity].name), quote(dyn_->entities[entity].count.text)));
+  }
+  return first_body_[entity];
+}
+
 DeclaredEnv::DeclaredEnv(std::shared_ptr<const oomdp::LfDynamics> dynamics, const oomdp::Task& task,
                          const std::map<std::string, double>& options, const Json& layout,
                          env::TaskRole role)
@@ -249,7 +275,9 @@ DeclaredEnv::DeclaredEnv(std::shared_ptr<const oomdp::LfDynamics> dynamics, cons
   const oomdp::LfDynamics& d = *dyn_;
   const std::vector<double> params = param_values(d, task);
   // The arena: one object of each size parameter's class, integral sides within the limits.
-  for (int axis : {d.width_param, d.height_param}) {
+  std::vector<int> axes = {d.width_param, d.height_param};
+  if (d.dims == 3) axes.push_back(d.depth_param);
+  for (int axis : axes) {
     const oomdp::ParamRef& ref = d.params[axis];
     int objects = 0;
     for (const auto& o : task.objects()) objects += o.cls == ref.cls;
@@ -268,7 +296,13 @@ DeclaredEnv::DeclaredEnv(std::shared_ptr<const oomdp::LfDynamics> dynamics, cons
   }
   w_ = static_cast<int>(params[d.width_param]);
   h_ = static_cast<int>(params[d.height_param]);
+  d_ = d.dims == 3 ? static_cast<int>(params[d.depth_param]) : 1;
+  pz_ = d.dims == 3 ? 1 : 0;
   stride_ = w_ + 2;
+  plane_ = stride_ * (h_ + 2);
+  cells_ = w_ * h_ * d_;
+  const int steps[6] = {1, -1, stride_, -stride_, plane_, -plane_};
+  std::copy(steps, steps + 6, axis_step_);
   const int g = goal_index(d, task);
 
   // Counts and initial counters: integers within their limits.
@@ -278,19 +312,31 @@ DeclaredEnv::DeclaredEnv(std::shared_ptr<const oomdp::LfDynamics> dynamics, cons
     code_.resize(p.begin);
     return v;
   };
-  grid_.assign(static_cast<std::size_t>(stride_ * (h_ + 2)), 0);
-  for (const auto& ent : d.entities) {
+  grid_.assign(static_cast<std::size_t>(plane_ * (d_ + 2 * pz_)), 0);
+  int bodies = 1, tokens = 0;
+  body_entity_.push_back(-1);
+  for (std::size_t k = 0; k < d.entities.size(); ++k) {
+    const oomdp::DeclaredEntity& ent = d.entities[k];
     const double v = constant(ent.count);
     if (!is_integer(v) || v < 0 || v > ent.max) {
       throw Error(fmt::format("{}: {} count {} = {} is not allowed; it must be an integer in 0..{}",
-                              kName, ent.cls, quote(ent.count.text), v, ent.max));
+                              kName, ent.name, quote(ent.count.text), v, ent.max));
     }
-    counts_.push_back(static_cast<int>(v));
-    items_ += static_cast<int>(v);
+    const int n = static_cast<int>(v);
+    counts_.push_back(n);
+    if (ent.occupies) {
+      first_body_.push_back(-1);
+      items_ += n;
+    } else {
+      first_body_.push_back(bodies);
+      for (int i = 0; i < n; ++i) body_entity_.push_back(static_cast<int>(k));
+      bodies += n;
+      tokens += n;
+    }
   }
-  if (items_ > oomdp::kMaxDeclaredEntities) {
-    throw Error(fmt::format("{}: {} entities, more than the {} a task may hold", kName, items_,
-                            oomdp::kMaxDeclaredEntities));
+  if (items_ + tokens > oomdp::kMaxDeclaredEntities) {
+    throw Error(fmt::format("{}: {} entities, more than the {} a task may hold", kName,
+                            items_ + tokens, oomdp::kMaxDeclaredEntities));
   }
   for (const auto& c : d.counters) {
     const double v = c.init.code.empty() ? 0.0 : constant(c.init);
@@ -300,6 +346,16 @@ DeclaredEnv::DeclaredEnv(std::shared_ptr<const oomdp::LfDynamics> dynamics, cons
     }
     init_.push_back(v);
   }
+  bodies_.assign(static_cast<std::size_t>(bodies), Body{});
+  start_ = bodies_;
+  scratch_.assign(2 * grid_.size(), 0);  // a search's queue, then (keeps_connected) cells
+  seen_.assign(grid_.size(), 0);
+  occupied_.assign(static_cast<std::size_t>(items_ + 1), 0);
+  excluded_.assign(static_cast<std::size_t>(items_ + tokens + 1), 0);
+  // Border cells, once; the interior is rewritten at every reset.
+  std::fill(grid_.begin(), grid_.end(), static_cast<std::uint8_t>(oomdp::kKindBorder));
+  clear_interior();
+
   // Capacity: the placement rules decide how many entities an arena holds.
   const bool packed = d.spaced || d.connected;
   if (packed) {
@@ -319,9 +375,58 @@ DeclaredEnv::DeclaredEnv(std::shared_ptr<const oomdp::LfDynamics> dynamics, cons
             packing_->capacity));
       }
     }
-  } else if (items_ > w_ * h_ - 1) {
-    throw Error(fmt::format("{}: {} entities and the agent do not fit a {} x {} arena", kName,
-                            items_, w_, h_));
+  }
+  {
+    // Every draw finds a cell: each entity's region holds it after those placed before it
+    // (all of them, at worst, in that region), and so does the agent's (packed placements:
+    // the packing holds the occupying entities and the agent).
+    const std::string size =
+        d.dims == 3 ? fmt::format("{} x {} x {}", w_, h_, d_) : fmt::format("{} x {}", w_, h_);
+    int occupied = 0;
+    auto region_cells = [&](const oomdp::DeclaredEntity& e) {
+      return e.region == oomdp::Region::kAny ? cells_ : w_ * h_;
+    };
+    auto apart = [&](const std::vector<int>& of, int self, int instance) {
+      int n = 0;
+      for (int a : of) n += a == self ? instance : counts_[a];
+      return n;
+    };
+    for (std::size_t k = 0; k < d.entities.size(); ++k) {
+      const oomdp::DeclaredEntity& ent = d.entities[k];
+      if (counts_[k] == 0) continue;
+      if (ent.occupies) {
+        if (pre_entity_ < 0 && occupied == 0 && ent.keeps_connected) {
+          // Placed first: its cells are the same in every episode.
+          pre_entity_ = static_cast<int>(k);
+          pre_cells_.assign(static_cast<std::size_t>(cells_), 0);
+          const int lo = 0, n = region_cells(ent);
+          pre_cells_.resize(static_cast<std::size_t>(connected_cells(lo, n, pre_cells_.data())));
+          if (pre_cells_.empty()) continue;  // left out in every episode
+        }
+        if (!packed && !ent.optional && occupied + counts_[k] > region_cells(ent)) {
+          throw Error(fmt::format("{}: {} entities do not fit a {} grid{}", kName,
+                                  occupied + counts_[k], size,
+                                  ent.region == oomdp::Region::kAny ? "" : "'s floor"));
+        }
+        occupied += counts_[k];
+        continue;
+      }
+      for (int i = 0; i < counts_[k]; ++i) {
+        const int left = region_cells(ent) - occupied - apart(ent.apart_from, int(k), i);
+        if (left < 1 && ent.otherwise < 0) {
+          throw Error(fmt::format("{}: no cell is left for {} in a {} grid; use a larger grid",
+                                  kName, quote(ent.name), size));
+        }
+        if (ent.otherwise >= 0) body_of(ent.otherwise);  // it must be placed
+      }
+    }
+    if (!packed && cells_ - occupied - apart(d.agent_apart_from, -1, 0) < 1) {
+      if (d.agent_otherwise < 0) {
+        throw Error(fmt::format("{}: {} entities and the agent do not fit a {} {}", kName, occupied,
+                                size, d.dims == 3 ? "grid" : "arena"));
+      }
+      body_of(d.agent_otherwise);
+    }
   }
 
   // Rules, effects and the goal, bound to this task.
@@ -367,13 +472,53 @@ DeclaredEnv::DeclaredEnv(std::shared_ptr<const oomdp::LfDynamics> dynamics, cons
   step_reward_ = static_cast<float>(options.at(d.step_option));
   goal_reward_ = static_cast<float>(options.at(d.goal_option));
 
-  // Observation: beam slots, then counters.
+  // Observation: the blocks in order, then the goal vectors.
   slot_of_kind_.assign(2 + d.entities.size(), -1);
-  for (std::size_t s = 0; s < d.beam_kinds.size(); ++s) slot_of_kind_[d.beam_kinds[s]] = int(s);
-  slots_ = static_cast<int>(d.beam_kinds.size());
-  const int n_obs = d.beams * slots_ + static_cast<int>(d.observed_counters.size());
-  std::vector<float> high(n_obs, 1.0F);
-  for (int i = d.beams * slots_; i < n_obs; ++i) high[i] = static_cast<float>(d.counter_high);
+  for (std::size_t s = 0; s < d.beam_slots.size(); ++s) {
+    for (std::size_t kind = 0; kind < slot_of_kind_.size(); ++kind) {
+      if ((d.beam_slots[s] >> kind) & 1ULL) slot_of_kind_[kind] = static_cast<int>(s);
+    }
+  }
+  slots_ = static_cast<int>(d.beam_slots.size());
+  cell_size_ = static_cast<float>(d.cell_size);
+  // Positions lie in [0, (max_side - 1) * cell_size] m whatever the task's size.
+  const float position_high = static_cast<float>(d.max_side - 1) * cell_size_;
+  std::vector<float> high;
+  for (const auto& b : d.blocks) {
+    Block out{b.kind, 0, 0};
+    switch (b.kind) {
+      case oomdp::ObsBlockKind::kBeams:
+        high.insert(high.end(), static_cast<std::size_t>(d.beams * slots_), 1.0F);
+        break;
+      case oomdp::ObsBlockKind::kCounters:
+        high.insert(high.end(), d.observed_counters.size(), static_cast<float>(d.counter_high));
+        break;
+      case oomdp::ObsBlockKind::kPositions:
+        out.begin = static_cast<std::int32_t>(obs_bodies_.size());
+        for (int e : b.bodies) obs_bodies_.push_back(body_of(e));
+        out.end = static_cast<std::int32_t>(obs_bodies_.size());
+        high.insert(high.end(), b.bodies.size() * static_cast<std::size_t>(d.dims), position_high);
+        break;
+      case oomdp::ObsBlockKind::kFlags:
+        out.begin = static_cast<std::int32_t>(flags_.size());
+        for (const auto& f : b.flags) flags_.push_back(bind(f, params));
+        out.end = static_cast<std::int32_t>(flags_.size());
+        high.insert(high.end(), b.flags.size(), 1.0F);
+        break;
+    }
+    blocks_.push_back(out);
+  }
+  if (d.goal_conditioned) {
+    const oomdp::GoalVectors& gv = d.goal_vectors[g];
+    for (const auto& e : gv.achieved) achieved_.push_back(bind(e, params));
+    for (const auto& e : gv.desired) desired_.push_back(bind(e, params));
+    match_ = gv.match;
+    tolerance_ = static_cast<float>(gv.tolerance) * cell_size_;
+    const int size = static_cast<int>(gv.achieved.size());
+    goal_layout_ = {static_cast<int>(high.size()), static_cast<int>(high.size()) + size, size};
+    high.insert(high.end(), static_cast<std::size_t>(2 * size), position_high);
+  }
+  const int n_obs = static_cast<int>(high.size());
   obs_space_ = env::Space::box({n_obs}, std::vector<float>(n_obs, 0.0F), std::move(high));
   for (int diag = 0; diag < 2; ++diag) {
     const double step = diag ? std::sqrt(2.0) : 1.0;
@@ -383,15 +528,19 @@ DeclaredEnv::DeclaredEnv(std::shared_ptr<const oomdp::LfDynamics> dynamics, cons
       prox_[diag][k] = p > 0.0 ? static_cast<float>(p) : 0.0F;
     }
   }
-  // Border cells, once; the interior is rewritten at every reset.
-  std::fill(grid_.begin(), grid_.end(), static_cast<std::uint8_t>(oomdp::kKindBorder));
-  clear_interior();
-  scratch_.assign(grid_.size(), 0);
-  seen_.assign(grid_.size(), 0);
   if (!layout.is_null()) {
     parse_layout(layout);
     fixed_ = true;
   }
+}
+
+DeclaredEnv::Body DeclaredEnv::body_at(int u) const {
+  Body b;
+  b.p[0] = u % w_;
+  b.p[1] = (u / w_) % h_;
+  b.p[2] = u / (w_ * h_);
+  b.cell = cell(b.p[0], b.p[1], b.p[2]);
+  return b;
 }
 
 void DeclaredEnv::parse_layout(const Json& j) {
@@ -407,88 +556,266 @@ void DeclaredEnv::parse_layout(const Json& j) {
                   "; valid keys: " + join(keys));
     }
   }
-  std::vector<char> used(grid_.size(), 0);
-  auto in_bounds = [&](int x, int y, const std::string& what) {
-    if (x < 0 || x >= w_ || y < 0 || y >= h_) {
-      throw Error(
-          fmt::format("declared_grid layout: {} at ({}, {}) is outside the {} x {} arena "
-                      "(x in 0..{}, y in 0..{})",
-                      what, x, y, w_, h_, w_ - 1, h_ - 1));
+  const std::string shape = d.dims == 3 ? "[x, y, z]" : "[x, y]";
+  auto read_cell = [&](const Json& p, const std::string& what) {
+    if (!p.is_array() || static_cast<int>(p.size()) != d.dims) {
+      throw Error(fmt::format("declared_grid layout: each of '{}' must be {}, got {}", what, shape,
+                              json_excerpt(p)));
     }
+    Body b;
+    for (int a = 0; a < d.dims; ++a) b.p[a] = json_int(p[a], what);
+    const int n[3] = {w_, h_, d_};
+    for (int a = 0; a < d.dims; ++a) {
+      if (b.p[a] < 0 || b.p[a] >= n[a]) {
+        throw Error(fmt::format(
+            "declared_grid layout: {} at {} is outside the {} grid (x in 0..{}, y in 0..{}{})",
+            what, json_excerpt(p),
+            d.dims == 3 ? fmt::format("{} x {} x {}", w_, h_, d_) : fmt::format("{} x {}", w_, h_),
+            w_ - 1, h_ - 1, d.dims == 3 ? fmt::format(", z in 0..{}", d_ - 1) : std::string()));
+      }
+    }
+    b.cell = cell(b.p[0], b.p[1], b.p[2]);
+    return b;
   };
+  std::vector<char> used(grid_.size(), 0);
+  fixed_bodies_.assign(bodies_.size(), Body{});
   for (std::size_t k = 0; k < d.entities.size(); ++k) {
-    const std::string& key = d.entities[k].layout;
+    const oomdp::DeclaredEntity& ent = d.entities[k];
+    const std::string& key = ent.layout;
     const Json empty = Json::array();
-    const Json& list = j.contains(key) ? j.at(key) : empty;
-    if (!list.is_array() || static_cast<int>(list.size()) != counts_[k]) {
-      throw Error(
-          fmt::format("declared_grid layout: '{}' must list {} cells [x, y] (the task's "
-                      "count), got {}",
-                      key, counts_[k], json_excerpt(list)));
+    const Json& list = j.contains(key) && !j.at(key).is_null() ? j.at(key) : empty;
+    // An optional entity that no cell keeps connected is left out of every layout.
+    int want = counts_[k];
+    if (static_cast<int>(k) == pre_entity_ && pre_cells_.empty()) want = 0;
+    const bool ok_size = list.is_array() && (static_cast<int>(list.size()) == want ||
+                                             (ent.optional && static_cast<int>(k) != pre_entity_ &&
+                                              static_cast<int>(list.size()) <= want));
+    if (!ok_size) {
+      throw Error(fmt::format(
+          "declared_grid layout: '{}' must list {} cells {} (the task's count{}), got {}", key,
+          want, shape, want < counts_[k] ? ": no cell keeps the grid connected" : "",
+          json_excerpt(list)));
     }
+    int i = 0;
     for (const auto& p : list) {
-      if (!p.is_array() || p.size() != 2) {
-        throw Error(fmt::format("declared_grid layout: each of '{}' must be [x, y], got {}", key,
-                                json_excerpt(p)));
+      const Body b = read_cell(p, key);
+      if (ent.region == oomdp::Region::kFloor && b.p[2] != 0) {
+        throw Error(fmt::format("declared_grid layout: {} must be on the floor (z = 0), got {}",
+                                key, json_excerpt(p)));
       }
-      const int x = json_int(p[0], key), y = json_int(p[1], key);
-      in_bounds(x, y, key);
-      if (used[cell(x, y)]) {
-        throw Error(fmt::format("declared_grid layout: two entities on cell ({}, {})", x, y));
+      if (used[b.cell]) {
+        throw Error(fmt::format("declared_grid layout: {} at {} is on a cell an entity occupies",
+                                key, json_excerpt(p)));
       }
-      used[cell(x, y)] = 1;
-      fixed_items_.push_back({static_cast<int>(2 + k), x, y});
+      if (ent.occupies) {
+        used[b.cell] = 1;
+        fixed_items_.push_back({static_cast<int>(2 + k), b.cell});
+      } else {
+        fixed_bodies_[first_body_[k] + i++] = b;
+      }
     }
   }
   if (!j.contains("agent") || !j.at("agent").is_object()) {
-    throw Error("declared_grid layout: needs \"agent\": {\"x\": X, \"y\": Y, \"heading\": 0..3}");
+    throw Error(fmt::format("declared_grid layout: needs \"agent\": {}",
+                            d.dims == 3  ? "{\"x\": X, \"y\": Y, \"z\": Z}"
+                            : d.headings ? "{\"x\": X, \"y\": Y, \"heading\": 0..3}"
+                                         : "{\"x\": X, \"y\": Y}"));
   }
   const Json& a = j.at("agent");
-  for (const char* k : {"x", "y", "heading"}) {
+  std::vector<const char*> agent_keys = {"x", "y"};
+  if (d.dims == 3) agent_keys.push_back("z");
+  if (d.headings) agent_keys.push_back("heading");
+  Json p = Json::array();
+  for (const char* k : agent_keys) {
     if (!a.contains(k)) throw Error(std::string("declared_grid layout: agent lacks '") + k + "'");
+    if (std::string(k) != "heading") p.push_back(a.at(k));
   }
-  fixed_ax_ = json_int(a.at("x"), "agent.x");
-  fixed_ay_ = json_int(a.at("y"), "agent.y");
-  fixed_heading_ = json_int(a.at("heading"), "agent.heading");
-  in_bounds(fixed_ax_, fixed_ay_, "the agent");
+  for (const auto& [key, value] : a.items()) {
+    if (std::find_if(agent_keys.begin(), agent_keys.end(),
+                     [&](const char* k) { return key == k; }) == agent_keys.end()) {
+      throw Error("declared_grid layout: agent has no key " + quote(key));
+    }
+  }
+  fixed_bodies_[0] = read_cell(p, "the agent");
+  fixed_heading_ = d.headings ? json_int(a.at("heading"), "agent.heading") : 0;
   if (fixed_heading_ < 0 || fixed_heading_ > 3) {
     throw Error(
         fmt::format("declared_grid layout: agent.heading = {} must be 0 (+x), 1 (+y), 2 "
                     "(-x) or 3 (-y)",
                     fixed_heading_));
   }
-  if (used[cell(fixed_ax_, fixed_ay_)]) {
-    throw Error(fmt::format("declared_grid layout: the agent stands on an entity at ({}, {})",
-                            fixed_ax_, fixed_ay_));
+  if (used[fixed_bodies_[0].cell]) {
+    throw Error(
+        fmt::format("declared_grid layout: the agent stands on an entity at {}", json_excerpt(p)));
   }
 }
 
 void DeclaredEnv::clear_interior() {
-  for (int y = 0; y < h_; ++y) std::fill_n(grid_.begin() + cell(0, y), w_, std::uint8_t{0});
+  for (int z = 0; z < d_; ++z) {
+    for (int y = 0; y < h_; ++y) std::fill_n(grid_.begin() + cell(0, y, z), w_, std::uint8_t{0});
+  }
+}
+
+// The cells of [lo, lo + n) (unpadded) whose taking keeps the other free cells connected and
+// leaves another free cell in [lo, lo + n); ascending, into `out`. A search per cell.
+int DeclaredEnv::connected_cells(int lo, int n, std::int32_t* out) {
+  const int* edges = axis_step_;
+  const int n_edges = 2 * dyn_->dims;
+  int free_cells = 0, free_in_region = 0;
+  for (int u = 0; u < cells_; ++u) {
+    if (grid_[body_at(u).cell] == 0) {
+      ++free_cells;
+      free_in_region += u >= lo && u < lo + n;
+    }
+  }
+  int found = 0;
+  if (free_in_region < 2) return 0;
+  for (int u = lo; u < lo + n; ++u) {
+    const int c = body_at(u).cell;
+    if (grid_[c] != 0) continue;
+    grid_[c] = oomdp::kKindBorder;
+    int start = -1;
+    for (int v = 0; v < cells_ && start < 0; ++v) {
+      if (grid_[body_at(v).cell] == 0) start = body_at(v).cell;
+    }
+    std::fill(seen_.begin(), seen_.end(), 0);
+    int head = 0, tail = 0;
+    scratch_[tail++] = start;
+    seen_[start] = 1;
+    while (head < tail) {
+      const int at = scratch_[head++];
+      for (int e = 0; e < n_edges; ++e) {
+        const int nb = at + edges[e];
+        if (grid_[nb] == 0 && !seen_[nb]) {
+          seen_[nb] = 1;
+          scratch_[tail++] = nb;
+        }
+      }
+    }
+    grid_[c] = 0;
+    if (tail == free_cells - 1) out[found++] = u;
+  }
+  return found;
+}
+
+// A uniform cell of [lo, lo + n) (unpadded) that is none of excluded_[0, excluded): the k-th of
+// the others in ascending order for k = rng.below(their number), as pick_place_grid's
+// draw_except; -1 (and no draw) when none is left.
+int DeclaredEnv::pick_cell(Rng& rng, int lo, int n, int excluded) {
+  int m = 0;
+  for (int i = 0; i < excluded; ++i) {
+    const int s = excluded_[i] - lo;
+    if (s >= 0 && s < n) excluded_[m++] = s;
+  }
+  std::sort(excluded_.begin(), excluded_.begin() + m);
+  m = static_cast<int>(std::unique(excluded_.begin(), excluded_.begin() + m) - excluded_.begin());
+  if (n - m <= 0) return -1;
+  int k = static_cast<int>(rng.below(static_cast<std::uint64_t>(n - m)));
+  for (int i = 0; i < m; ++i) k += k >= excluded_[i];
+  return lo + k;
+}
+
+// Appends to excluded_ (from `at`) the occupied cells and the cells of the bodies of `entities`
+// placed before body `placed_before`; returns the new end.
+int DeclaredEnv::exclude_tokens(const std::vector<int>& entities, int placed_before, int at) {
+  for (int i = 0; i < n_occupied_; ++i) excluded_[at++] = occupied_[i];
+  for (int e : entities) {
+    for (int b = first_body_[e], end = b + counts_[e]; b < end && b < placed_before; ++b) {
+      const Body& x = bodies_[b];
+      excluded_[at++] = x.p[0] + w_ * (x.p[1] + h_ * x.p[2]);
+    }
+  }
+  return at;
+}
+
+// The region an entity is drawn in: [lo, lo + n) of the unpadded cells. A floor-or-layer
+// region draws its layer: the floor when u < p, else rng.below(depth).
+int DeclaredEnv::region_of(Rng& rng, const oomdp::DeclaredEntity& e, int* lo) const {
+  *lo = 0;
+  switch (e.region) {
+    case oomdp::Region::kAny:
+      return cells_;
+    case oomdp::Region::kFloor:
+      return w_ * h_;
+    case oomdp::Region::kFloorOrLayer: {
+      const bool floor = rng.uniform() < e.floor_probability;
+      const int layer = floor ? 0 : static_cast<int>(rng.below(static_cast<std::uint64_t>(d_)));
+      *lo = layer * w_ * h_;
+      return w_ * h_;
+    }
+  }
+  return cells_;
+}
+
+bool DeclaredEnv::place_token(Rng& rng, int k, int b) {
+  const oomdp::DeclaredEntity& ent = dyn_->entities[k];
+  int lo = 0;
+  const int n = region_of(rng, ent, &lo);
+  const int u = pick_cell(rng, lo, n, exclude_tokens(ent.apart_from, b, 0));
+  if (u >= 0) {
+    bodies_[b] = body_at(u);
+  } else if (ent.otherwise >= 0) {
+    bodies_[b] = bodies_[first_body_[ent.otherwise]];
+  } else {
+    return false;
+  }
+  return true;
 }
 
 bool DeclaredEnv::place_random(Rng& rng) {
   clear_interior();
+  n_occupied_ = 0;
+  const oomdp::LfDynamics& d = *dyn_;
   const int edge[4] = {1, stride_, -1, -stride_};
   for (std::size_t k = 0; k < counts_.size(); ++k) {
-    for (int i = 0; i < counts_[k]; ++i) {
-      int n = 0;
-      for (int y = 0; y < h_; ++y) {
-        for (int x = 0; x < w_; ++x) {
-          const int c = cell(x, y);
-          if (grid_[c] != 0) continue;
-          bool touches = false;
-          if (dyn_->spaced) {
-            for (int e : edge) touches |= grid_[c + e] >= 2;
-          }
-          if (!touches) scratch_[n++] = static_cast<std::int16_t>(c);
-        }
+    const oomdp::DeclaredEntity& ent = d.entities[k];
+    if (!ent.occupies) {
+      for (int i = 0; i < counts_[k]; ++i) {
+        if (!place_token(rng, static_cast<int>(k), first_body_[k] + i)) return false;
       }
-      if (n == 0) return false;
-      grid_[scratch_[rng.below(n)]] = static_cast<std::uint8_t>(2 + k);
+      continue;
+    }
+    for (int i = 0; i < counts_[k]; ++i) {
+      int u = -1;
+      if (d.spaced) {
+        // 2D: a uniform empty cell that shares no edge with an entity.
+        int n = 0;
+        for (int y = 0; y < h_; ++y) {
+          for (int x = 0; x < w_; ++x) {
+            const int c = cell(x, y);
+            if (grid_[c] != 0) continue;
+            bool touches = false;
+            for (int e : edge) touches |= grid_[c + e] >= 2;
+            if (!touches) scratch_[n++] = x + w_ * y;
+          }
+        }
+        if (n > 0) u = scratch_[rng.below(static_cast<std::uint64_t>(n))];
+      } else if (ent.keeps_connected) {
+        int lo = 0;
+        const int region = region_of(rng, ent, &lo);
+        const bool pre = static_cast<int>(k) == pre_entity_ && i == 0;
+        std::int32_t* cand = pre_cells_.data();
+        int n = static_cast<int>(pre_cells_.size());
+        if (!pre) {
+          // Found now, into the upper half of scratch_ (the lower half is the search's queue).
+          cand = scratch_.data() + grid_.size();
+          n = connected_cells(lo, region, cand);
+        }
+        if (n > 0) u = cand[rng.below(static_cast<std::uint64_t>(n))];
+      } else {
+        int lo = 0;
+        const int region = region_of(rng, ent, &lo);
+        u = pick_cell(rng, lo, region, exclude_tokens({}, 0, 0));
+      }
+      if (u < 0) {
+        if (ent.optional) break;
+        return false;
+      }
+      grid_[body_at(u).cell] = static_cast<std::uint8_t>(2 + k);
+      occupied_[n_occupied_++] = u;
     }
   }
-  return !dyn_->connected || reachable();
+  return !d.connected || reachable();
 }
 
 bool DeclaredEnv::reachable() {
@@ -510,7 +837,7 @@ bool DeclaredEnv::reachable() {
   if (free_cells == 0) return false;
   std::fill(seen_.begin(), seen_.end(), 0);
   int head = 0, tail = 0;
-  scratch_[tail++] = static_cast<std::int16_t>(start);
+  scratch_[tail++] = start;
   seen_[start] = 1;
   while (head < tail) {
     const int c = scratch_[head++];
@@ -518,7 +845,7 @@ bool DeclaredEnv::reachable() {
       const int nb = c + e;
       if (grid_[nb] == 0 && !seen_[nb]) {
         seen_[nb] = 1;
-        scratch_[tail++] = static_cast<std::int16_t>(nb);
+        scratch_[tail++] = nb;
       }
     }
   }
@@ -527,41 +854,46 @@ bool DeclaredEnv::reachable() {
 
 void DeclaredEnv::place_fallback(Rng& rng) {
   clear_interior();
+  n_occupied_ = 0;
   int slot = 0;
   const int per_row = (w_ + 1) / 2;
   for (std::size_t k = 0; k < counts_.size(); ++k) {
+    if (!dyn_->entities[k].occupies) continue;
     for (int i = 0; i < counts_[k]; ++i, ++slot) {
       const auto [x, y] =
           packing_ ? packing_->cells[slot] : std::pair{2 * (slot % per_row), 2 * (slot / per_row)};
       grid_[cell(x, y)] = static_cast<std::uint8_t>(2 + k);
+      occupied_[n_occupied_++] = x + w_ * y;
     }
   }
   LFGEN_CHECK(reachable());
+  for (std::size_t k = 0; k < counts_.size(); ++k) {
+    if (dyn_->entities[k].occupies) continue;
+    for (int i = 0; i < counts_[k]; ++i) {
+      LFGEN_CHECK(place_token(rng, static_cast<int>(k), first_body_[k] + i));
+    }
+  }
   place_agent(rng);
 }
 
 void DeclaredEnv::place_agent(Rng& rng) {
-  int n = 0;
-  for (int y = 0; y < h_; ++y) {
-    for (int x = 0; x < w_; ++x) {
-      if (grid_[cell(x, y)] == 0) scratch_[n++] = static_cast<std::int16_t>(cell(x, y));
-    }
+  const oomdp::LfDynamics& d = *dyn_;
+  const int u = pick_cell(rng, 0, cells_, exclude_tokens(d.agent_apart_from, 1 << 30, 0));
+  if (u >= 0) {
+    bodies_[0] = body_at(u);
+  } else {
+    LFGEN_CHECK(d.agent_otherwise >= 0);
+    bodies_[0] = bodies_[first_body_[d.agent_otherwise]];
   }
-  LFGEN_CHECK(n > 0);
-  const int c = scratch_[rng.below(n)];
-  ax_ = c % stride_;
-  ay_ = c / stride_;
-  heading_ = dyn_->headings ? static_cast<int>(rng.below(4)) : 0;
+  heading_ = d.headings ? static_cast<int>(rng.below(4)) : 0;
 }
 
 void DeclaredEnv::reset(std::uint64_t seed, std::span<float> obs) {
   LFGEN_CHECK(static_cast<int>(obs.size()) == static_cast<int>(obs_space_.flat_size()));
   if (fixed_) {
     clear_interior();
-    for (const Item& it : fixed_items_)
-      grid_[cell(it.x, it.y)] = static_cast<std::uint8_t>(it.kind);
-    ax_ = fixed_ax_ + 1;
-    ay_ = fixed_ay_ + 1;
+    for (const Item& it : fixed_items_) grid_[it.cell] = static_cast<std::uint8_t>(it.kind);
+    std::copy(fixed_bodies_.begin(), fixed_bodies_.end(), bodies_.begin());
     heading_ = fixed_heading_;
   } else {
     Rng rng(seed);
@@ -575,6 +907,8 @@ void DeclaredEnv::reset(std::uint64_t seed, std::span<float> obs) {
       place_fallback(rng);
     }
   }
+  std::copy(bodies_.begin(), bodies_.end(), start_.begin());
+  held_ = -1;
   std::copy(init_.begin(), init_.end(), counters_.begin());
   steps_ = 0;
   done_ = false;
@@ -584,11 +918,11 @@ void DeclaredEnv::reset(std::uint64_t seed, std::span<float> obs) {
 
 int DeclaredEnv::front() const {
   const int edge[4] = {1, stride_, -1, -stride_};
-  return ay_ * stride_ + ax_ + edge[heading_];
+  return bodies_[0].cell + edge[heading_];
 }
 
 void DeclaredEnv::cast_beams() {
-  const int start = ay_ * stride_ + ax_;
+  const int start = bodies_[0].cell;
   for (int d = 0; d < 8; ++d) {
     const int offset = kDx[d] + kDy[d] * stride_;
     int c = start, k = 0;
@@ -606,19 +940,71 @@ void DeclaredEnv::cast_beams() {
 
 void DeclaredEnv::write_obs(std::span<float> obs) {
   const oomdp::LfDynamics& d = *dyn_;
-  std::fill(obs.begin(), obs.end(), 0.0F);
-  if (d.beams > 0) {
-    if (!beams_valid_) cast_beams();
-    const int spread = 8 / d.beams;
-    for (int i = 0; i < d.beams; ++i) {
-      const int dir = (2 * heading_ + spread * i) & 7;
-      const int kind = beam_kind_[dir];
-      if (kind != 0 && slot_of_kind_[kind] >= 0)
-        obs[i * slots_ + slot_of_kind_[kind]] = beam_prox_[dir];
+  float* out = obs.data();
+  for (const Block& b : blocks_) {
+    switch (b.kind) {
+      case oomdp::ObsBlockKind::kBeams: {
+        if (!beams_valid_) cast_beams();
+        std::fill_n(out, d.beams * slots_, 0.0F);
+        const int spread = 8 / d.beams;
+        for (int i = 0; i < d.beams; ++i) {
+          const int dir = (2 * heading_ + spread * i) & 7;
+          const int kind = beam_kind_[dir];
+          if (kind != 0 && slot_of_kind_[kind] >= 0)
+            out[i * slots_ + slot_of_kind_[kind]] = beam_prox_[dir];
+        }
+        out += d.beams * slots_;
+        break;
+      }
+      case oomdp::ObsBlockKind::kCounters:
+        for (int c : d.observed_counters) *out++ = static_cast<float>(counters_[c]);
+        break;
+      case oomdp::ObsBlockKind::kPositions:
+        for (int i = b.begin; i < b.end; ++i) {
+          const Body& body = bodies_[obs_bodies_[i]];
+          for (int a = 0; a < d.dims; ++a) *out++ = static_cast<float>(body.p[a]) * cell_size_;
+        }
+        break;
+      case oomdp::ObsBlockKind::kFlags:
+        for (int i = b.begin; i < b.end; ++i) *out++ = eval(flags_[i]) != 0.0 ? 1.0F : 0.0F;
+        break;
     }
   }
-  float* out = obs.data() + d.beams * slots_;
-  for (int c : d.observed_counters) *out++ = static_cast<float>(counters_[c]);
+  for (const Prog& p : achieved_) *out++ = static_cast<float>(eval(p)) * cell_size_;
+  for (const Prog& p : desired_) *out++ = static_cast<float>(eval(p)) * cell_size_;
+}
+
+bool DeclaredEnv::goal_success(std::span<const float> achieved,
+                               std::span<const float> desired) const {
+  const std::size_t n = match_.size();
+  LFGEN_CHECK(achieved.size() >= n && desired.size() >= n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const float a = achieved[i], g = desired[i];
+    switch (match_[i]) {
+      case oomdp::GoalMatch::kEqual:
+        if (!(std::abs(a - g) < tolerance_)) return false;
+        break;
+      case oomdp::GoalMatch::kAtLeast:
+        if (!(a >= g - tolerance_)) return false;
+        break;
+      case oomdp::GoalMatch::kAtMost:
+        if (!(a <= g + tolerance_)) return false;
+        break;
+      case oomdp::GoalMatch::kAny:
+        break;
+    }
+  }
+  return true;
+}
+
+// Moves the agent to padded cell `to` (axis coordinate `axis` changes by `delta`), with what it
+// holds.
+void DeclaredEnv::move_agent(int to, int axis, int delta) {
+  Body& a = bodies_[0];
+  a.cell = to;
+  a.p[axis] += delta;
+  if (held_ >= 0) bodies_[held_] = a;
+  beams_valid_ = false;
 }
 
 env::StepResult DeclaredEnv::step(std::span<const float> action, std::span<float> obs) {
@@ -641,13 +1027,36 @@ env::StepResult DeclaredEnv::step(std::span<const float> action, std::span<float
       switch (e.kind) {
         case EffectKind::kMoveForward: {
           const int f = front();
-          if (grid_[f] == 0) {
-            ax_ = f % stride_;
-            ay_ = f / stride_;
-            beams_valid_ = false;
-          }
+          if (grid_[f] == 0) move_agent(f, heading_ & 1, heading_ < 2 ? 1 : -1);
           break;
         }
+        case EffectKind::kMoveAxis: {
+          const int to = bodies_[0].cell + axis_step_[e.amount];
+          if (grid_[to] == 0) move_agent(to, e.amount >> 1, e.amount & 1 ? -1 : 1);
+          break;
+        }
+        case EffectKind::kGrasp:
+          if (held_ < 0) {
+            for (int b = first_body_[e.index], end = b + counts_[e.index]; b < end; ++b) {
+              if (bodies_[b].cell == bodies_[0].cell) {
+                held_ = b;
+                break;
+              }
+            }
+          }
+          break;
+        case EffectKind::kRelease:
+          if (held_ >= 0) {
+            Body& b = bodies_[held_];
+            if (dyn_->entities[body_entity_[held_]].falls) {
+              while (grid_[b.cell - plane_] == 0) {
+                b.cell -= plane_;
+                --b.p[2];
+              }
+            }
+            held_ = -1;
+          }
+          break;
         case EffectKind::kTurn:
           heading_ = (heading_ + e.amount) & 3;
           break;
@@ -672,30 +1081,57 @@ env::StepResult DeclaredEnv::step(std::span<const float> action, std::span<float
     }
     break;
   }
-  r.success = eval(goal_) != 0.0;
+  if (dyn_->goal_conditioned) {
+    write_obs(obs);
+    const env::GoalLayout& g = goal_layout_;
+    r.success =
+        goal_success(obs.subspan(g.achieved_offset, g.size), obs.subspan(g.desired_offset, g.size));
+  } else {
+    r.success = eval(goal_) != 0.0;
+  }
   if (r.success) {
     r.reward = goal_reward_;
-    r.terminated = true;
+    r.terminated = dyn_->terminates_on_goal;
   }
   r.truncated = !r.terminated && steps_ >= max_steps_;
   done_ = r.terminated || r.truncated;
-  write_obs(obs);
+  if (!dyn_->goal_conditioned) write_obs(obs);
   return r;
+}
+
+Json DeclaredEnv::cell_json(const Body& b) const {
+  Json c = Json::array();
+  for (int a = 0; a < dyn_->dims; ++a) c.push_back(b.p[a]);
+  return c;
 }
 
 Json DeclaredEnv::items_json(int kind) const {
   Json list = Json::array();
-  for (int y = 0; y < h_; ++y) {
-    for (int x = 0; x < w_; ++x) {
-      if (grid_[cell(x, y)] == kind) list.push_back({x, y});
+  const int k = kind - 2;
+  if (!dyn_->entities[k].occupies) {
+    for (int b = first_body_[k], end = b + counts_[k]; b < end; ++b) {
+      list.push_back(cell_json(bodies_[b]));
     }
+    return list;
+  }
+  for (int u = 0; u < cells_; ++u) {
+    const Body b = body_at(u);
+    if (grid_[b.cell] == kind) list.push_back(cell_json(b));
   }
   return list;
 }
 
+Json DeclaredEnv::agent_json() const {
+  const Body& a = bodies_[0];
+  Json j = {{"x", a.p[0]}, {"y", a.p[1]}};
+  if (dyn_->dims == 3) j["z"] = a.p[2];
+  if (dyn_->headings) j["heading"] = heading_;
+  return j;
+}
+
 Json DeclaredEnv::layout_json() const {
   Json j;
-  j["agent"] = {{"x", ax_ - 1}, {"y", ay_ - 1}, {"heading", heading_}};
+  j["agent"] = agent_json();
   for (std::size_t k = 0; k < dyn_->entities.size(); ++k) {
     j[dyn_->entities[k].layout] = items_json(static_cast<int>(2 + k));
   }
@@ -705,31 +1141,79 @@ Json DeclaredEnv::layout_json() const {
 Json DeclaredEnv::state_json() const {
   Json j;
   j["steps"] = steps_;
-  j["agent"] = {{"x", ax_ - 1}, {"y", ay_ - 1}, {"heading", heading_}};
+  j["agent"] = agent_json();
   Json c = Json::object();
   for (std::size_t i = 0; i < dyn_->counters.size(); ++i) c[dyn_->counters[i].name] = counters_[i];
   j["counters"] = std::move(c);
   for (std::size_t k = 0; k < dyn_->entities.size(); ++k) {
     j[dyn_->entities[k].layout] = items_json(static_cast<int>(2 + k));
   }
+  if (bodies_.size() > 1) {
+    j["held"] = held_ >= 0 ? Json(dyn_->entities[body_entity_[held_]].name) : Json(nullptr);
+  }
   j["done"] = done_;
   return j;
 }
 
 env::WorldBox DeclaredEnv::world_box() const {
+  if (dyn_->dims == 3) {
+    // A top view (x, y) and, right of it, a side view (x, z), one cell apart.
+    return {-0.5, -0.5, 2.0 * w_ + 1.5, std::max(h_, d_) + 1.5};
+  }
   return {0.0, 0.0, w_ + 2.0, h_ + 2.0};
 }
 
+void DeclaredEnv::draw_3d(env::Canvas& canvas) const {
+  const env::Color grid_line{0.8, 0.8, 0.8}, bounds{0.3, 0.3, 0.3}, agent{0.1, 0.3, 0.85},
+      ink{0.2, 0.2, 0.2};
+  const double side = w_ + 1.0;  // the side view's x offset
+  for (int x = 0; x < w_; ++x) {
+    for (int y = 0; y < h_; ++y) canvas.stroke_rect(x, y, 1, 1, grid_line);
+    for (int z = 0; z < d_; ++z) canvas.stroke_rect(side + x, z, 1, 1, grid_line);
+  }
+  canvas.stroke_rect(0, 0, w_, h_, bounds, 2.0);
+  canvas.stroke_rect(side, 0, w_, d_, bounds, 2.0);
+  auto box = [&](const Body& b, double half, const oomdp::DeclaredEntity& e) {
+    const env::Color c{e.color[0], e.color[1], e.color[2], e.occupies ? 1.0 : 0.75};
+    if (e.shape == "circle") {
+      canvas.fill_circle(b.p[0] + 0.5, b.p[1] + 0.5, half, c);
+      canvas.fill_circle(side + b.p[0] + 0.5, b.p[2] + 0.5, half, c);
+    } else {
+      canvas.fill_rect(b.p[0] + 0.5 - half, b.p[1] + 0.5 - half, 2 * half, 2 * half, c);
+      canvas.fill_rect(side + b.p[0] + 0.5 - half, b.p[2] + 0.5 - half, 2 * half, 2 * half, c);
+    }
+  };
+  for (int u = 0; u < cells_; ++u) {
+    const Body b = body_at(u);
+    if (grid_[b.cell] >= 2) box(b, 0.4, dyn_->entities[grid_[b.cell] - 2]);
+  }
+  for (std::size_t i = 1; i < bodies_.size(); ++i) {
+    box(bodies_[i], i == static_cast<std::size_t>(held_) ? 0.3 : 0.35,
+        dyn_->entities[body_entity_[i]]);
+  }
+  const Body& a = bodies_[0];
+  canvas.fill_circle(a.p[0] + 0.5, a.p[1] + 0.5, 0.22, agent);
+  canvas.fill_circle(side + a.p[0] + 0.5, a.p[2] + 0.5, 0.22, agent);
+  const double top = std::max(h_, d_) + 0.4;
+  canvas.text(0, top, "top (x right, y up)", ink, 13.0);
+  canvas.text(side, top, "side (x right, z up)", ink, 13.0);
+}
+
 void DeclaredEnv::draw(env::Canvas& canvas, bool beams) const {
+  if (dyn_->dims == 3) {
+    draw_3d(canvas);
+    return;
+  }
   const env::Color wall{0.35, 0.35, 0.38}, grid_line{0.85, 0.85, 0.85}, agent{0.1, 0.3, 0.85},
       beam{0.9, 0.2, 0.2, 0.6};
+  const bool border = !dyn_->border.empty();
   for (int y = 0; y < h_ + 2; ++y) {
     for (int x = 0; x < w_ + 2; ++x) {
       const int kind = grid_[y * stride_ + x];
       if (kind == 0) {
         canvas.stroke_rect(x, y, 1, 1, grid_line);
       } else if (kind == oomdp::kKindBorder) {
-        canvas.fill_rect(x, y, 1, 1, wall);
+        if (border) canvas.fill_rect(x, y, 1, 1, wall);
       } else {
         const oomdp::DeclaredEntity& e = dyn_->entities[kind - 2];
         const env::Color c{e.color[0], e.color[1], e.color[2]};
@@ -741,7 +1225,12 @@ void DeclaredEnv::draw(env::Canvas& canvas, bool beams) const {
       }
     }
   }
-  const double cx = ax_ + 0.5, cy = ay_ + 0.5;
+  for (std::size_t i = 1; i < bodies_.size(); ++i) {
+    const oomdp::DeclaredEntity& e = dyn_->entities[body_entity_[i]];
+    const env::Color c{e.color[0], e.color[1], e.color[2], 0.75};
+    canvas.fill_circle(bodies_[i].p[0] + 1.5, bodies_[i].p[1] + 1.5, 0.3, c);
+  }
+  const double cx = bodies_[0].p[0] + 1.5, cy = bodies_[0].p[1] + 1.5;
   if (beams && dyn_->beams > 0) {
     DeclaredEnv copy = *this;  // beams may be stale; a copy keeps draw() const
     if (!copy.beams_valid_) copy.cast_beams();

@@ -7,13 +7,21 @@
 // becomes a constant, and all expressions land in one flat instruction table that step() walks
 // with a fixed-size value stack. reset() and step() allocate nothing.
 //
-// Cells: an interior of width x height cells (0-based x, y, y upwards) inside a border of the
-// border class's cells; kinds 0 empty, 1 border, 2 + i the i-th entity class. The agent stands
-// on an empty cell with a heading (0 +x, 1 +y, 2 -x, 3 -y); "faced" is the cell in front.
+// Cells: a grid of width x height (2D) or length x width x height (3D) cells, 0-based, y
+// upwards (2D) and z upwards (3D, z = 0 the floor), inside one cell of padding on every side
+// (the border class's cells, or bare bounds); kinds 0 empty, 1 the bounds, 2 + i the i-th
+// entity when it occupies its cell. The agent stands on a cell no entity occupies, facing one of
+// 4 headings (2D, 0 +x, 1 +y, 2 -x, 3 -y; "faced" is the cell in front) or none. Entities that
+// do not occupy cells ("tokens": a cube to carry, a goal cell) are bodies with a position, like
+// the agent; the agent may hold one, which then moves with it.
+//
+// A goal-conditioned declaration (goal vectors) gives a DeclaredGoalEnv, an env::GoalEnv: the
+// achieved and desired goals are the observation's last floats, and compute_reward() and
+// is_success() are functions of the two (hindsight replay).
 //
 // Options: max_steps, the step and goal rewards and one per rewarded event, each named and
-// defaulted by the declaration. Fixed layouts: {"agent": {"x", "y", "heading"}, LAYOUT_KEY:
-// [[x, y], ...] for each entity class}, the form of layout_json().
+// defaulted by the declaration. Fixed layouts: {"agent": {"x", "y"[, "z"][, "heading"]},
+// LAYOUT_KEY: [[x, y(, z)], ...] for each entity}, the form of layout_json().
 #pragma once
 
 #include <array>
@@ -26,6 +34,7 @@
 #include "base/random.h"
 #include "domains/declared/grid_packing.h"
 #include "env/env.h"
+#include "env/goal_env.h"
 #include "env/registry.h"
 #include "oomdp/lf_dynamics.h"
 
@@ -57,11 +66,20 @@ class DeclaredEnv final : public env::Env {
   env::WorldBox world_box() const override;
 
   // Whether the task's goal holds at reset whatever the layout: the goal reads no cell and holds
-  // with the counters' initial values.
+  // with the counters' initial values. Never for goal vectors.
   static bool goal_holds_at_reset(const oomdp::LfDynamics& d, const oomdp::Task& task);
 
+  // Goal vectors (a goal-conditioned declaration; DeclaredGoalEnv serves them as a GoalEnv).
+  env::GoalLayout goal_layout() const { return goal_layout_; }
+  bool goal_success(std::span<const float> achieved, std::span<const float> desired) const;
+  float goal_reward(std::span<const float> achieved, std::span<const float> desired) const {
+    return goal_success(achieved, desired) ? goal_reward_ : step_reward_;
+  }
+  bool terminates_on_goal() const { return dyn_->terminates_on_goal; }
+
  private:
-  // An instruction of the bound program: parameters are constants by now.
+  // An instruction of the bound program: parameters are constants by now, bodies are indices
+  // into bodies_.
   struct Instr {
     oomdp::ExprOp op;
     std::int16_t index;
@@ -84,22 +102,46 @@ class DeclaredEnv final : public env::Env {
     std::int32_t begin, end;  // [begin, end) of effects_
   };
   struct Item {
-    int kind, x, y;
+    int kind, cell;  // an occupying entity's kind and padded cell
+  };
+  // The agent (body 0) or a token instance: its cell (padded index) and coordinates (cells).
+  struct Body {
+    int cell = 0;
+    int p[3] = {0, 0, 0};
+  };
+  struct Block {
+    oomdp::ObsBlockKind kind;
+    std::int32_t begin, end;  // [begin, end) of obs_bodies_ or flags_
   };
 
   Prog bind(const oomdp::Expr& e, const std::vector<double>& params);
   double eval(Prog p) const;
-  int cell(int x, int y) const { return (y + 1) * stride_ + (x + 1); }
+  int body_of(int entity) const;  // -1 (the agent) -> 0; a token -> its first instance
+  // Padded index of an interior cell, from coordinates or from an unpadded index
+  // x + w * (y + h * z).
+  int cell(int x, int y, int z = 0) const {
+    return (z + pz_) * plane_ + (y + 1) * stride_ + (x + 1);
+  }
+  Body body_at(int unpadded) const;
   int front() const;
   void parse_layout(const Json& j);
   void clear_interior();
   bool place_random(Rng& rng);
   void place_fallback(Rng& rng);
   void place_agent(Rng& rng);
+  bool place_token(Rng& rng, int entity, int body);
+  int region_of(Rng& rng, const oomdp::DeclaredEntity& e, int* lo) const;
+  int pick_cell(Rng& rng, int lo, int n, int excluded);
+  int exclude_tokens(const std::vector<int>& entities, int placed_before, int at);
+  int connected_cells(int lo, int n, std::int32_t* out);
   bool reachable();
   void cast_beams();
   void write_obs(std::span<float> obs);
+  void move_agent(int to, int axis, int delta);
   Json items_json(int kind) const;
+  Json cell_json(const Body& b) const;
+  Json agent_json() const;
+  void draw_3d(env::Canvas& canvas) const;
 
   // Constant after construction.
   std::shared_ptr<const oomdp::LfDynamics> dyn_;
@@ -108,24 +150,41 @@ class DeclaredEnv final : public env::Env {
   std::vector<Rule> rules_;
   std::vector<std::int32_t> action_rules_;  // action a's rules: [action_rules_[a], [a + 1])
   Prog goal_;
-  std::vector<int> counts_;        // per entity class
+  std::vector<int> counts_;        // per entity
+  std::vector<int> first_body_;    // per entity: its first body (tokens), -1 (occupying)
+  std::vector<int> body_entity_;   // per body: its entity, -1 for the agent
   std::vector<double> init_;       // per counter
   std::vector<int> slot_of_kind_;  // beam slot of each kind, -1 when the beams do not see it
+  std::vector<Block> blocks_;
+  std::vector<int> obs_bodies_;  // bodies the positions blocks write
+  std::vector<Prog> flags_;
+  std::vector<Prog> achieved_, desired_;  // the task's goal vectors
+  std::vector<oomdp::GoalMatch> match_;
+  env::GoalLayout goal_layout_;
+  float cell_size_ = 1.0F, tolerance_ = 0.5F;  // metres per cell; the goals' tolerance (metres)
   int slots_ = 0;
-  int w_ = 0, h_ = 0, stride_ = 0;
+  int w_ = 0, h_ = 0, d_ = 1, pz_ = 0, stride_ = 0, plane_ = 0, cells_ = 0;
+  int axis_step_[6] = {};
   int items_ = 0;
   float step_reward_ = -1.0F, goal_reward_ = 1.0F;
   int max_steps_ = 100;
   bool fixed_ = false;
   std::vector<Item> fixed_items_;
-  int fixed_ax_ = 0, fixed_ay_ = 0, fixed_heading_ = 0;
+  std::vector<Body> fixed_bodies_;
+  int fixed_heading_ = 0;
   const GridPacking* packing_ = nullptr;
+  // The cells an optional keeps_connected entity may take when it is placed first (unpadded,
+  // ascending), found once: the grid is empty then in every episode.
+  int pre_entity_ = -1;
+  std::vector<std::int32_t> pre_cells_;
   env::Space obs_space_, act_space_;
   std::array<std::vector<float>, 2> prox_;  // [diagonal][k]: 1 - d / range
 
   // Episode state (sized at construction).
   std::vector<std::uint8_t> grid_;
-  int ax_ = 0, ay_ = 0, heading_ = 0;
+  std::vector<Body> bodies_, start_;
+  int held_ = -1;  // the body the agent holds, -1 none
+  int heading_ = 0;
   std::array<double, oomdp::kMaxDeclaredCounters> counters_{};
   int steps_ = 0;
   bool done_ = true;
@@ -133,8 +192,43 @@ class DeclaredEnv final : public env::Env {
   std::array<float, 8> beam_prox_{};
   std::array<int, 8> beam_cell_{};
   bool beams_valid_ = false;
-  std::vector<std::int16_t> scratch_;
+  std::vector<std::int32_t> scratch_;
   std::vector<std::uint8_t> seen_;
+  std::vector<std::int32_t> occupied_;  // unpadded cells of the occupying entities placed
+  int n_occupied_ = 0;
+  std::vector<std::int32_t> excluded_;  // pick_cell's excluded cells
+};
+
+// A goal-conditioned declaration's env: a DeclaredEnv served as an env::GoalEnv.
+class DeclaredGoalEnv final : public env::GoalEnv {
+ public:
+  explicit DeclaredGoalEnv(DeclaredEnv env) : env_(std::move(env)) {}
+
+  const env::Space& observation_space() const override { return env_.observation_space(); }
+  const env::Space& action_space() const override { return env_.action_space(); }
+  void reset(std::uint64_t seed, std::span<float> obs) override { env_.reset(seed, obs); }
+  env::StepResult step(std::span<const float> action, std::span<float> obs) override {
+    return env_.step(action, obs);
+  }
+  int episode_steps() const override { return env_.episode_steps(); }
+  int max_episode_steps() const override { return env_.max_episode_steps(); }
+  Json state_json() const override { return env_.state_json(); }
+  Json layout_json() const override { return env_.layout_json(); }
+  void draw(env::Canvas& canvas, bool beams) const override { env_.draw(canvas, beams); }
+  env::WorldBox world_box() const override { return env_.world_box(); }
+
+  env::GoalLayout goal_layout() const override { return env_.goal_layout(); }
+  float compute_reward(std::span<const float> achieved,
+                       std::span<const float> desired) const override {
+    return env_.goal_reward(achieved, desired);
+  }
+  bool is_success(std::span<const float> achieved, std::span<const float> desired) const override {
+    return env_.goal_success(achieved, desired);
+  }
+  bool terminates_on_success() const override { return env_.terminates_on_goal(); }
+
+ private:
+  DeclaredEnv env_;
 };
 
 // Registers declared_grid.
