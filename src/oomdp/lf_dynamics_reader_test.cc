@@ -24,6 +24,16 @@ std::string inline_spec() {
   return text;
 }
 
+const std::string kPickPlace = std::string(LFGEN_SOURCE_DIR) + "/src/domains/pick_place/";
+
+// pick_place.yaml with its declaration inlined.
+std::string inline_pick_place_spec() {
+  std::string text = read_file(kPickPlace + "pick_place.yaml") + "lf_dynamics:\n";
+  std::istringstream decl(read_file(kPickPlace + "declared/lf_dynamics.yaml"));
+  for (std::string line; std::getline(decl, line);) text += "  " + line + "\n";
+  return text;
+}
+
 int line_of(const std::string& text, const std::string& snippet) {
   const auto pos = text.find(snippet);
   EXPECT_NE(pos, std::string::npos) << snippet;
@@ -39,9 +49,9 @@ std::string replace(std::string s, const std::string& from, const std::string& t
 
 // Replaces `from` by `to` in the inlined spec and expects a refusal at the line of `to` whose
 // message holds every one of `parts`.
-void expect_refused(const std::string& from, const std::string& to,
-                    const std::vector<std::string>& parts, bool at_line = true) {
-  const std::string text = replace(inline_spec(), from, to);
+void expect_refused_in(const std::string& spec, const std::string& from, const std::string& to,
+                       const std::vector<std::string>& parts, bool at_line = true) {
+  const std::string text = replace(spec, from, to);
   try {
     parse_spec(text, "spec.yaml");
     FAIL() << "accepted a bad declaration: " << to;
@@ -55,6 +65,17 @@ void expect_refused(const std::string& from, const std::string& to,
       EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
     }
   }
+}
+
+void expect_refused(const std::string& from, const std::string& to,
+                    const std::vector<std::string>& parts, bool at_line = true) {
+  expect_refused_in(inline_spec(), from, to, parts, at_line);
+}
+
+// The same, in pick-place's declaration (3D, tokens, goal vectors).
+void expect_pick_place_refused(const std::string& from, const std::string& to,
+                               const std::vector<std::string>& parts, bool at_line = true) {
+  expect_refused_in(inline_pick_place_spec(), from, to, parts, at_line);
 }
 
 TEST(LfDynamics, AcceptsCraftersDeclarationInlineAndAsAFile) {
@@ -195,6 +216,164 @@ TEST(LfDynamics, RefusesAMissingFile) {
     const std::string want =
         dir + "/dyn.yaml:" + std::to_string(line_of(bad, "max_stepz")) + ": lf_dynamics.max_stepz";
     EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
+  }
+}
+
+TEST(LfDynamics, AcceptsPickPlacesDeclaration) {
+  const Spec spec = parse_spec(inline_pick_place_spec(), "spec.yaml");
+  ASSERT_TRUE(spec.lf_dynamics);
+  const LfDynamics& d = *spec.lf_dynamics;
+  EXPECT_EQ(d.dims, 3);
+  EXPECT_TRUE(d.border.empty());
+  EXPECT_EQ(d.cell_size, 0.05);
+  EXPECT_EQ(d.headings, 0);
+  EXPECT_EQ(d.actions.size(), 7U);
+  ASSERT_EQ(d.entities.size(), 3U);
+  EXPECT_TRUE(d.entities[0].occupies && d.entities[0].keeps_connected && d.entities[0].optional);
+  EXPECT_FALSE(d.entities[1].occupies);
+  EXPECT_TRUE(d.entities[1].falls);
+  EXPECT_EQ(d.entities[2].region, Region::kFloorOrLayer);
+  EXPECT_EQ(d.entities[2].floor_probability, 0.3);
+  EXPECT_EQ(d.entities[2].otherwise, 1);
+  EXPECT_EQ(d.agent_apart_from, std::vector<int>{1});
+  EXPECT_TRUE(d.goal_conditioned);
+  ASSERT_EQ(d.goal_vectors.size(), 3U);
+  EXPECT_EQ(d.goal_vectors[1].match[2], GoalMatch::kAtLeast);
+}
+
+TEST(LfDynamics, RefusesBad3DGridsTokensAndPlacements) {
+  expect_pick_place_refused("size: [wall.length, wall.width, wall.height]",
+                            "size: [wall.length, wall.width, wall.height, wall.length]",
+                            {"lf_dynamics.grid.size", "two parameters", "or three"});
+  expect_pick_place_refused("cell_size: 0.05", "cell_size: -1",
+                            {"lf_dynamics.grid.cell_size", "(0, 1000]"});
+  expect_pick_place_refused("cell_size: 0.05", "cel_size: 0.05",
+                            {"lf_dynamics.grid.cel_size", "unknown key", "cell_size"});
+  expect_pick_place_refused("headings: 0", "headings: 4",
+                            {"lf_dynamics.agent.headings", "3D grid has no heading"});
+  expect_pick_place_refused("max: 1, on: floor,\n", "max: 1, on: ceiling,\n",
+                            {"lf_dynamics.entities.on", "'ceiling' is not a region",
+                             "any, floor, {floor_probability: P}"});
+  expect_pick_place_refused("on: {floor_probability: 0.3}", "on: {floor_probability: 1.3}",
+                            {"lf_dynamics.entities.on.floor_probability", "[0, 1]"});
+  expect_pick_place_refused("on: {floor_probability: 0.3}", "on: {floor_chance: 0.3}",
+                            {"lf_dynamics.entities.on.floor_chance", "floor_probability"});
+  expect_pick_place_refused("keeps_connected: true, optional: true",
+                            "keeps_connected: true, optional: false",
+                            {"lf_dynamics.entities.keeps_connected", "optional: true"}, false);
+  expect_pick_place_refused("occupies: false, on: floor, falls: true",
+                            "occupies: false, on: floor, falls: true, optional: true",
+                            {"lf_dynamics.entities.optional", "only an entity that occupies"},
+                            false);
+  expect_pick_place_refused("apart_from: [cube], otherwise: cube, shape",
+                            "apart_from: [cub], otherwise: cube, shape",
+                            {"lf_dynamics.entities.apart_from", "'cub' names no entity",
+                             "occupies: false listed before: cube"});
+  expect_pick_place_refused("apart_from: [cube], otherwise: cube, shape",
+                            "apart_from: [distractor], otherwise: cube, shape",
+                            {"lf_dynamics.entities.apart_from", "'distractor' occupies its cell"});
+  expect_pick_place_refused("start: {apart_from: [cube], otherwise: cube}",
+                            "start: {apart_from: [cube], otherwise: target, near: cube}",
+                            {"lf_dynamics.agent.start.near", "apart_from, otherwise"});
+  expect_pick_place_refused("name: cube, class: object, count: 1",
+                            "name: distractor, class: object, count: 1",
+                            {"lf_dynamics.entities.name", "'distractor' is already an entity"});
+  expect_pick_place_refused("name: target, count: 1", "nam: target, count: 1",
+                            {"lf_dynamics.entities.nam", "unknown key"});
+  expect_pick_place_refused("name: target, count: 1", "count: 1",
+                            {"lf_dynamics.entities.class", "missing", "name: target"}, false);
+  // An occupying entity after a token.
+  expect_pick_place_refused("name: target, count: 1, max: 1, occupies: false",
+                            "name: target, count: 1, max: 1, occupies: true",
+                            {"lf_dynamics.entities.occupies", "list the entities that occupy"},
+                            false);
+  // Spacing and connectivity redraws are 2D.
+  expect_pick_place_refused("agent:\n    headings: 0",
+                            "placement: {connected: true, fallback: packing}\n  agent:\n    "
+                            "headings: 0",
+                            {"lf_dynamics.placement", "for 2D grids"}, false);
+  // 2D grids have no floor, no z and no falling.
+  expect_refused("- {class: rock, count: rock.count,",
+                 "- {class: rock, on: floor, count: rock.count,",
+                 {"lf_dynamics.entities.on", "z = 0 layer of a 3D grid"});
+}
+
+TEST(LfDynamics, RefusesBadAxisMovesGraspsPositionsAndFlags) {
+  expect_pick_place_refused("plus_x: [{do: [move +x]}]", "plus_x: [{do: [move +w]}]",
+                            {"lf_dynamics.actions.plus_x.do", "'move +w' is not an effect",
+                             "move +x (-x, +y, -y, +z, -z), grasp ENTITY, release"});
+  expect_pick_place_refused("do: [closed = 1, grasp cube]", "do: [closed = 1, grasp distractor]",
+                            {"lf_dynamics.actions.toggle.do", "grasp distractor",
+                             "it occupies its cell", "cube, target"});
+  expect_pick_place_refused("do: [closed = 1, grasp cube]", "do: [closed = 1, grasp cubes]",
+                            {"grasp cubes: no such entity"});
+  expect_pick_place_refused("positions: [agent, cube, target]", "positions: [agent, cube, targets]",
+                            {"lf_dynamics.observation.positions", "'targets' names no entity"});
+  expect_pick_place_refused(
+      "flags: [closed, \"held(cube)\"]", "flags: [closed, \"held(cub)\"]",
+      {"lf_dynamics.observation.flags", "'cub' names no entity", "held(...) names cube, target"});
+  expect_pick_place_refused("flags: [closed, \"held(cube)\"]",
+                            "flags: [closed, \"held(distractor)\"]",
+                            {"'distractor' occupies its cell"});
+  expect_pick_place_refused("flags: [closed, \"held(cube)\"]", "flags: [closed, \"x(cube\"]",
+                            {"a ')' is missing after x(..."});
+  expect_pick_place_refused(
+      "flags: [closed, \"held(cube)\"]", "flagz: [closed]",
+      {"lf_dynamics.observation", "unknown block", "beams, counters, positions, flags"});
+  // positions and goal vectors are in metres.
+  expect_pick_place_refused("cell_size: 0.05", "border: wall",
+                            {"lf_dynamics.observation.positions", "grid.cell_size"}, false);
+  // A position along z in a 2D grid; a counter named like a function.
+  expect_refused("craft: crafted >= 1", "craft: z(agent) >= 1",
+                 {"lf_dynamics.goals.craft", "z(...) needs a 3D grid"});
+  expect_refused("craft: crafted >= 1", "craft: x(tree) >= 1",
+                 {"'tree' occupies its cell (only tokens move)"});
+  expect_refused("stone_axe: {}", "held: {}", {"'held' is a word of the expressions"});
+}
+
+TEST(LfDynamics, RefusesBadGoalVectors) {
+  expect_pick_place_refused(
+      "match: [any, any, at_least]", "match: [any, any, above]",
+      {"lf_dynamics.goals.pick.match", "'above' is not a test", "equal, at_least, at_most, any"});
+  expect_pick_place_refused("match: [any, any, at_least]", "match: [any, at_least]",
+                            {"lf_dynamics.goals.pick.match", "must list 3 tests"});
+  expect_pick_place_refused("match: [any, any, at_least]", "match: [any, any, any]",
+                            {"every component is 'any'"});
+  expect_pick_place_refused(
+      "desired: [x0(cube), y0(cube), z0(cube) + 1]", "desired: [x0(cube), y0(cube)]",
+      {"lf_dynamics.goals.pick", "achieved has 3 components and desired 2"}, false);
+  expect_pick_place_refused("pick_and_place: {achieved: cube, desired: target}",
+                            "pick_and_place: {achieved: cube, desired: target, tolerance: 0}",
+                            {"lf_dynamics.goals.pick_and_place.tolerance", "(0, 1e6]"});
+  expect_pick_place_refused("pick_and_place: {achieved: cube, desired: target}",
+                            "pick_and_place: {achieved: cube, desired: goal}",
+                            {"lf_dynamics.goals.pick_and_place.desired", "'goal' names no entity"});
+  expect_pick_place_refused("pick_and_place: {achieved: cube, desired: target}",
+                            "pick_and_place: {achieved: cube, wanted: target}",
+                            {"lf_dynamics.goals.pick_and_place.wanted", "unknown key"});
+  // All goals are goal vectors or all predicates.
+  expect_pick_place_refused("pick_and_place: {achieved: cube, desired: target}",
+                            "pick_and_place: held(cube)",
+                            {"lf_dynamics.goals.pick_and_place", "all predicates or all goal"});
+  expect_pick_place_refused("terminates_on_goal: true", "terminates_on_goal: maybe",
+                            {"lf_dynamics.terminates_on_goal"});
+  // Rewards of a goal-conditioned declaration are functions of the goals: no events.
+  const std::string text =
+      replace(replace(inline_pick_place_spec(), "do: [closed = 0, release]",
+                      "do: [closed = 0, release, event bump]"),
+              "goal: {option: goal_reward, value: 1000}",
+              "goal: {option: goal_reward, value: 1000}\n    events: {bump: {option: bump, value: "
+              "1}}");
+  try {
+    parse_spec(text, "spec.yaml");
+    FAIL() << "accepted an event in a goal-conditioned declaration";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind("spec.yaml:" + std::to_string(line_of(text, "events: {bump")) + ":", 0), 0U)
+        << msg;
+    EXPECT_NE(msg.find("lf_dynamics.rewards.events.bump: a goal-conditioned declaration"),
+              std::string::npos)
+        << msg;
   }
 }
 

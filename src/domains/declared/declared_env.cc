@@ -106,6 +106,18 @@ DeclaredEnv::Prog DeclaredEnv::bind(const oomdp::Expr& e, const std::vector<doub
   return p;
 }
 
+DeclaredEnv::Term DeclaredEnv::term(Prog p) const {
+  Term t{ExprOp::kConst, 0, 0, p};
+  if (p.end - p.begin == 1) {
+    const Instr& i = code_[p.begin];
+    if (i.op == ExprOp::kPos || i.op == ExprOp::kStart || i.op == ExprOp::kCounter ||
+        i.op == ExprOp::kHeld) {
+      t = {i.op, i.index, i.mask, p};
+    }
+  }
+  return t;
+}
+
 double DeclaredEnv::eval(Prog p) const {
   if (p.begin == p.end) return 1.0;
   double st[oomdp::kMaxExprStack + 1];
@@ -312,7 +324,7 @@ DeclaredEnv::DeclaredEnv(std::shared_ptr<const oomdp::LfDynamics> dynamics, cons
     code_.resize(p.begin);
     return v;
   };
-  grid_.assign(static_cast<std::size_t>(plane_ * (d_ + 2 * pz_)), 0);
+  grid_.assign(static_cast<std::size_t>(plane_) * static_cast<std::size_t>(d_ + 2 * pz_), 0);
   int bodies = 1, tokens = 0;
   body_entity_.push_back(-1);
   for (std::size_t k = 0; k < d.entities.size(); ++k) {
@@ -350,8 +362,8 @@ DeclaredEnv::DeclaredEnv(std::shared_ptr<const oomdp::LfDynamics> dynamics, cons
   start_ = bodies_;
   scratch_.assign(2 * grid_.size(), 0);  // a search's queue, then (keeps_connected) cells
   seen_.assign(grid_.size(), 0);
-  occupied_.assign(static_cast<std::size_t>(items_ + 1), 0);
-  excluded_.assign(static_cast<std::size_t>(items_ + tokens + 1), 0);
+  occupied_.assign(static_cast<std::size_t>(items_) + 1, 0);
+  excluded_.assign(static_cast<std::size_t>(items_) + static_cast<std::size_t>(tokens) + 1, 0);
   // Border cells, once; the interior is rewritten at every reset.
   std::fill(grid_.begin(), grid_.end(), static_cast<std::uint8_t>(oomdp::kKindBorder));
   clear_interior();
@@ -488,7 +500,8 @@ DeclaredEnv::DeclaredEnv(std::shared_ptr<const oomdp::LfDynamics> dynamics, cons
     Block out{b.kind, 0, 0};
     switch (b.kind) {
       case oomdp::ObsBlockKind::kBeams:
-        high.insert(high.end(), static_cast<std::size_t>(d.beams * slots_), 1.0F);
+        high.insert(high.end(),
+                    static_cast<std::size_t>(d.beams) * static_cast<std::size_t>(slots_), 1.0F);
         break;
       case oomdp::ObsBlockKind::kCounters:
         high.insert(high.end(), d.observed_counters.size(), static_cast<float>(d.counter_high));
@@ -501,7 +514,7 @@ DeclaredEnv::DeclaredEnv(std::shared_ptr<const oomdp::LfDynamics> dynamics, cons
         break;
       case oomdp::ObsBlockKind::kFlags:
         out.begin = static_cast<std::int32_t>(flags_.size());
-        for (const auto& f : b.flags) flags_.push_back(bind(f, params));
+        for (const auto& f : b.flags) flags_.push_back(term(bind(f, params)));
         out.end = static_cast<std::int32_t>(flags_.size());
         high.insert(high.end(), b.flags.size(), 1.0F);
         break;
@@ -510,13 +523,13 @@ DeclaredEnv::DeclaredEnv(std::shared_ptr<const oomdp::LfDynamics> dynamics, cons
   }
   if (d.goal_conditioned) {
     const oomdp::GoalVectors& gv = d.goal_vectors[g];
-    for (const auto& e : gv.achieved) achieved_.push_back(bind(e, params));
-    for (const auto& e : gv.desired) desired_.push_back(bind(e, params));
+    for (const auto& e : gv.achieved) achieved_.push_back(term(bind(e, params)));
+    for (const auto& e : gv.desired) desired_.push_back(term(bind(e, params)));
     match_ = gv.match;
     tolerance_ = static_cast<float>(gv.tolerance) * cell_size_;
     const int size = static_cast<int>(gv.achieved.size());
     goal_layout_ = {static_cast<int>(high.size()), static_cast<int>(high.size()) + size, size};
-    high.insert(high.end(), static_cast<std::size_t>(2 * size), position_high);
+    high.insert(high.end(), 2 * static_cast<std::size_t>(size), position_high);
   }
   const int n_obs = static_cast<int>(high.size());
   obs_space_ = env::Space::box({n_obs}, std::vector<float>(n_obs, 0.0F), std::move(high));
@@ -630,9 +643,10 @@ void DeclaredEnv::parse_layout(const Json& j) {
     if (!a.contains(k)) throw Error(std::string("declared_grid layout: agent lacks '") + k + "'");
     if (std::string(k) != "heading") p.push_back(a.at(k));
   }
-  for (const auto& [key, value] : a.items()) {
+  for (auto it = a.begin(); it != a.end(); ++it) {
+    const std::string& key = it.key();
     if (std::find_if(agent_keys.begin(), agent_keys.end(),
-                     [&](const char* k) { return key == k; }) == agent_keys.end()) {
+                     [&key](const char* k) { return key == k; }) == agent_keys.end()) {
       throw Error("declared_grid layout: agent has no key " + quote(key));
     }
   }
@@ -786,10 +800,17 @@ bool DeclaredEnv::place_random(Rng& rng) {
             if (grid_[c] != 0) continue;
             bool touches = false;
             for (int e : edge) touches |= grid_[c + e] >= 2;
-            if (!touches) scratch_[n++] = x + w_ * y;
+            if (!touches) scratch_[n++] = c;
           }
         }
-        if (n > 0) u = scratch_[rng.below(static_cast<std::uint64_t>(n))];
+        if (n == 0) {
+          if (ent.optional) break;
+          return false;
+        }
+        const int c = scratch_[rng.below(static_cast<std::uint64_t>(n))];
+        grid_[c] = static_cast<std::uint8_t>(2 + k);
+        occupied_[n_occupied_++] = (c % stride_ - 1) + w_ * (c / stride_ - 1);
+        continue;
       } else if (ent.keeps_connected) {
         int lo = 0;
         const int region = region_of(rng, ent, &lo);
@@ -966,12 +987,12 @@ void DeclaredEnv::write_obs(std::span<float> obs) {
         }
         break;
       case oomdp::ObsBlockKind::kFlags:
-        for (int i = b.begin; i < b.end; ++i) *out++ = eval(flags_[i]) != 0.0 ? 1.0F : 0.0F;
+        for (int i = b.begin; i < b.end; ++i) *out++ = value(flags_[i]) != 0.0 ? 1.0F : 0.0F;
         break;
     }
   }
-  for (const Prog& p : achieved_) *out++ = static_cast<float>(eval(p)) * cell_size_;
-  for (const Prog& p : desired_) *out++ = static_cast<float>(eval(p)) * cell_size_;
+  for (const Term& t : achieved_) *out++ = static_cast<float>(value(t)) * cell_size_;
+  for (const Term& t : desired_) *out++ = static_cast<float>(value(t)) * cell_size_;
 }
 
 bool DeclaredEnv::goal_success(std::span<const float> achieved,

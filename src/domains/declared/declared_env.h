@@ -109,6 +109,14 @@ class DeclaredEnv final : public env::Env {
     int cell = 0;
     int p[3] = {0, 0, 0};
   };
+  // An observed value: one instruction read directly (a coordinate, a counter, what is held),
+  // else a program evaluated.
+  struct Term {
+    oomdp::ExprOp op;  // kPos, kStart, kCounter, kHeld, or kConst for "evaluate `prog`"
+    std::int16_t index;
+    std::uint64_t mask;
+    Prog prog;
+  };
   struct Block {
     oomdp::ObsBlockKind kind;
     std::int32_t begin, end;  // [begin, end) of obs_bodies_ or flags_
@@ -116,6 +124,21 @@ class DeclaredEnv final : public env::Env {
 
   Prog bind(const oomdp::Expr& e, const std::vector<double>& params);
   double eval(Prog p) const;
+  Term term(Prog p) const;
+  double value(const Term& t) const {
+    switch (t.op) {
+      case oomdp::ExprOp::kPos:
+        return bodies_[t.index].p[t.mask];
+      case oomdp::ExprOp::kStart:
+        return start_[t.index].p[t.mask];
+      case oomdp::ExprOp::kCounter:
+        return counters_[t.index];
+      case oomdp::ExprOp::kHeld:
+        return held_ >= 0 && ((t.mask >> body_entity_[held_]) & 1ULL) ? 1.0 : 0.0;
+      default:
+        return eval(t.prog);
+    }
+  }
   int body_of(int entity) const;  // -1 (the agent) -> 0; a token -> its first instance
   // Padded index of an interior cell, from coordinates or from an unpadded index
   // x + w * (y + h * z).
@@ -157,8 +180,8 @@ class DeclaredEnv final : public env::Env {
   std::vector<int> slot_of_kind_;  // beam slot of each kind, -1 when the beams do not see it
   std::vector<Block> blocks_;
   std::vector<int> obs_bodies_;  // bodies the positions blocks write
-  std::vector<Prog> flags_;
-  std::vector<Prog> achieved_, desired_;  // the task's goal vectors
+  std::vector<Term> flags_;
+  std::vector<Term> achieved_, desired_;  // the task's goal vectors
   std::vector<oomdp::GoalMatch> match_;
   env::GoalLayout goal_layout_;
   float cell_size_ = 1.0F, tolerance_ = 0.5F;  // metres per cell; the goals' tolerance (metres)
