@@ -69,6 +69,14 @@ TEST(EnvSuite, EveryRegisteredEnvIsServedByAShippedSpec) {
   EXPECT_TRUE(covered.count("template_track"));
   EXPECT_TRUE(covered.count("pick_place_grid"));
   EXPECT_TRUE(covered.count("panda_pick_place"));
+  // The shipped declarations of crafter_grid and pick_place_grid run as declared_grid too.
+  std::set<std::string> declared;
+  for (const auto& c : cases()) {
+    if (c.env == "declared_grid") declared.insert(c.spec);
+  }
+  EXPECT_TRUE(declared.count("crafter.yaml + declared/lf_dynamics.yaml"));
+  EXPECT_TRUE(declared.count("pick_place.yaml + declared/lf_dynamics.yaml"));
+  EXPECT_TRUE(declared.count("treasure.yaml"));
 }
 
 TEST(EnvSuite, ObservationsStayInsideTheirBounds) {

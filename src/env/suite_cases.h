@@ -2,11 +2,15 @@
 // an env per fidelity; each such env is run on its fidelity's target task (LF: LF_Gen's) and on
 // a few random tasks drawn from that fidelity's ranges which meet their goal's requirements
 // and which the env can build. A registered env
-// that no shipped spec names has no case (the suite fails on it).
+// that no shipped spec names has no case (the suite fails on it). A domain that ships its LF
+// env as a declaration too (DOMAIN/declared/lf_dynamics.yaml, docs/lf_dynamics.md) also has
+// declared_grid cases: its spec with that declaration named, on the same kind of tasks.
 #pragma once
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -54,26 +58,43 @@ inline std::vector<SuiteCase> suite_cases(int random_tasks = 3) {
     }
   }
   std::sort(specs.begin(), specs.end());
+  // The target task and `random_tasks` random ones of one spec's fidelity on env `name`.
+  auto add = [&](const oomdp::Spec& spec, const LfGenResult& gen, const std::string& label,
+                 const std::string& name, const char* fid) {
+    const bool lf = std::string(fid) == "lf";
+    const oomdp::Domain& domain = lf ? gen.lf_domain : spec.domain;
+    const oomdp::Task& target = lf ? gen.lf_target : spec.target;
+    const EnvOptions options = spec_env_options(spec, oomdp::parse_fidelity(fid));
+    cases.push_back({label, name, fid, target, options});
+    Rng rng(derive_seed(42, cases.size()));
+    for (int i = 0, tries = 0; i < random_tasks && tries < 200; ++tries) {
+      oomdp::Task t = random_task(domain, target, rng);
+      // Only tasks a curriculum could draw: the goal's requirements hold (in HF units).
+      if (!spec.curriculum.meets_requirements(lf ? gen.to_hf(t) : t)) continue;
+      if (!can_build(name, t, options)) continue;
+      // Nor a task whose goal holds before any action (the task space leaves it out).
+      if (goal_holds_at_reset(name, t, options)) continue;
+      cases.push_back({label, name, fid, std::move(t), options});
+      ++i;
+    }
+  };
   for (const auto& path : specs) {
     const oomdp::Spec spec = oomdp::load_spec(path.string());
     const LfGenResult gen = lf_gen(spec);
     for (const char* fid : {"lf", "hf"}) {
       auto it = spec.domain.envs().find(fid);
       if (it == spec.domain.envs().end() || !Registry::global().contains(it->second)) continue;
-      const bool lf = std::string(fid) == "lf";
-      const oomdp::Domain& domain = lf ? gen.lf_domain : spec.domain;
-      const oomdp::Task& target = lf ? gen.lf_target : spec.target;
-      const EnvOptions options = spec_env_options(spec, oomdp::parse_fidelity(fid));
-      cases.push_back({path.filename().string(), it->second, fid, target, options});
-      Rng rng(derive_seed(42, cases.size()));
-      for (int i = 0, tries = 0; i < random_tasks && tries < 200; ++tries) {
-        oomdp::Task t = random_task(domain, target, rng);
-        // Only tasks a curriculum could draw: the goal's requirements hold (in HF units).
-        if (!spec.curriculum.meets_requirements(lf ? gen.to_hf(t) : t)) continue;
-        if (!can_build(it->second, t, options)) continue;
-        cases.push_back({path.filename().string(), it->second, fid, std::move(t), options});
-        ++i;
-      }
+      add(spec, gen, path.filename().string(), it->second, fid);
+    }
+    const fs::path declared = path.parent_path() / "declared" / "lf_dynamics.yaml";
+    if (!spec.lf_dynamics && fs::is_regular_file(declared)) {
+      std::ifstream in(path);
+      const std::string text((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
+      const oomdp::Spec with =
+          oomdp::parse_spec(text + "\nlf_dynamics: declared/lf_dynamics.yaml\n", path.string());
+      add(with, lf_gen(with), path.filename().string() + " + declared/lf_dynamics.yaml",
+          "declared_grid", "lf");
     }
   }
   return cases;
