@@ -31,7 +31,9 @@
 #                     the other exits 2 naming the folder and the PID that holds it
 #   declared_domain   the treasure domain (a spec and no C++; LF env declared_grid): generate,
 #                     rollout, render, a tiny optimize and transfer work on it, the same seed
-#                     gives the same rollout, and a bad declaration exits 2 naming file and line
+#                     gives the same rollout, and a bad declaration exits 2 naming file and line;
+#                     crafter's and pick-place's declarations search the same curriculum and
+#                     train the same HER run as the hand-written envs
 set -euo pipefail
 lfgen=$1 src=$2 work=$3 check=$4
 rm -rf "$work" && mkdir -p "$work"
@@ -115,6 +117,31 @@ a, b = (json.load(open(p)) for p in sys.argv[1:])
 assert a["search"]["nodes"], "the search stored no node: the check checked nothing"
 assert a == b, "curriculum.json differs"
 PY
+    # pick-place on its declaration (declared_grid, a GoalEnv) trains DQN + HER exactly as on
+    # pick_place_grid: the same curve, timing columns aside.
+    sed -e 's/lf: pick_place_grid}/lf: declared_grid}/' "$src/src/domains/pick_place/pick_place.yaml" > "$work/pp_declared.yaml"
+    echo "lf_dynamics: $src/src/domains/pick_place/declared/lf_dynamics.yaml" >> "$work/pp_declared.yaml"
+    args=(--fidelity lf --algo her --steps 3000 --seed 3)
+    "$lfgen" train --spec "$src/src/domains/pick_place/pick_place.yaml" "${args[@]}" --out "$work/pp_hand" > /dev/null 2>&1 \
+      || fail "train --algo her on pick_place_grid"
+    "$lfgen" train --spec "$work/pp_declared.yaml" "${args[@]}" --out "$work/pp_declared" > /dev/null 2>&1 \
+      || fail "train --algo her on declared_grid"
+    /usr/bin/python3 - "$work/pp_hand/curve.csv" "$work/pp_declared/curve.csv" <<'PY' || fail "HER trained another run on the declared pick-place"
+import csv, sys
+a, b = ([{k: v for k, v in r.items() if k not in ("wall_seconds", "steps_per_second")}
+         for r in csv.DictReader(open(p))] for p in sys.argv[1:])
+assert len(a) >= 50, f"{len(a)} episodes: the check checked little"
+assert a == b, "curve.csv differs"
+PY
+    sed 's/floor_probability: 0.3}/floor_probability: 1.3}/' "$src/src/domains/pick_place/declared/lf_dynamics.yaml" > "$work/pp_bad.yaml"
+    sed "s#^lf_dynamics: .*#lf_dynamics: $work/pp_bad.yaml#" "$work/pp_declared.yaml" > "$work/pp_bad_spec.yaml"
+    set +e
+    "$lfgen" generate "$work/pp_bad_spec.yaml" > /dev/null 2> "$work/pp_bad.err"
+    rc=$?
+    set -e
+    [ "$rc" -eq 2 ] || fail "a bad pick-place declaration exited $rc, not 2"
+    grep -q "pp_bad.yaml:[0-9]*: lf_dynamics.entities.on.floor_probability: must be a probability in \[0, 1\]" "$work/pp_bad.err" \
+      || fail "bad pick-place declaration message: $(cat "$work/pp_bad.err")"
     ;;
   optimize_jobs)
     args=(--spec "$src/src/domains/crafter/crafter.yaml" --candidates 3 --width 2 --depth 2
