@@ -79,6 +79,11 @@ class Agent {
   // same config and spaces (else lfgen::Error).
   virtual std::string save_state() const = 0;
   virtual void load_state(const std::string& bytes) = 0;
+  // The state a finished run's checkpoint keeps: all that a later task reads of it, which for an
+  // off-policy agent is everything but a replay the next task's begin_task() would clear (a
+  // 1M-step HER run's replay is ~120 MB; its networks a few MB). Loading it and going on with a
+  // new task is bit for bit loading save_state() and doing the same.
+  virtual std::string save_final_state() const { return save_state(); }
   // Restarts the agent's random stream from `seed` (weights and optimiser untouched): a policy
   // handed to several children of a beam node (load_state) then samples differently in each.
   virtual void reseed(std::uint64_t seed) = 0;

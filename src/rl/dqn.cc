@@ -96,13 +96,16 @@ class DqnAgent final : public AgentBase<DqnAgent> {
     choose(q.data_ptr<float>(), rows, deterministic, actions.data());
   }
 
-  std::string save_state() const override {
+  std::string save_state() const override { return state_bytes(/*with_replay=*/true); }
+  std::string save_final_state() const override { return state_bytes(c_.keep_replay); }
+
+  std::string state_bytes(bool with_replay) const {
     torch::serialize::OutputArchive ar;
     write_identity(ar, identity());
     nets_->save(ar);
     write_optimizer(ar, "q_optimizer", *opt_);
     write_rng_and_stats(ar, rng_, last_);
-    write_her_memory(ar, memory_, counts_, updates_);
+    write_her_memory(ar, memory_, counts_, updates_, with_replay);
     return archive_bytes(ar);
   }
 

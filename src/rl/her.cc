@@ -154,7 +154,10 @@ class HerAgent final : public AgentBase<HerAgent> {
     to_env(a.data(), actions.data(), rows);
   }
 
-  std::string save_state() const override {
+  std::string save_state() const override { return state_bytes(/*with_replay=*/true); }
+  std::string save_final_state() const override { return state_bytes(c_.keep_replay); }
+
+  std::string state_bytes(bool with_replay) const {
     torch::serialize::OutputArchive ar;
     write_identity(ar, identity());
     nets_->save(ar);
@@ -163,7 +166,7 @@ class HerAgent final : public AgentBase<HerAgent> {
     write_optimizer(ar, "critic_optimizer", *critic_opt_);
     write_optimizer(ar, "alpha_optimizer", *alpha_opt_);
     write_rng_and_stats(ar, rng_, last_);
-    write_her_memory(ar, memory_, counts_, updates_);
+    write_her_memory(ar, memory_, counts_, updates_, with_replay);
     return archive_bytes(ar);
   }
 

@@ -49,7 +49,8 @@
 // resumed run samples the same batches: bit for bit the uninterrupted run), the random stream
 // and the counters. A checkpoint of a run with R stored transitions is about
 // R * (obs + action floats) * 4 bytes (25 + 4 floats a transition in panda_pick_place, 17 + 1
-// in pick_place_grid).
+// in pick_place_grid). A finished run's checkpoint (save_final_state) leaves the replay out
+// unless keep_replay: the next task would clear it, and it is ~120 MB after 1M HF steps.
 #pragma once
 
 #include <cstdint>

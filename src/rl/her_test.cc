@@ -256,6 +256,44 @@ TEST(HerAgent, NewTaskClearsTheReplayUnlessKeptAndKeepsTheNetworks) {
   EXPECT_GT(state_bytes[1], state_bytes[0] + 400 * 29 * 4);
 }
 
+TEST(HerAgent, FinishedRunKeepsNoReplayYetGoesOnAsTheLiveAgent) {
+  // A finished run's checkpoint (Agent::save_final_state) drops the replay that the next task
+  // clears, unless keep_replay; an agent read back from it learns the next task bit for bit as
+  // the one that trained.
+  for (int keep = 0; keep < 2; ++keep) {
+    AgentConfig c = small_her(OffPolicyVariant::kDdpg);
+    c.her.keep_replay = keep == 1;
+    RunOptions run;
+    run.seed = 6;
+    const auto dir = fresh_dir("final_" + std::to_string(keep));
+    run.dir = dir.string();
+    const std::vector<TrainTask> first = {
+        train_task({"panda_pick_place", panda_task("reach"), {}}, 400)};
+    auto a = panda_agent(c, 5);
+    ASSERT_TRUE(train(*a, first, StopCriterion{}, 400, run).finished);
+    const auto file = static_cast<std::size_t>(fs::file_size(dir / "checkpoint.bin"));
+    const std::size_t live = a->save_state().size();
+    // 400 stored transitions of 25 + 4 floats are in the live state, and in the file if kept.
+    if (keep == 1) {
+      EXPECT_GT(file, live);  // the file adds the run's counters to the agent's state
+    } else {
+      EXPECT_LT(file + 400 * 29 * 4, live);
+    }
+    auto b = panda_agent(c, 99);  // other weights until the finished run is read back
+    const TrainResult again = train(*b, first, StopCriterion{}, 400, run);
+    EXPECT_TRUE(again.finished);
+    EXPECT_EQ(a->flat_parameters(), b->flat_parameters());
+    const std::vector<TrainTask> next = {
+        train_task({"panda_pick_place", panda_task("pick"), {}}, 300)};
+    RunOptions next_run;
+    next_run.seed = 7;
+    train(*a, next, StopCriterion{}, 300, next_run);
+    train(*b, next, StopCriterion{}, 300, next_run);
+    EXPECT_EQ(a->flat_parameters(), b->flat_parameters()) << "keep_replay " << keep;
+    fs::remove_all(dir);
+  }
+}
+
 AgentConfig small_dqn() {
   AgentConfig c = small_her(OffPolicyVariant::kDqn);
   c.her.update_every = 10;

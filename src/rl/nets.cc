@@ -242,7 +242,7 @@ void read_optimizer(torch::serialize::InputArchive& archive, const char* key,
 }
 
 void write_her_memory(torch::serialize::OutputArchive& archive, const HerMemory& memory,
-                      const HerCounters& counters, long long updates) {
+                      const HerCounters& counters, long long updates, bool with_replay) {
   const auto norm = memory.normalizer().to_doubles();
   archive.write("normalizer",
                 torch::from_blob(const_cast<double*>(norm.data()),
@@ -255,7 +255,7 @@ void write_her_memory(torch::serialize::OutputArchive& archive, const HerMemory&
                                            static_cast<std::int64_t>(updates),
                                            static_cast<std::int64_t>(counters.gradient_steps)},
                                           torch::kInt64));
-  std::string replay = memory.replay().to_bytes();
+  std::string replay = memory.replay().to_bytes(with_replay);
   archive.write(
       "replay",
       torch::from_blob(replay.data(), {static_cast<std::int64_t>(replay.size())}, torch::kUInt8)

@@ -100,11 +100,12 @@ void read_optimizer(torch::serialize::InputArchive& archive, const char* key,
 
 // The HER learners' shared entries (rl/her_memory.h): "normalizer" (its sums), "reward_range",
 // "counters" (budget, task steps, updates, gradient steps) and "replay" (its episodes), so that
-// a resumed run samples the same batches.
+// a resumed run samples the same batches. with_replay = false writes an empty replay (a
+// finished run's state: Agent::save_final_state).
 class HerMemory;
 struct HerCounters;
 void write_her_memory(torch::serialize::OutputArchive& archive, const HerMemory& memory,
-                      const HerCounters& counters, long long updates);
+                      const HerCounters& counters, long long updates, bool with_replay = true);
 void read_her_memory(torch::serialize::InputArchive& archive, HerMemory& memory,
                      HerCounters& counters, long long& updates);
 

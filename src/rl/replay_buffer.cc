@@ -139,15 +139,16 @@ T take(std::string_view& s) {
 
 }  // namespace
 
-std::string EpisodeReplay::to_bytes() const {
+std::string EpisodeReplay::to_bytes(bool episodes) const {
   std::string s;
+  const int size = episodes ? size_ : 0;
   put(s, static_cast<std::int64_t>(obs_dim_));
   put(s, static_cast<std::int64_t>(act_dim_));
   put(s, static_cast<std::int64_t>(capacity_transitions_));
   put(s, static_cast<std::int64_t>(max_steps_));
-  put(s, static_cast<std::int64_t>(size_));
-  put(s, static_cast<std::int64_t>(head_));
-  for (int e = 0; e < size_; ++e) {
+  put(s, static_cast<std::int64_t>(size));
+  put(s, static_cast<std::int64_t>(episodes ? head_ : 0));
+  for (int e = 0; e < size; ++e) {
     put(s, static_cast<std::int64_t>(length_[e]));
     const auto n = static_cast<std::size_t>(length_[e]);
     s.append(reinterpret_cast<const char*>(obs_.data() + e * obs_stride()),

@@ -83,7 +83,9 @@ class EpisodeReplay {
 
   // The stored episodes and the write position, as bytes (for checkpoints), and back into a
   // replay made with the same dims and capacity (else lfgen::Error).
-  std::string to_bytes() const;
+  // episodes = false: the header alone (dims, capacity, no episode), which from_bytes reads as
+  // an empty replay: what a finished run's checkpoint keeps (Agent::save_final_state).
+  std::string to_bytes(bool episodes = true) const;
   void from_bytes(std::string_view bytes);
 
  private:

@@ -583,6 +583,8 @@ class Training {
                              r.greedy.mean_length));
   }
 
+  // After the last task (st_.task == ntasks_) the run is finished: its checkpoint keeps the
+  // agent's final state, without what only going on with the same task would read.
   void checkpoint() {
     if (!has_dir_) return;
     st_.curve_bytes = curve_.flush();
@@ -590,7 +592,10 @@ class Training {
     State saved = st_;
     saved.wall_before = wall();
     saved.criterion = tracker_.to_json();
-    write_atomic(ckpt_path_, encode_checkpoint(saved.to_json().dump(), agent_.save_state()));
+    const bool finished = st_.task == ntasks_;
+    write_atomic(ckpt_path_,
+                 encode_checkpoint(saved.to_json().dump(),
+                                   finished ? agent_.save_final_state() : agent_.save_state()));
   }
 
   // Records the task's result and moves on to the next one.
