@@ -9,6 +9,7 @@
 #include <set>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <yaml-cpp/yaml.h>
 #include <nlohmann/json.hpp>
 
@@ -65,22 +66,6 @@ Json stage_json(const FidelityStage& s) {
 
 rl::AgentFile agent_file(const FidelityStage& s, oomdp::Fidelity f) {
   return rl::agent_file_for(rl::parse_algo(s.algo), f, s.agent_file);
-}
-
-// A task's size: the mean position of its ordered parameters within their LF ranges, in [0, 1]
-// (0 when it has none).
-double task_size(const oomdp::Task& t, const oomdp::Domain& lf_domain) {
-  double sum = 0.0;
-  int n = 0;
-  for (const auto& o : t.objects()) {
-    for (const auto& [param, v] : o.values) {
-      const oomdp::Range& r = lf_domain.get_parameter(o.cls, param).range;
-      if (r.kind() == oomdp::Range::Kind::kDiscrete || !(r.hi() > r.lo())) continue;
-      sum += (v - r.lo()) / (r.hi() - r.lo());
-      ++n;
-    }
-  }
-  return n == 0 ? 0.0 : sum / n;
 }
 
 // What a run trains: a drawn task from scratch (runs/F/task_K), the target from scratch
@@ -268,7 +253,7 @@ class FidelityReport {
   // compared on the same HF tasks.
   void draw_tasks() {
     const auto space = curriculum::TaskSpace::for_spec(base_spec_, base_lf_);
-    const auto drawn = draw_fidelity_tasks(space, cfg_.tasks, cfg_.seed);
+    const auto drawn = draw_fidelity_tasks(space, cfg_.tasks, cfg_.seed, cfg_.goals, cfg_.max_size);
     for (const auto& t : drawn) hf_tasks_.push_back(base_lf_.to_hf(t));
     if (variant_.params.empty()) {
       lf_tasks_ = drawn;
@@ -653,12 +638,30 @@ class FidelityReport {
 
 }  // namespace
 
+double task_size(const oomdp::Task& t, const oomdp::Domain& lf_domain) {
+  double sum = 0.0;
+  int n = 0;
+  for (const auto& o : t.objects()) {
+    for (const auto& [param, v] : o.values) {
+      const oomdp::Range& r = lf_domain.get_parameter(o.cls, param).range;
+      if (r.kind() == oomdp::Range::Kind::kDiscrete || !(r.hi() > r.lo())) continue;
+      sum += (v - r.lo()) / (r.hi() - r.lo());
+      ++n;
+    }
+  }
+  return n == 0 ? 0.0 : sum / n;
+}
+
 Json FidelityConfig::to_json() const {
-  return Json{{"tasks", tasks},
-              {"seed", seed},
-              {"transfer", transfer.value_or(tasks)},
-              {"lf", stage_json(lf)},
-              {"hf", stage_json(hf)}};
+  Json j{{"tasks", tasks},
+         {"seed", seed},
+         {"transfer", transfer.value_or(tasks)},
+         {"lf", stage_json(lf)},
+         {"hf", stage_json(hf)}};
+  // Only when set: a report made before these keys existed reads back the same config.
+  if (!goals.empty()) j["goals"] = goals;
+  if (max_size < 1.0) j["max_size"] = max_size;
+  return j;
 }
 
 FidelityConfig parse_fidelity_config(const std::string& yaml_text, const std::string& path) {
@@ -667,7 +670,28 @@ FidelityConfig parse_fidelity_config(const std::string& yaml_text, const std::st
   c.path = path;
   if (root.IsNull()) return c;  // an empty file: every default
   try {
-    check_keys(path, root, "", {"tasks", "seed", "transfer", "lf", "hf"});
+    check_keys(path, root, "", {"tasks", "seed", "transfer", "goals", "max_size", "lf", "hf"});
+    if (const YAML::Node gs = root["goals"]; gs) {
+      if (!gs.IsSequence() || gs.size() == 0) {
+        fail(path, gs, "goals", "must be a non-empty list of the spec's goals");
+      }
+      for (const auto& g : gs) {
+        std::string goal = text(path, g, "goals");
+        if (std::find(c.goals.begin(), c.goals.end(), goal) != c.goals.end()) {
+          fail(path, g, "goals",
+               fmt::format("{} is listed twice: list each goal once", quote(goal)));
+        }
+        c.goals.push_back(std::move(goal));
+      }
+    }
+    if (const YAML::Node ms = root["max_size"]; ms) {
+      double v = 0;
+      if (!ms.IsScalar() || !YAML::convert<double>::decode(ms, v) || !(v > 0.0) || v > 1.0) {
+        fail(path, ms, "max_size",
+             "must be a number in (0, 1]: the largest task size drawn (1: every size)");
+      }
+      c.max_size = v;
+    }
     if (root["tasks"]) {
       c.tasks = static_cast<int>(integer(path, root["tasks"], "tasks", 1, kMaxFidelityTasks));
     }
@@ -702,8 +726,17 @@ FidelityConfig load_fidelity_config(const std::string& path) {
 }
 
 std::vector<oomdp::Task> draw_fidelity_tasks(const curriculum::TaskSpace& space, int n,
-                                             std::uint64_t seed) {
-  const auto& goals = space.lf().lf_domain.goals();
+                                             std::uint64_t seed,
+                                             const std::vector<std::string>& only_goals,
+                                             double max_size) {
+  const auto& spec_goals = space.lf().lf_domain.goals();
+  for (const auto& goal : only_goals) {
+    if (std::find(spec_goals.begin(), spec_goals.end(), goal) == spec_goals.end()) {
+      throw Error(fmt::format("goals: {} is not a goal of the spec; its goals are: {}", quote(goal),
+                              fmt::join(spec_goals, ", ")));
+    }
+  }
+  const std::vector<std::string>& goals = only_goals.empty() ? spec_goals : only_goals;
   const int g = static_cast<int>(goals.size());
   Rng rng(derive_seed(seed, 7));
   std::vector<oomdp::Task> out;
@@ -714,8 +747,8 @@ std::vector<oomdp::Task> draw_fidelity_tasks(const curriculum::TaskSpace& space,
     // The tasks of this goal: i / g-th of `per_goal`, one size stratum each.
     const int per_goal = n / g + (i % g < n % g ? 1 : 0);
     const int stratum = i / g;
-    const double lo = static_cast<double>(stratum) / per_goal;
-    const double hi = static_cast<double>(stratum + 1) / per_goal;
+    const double lo = max_size * static_cast<double>(stratum) / per_goal;
+    const double hi = max_size * static_cast<double>(stratum + 1) / per_goal;
     std::optional<oomdp::Task> any_size;
     std::optional<oomdp::Task> chosen;
     for (int t = 0; t < kTries && !chosen; ++t) {
@@ -727,16 +760,17 @@ std::vector<oomdp::Task> draw_fidelity_tasks(const curriculum::TaskSpace& space,
       const bool last = stratum + 1 == per_goal;
       if (size >= lo && (size < hi || (last && size <= hi))) {
         chosen = task;
-      } else if (!any_size) {
+      } else if (!any_size && size <= max_size) {
         any_size = task;
       }
     }
     if (!chosen) chosen = any_size;
     if (!chosen) {
       throw Error(fmt::format(
-          "the task space has no more distinct tasks of goal {} after {} drawn: ask for fewer "
-          "tasks (tasks: in the fidelity config)",
-          quote(goal), out.size()));
+          "the task space has no more distinct tasks of goal {}{} after {} drawn: ask for fewer "
+          "tasks (tasks: in the fidelity config){}",
+          quote(goal), max_size < 1.0 ? fmt::format(" of size <= {}", max_size) : "", out.size(),
+          max_size < 1.0 ? " or raise max_size" : ""));
     }
     seen.insert(chosen->describe());
     out.push_back(*chosen);

@@ -22,6 +22,10 @@
 // The config (YAML; every key checked; paths relative to the config file):
 //   tasks: 30                     # tasks drawn (1..kMaxFidelityTasks)
 //   seed: 0                       # draws the tasks and seeds each task's training
+//   goals: [reach, pick]          # the goals drawn (default: every goal of the spec, in order)
+//   max_size: 0.4                 # the largest task size drawn, in (0, 1] (default 1): a
+//                                 # task's size is defined below; 0.4 keeps the smaller tasks,
+//                                 # e.g. where HF runs of large ones are not affordable
 //   transfer: 15                  # source tasks paired with the target (0..tasks; default:
 //                                 # tasks): pair j's source is drawn task j * tasks / transfer
 //   lf: {algo: ppo, agent: lf_agent.yaml, steps: 200000, source_steps: 200000}
@@ -32,10 +36,11 @@
 // The stop criterion of each fidelity is its agent file's (rl/config.h); each run stops when it
 // holds.
 //
-// Task draw (stratified, deterministic in the seed): task i has goal i mod G (the spec's goals in
-// order); the tasks of one goal cover the size range in equal strata, a task's size being the
-// mean position of its ordered parameters (integer and continuous ranges, e.g. the arena's
-// width and height; not sets of values such as counts) within their LF ranges. Each task is
+// Task draw (stratified, deterministic in the seed): task i has goal i mod G (the config's goals,
+// or the spec's, in order); the tasks of one goal cover the size range [0, max_size] in equal
+// strata, a task's size being the mean position of its ordered parameters (integer and
+// continuous ranges, e.g. the arena's width and height; not sets of values such as counts)
+// within their LF ranges. Each task is
 // drawn by rejection from the task space (curriculum/task_space.h) until one of its goal, in its
 // stratum and not drawn before, is found; when a stratum has none, any such task of the goal.
 //
@@ -81,7 +86,9 @@ struct FidelityConfig {
   std::string path;  // the config file ("" when none: every default)
   int tasks = 10;
   std::uint64_t seed = 0;
-  std::optional<int> transfer;  // source tasks paired with the target (default: every task)
+  std::optional<int> transfer;     // source tasks paired with the target (default: every task)
+  std::vector<std::string> goals;  // empty: every goal of the spec
+  double max_size = 1.0;
   FidelityStage lf, hf;
 
   Json to_json() const;
@@ -92,10 +99,17 @@ struct FidelityConfig {
 FidelityConfig load_fidelity_config(const std::string& path);
 FidelityConfig parse_fidelity_config(const std::string& yaml_text, const std::string& path);
 
-// The task draw described above: `n` distinct LF tasks of `space`. Throws lfgen::Error when the
-// task space has fewer distinct tasks of a goal than the draw asks for.
+// A task's size as the draw strata take it: the mean position of its ordered parameters within
+// their ranges in `lf_domain`, in [0, 1] (0 when it has none).
+double task_size(const oomdp::Task& t, const oomdp::Domain& lf_domain);
+
+// The task draw described above: `n` distinct LF tasks of `space`, of `goals` (empty: the spec's)
+// and of sizes up to `max_size`. Throws lfgen::Error when a goal is not the spec's, or when the
+// task space has fewer distinct tasks of a goal within max_size than the draw asks for.
 std::vector<oomdp::Task> draw_fidelity_tasks(const curriculum::TaskSpace& space, int n,
-                                             std::uint64_t seed);
+                                             std::uint64_t seed,
+                                             const std::vector<std::string>& goals = {},
+                                             double max_size = 1.0);
 
 // A run's steps to threshold as the agreement and the qualification take it (metrics.h's
 // time_to_threshold): nullopt when the run is censored.

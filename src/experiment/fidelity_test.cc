@@ -205,6 +205,32 @@ TEST(FidelityTest, TaskDrawIsStratifiedDistinctValidAndSeeded) {
   EXPECT_NE(draw_fidelity_tasks(space, 9, 5), a);
 }
 
+TEST(FidelityTest, TaskDrawKeepsToTheGoalsAndSizesAskedFor) {
+  const oomdp::Spec spec =
+      oomdp::load_spec(std::string(LFGEN_SOURCE_DIR) + "/src/domains/pick_place/pick_place.yaml");
+  const auto space = curriculum::TaskSpace::for_spec(spec, lf_gen(spec));
+  const auto all = draw_fidelity_tasks(space, 12, 3);
+  double largest = 0.0;
+  for (const auto& t : all) largest = std::max(largest, task_size(t, lf_gen(spec).lf_domain));
+  EXPECT_GT(largest, 0.5);  // the whole range, without max_size
+  const auto small = draw_fidelity_tasks(space, 6, 3, {"reach", "pick"}, 0.3);
+  ASSERT_EQ(small.size(), 6u);
+  for (std::size_t i = 0; i < small.size(); ++i) {
+    EXPECT_EQ(small[i].goal(), i % 2 == 0 ? "reach" : "pick");
+    EXPECT_LE(task_size(small[i], lf_gen(spec).lf_domain), 0.3) << small[i].describe();
+    EXPECT_TRUE(space.valid(small[i], {})) << space.why_invalid(small[i], {});
+  }
+  EXPECT_EQ(draw_fidelity_tasks(space, 6, 3, {"reach", "pick"}, 0.3), small);
+  try {
+    draw_fidelity_tasks(space, 2, 3, {"lift"});
+    ADD_FAILURE() << "an unknown goal was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'lift' is not a goal of the spec; its goals are: reach"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(FidelityTest, ConfigRefusesUnknownKeysAndOutOfRangeValues) {
   const auto c = parse_fidelity_config("tasks: 4\nseed: 2\nhf: {steps: 5000}\n", "f.yaml");
   EXPECT_EQ(c.tasks, 4);
@@ -223,7 +249,8 @@ TEST(FidelityTest, ConfigRefusesUnknownKeysAndOutOfRangeValues) {
     return std::string("(accepted)");
   };
   EXPECT_NE(
-      message("task: 4\n").find("unknown key; valid keys here: tasks, seed, transfer, lf, hf"),
+      message("task: 4\n")
+          .find("unknown key; valid keys here: tasks, seed, transfer, goals, max_size, lf, hf"),
       std::string::npos);
   EXPECT_NE(message("tasks: 4\ntransfer: 5\n").find("transfer: 5 source tasks, more than the 4"),
             std::string::npos);
@@ -234,6 +261,17 @@ TEST(FidelityTest, ConfigRefusesUnknownKeysAndOutOfRangeValues) {
   EXPECT_NE(message("tasks: 0\n").find("tasks: must be an integer in 1..10000"), std::string::npos);
   EXPECT_NE(message("lf: {algo: dqn}\n").find("lf.algo"), std::string::npos);
   EXPECT_NE(message("lf: {steps: 1.5}\n").find("lf.steps"), std::string::npos);
+  const auto g = parse_fidelity_config("goals: [reach, pick]\nmax_size: 0.25\n", "f.yaml");
+  EXPECT_EQ(g.goals, (std::vector<std::string>{"reach", "pick"}));
+  EXPECT_DOUBLE_EQ(g.max_size, 0.25);
+  EXPECT_EQ(g.to_json()["goals"], Json({"reach", "pick"}));
+  EXPECT_FALSE(parse_fidelity_config("tasks: 4\n", "f.yaml").to_json().contains("max_size"));
+  EXPECT_NE(message("goals: []\n").find("goals: must be a non-empty list"), std::string::npos);
+  EXPECT_NE(message("goals: [reach, reach]\n").find("'reach' is listed twice"), std::string::npos);
+  EXPECT_NE(message("max_size: 0\n").find("max_size: must be a number in (0, 1]"),
+            std::string::npos);
+  EXPECT_NE(message("max_size: 1.5\n").find("max_size: must be a number in (0, 1]"),
+            std::string::npos);
 }
 
 }  // namespace

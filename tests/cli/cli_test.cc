@@ -823,30 +823,19 @@ TEST(CliLockTest, AFolderBeingWrittenIsRefusedNamingItsWriter) {
 
 TEST(CliLockTest, TwoTrainsStartedTogetherLeaveTheRunOfOne) {
   // Started at the same moment on one folder: one trains, the other is refused (exit 2), and
-  // the run left is the one a train alone makes (one header, every row once).
+  // the run left is the one a train alone makes (one header, every row once). On a loaded
+  // machine the second may start only after the first has finished (a 40k-step run takes about
+  // a second); it then reads the finished run back (exit 0). Such a try proves nothing about the
+  // lock, so the pair is started again, up to 6 times, until they overlap.
   const std::string dir = temp_dir("together");
   const std::string args =
       "train --spec src/domains/crafter/crafter.yaml --fidelity lf --algo ppo --steps 40000 "
       "--seed 3 --out ";
   const std::string cli = std::string("'") + LFGEN_CLI + "' ";
-  const std::string both = "cd '" + source_dir() + "' && { (" + cli + args + dir +
-                           "/run >/dev/null 2>'" + dir + "/e1'; echo $? >'" + dir + "/s1') & (" +
-                           cli + args + dir + "/run >/dev/null 2>'" + dir + "/e2'; echo $? >'" +
-                           dir + "/s2') & wait; }";
-  ASSERT_EQ(std::system(both.c_str()), 0);
   auto slurp = [](const std::string& p) {
     std::ifstream in(p, std::ios::binary);
     return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   };
-  const std::string s1 = slurp(dir + "/s1"), s2 = slurp(dir + "/s2");
-  ASSERT_TRUE((s1 == "0\n" && s2 == "2\n") || (s1 == "2\n" && s2 == "0\n"))
-      << s1 << s2 << slurp(dir + "/e1") << slurp(dir + "/e2");
-  const std::string refusal = slurp(dir + (s1 == "2\n" ? "/e1" : "/e2"));
-  EXPECT_NE(refusal.find("folder '" + dir + "/run' is being written by process "),
-            std::string::npos)
-      << refusal;
-  const auto alone = run_cli(args + dir + "/alone");
-  ASSERT_EQ(alone.status, 0) << alone.err;
   // curve.csv less its wall-clock columns (10 and 11).
   auto rows = [&](const std::string& run) {
     std::istringstream in(slurp(dir + "/" + run + "/curve.csv"));
@@ -863,7 +852,30 @@ TEST(CliLockTest, TwoTrainsStartedTogetherLeaveTheRunOfOne) {
     }
     return out;
   };
-  EXPECT_EQ(rows("run"), rows("alone"));
+  const auto alone = run_cli(args + dir + "/alone");
+  ASSERT_EQ(alone.status, 0) << alone.err;
+  bool overlapped = false;
+  for (int attempt = 0; attempt < 6 && !overlapped; ++attempt) {
+    const std::string d = dir + "/try" + std::to_string(attempt);
+    std::filesystem::create_directories(d);
+    const std::string both = "cd '" + source_dir() + "' && { (" + cli + args + d +
+                             "/run >/dev/null 2>'" + d + "/e1'; echo $? >'" + d + "/s1') & (" +
+                             cli + args + d + "/run >/dev/null 2>'" + d + "/e2'; echo $? >'" + d +
+                             "/s2') & wait; }";
+    ASSERT_EQ(std::system(both.c_str()), 0);
+    const std::string s1 = slurp(d + "/s1"), s2 = slurp(d + "/s2");
+    const std::string err = slurp(d + "/e1") + slurp(d + "/e2");
+    overlapped = s1 != "0\n" || s2 != "0\n";
+    if (overlapped) {
+      ASSERT_TRUE((s1 == "0\n" && s2 == "2\n") || (s1 == "2\n" && s2 == "0\n")) << s1 << s2 << err;
+      const std::string refusal = slurp(d + (s1 == "2\n" ? "/e1" : "/e2"));
+      EXPECT_NE(refusal.find("folder '" + d + "/run' is being written by process "),
+                std::string::npos)
+          << refusal;
+    }
+    EXPECT_EQ(rows("try" + std::to_string(attempt) + "/run"), rows("alone")) << err;
+  }
+  EXPECT_TRUE(overlapped) << "the two trains never overlapped in 6 tries";
 }
 
 TEST(CliTrainTest, AnotherConfigIsRefusedNamingEachSettingThatDiffers) {
