@@ -38,9 +38,10 @@
 
 namespace lfgen::curriculum {
 
-// A policy as the trainer serialises it (the agent's whole state: weights, reward statistics
-// and the optimiser's moments, which the next task's begin_task resets); empty means a fresh
-// policy.
+// A policy as the trainer serialises it (the agent's state as a finished run keeps it,
+// rl::Agent::save_final_state: weights, reward statistics and the optimiser's moments, which
+// the next task's begin_task resets; no off-policy replay, which it clears); empty means a
+// fresh policy.
 using PolicyBlob = std::string;
 
 struct TrainOutcome {

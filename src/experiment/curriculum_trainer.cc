@@ -39,7 +39,10 @@ curriculum::Trainer make_curriculum_trainer(const CurriculumTrainerConfig& confi
     out.reached = t.steps_to_threshold.has_value();
     out.steps = out.reached ? *t.steps_to_threshold : t.steps;
     out.success_rate = t.final_success_rate;
-    out.policy = agent->save_state();
+    // A beam node's policy only ever starts a new task (which clears an off-policy replay):
+    // its final state, without the replay (rl/agent.h), is the same start in a fraction of the
+    // bytes.
+    out.policy = agent->save_final_state();
     return out;
   };
 }

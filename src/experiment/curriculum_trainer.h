@@ -1,5 +1,5 @@
 // The RL side of curriculum search: a curriculum::Trainer that trains an lfgen agent on one
-// task from a serialised policy (Agent::save_state bytes; empty = a fresh network), until the
+// task from a serialised policy (Agent::save_final_state bytes; empty = a fresh network), until the
 // stop criterion or the budget. beam_search and score_curriculum call it; no libtorch here.
 // It lives above both layers it joins: the curriculum layer knows no agent, rl no curriculum.
 #pragma once
