@@ -46,6 +46,9 @@ std::vector<env::OptionInfo> DeclaredEnv::options_of(const oomdp::LfDynamics& d)
   return o;
 }
 
+// Resets that goal_holds_at_reset samples for a goal-conditioned declaration.
+constexpr std::uint64_t kResetProbes = 64;
+
 env::EnvInfo DeclaredEnv::info() {
   env::EnvInfo i;
   i.name = kName;
@@ -69,7 +72,32 @@ env::EnvInfo DeclaredEnv::info() {
     return std::make_unique<DeclaredEnv>(std::move(env));
   };
   i.goal_holds_at_reset = [](const oomdp::Task& task, const env::EnvOptions& options) {
-    return options.dynamics && goal_holds_at_reset(*options.dynamics, task);
+    if (!options.dynamics) return false;
+    if (!options.dynamics->goal_conditioned) return goal_holds_at_reset(*options.dynamics, task);
+    // Goal vectors read the placed bodies: whether the placement always meets the goal is not
+    // known without placing them. kResetProbes seeded resets all meeting it stand for "every
+    // reset" (a workspace with one free cell, where agent, cube and target share it); a task
+    // whose goal holds at half of its resets passes this with probability 2^-64.
+    try {
+      env::EnvInfo m;
+      m.name = kName;
+      m.options = options_of(*options.dynamics);
+      DeclaredEnv env(options.dynamics, task, env::resolve_options(m, options), Json(),
+                      options.role);
+      std::vector<float> obs(env.observation_space().flat_size());
+      const env::GoalLayout g = env.goal_layout();
+      const std::span<const float> o(obs);
+      for (std::uint64_t seed = 0; seed < kResetProbes; ++seed) {
+        env.reset(seed, obs);
+        if (!env.goal_success(o.subspan(g.achieved_offset, g.size),
+                              o.subspan(g.desired_offset, g.size))) {
+          return false;
+        }
+      }
+      return true;
+    } catch (const Error&) {
+      return false;  // not buildable: can_build says why
+    }
   };
   // Events may be rewarded in source tasks only; run folders record the role.
   i.role_shapes_rewards = true;

@@ -66,7 +66,8 @@ class DeclaredEnv final : public env::Env {
   env::WorldBox world_box() const override;
 
   // Whether the task's goal holds at reset whatever the layout: the goal reads no cell and holds
-  // with the counters' initial values. Never for goal vectors.
+  // with the counters' initial values. Never for goal vectors here; the registry entry's
+  // goal_holds_at_reset (info()) tells those by 64 seeded resets that all meet the goal.
   static bool goal_holds_at_reset(const oomdp::LfDynamics& d, const oomdp::Task& task);
 
   // Goal vectors (a goal-conditioned declaration; DeclaredGoalEnv serves them as a GoalEnv).

@@ -48,7 +48,22 @@ env::EnvInfo GridEnv::info() {
       return false;
     }
   };
+  i.goal_holds_at_reset = [meta](const oomdp::Task& task, const env::EnvOptions& options) {
+    try {
+      return GridEnv(read_task(task, kSizeLimits, kName), env::resolve_options(meta, options),
+                     Json())
+          .goal_holds_at_every_reset();
+    } catch (const Error&) {
+      return false;  // not buildable: can_build says why
+    }
+  };
   return i;
+}
+
+bool GridEnv::goal_holds_at_every_reset() const {
+  if (task_.goal == Goal::kPick) return false;
+  const int free_cells = nx_ * ny_ * nz_ - (num_distractor_cells_ > 0 ? 1 : 0);
+  return free_cells == 1;
 }
 
 GridEnv::GridEnv(const PickPlaceTask& task, const std::map<std::string, double>& options,

@@ -98,8 +98,14 @@ class GridEnv final : public env::GoalEnv {
   static constexpr SizeLimits kSizeLimits{1, kMaxSide, true, "cells"};
   enum Action : int { kPlusX, kMinusX, kPlusY, kMinusY, kPlusZ, kMinusZ, kToggle };
 
-  // Registry entry: name, doc, options, make, can_build.
+  // Registry entry: name, doc, options, make, can_build, goal_holds_at_reset.
   static env::EnvInfo info();
+
+  // Whether the goal holds at every reset: reach and pick_and_place when the workspace leaves a
+  // single cell free of the distractor, where the effector, the cube and the target all start
+  // on that cell (placement steps 3-4 below). The curriculum's task space leaves such a task
+  // out. pick never (its desired height is above the cube's start).
+  bool goal_holds_at_every_reset() const;
 
   // `options` resolved (every declared option present). Throws lfgen::Error on a bad layout.
   GridEnv(const PickPlaceTask& task, const std::map<std::string, double>& options,

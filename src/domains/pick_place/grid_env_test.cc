@@ -10,6 +10,7 @@
 #include "base/random.h"
 #include "domains/pick_place/test_util.h"
 #include "env/goal_env.h"
+#include "env/registry.h"
 
 namespace lfgen::domains::pick_place {
 namespace {
@@ -291,6 +292,43 @@ TEST(PickPlaceGrid, PlacementFollowsItsRules) {
     if (c.ny == 1 && c.nz == 1 && distractor) {
       // A corridor: only its ends keep the rest connected.
       for (const Cell& d : distractors) EXPECT_TRUE(d[0] == 0 || d[0] == c.nx - 1) << d[0];
+    }
+  }
+}
+
+TEST(PickPlaceGrid, AGoalThatHoldsAtEveryResetIsSaidSo) {
+  // The task space leaves out a task whose goal holds before any action (env/registry.h). Here
+  // that is a workspace with one cell free of the distractor, for reach and pick_and_place:
+  // said so, and the goal holds at every one of 200 resets; for the other tasks, not said, and
+  // some reset does not meet the goal.
+  struct Case {
+    const char* goal;
+    int nx, ny, nz, objects;
+    bool holds;
+  };
+  for (const Case c : {Case{"reach", 1, 1, 1, 1, true}, Case{"reach", 1, 1, 1, 2, true},
+                       Case{"reach", 1, 2, 1, 2, true}, Case{"pick_and_place", 1, 1, 1, 1, true},
+                       Case{"pick_and_place", 2, 1, 1, 2, true}, Case{"reach", 1, 2, 1, 1, false},
+                       Case{"reach", 1, 1, 2, 2, false}, Case{"pick_and_place", 1, 1, 2, 1, false},
+                       Case{"pick", 1, 1, 2, 1, false}, Case{"reach", 2, 2, 1, 2, false}}) {
+    SCOPED_TRACE(::testing::Message()
+                 << c.goal << " " << c.nx << "x" << c.ny << "x" << c.nz << " " << c.objects);
+    const oomdp::Task task = pick_place_task(c.goal, c.nx, c.ny, c.nz, c.objects);
+    EXPECT_EQ(env::goal_holds_at_reset(kGrid, task, {}), c.holds);
+    auto e = make(kGrid, task);
+    auto* g = dynamic_cast<env::GoalEnv*>(e.get());
+    ASSERT_NE(g, nullptr);
+    std::vector<float> obs(GridEnv::kObsSize);
+    int held = 0;
+    for (std::uint64_t seed = 0; seed < 200; ++seed) {
+      e->reset(seed, obs);
+      const std::span<const float> o(obs);
+      held += g->is_success(o.subspan(GridEnv::kAchieved, 3), o.subspan(GridEnv::kDesired, 3));
+    }
+    if (c.holds) {
+      EXPECT_EQ(held, 200);
+    } else {
+      EXPECT_LT(held, 200);
     }
   }
 }
