@@ -8,6 +8,9 @@
 #include <set>
 
 #include <gtest/gtest.h>
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/lsan_interface.h>
+#endif
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
@@ -255,6 +258,12 @@ TEST(EnvSuite, DrawsAPicture) {
     EXPECT_GT(std::filesystem::file_size(path), 100u);
   }
   EXPECT_THROW(Canvas(10, 0, 0, 1, 1).write_png("/nonexistent-dir/x.png"), Error);
+#if defined(__SANITIZE_ADDRESS__)
+  // The leak check now, while the renderer's threads (Mesa's, for MuJoCo's view of the arm) are
+  // alive: LeakSanitizer's end-of-process check crashes in its tracer (signal 11 while reading
+  // the main thread) when ctest runs this test, after it has passed. It checks the same heap.
+  __lsan_do_leak_check();
+#endif
 }
 
 }  // namespace
