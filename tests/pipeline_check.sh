@@ -430,15 +430,24 @@ PY
     ;;
   concurrent_writers)
     # Each pair is started at the same moment; each run lasts seconds, the refusal comes within
-    # one, so they overlap. The folder that is left equals a run made alone.
+    # one, so they overlap. The folder that is left equals a run made alone. On a loaded machine
+    # the second may start only after the first has finished, and then reads its result back
+    # (both exit 0): such a try says nothing about the lock, so the pair starts again in a fresh
+    # folder, up to 6 times, until they overlap.
     together() {  # together NAME ARGS...: two `lfgen ARGS --out $work/NAME` at once
       local name=$1; shift
-      "$lfgen" "$@" --out "$work/$name" > "$work/$name.out1" 2> "$work/$name.err1" & local p1=$!
-      "$lfgen" "$@" --out "$work/$name" > "$work/$name.out2" 2> "$work/$name.err2" & local p2=$!
-      local s1=0 s2=0
-      wait $p1 || s1=$?
-      wait $p2 || s2=$?
-      local codes="$s1 $s2"
+      local p1 p2 s1 s2 codes try
+      for try in 1 2 3 4 5 6; do
+        rm -rf "${work:?}/$name"
+        "$lfgen" "$@" --out "$work/$name" > "$work/$name.out1" 2> "$work/$name.err1" & p1=$!
+        "$lfgen" "$@" --out "$work/$name" > "$work/$name.out2" 2> "$work/$name.err2" & p2=$!
+        s1=0 s2=0
+        wait $p1 || s1=$?
+        wait $p2 || s2=$?
+        codes="$s1 $s2"
+        [ "$codes" = "0 0" ] || break
+      done
+      [ "$codes" != "0 0" ] || fail "$name: the two runs never overlapped in 6 tries"
       [ "$codes" = "0 2" ] || [ "$codes" = "2 0" ] || fail "$name: exit statuses $codes, expected one 0 and one 2"
       local err=$work/$name.err1 pid=$p1
       [ "$s2" = 2 ] && err=$work/$name.err2 && pid=$p2

@@ -9,12 +9,15 @@
 #include "base/files.h"
 #include "base/random.h"
 #include "domains/crafter/test_util.h"
+#include "domains/declared/lf_task_test.h"
 #include "env/registry.h"
 #include "lfgen/lf_gen.h"
 #include "oomdp/spec.h"
 
 namespace lfgen::domains::declared {
 namespace {
+
+using testing::random_task;
 
 const std::string kSource = LFGEN_SOURCE_DIR;
 
@@ -61,20 +64,6 @@ int compare_episode(env::Env& hand, env::Env& declared, std::uint64_t seed, Rng&
     if (a != b || r.reward != s.reward || r.done() != s.done()) return steps;  // one report
     if (r.done()) return steps;
   }
-}
-
-// A uniform task of the LF domain: each parameter uniform over its LF range, a uniform goal.
-oomdp::Task random_task(const oomdp::Domain& lf, const oomdp::Task& target, Rng& rng) {
-  oomdp::Task t = target.with_goal(lf.goals()[rng.below(lf.goals().size())]);
-  for (const auto& o : target.objects()) {
-    for (const auto& [param, v] : o.values) {
-      const oomdp::Range& range = lf.get_parameter(o.cls, param).range;
-      const auto k =
-          static_cast<std::size_t>(rng.below(static_cast<std::uint64_t>(range.cardinality())));
-      t = t.with_value(o.name, param, range.at(k));
-    }
-  }
-  return t;
 }
 
 TEST(DeclaredCrafter, RandomTasksSeedsAndActionsMatchCrafterGrid) {

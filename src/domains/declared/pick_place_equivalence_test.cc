@@ -15,6 +15,7 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "base/random.h"
+#include "domains/declared/lf_task_test.h"
 #include "domains/pick_place/test_util.h"
 #include "env/goal_env.h"
 #include "env/registry.h"
@@ -23,6 +24,8 @@
 
 namespace lfgen::domains::declared {
 namespace {
+
+using testing::random_task;
 
 using pick_place::GridEnv;
 using pick_place::testing::pick_place_task;
@@ -393,20 +396,6 @@ TEST(DeclaredPickPlace, TheScriptedPolicyOnRandomTasksMatchesPickPlaceGrid) {
     }
   }
   EXPECT_GT(tally.episodes, 1000);
-}
-
-// A uniform task of the LF domain: each parameter uniform over its LF range, a uniform goal.
-oomdp::Task random_task(const oomdp::Domain& lf, const oomdp::Task& target, Rng& rng) {
-  oomdp::Task t = target.with_goal(lf.goals()[rng.below(lf.goals().size())]);
-  for (const auto& o : target.objects()) {
-    for (const auto& [param, v] : o.values) {
-      const oomdp::Range& range = lf.get_parameter(o.cls, param).range;
-      const auto k =
-          static_cast<std::size_t>(rng.below(static_cast<std::uint64_t>(range.cardinality())));
-      t = t.with_value(o.name, param, range.at(k));
-    }
-  }
-  return t;
 }
 
 TEST(DeclaredPickPlace, RandomTasksSeedsAndActionsMatchPickPlaceGrid) {
