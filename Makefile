@@ -20,7 +20,7 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 # The unit suite under AddressSanitizer and UndefinedBehaviorSanitizer, in its own build folder
-# (see README, "What lfgen guarantees"). Left out by default: the `pipeline` label (end-to-end
+# (see docs/guarantees.md). Left out by default: the `pipeline` label (end-to-end
 # runs of the CLI, 5-15 minutes each under ASan instead of about one: they test the pipeline's
 # outputs, which the unit suite's training, search and resume tests cover under ASan), the
 # install check (it links a consumer without the sanitizer flags against the instrumented

@@ -12,7 +12,7 @@
 //   gradients), or 1 F when only the input gradient is needed (frozen critic in the actor step)
 //   critic step: target actor F(o, a) + target critic F(o + a, 1) + critic F + 2F
 //   actor step:  actor F(o, a) + 2F, critic on the actor's action F(o + a, 1) + 1F (input only)
-// Medians of 5 (make bench) are quoted in README ("Performance").
+// Medians of 5 (make bench) are quoted in docs/results.md ("Performance").
 #include <benchmark/benchmark.h>
 #include <torch/torch.h>
 

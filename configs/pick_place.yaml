@@ -7,7 +7,7 @@
 # included (censored runs count at that budget); each HF source task stops at its threshold or
 # hf.source_steps.
 #
-# Sizing (issue 20, items 5-6; README, "The pick-and-place experiment"): in LF the target is
+# Sizing (issue 20, items 5-6; docs/results.md, "The pick-and-place experiment"): in LF the target is
 # learnt along the floor task first (>= 0.9 after 30k target steps) and not from scratch in
 # 200k, at ~1k LF steps/s; the search's 19 nodes of up to 300k LF steps each are at most ~1.5
 # core-hours. In HF, 3 x 128 (configs/pick_place_hf_agent.yaml) runs ~590 HF steps per

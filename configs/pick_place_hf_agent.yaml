@@ -2,7 +2,7 @@
 # (DOMAINS.md: Adam 1e-3, gamma 0.98, tau 0.05, batch 256, 'future' k = 4, exploration 0.3
 # random actions and 0.2 noise, replay cleared between curriculum tasks, networks and normaliser
 # carried over) except the width: actor and critic 3 x 128, not the paper's 3 x 256.
-# Why 128 (issue 20, item 5; README, "The pick-and-place experiment"): a gradient step costs
+# Why 128 (issue 20, item 5; docs/results.md, "The pick-and-place experiment"): a gradient step costs
 # 3.1 ms at 3 x 128 against 10.0 ms at 3 x 256 (bench/rl_gemm_bench.cc), so an HF step with its
 # 0.4 gradient steps is ~1.7 ms against ~4.4 ms; 15 runs of up to 1M HF steps are ~3.5 hours of
 # both cores at 128 and ~9 at 256. On the push-first curriculum the two widths learn the push
@@ -10,7 +10,7 @@
 # steps for both); 3 x 64 did not learn the push task to 0.85 in 300k HF steps on the earlier
 # env (greedy 0.25-0.45).
 # Stops on evaluations of the greedy policy (every 10k steps on 20 episodes, above 0.85): the
-# exploring episodes' success stays below 0.3 after the greedy policy has learnt (README,
+# exploring episodes' success stays below 0.3 after the greedy policy has learnt (docs/results.md,
 # "Off-policy agent"), so an episode criterion never holds.
 her: {hidden: [128, 128, 128]}
 stop: {source: evaluation, eval_every: 10000, eval_episodes: 20, threshold: 0.85}

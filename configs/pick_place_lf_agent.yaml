@@ -12,7 +12,7 @@
 # Measured (lfgen train --spec src/domains/pick_place/pick_place.yaml --fidelity lf --algo her
 # --config THIS --eval-every 10000 --eval-episodes 40 --seed S, plus `stop: {threshold: 1.0}` so
 # that every run trains its whole budget; greedy success of 40 evaluation episodes; 2 cores
-# shared with other jobs, load ~5; README, "DQN + HER on the LF grid", has every curve):
+# shared with other jobs, load ~5; docs/results.md, "DQN + HER on the LF grid", has every curve):
 #   the LF target from scratch (--steps 200000): seed 1 0.00 at 200k (0.03 at 90k), seed 2 0.00
 #   to 100k, 0.23 at 170k, 0.40 at 190k, 0.35 at 200k: the aim (>= 0.9 within 200k from
 #   scratch) is not met;

@@ -75,7 +75,7 @@ TEST(ParseJson, RefusesKeysGivenTwiceAndBytesAfterTheDocument) {
 }
 
 // The memory bound: a document of more values than kMaxJsonValues is refused as the first one
-// past it is read (a 63 MiB array of zeros once took 1 GB; see README, "What lfgen guarantees").
+// past it is read (a 63 MiB array of zeros once took 1 GB; see docs/guarantees.md).
 TEST(ParseJson, RefusesADocumentOfMoreValuesThanTheBound) {
   std::string list = "[0";
   for (long long i = 1; i < kMaxJsonValues - 1; ++i) list += ",0";

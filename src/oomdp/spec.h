@@ -1,7 +1,7 @@
 // A spec file: the user's one input. It describes the HF domain as an OOMDP (classes,
 // parameters with ranges and units, goals), the HF target task, LF_Gen's inputs (X, n), the
 // curriculum's constraints and search settings, and options for each fidelity's env.
-// See README.md ("The spec file") for the format; every key is checked and every mistake is
+// See docs/reference.md ("The spec file") for the format; every key is checked and every mistake is
 // refused with the file, line, key and what would be valid.
 #pragma once
 

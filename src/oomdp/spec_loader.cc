@@ -276,7 +276,7 @@ std::vector<Requirement> read_requirement_set(const Reader& r, const YAML::Node&
 CurriculumSpec read_curriculum(const Reader& r, const YAML::Node& node, const Domain& domain) {
   CurriculumSpec cs;
   if (!node.IsDefined() || node.IsNull()) return cs;
-  r.require_map(node, "curriculum", "see README, 'The spec file'");
+  r.require_map(node, "curriculum", "see docs/reference.md, 'The spec file'");
   r.check_keys(node, "curriculum",
                {"requires", "non_decreasing", "unique_goals", "beam", "budget"});
   if (const YAML::Node req = node["requires"]; req.IsDefined()) {

@@ -1,4 +1,4 @@
-# The layers' direction, checked twice (README, "Layers"):
+# The layers' direction, checked twice (docs/architecture.md, "Layers"):
 # - at link time, as part of the build: each layer's library linked whole into an empty program
 #   with nothing but the layers it declares. A call into a layer above it is an undefined
 #   reference, and the build fails naming it.

@@ -1,5 +1,5 @@
 # cmake -DSRC=<src folder> -P check_includes.cmake: every #include "<folder>/..." in a library
-# source or header names a folder its layer may use (the table below, README's "Layers").
+# source or header names a folder its layer may use (the table below, docs/architecture.md, "Layers").
 # Tests and their helpers may use any layer and are not checked.
 cmake_policy(SET CMP0057 NEW)  # if(... IN_LIST ...)
 set(allowed_base base)

@@ -61,7 +61,8 @@
 // draw_except(n, skip): k = rng.below(n - |skip|), then for each skipped index s in ascending
 // order, k += (k >= s). Gripper open, nothing held. A 2-object task whose floor has a single
 // cell (length = width = 1) has no cell for the distractor: it builds, and the distractor is left
-// out (it would block nothing the effector can reach; see the README's deviations).
+// out (it would block nothing the effector can reach; docs/user-guide.md lists it among the
+// differences from DOMAINS.md).
 //
 // Fixed layouts (EnvOptions.layout, the form of Env::layout_json()):
 //   {"effector": [x, y, z], "object": [x, y, 0], "target": [x, y, z],
