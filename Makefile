@@ -5,7 +5,7 @@ PYTHON ?= /usr/bin/python3
 PREFIX ?= /usr/local
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build test test-asan test-tsan fuzz run bench format tidy clean install
+.PHONY: deps configure build test test-asan test-tsan fuzz run check-declared bench format tidy clean install
 
 deps:
 	@bash scripts/install-deps.sh
@@ -71,6 +71,13 @@ RUN_OUT ?= runs/crafter
 run: configure
 	@cmake --build $(BUILD) -j $(JOBS) --target lfgen_cli
 	$(BUILD)/lfgen experiment configs/crafter.yaml --out $(RUN_OUT) --jobs $(JOBS)
+
+# make run's experiment again with crafter's LF as a declaration (declared_grid): its summary.json
+# must equal make run's byte for byte (runs make run first when RUN_OUT has no summary.json).
+DECLARED_OUT ?= runs/crafter_declared
+check-declared: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target lfgen_cli
+	scripts/check-declared-run.sh $(BUILD)/lfgen $(RUN_OUT) $(DECLARED_OUT) $(JOBS)
 
 bench: build
 	@for b in $(BUILD)/bench/*_bench; do echo "== $$b"; $$b --benchmark_repetitions=5 --benchmark_report_aggregates_only=true || exit 1; done

@@ -43,7 +43,10 @@ py::dict space_dict(const env::Space& s) {
 template <typename Int>
 std::string shape_text(const Int* dims, std::size_t ndim) {
   std::string s = "(";
-  for (std::size_t d = 0; d < ndim; ++d) s += (d ? ", " : "") + std::to_string(dims[d]);
+  for (std::size_t d = 0; d < ndim; ++d) {
+    if (d > 0) s += ", ";
+    s += std::to_string(dims[d]);
+  }
   return s + (ndim == 1 ? ",)" : ")");
 }
 

@@ -312,7 +312,7 @@ class FidelityReport {
   }
 
   fs::path run_dir(const RunKey& key) const {
-    const fs::path parent = !key.lf && !variant_.hf_runs.empty()
+    fs::path parent = !key.lf && !variant_.hf_runs.empty()
                                 ? variant_.hf_runs
                                 : out_ / "runs" / (key.lf ? "lf" : "hf");
     switch (key.kind) {

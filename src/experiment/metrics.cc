@@ -168,7 +168,7 @@ Ratio mean_ratio(const std::vector<double>& num, const std::vector<double>& den,
 
 std::vector<ConditionSummary> summarize(const std::vector<std::string>& names,
                                         std::vector<std::vector<RunMetrics>>& runs,
-                                        const std::string& scratch, const MetricsConfig& cfg) {
+                                        const std::string& scratch) {
   const long long horizon = curve_horizon(runs);
   for (auto& rs : runs) {
     for (auto& r : rs) r.area = success_area(r, horizon);

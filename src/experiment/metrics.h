@@ -117,7 +117,7 @@ struct ConditionSummary {
 // computed up to the last evaluation of any run (offset included).
 std::vector<ConditionSummary> summarize(const std::vector<std::string>& names,
                                         std::vector<std::vector<RunMetrics>>& runs,
-                                        const std::string& scratch, const MetricsConfig& config);
+                                        const std::string& scratch);
 
 Json summary_json(const std::vector<ConditionSummary>& s, const MetricsConfig& config);
 // A Markdown table: condition, time-to-threshold (with offset) and its CI, ratio to scratch,

@@ -184,7 +184,7 @@ TEST(MetricsTest, SummarizeComparesWithScratch) {
        run_metrics(curve(100, 60), evals(1000, 10000, 7000), 0, 10000, cfg())},
       {run_metrics(curve(100, 10), evals(1000, 9000, 2000), 1000, 9000, cfg()),
        run_metrics(curve(100, 1000), evals(1000, 9000, 100000), 1000, 9000, cfg())}};
-  const auto s = summarize({"scratch", "lf_curriculum"}, runs, "scratch", cfg());
+  const auto s = summarize({"scratch", "lf_curriculum"}, runs, "scratch");
   ASSERT_EQ(s.size(), 2U);
   EXPECT_FALSE(s[0].ttt_ratio);
   EXPECT_EQ(s[1].censored, 1);

@@ -452,7 +452,7 @@ class Experiment {
       }
       metrics.push_back(std::move(rs));
     }
-    const auto summaries = summarize(names, metrics, "scratch", mcfg);
+    const auto summaries = summarize(names, metrics, "scratch");
     Json summary = summary_json(summaries, mcfg);
     // The LF search's cost: its LF steps in summary.json (a function of the seeds), its wall time
     // in timing.json and summary.md (not reproducible).

@@ -493,7 +493,9 @@ TEST(CliRolloutTest, DrivesBothPickAndPlaceFidelities) {
       if (!j.contains("observation")) continue;
       EXPECT_EQ(j["observation"].size(), c.obs);
       EXPECT_TRUE(j.contains("effector") && j.contains("object")) << line;
-      if (c.obs == 25) EXPECT_EQ(j["action"].size(), 4U);
+      if (c.obs == 25) {
+        EXPECT_EQ(j["action"].size(), 4U);
+      }
       ++steps;
     }
     EXPECT_EQ(steps, c.steps) << c.args;

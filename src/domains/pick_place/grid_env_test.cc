@@ -270,7 +270,9 @@ TEST(PickPlaceGrid, PlacementFollowsItsRules) {
       // Floor cells the cubes take; the target shares the cube's only when its layer is a full
       // floor.
       const int taken = 1 + (s["distractor"].is_null() ? 0 : 1);
-      if (c.nx * c.ny * c.nz > taken) EXPECT_NE(ef, o);
+      if (c.nx * c.ny * c.nz > taken) {
+        EXPECT_NE(ef, o);
+      }
       if (t[2] > 0 || c.nx * c.ny > taken) {
         EXPECT_NE(t, o);
       } else {
@@ -288,7 +290,9 @@ TEST(PickPlaceGrid, PlacementFollowsItsRules) {
     }
     const bool distractor = c.objects == 2 && c.nx * c.ny > 1;
     EXPECT_EQ(distractors.empty(), !distractor);
-    if (!distractor) EXPECT_EQ(int(cubes.size()), c.nx * c.ny) << "every floor cell gets the cube";
+    if (!distractor) {
+      EXPECT_EQ(int(cubes.size()), c.nx * c.ny) << "every floor cell gets the cube";
+    }
     if (c.ny == 1 && c.nz == 1 && distractor) {
       // A corridor: only its ends keep the rest connected.
       for (const Cell& d : distractors) EXPECT_TRUE(d[0] == 0 || d[0] == c.nx - 1) << d[0];
