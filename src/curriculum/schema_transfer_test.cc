@@ -40,9 +40,10 @@ TEST(SchemaTransferTest, ExactTransferAppliesTheMapping) {
   for (const auto& t : hf.tasks) EXPECT_NO_THROW(t.validate(spec.domain));
 }
 
-// The pick-and-place curriculum docs/user-guide.md trains in HF: the LF file maps exactly (0.05 m a cell)
-// onto a push task (targets no higher than 5 cm) and then the HF target. Its first task is in
-// the task space, which the search and the experiment's handcrafted condition use.
+// The pick-and-place curriculum that docs/results.md trains in HF: the LF file maps exactly
+// (0.05 m a cell) onto a push task (targets no higher than 5 cm) and then the HF target. Its
+// first task is in the task space, which the search and the experiment's handcrafted condition
+// use.
 TEST(SchemaTransferTest, PickPlaceHandcraftedMapsToAPushTaskThenTheTarget) {
   const auto spec =
       oomdp::load_spec(std::string(LFGEN_SOURCE_DIR) + "/src/domains/pick_place/pick_place.yaml");

@@ -312,9 +312,8 @@ class FidelityReport {
   }
 
   fs::path run_dir(const RunKey& key) const {
-    fs::path parent = !key.lf && !variant_.hf_runs.empty()
-                                ? variant_.hf_runs
-                                : out_ / "runs" / (key.lf ? "lf" : "hf");
+    fs::path parent = !key.lf && !variant_.hf_runs.empty() ? variant_.hf_runs
+                                                           : out_ / "runs" / (key.lf ? "lf" : "hf");
     switch (key.kind) {
       case RunKind::kTask:
         return parent / fmt::format("task_{}", key.task);
