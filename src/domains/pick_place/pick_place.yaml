@@ -22,5 +22,6 @@ curriculum:
   requires:
     pick: {wall.height: 0.1}             # lifting needs at least 2 cells of height
     # pick_and_place has none: one cell high (HF 0.05 m) it is a push on the table, the source
-    # task that lets DDPG + HER learn the target (docs/user-guide.md, "Off-policy agent").
+    # task that lets DDPG + HER learn the target (docs/results.md, "Pick-and-place on the
+    # target task").
   non_decreasing: []
