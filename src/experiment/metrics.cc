@@ -1,6 +1,7 @@
 #include "experiment/metrics.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 
@@ -195,6 +196,7 @@ std::vector<ConditionSummary> summarize(const std::vector<std::string>& names,
     const auto ttt_off =
         column(rs, [](const RunMetrics& r) { return r.time_to_threshold_with_offset(); });
     s.time_to_threshold_with_offset = describe(ttt_off);
+    s.ttt_with_offset = ttt_off;
     s.offset = describe(column(rs, [](const RunMetrics& r) { return r.offset; }));
     s.jumpstart_success =
         describe(column(rs, [](const RunMetrics& r) { return r.jumpstart_success; }));
@@ -224,6 +226,55 @@ std::vector<ConditionSummary> summarize(const std::vector<std::string>& names,
   return out;
 }
 
+std::vector<Claim> claims(const std::vector<ConditionSummary>& summaries) {
+  static constexpr std::array<std::array<const char*, 3>, 3> kClaims = {{
+      {"searched_vs_scratch", "lf_curriculum", "scratch"},
+      {"noisy_vs_scratch", "lf_curriculum_noisy", "scratch"},
+      {"searched_vs_random", "lf_curriculum", "random"},
+  }};
+  auto find = [&](const std::string& name) -> const ConditionSummary* {
+    for (const auto& s : summaries) {
+      if (s.name == name) return &s;
+    }
+    return nullptr;
+  };
+  std::vector<Claim> out;
+  for (const auto& [name, num, den] : kClaims) {
+    const ConditionSummary* n = find(num);
+    const ConditionSummary* d = find(den);
+    if (n == nullptr || d == nullptr || n->ttt_with_offset.empty() || d->ttt_with_offset.empty()) {
+      continue;
+    }
+    Claim c{name, num, den, mean_ratio(n->ttt_with_offset, d->ttt_with_offset), ""};
+    if (std::isnan(c.ratio.ci_low) || std::isnan(c.ratio.ci_high)) {
+      c.verdict = "undefined";
+    } else if (c.ratio.ci_high < 1.0) {
+      c.verdict = "supported";
+    } else if (c.ratio.ci_low > 1.0) {
+      c.verdict = "contradicted";
+    } else {
+      c.verdict = "not resolved";
+    }
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+namespace {
+
+Json ratio_json(const Ratio& r) {
+  return Json{{"value", r.value}, {"ci95", Json::array({r.ci_low, r.ci_high})}};
+}
+
+std::string ratio_text(const std::optional<Ratio>& r) {
+  if (!r) return "—";
+  const std::string value = std::isnan(r->value) ? "undefined" : fmt::format("{:.2f}", r->value);
+  if (std::isnan(r->ci_low)) return value + " [undefined]";
+  return fmt::format("{} [{:.2f}, {:.2f}]", value, r->ci_low, r->ci_high);
+}
+
+}  // namespace
+
 Json summary_json(const std::vector<ConditionSummary>& summaries, const MetricsConfig& cfg) {
   Json j = Json::object();
   j["stop_criterion"] = cfg.stop;
@@ -244,14 +295,18 @@ Json summary_json(const std::vector<ConditionSummary>& summaries, const MetricsC
     c["final_success"] = stat_json(s.final_success);
     c["final_greedy"] = stat_json(s.final_greedy);
     c["area"] = stat_json(s.area);
-    auto ratio = [](const std::optional<Ratio>& r) {
-      return r ? Json{{"value", r->value}, {"ci95", Json::array({r->ci_low, r->ci_high})}}
-               : Json(nullptr);
-    };
+    auto ratio = [](const std::optional<Ratio>& r) { return r ? ratio_json(*r) : Json(nullptr); };
     c["ttt_ratio_to_scratch"] = ratio(s.ttt_ratio);
     c["area_ratio_to_scratch"] = ratio(s.area_ratio);
     c["jumpstart_gain"] = s.ttt_ratio ? Json(s.jumpstart_gain) : Json(nullptr);
     j["conditions"][s.name] = c;
+  }
+  j["claims"] = Json::array();
+  for (const Claim& c : claims(summaries)) {
+    j["claims"].push_back(Json{{"claim", c.name},
+                               {"ratio_of", Json::array({c.numerator, c.denominator})},
+                               {"ttt_ratio", ratio_json(c.ratio)},
+                               {"verdict", c.verdict}});
   }
   return j;
 }
@@ -284,20 +339,24 @@ std::string summary_markdown(const std::vector<ConditionSummary>& summaries,
       "| condition | runs | time-to-threshold (steps, 95% CI) | ratio to scratch (95% CI) | source "
       "steps | jumpstart success | final success (greedy) | area ratio (95% CI) | censored |\n";
   md += "|---|---|---|---|---|---|---|---|---|\n";
-  auto ratio = [](const std::optional<Ratio>& r) {
-    if (!r) return std::string("—");
-    const std::string value = std::isnan(r->value) ? "undefined" : fmt::format("{:.2f}", r->value);
-    if (std::isnan(r->ci_low)) return value + " [undefined]";
-    return fmt::format("{} [{:.2f}, {:.2f}]", value, r->ci_low, r->ci_high);
-  };
   for (const auto& s : summaries) {
     const auto& t = s.time_to_threshold_with_offset;
     md += fmt::format(
         "| {} | {} | {:.0f} [{:.0f}, {:.0f}] | {} | {:.0f} | {:.2f} | {:.2f} ({:.2f}) | {} | {}/{} "
         "|\n",
-        s.name, s.runs, t.mean, t.ci_low, t.ci_high, ratio(s.ttt_ratio), s.offset.mean,
-        s.jumpstart_success.mean, s.final_success.mean, s.final_greedy.mean, ratio(s.area_ratio),
-        s.censored, s.runs);
+        s.name, s.runs, t.mean, t.ci_low, t.ci_high, ratio_text(s.ttt_ratio), s.offset.mean,
+        s.jumpstart_success.mean, s.final_success.mean, s.final_greedy.mean,
+        ratio_text(s.area_ratio), s.censored, s.runs);
+  }
+  const auto cs = claims(summaries);
+  if (!cs.empty()) {
+    md +=
+        "\nClaims (ratio of mean time-to-threshold, source steps included, with its 95% "
+        "bootstrap interval; supported when the interval lies below 1):\n";
+    for (const Claim& c : cs) {
+      md += fmt::format("- {}: {} / {} = {}: {}\n", c.name, c.numerator, c.denominator,
+                        ratio_text(c.ratio), c.verdict);
+    }
   }
   return md;
 }

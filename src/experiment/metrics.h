@@ -101,7 +101,8 @@ struct ConditionSummary {
   int runs = 0;
   int censored = 0;        // runs that never reached the threshold (counted at their budget)
   Stat time_to_threshold;  // target steps only
-  Stat time_to_threshold_with_offset;  // + HF source steps
+  Stat time_to_threshold_with_offset;   // + HF source steps
+  std::vector<double> ttt_with_offset;  // each run's, in seed order (for ratios between conditions)
   Stat offset;
   Stat jumpstart_success, jumpstart_greedy, jumpstart_return;
   Stat asymptote_success, asymptote_greedy;
@@ -119,9 +120,27 @@ std::vector<ConditionSummary> summarize(const std::vector<std::string>& names,
                                         std::vector<std::vector<RunMetrics>>& runs,
                                         const std::string& scratch);
 
+// The paper's claims about a searched curriculum, each a ratio of mean time-to-threshold (source
+// steps included, censored runs at their budget) with its 95% bootstrap interval (mean_ratio):
+//   searched_vs_scratch  lf_curriculum / scratch        (the curriculum found in LF helps)
+//   noisy_vs_scratch     lf_curriculum_noisy / scratch  (it helps through a noisy mapping)
+//   searched_vs_random   lf_curriculum / random         (the search beats random curricula)
+// A claim is "supported" when the interval lies below 1, "contradicted" when it lies above 1,
+// "not resolved" when it holds 1, and "undefined" without an interval. A claim whose two
+// conditions are not both in the experiment is left out. With censored runs in the denominator
+// a ratio is an upper bound (their true time is beyond the budget); in the numerator a lower one.
+struct Claim {
+  std::string name, numerator, denominator;
+  Ratio ratio;
+  std::string verdict;
+};
+std::vector<Claim> claims(const std::vector<ConditionSummary>& s);
+
+// summary.json's metrics: "conditions" (each condition's metrics) and "claims".
 Json summary_json(const std::vector<ConditionSummary>& s, const MetricsConfig& config);
 // A Markdown table: condition, time-to-threshold (with offset) and its CI, ratio to scratch,
-// source steps, jumpstart, final success (stochastic and greedy), area ratio, censored runs.
+// source steps, jumpstart, final success (stochastic and greedy), area ratio, censored runs;
+// then the claims, a line each.
 std::string summary_markdown(const std::vector<ConditionSummary>& s, const MetricsConfig& config);
 
 }  // namespace lfgen::experiment

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -176,6 +177,65 @@ TEST(MetricsTest, ARatioToAZeroMeanIsUndefined) {
   // A zero denominator in fewer than 2.5% of the resamples leaves the interval defined.
   const Ratio most = mean_ratio({1, 1, 1, 1, 1, 1, 1, 1, 1, 1}, {0, 1, 1, 1, 1, 1, 1, 1, 1, 1});
   EXPECT_FALSE(std::isnan(most.ci_low));
+}
+
+// The claims are ratios between conditions, with the interval of mean_ratio and a verdict that
+// reads it: the curriculum learning 5x sooner than scratch is supported, the noisy one learning
+// later is contradicted, and one as fast as random is not resolved.
+TEST(MetricsTest, ClaimsCompareTheSearchedCurriculumWithScratchAndRandom) {
+  auto runs_learning_at = [](std::initializer_list<int> at) {
+    std::vector<RunMetrics> rs;
+    for (int a : at)
+      rs.push_back(run_metrics(curve(200, a), evals(1000, 20000, 0), 0, 20000, cfg()));
+    return rs;
+  };
+  const std::vector<std::string> names = {"scratch", "lf_curriculum", "lf_curriculum_noisy",
+                                          "random"};
+  std::vector<std::vector<RunMetrics>> runs = {
+      runs_learning_at({50, 52, 54}), runs_learning_at({10, 11, 12}),
+      runs_learning_at({90, 92, 94}), runs_learning_at({12, 10, 11})};
+  const auto s = summarize(names, runs, "scratch");
+  const auto cs = claims(s);
+  ASSERT_EQ(cs.size(), 3U);
+  EXPECT_EQ(cs[0].name, "searched_vs_scratch");
+  EXPECT_EQ(cs[0].verdict, "supported");
+  EXPECT_LT(cs[0].ratio.ci_high, 1.0);
+  // The table's ratio to scratch is the same number with the same interval.
+  EXPECT_DOUBLE_EQ(cs[0].ratio.value, s[1].ttt_ratio->value);
+  EXPECT_DOUBLE_EQ(cs[0].ratio.ci_low, s[1].ttt_ratio->ci_low);
+  EXPECT_DOUBLE_EQ(cs[0].ratio.ci_high, s[1].ttt_ratio->ci_high);
+  EXPECT_EQ(cs[1].name, "noisy_vs_scratch");
+  EXPECT_EQ(cs[1].verdict, "contradicted");
+  EXPECT_GT(cs[1].ratio.ci_low, 1.0);
+  EXPECT_EQ(cs[2].name, "searched_vs_random");
+  EXPECT_EQ(cs[2].numerator, "lf_curriculum");
+  EXPECT_EQ(cs[2].denominator, "random");
+  EXPECT_DOUBLE_EQ(cs[2].ratio.value, 1.0);
+  EXPECT_LT(cs[2].ratio.ci_low, 1.0);
+  EXPECT_GT(cs[2].ratio.ci_high, 1.0);
+  EXPECT_EQ(cs[2].verdict, "not resolved");
+  EXPECT_NEAR(cs[2].ratio.value,
+              s[1].time_to_threshold_with_offset.mean / s[3].time_to_threshold_with_offset.mean,
+              1e-12);
+
+  const Json j = summary_json(s, cfg());
+  ASSERT_EQ(j["claims"].size(), 3U);
+  EXPECT_EQ(j["claims"][1]["claim"], "noisy_vs_scratch");
+  EXPECT_EQ(j["claims"][1]["verdict"], "contradicted");
+  EXPECT_EQ(j["claims"][2]["ratio_of"], Json::array({"lf_curriculum", "random"}));
+  EXPECT_DOUBLE_EQ(j["claims"][0]["ttt_ratio"]["ci95"][1].get<double>(), cs[0].ratio.ci_high);
+  const std::string md = summary_markdown(s, cfg());
+  EXPECT_NE(md.find(fmt::format("- searched_vs_random: lf_curriculum / random = 1.00 [{:.2f}, "
+                                "{:.2f}]: not resolved",
+                                cs[2].ratio.ci_low, cs[2].ratio.ci_high)),
+            std::string::npos)
+      << md;
+
+  // A claim whose conditions are not both there is left out.
+  std::vector<std::vector<RunMetrics>> two = {runs[0], runs[1]};
+  const auto only = claims(summarize({"scratch", "lf_curriculum"}, two, "scratch"));
+  ASSERT_EQ(only.size(), 1U);
+  EXPECT_EQ(only[0].name, "searched_vs_scratch");
 }
 
 TEST(MetricsTest, SummarizeComparesWithScratch) {
