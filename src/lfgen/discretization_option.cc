@@ -44,7 +44,10 @@ std::string format_x(double x) {
 
 std::string DiscretizationOption::params_text() const {
   std::string out;
-  for (const auto& p : params) out += (out.empty() ? "" : "+") + p.str();
+  for (const auto& p : params) {
+    if (!out.empty()) out += "+";
+    out += p.str();
+  }
   return out;
 }
 
