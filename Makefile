@@ -77,7 +77,8 @@ run: configure
 DECLARED_OUT ?= runs/crafter_declared
 check-declared: configure
 	@cmake --build $(BUILD) -j $(JOBS) --target lfgen_cli
-	scripts/check-declared-run.sh $(BUILD)/lfgen $(RUN_OUT) $(DECLARED_OUT) $(JOBS)
+	scripts/check-declared-run.sh $(BUILD)/lfgen configs/crafter.yaml $(RUN_OUT) $(DECLARED_OUT) \
+	  $(JOBS)
 
 bench: build
 	@for b in $(BUILD)/bench/*_bench; do echo "== $$b"; $$b --benchmark_repetitions=5 --benchmark_report_aggregates_only=true || exit 1; done

@@ -33,7 +33,8 @@
 #                     rollout, render, a tiny optimize and transfer work on it, the same seed
 #                     gives the same rollout, and a bad declaration exits 2 naming file and line;
 #                     crafter's and pick-place's declarations search the same curriculum and
-#                     train the same HER run as the hand-written envs
+#                     train the same HER run as the hand-written envs, and
+#                     scripts/check-declared-run.sh runs crafter's smoke experiment on both
 set -euo pipefail
 lfgen=$1 src=$2 work=$3 check=$4
 rm -rf "$work" && mkdir -p "$work"
@@ -117,6 +118,16 @@ a, b = (json.load(open(p)) for p in sys.argv[1:])
 assert a["search"]["nodes"], "the search stored no node: the check checked nothing"
 assert a == b, "curriculum.json differs"
 PY
+    # The script that `make check-declared` runs on make run's config works, here on its smoke
+    # copy: the experiment on the declaration writes the same summary.json. (At this size nothing
+    # is learnt and every LF candidate ties, so this checks the script and the experiment's path
+    # through declared_grid; the dynamics are checked step by step in equivalence_test.cc, and
+    # make check-declared compares make run's own result.)
+    "$src/scripts/check-declared-run.sh" "$lfgen" "$src/configs/crafter_smoke.yaml" \
+      "$work/exp_hand" "$work/exp_declared" 2 > "$work/exp.out" 2>&1 \
+      || fail "the declared crafter's experiment: $(tail -n 5 "$work/exp.out")"
+    grep -q "^lf_dynamics: " "$work/exp_declared/inputs/crafter.yaml" || fail "the experiment's spec is not declared"
+    grep -q '"lf_curriculum"' "$work/exp_declared/summary.json" || fail "the experiment summarised no curriculum"
     # pick-place on its declaration (declared_grid, a GoalEnv) trains DQN + HER exactly as on
     # pick_place_grid: the same curve, timing columns aside.
     sed -e 's/lf: pick_place_grid}/lf: declared_grid}/' "$src/src/domains/pick_place/pick_place.yaml" > "$work/pp_declared.yaml"
