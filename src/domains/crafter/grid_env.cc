@@ -10,6 +10,7 @@
 #include "base/json_parse.h"
 #include "base/quote.h"
 #include "env/canvas.h"
+#include "env/grid_flood.h"
 
 namespace lfgen::domains::crafter {
 namespace {
@@ -209,36 +210,7 @@ bool GridEnv::place_random(Rng& rng) {
 
 bool GridEnv::reachable() {
   // Every item needs a free neighbour, and the free cells must form one connected region.
-  int free_cells = 0, start = -1;
-  for (int y = 0; y < h_; ++y) {
-    for (int x = 0; x < w_; ++x) {
-      const int c = cell(x, y);
-      if (grid_[c] == 0) {
-        ++free_cells;
-        if (start < 0) start = c;
-      } else {
-        bool has_free = false;
-        for (int e : kEdge) has_free |= grid_[c + e] == 0;
-        if (!has_free) return false;
-      }
-    }
-  }
-  if (free_cells == 0) return false;
-  std::fill(seen_.begin(), seen_.end(), 0);
-  int head = 0, tail = 0;
-  scratch_[tail++] = static_cast<std::int16_t>(start);
-  seen_[start] = 1;
-  while (head < tail) {
-    const int c = scratch_[head++];
-    for (int e : kEdge) {
-      const int nb = c + e;
-      if (grid_[nb] == 0 && !seen_[nb]) {
-        seen_[nb] = 1;
-        scratch_[tail++] = static_cast<std::int16_t>(nb);
-      }
-    }
-  }
-  return tail == free_cells;
+  return env::layer_reachable(grid_, w_, h_, cell, kEdge, seen_, scratch_.data());
 }
 
 void GridEnv::place_fallback(Rng& rng) {

@@ -10,6 +10,7 @@
 #include "base/json_parse.h"
 #include "base/quote.h"
 #include "domains/declared/declared_env.h"
+#include "env/grid_flood.h"
 
 namespace lfgen::domains::declared {
 namespace {
@@ -179,22 +180,10 @@ int DeclaredEnv::connected_cells(int lo, int n, std::int32_t* out) {
     for (int v = 0; v < cells_ && start < 0; ++v) {
       if (grid_[body_at(v).cell] == 0) start = body_at(v).cell;
     }
-    std::fill(seen_.begin(), seen_.end(), 0);
-    int head = 0, tail = 0;
-    scratch_[tail++] = start;
-    seen_[start] = 1;
-    while (head < tail) {
-      const int at = scratch_[head++];
-      for (int e = 0; e < n_edges; ++e) {
-        const int nb = at + edges[e];
-        if (grid_[nb] == 0 && !seen_[nb]) {
-          seen_[nb] = 1;
-          scratch_[tail++] = nb;
-        }
-      }
-    }
+    const int reached = env::flood_empty(grid_, start, {edges, static_cast<std::size_t>(n_edges)},
+                                         seen_, scratch_.data());
     grid_[c] = 0;
-    if (tail == free_cells - 1) out[found++] = u;
+    if (reached == free_cells - 1) out[found++] = u;
   }
   return found;
 }
@@ -328,36 +317,8 @@ bool DeclaredEnv::place_random(Rng& rng) {
 
 bool DeclaredEnv::reachable() {
   const int edge[4] = {1, stride_, -1, -stride_};
-  int free_cells = 0, start = -1;
-  for (int y = 0; y < h_; ++y) {
-    for (int x = 0; x < w_; ++x) {
-      const int c = cell(x, y);
-      if (grid_[c] == 0) {
-        ++free_cells;
-        if (start < 0) start = c;
-      } else {
-        bool has_free = false;
-        for (int e : edge) has_free |= grid_[c + e] == 0;
-        if (!has_free) return false;
-      }
-    }
-  }
-  if (free_cells == 0) return false;
-  std::fill(seen_.begin(), seen_.end(), 0);
-  int head = 0, tail = 0;
-  scratch_[tail++] = start;
-  seen_[start] = 1;
-  while (head < tail) {
-    const int c = scratch_[head++];
-    for (int e : edge) {
-      const int nb = c + e;
-      if (grid_[nb] == 0 && !seen_[nb]) {
-        seen_[nb] = 1;
-        scratch_[tail++] = nb;
-      }
-    }
-  }
-  return tail == free_cells;
+  return env::layer_reachable(
+      grid_, w_, h_, [this](int x, int y) { return cell(x, y); }, edge, seen_, scratch_.data());
 }
 
 void DeclaredEnv::place_fallback(Rng& rng) {
