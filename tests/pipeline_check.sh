@@ -255,6 +255,13 @@ for cond, per_seed in summary["runs"].items():
             assert task["steps_to_threshold"] == expected, (cond, i, task, expected)
             if expected is not None:
                 assert task["steps"] == expected, (cond, i, "did not stop at its threshold")
+# summary.md names the curriculum the LF search chose, task by task, the target last.
+md = open(os.path.join(out, "summary.md")).read().splitlines()
+lf = json.load(open(os.path.join(out, "lf", "seed_0", "curriculum.json")))
+line = [l for l in md if l.startswith("LF curriculum (seed 0): ")]
+assert len(line) == 1, "summary.md names no LF curriculum"
+assert line[0].count(" -> ") == len(lf["tasks"]) - 1, (line, lf["tasks"])
+assert f"score {lf['score']})." in line[0], line
 PY
     check_trainer_threshold "$work/e/summary.json"
     ;;

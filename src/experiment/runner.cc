@@ -506,6 +506,18 @@ class Experiment {
         cfg_.hf.stop_at_threshold ? "the target stops at the threshold"
                                   : "the target trains on after the threshold",
         cfg_.seeds.size());
+    // Each search's curriculum, as the LF search log names its tasks (the last is the target).
+    for (const auto& [seed, j] : searches_) {
+      std::string tasks;
+      for (const auto& t : curriculum::curriculum_from_json(j).tasks) {
+        if (!tasks.empty()) tasks += " -> ";
+        tasks += t.describe();
+      }
+      md +=
+          fmt::format("\nLF curriculum{}: {} (LF target {}, score {}).\n",
+                      cfg_.optimize_once ? "" : fmt::format(" (seed {})", seed), tasks,
+                      j.value("reached", false) ? "reached" : "not reached", j.value("score", 0LL));
+    }
     write_atomic(out_ / "summary.json", summary.dump(2) + "\n");
     write_atomic(out_ / "timing.json", timing.dump(2) + "\n");
     write_atomic(out_ / "summary.md", md);
