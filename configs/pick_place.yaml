@@ -16,6 +16,9 @@
 # earlier arm and not from scratch in 1M. 15 runs of at most 1M HF steps are at most ~3.5 hours
 # of both cores, more than one session holds beside other work: the run goes on in the
 # background across sessions and resumes from its folder (checkpoints every 50k HF steps).
+# Measured (main f012119, 2026-12-23): the LF search 3.48M LF steps, 35 minutes with two jobs;
+# the 15 HF runs about 4.5 hours of both cores, 450-690 HF steps per second a run with two
+# running; no run reached the HF threshold (docs/results.md has the table and the causes).
 spec: ../src/domains/pick_place/pick_place.yaml
 seeds: 3
 conditions: [scratch, lf_curriculum, lf_curriculum_noisy, handcrafted, random]

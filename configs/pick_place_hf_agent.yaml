@@ -9,6 +9,11 @@
 # task at the same rate per HF step (greedy success, 20 episodes, seed 1: 0.25-0.35 at 50k
 # steps for both); 3 x 64 did not learn the push task to 0.85 in 300k HF steps on the earlier
 # env (greedy 0.25-0.45).
+# Measured since, in the experiment (docs/results.md): at 3 x 128 the push is learnt to
+# threshold (330k-390k HF steps on two seeds of three) but the target after it stays at a
+# pushing policy's level (greedy 0.20-0.35 after 600k+ target steps), where 3 x 256 on the
+# earlier arm learnt it in 100k-150k. 3 x 256 on the current arm does the same as 3 x 128 (one
+# seed), which points at the arm's changes, not the width (docs/results.md).
 # Stops on evaluations of the greedy policy (every 10k steps on 20 episodes, above 0.85): the
 # exploring episodes' success stays below 0.3 after the greedy policy has learnt (docs/results.md,
 # "Off-policy agent"), so an episode criterion never holds.
