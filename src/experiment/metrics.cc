@@ -39,10 +39,15 @@ Json stat_json(const Stat& s) {
 
 }  // namespace
 
+bool measures_greedy(const rl::StopCriterion& stop) {
+  return stop.on_evaluation() && stop.eval_policy == rl::EvalPolicy::kGreedy;
+}
+
 RunMetrics run_metrics(const std::vector<CurvePoint>& curve, const std::vector<EvalPoint>& evals,
                        long long offset, long long budget, const MetricsConfig& cfg) {
   RunMetrics m;
   m.offset = offset;
+  m.greedy = measures_greedy(cfg.stop);
   m.budget = budget;
   m.evals = evals;
   m.censored = true;
@@ -112,6 +117,7 @@ double success_area(const RunMetrics& run, long long horizon) {
   // Piecewise linear between evaluations: exact trapezoids, clipped to [0, horizon].
   const auto& e = run.evals;
   if (e.empty() || horizon <= 0) return 0.0;
+  auto y = [&run](const EvalPoint& p) { return run.greedy ? p.greedy_success : p.success; };
   const double h = static_cast<double>(horizon);
   double area = 0.0;
   for (std::size_t i = 0; i + 1 < e.size(); ++i) {
@@ -120,11 +126,11 @@ double success_area(const RunMetrics& run, long long horizon) {
     if (x0 >= h) break;
     const double b = std::min(x1, h);
     if (b <= x0) continue;
-    const double yb = e[i].success + (e[i + 1].success - e[i].success) * (b - x0) / (x1 - x0);
-    area += 0.5 * (e[i].success + yb) * (b - x0);
+    const double yb = y(e[i]) + (y(e[i + 1]) - y(e[i])) * (b - x0) / (x1 - x0);
+    area += 0.5 * (y(e[i]) + yb) * (b - x0);
   }
   const double last = static_cast<double>(run.offset + e.back().step);
-  if (last < h) area += e.back().success * (h - last);
+  if (last < h) area += y(e.back()) * (h - last);
   return area / h;
 }
 
@@ -217,9 +223,11 @@ std::vector<ConditionSummary> summarize(const std::vector<std::string>& names,
           column(*base, [](const RunMetrics& r) { return r.time_to_threshold_with_offset(); });
       s.ttt_ratio = mean_ratio(ttt_off, base_ttt);
       s.area_ratio = mean_ratio(areas, column(*base, [](const RunMetrics& r) { return r.area; }));
+      auto jumpstart = [](const RunMetrics& r) {
+        return r.greedy ? r.jumpstart_greedy : r.jumpstart_success;
+      };
       s.jumpstart_gain =
-          s.jumpstart_success.mean -
-          describe(column(*base, [](const RunMetrics& r) { return r.jumpstart_success; })).mean;
+          describe(column(rs, jumpstart)).mean - describe(column(*base, jumpstart)).mean;
     }
     out.push_back(std::move(s));
   }
@@ -326,15 +334,19 @@ std::string summary_markdown(const std::vector<ConditionSummary>& summaries,
                 "success rate above {:.2f} over the last {} episodes, at least {} "
                 "episodes, episodes in start order",
                 cfg.stop.threshold, windows, cfg.stop.min_episodes);
+  const bool greedy = measures_greedy(cfg.stop);
   std::string md = fmt::format(
       "Time-to-threshold: HF target steps until the training's stop criterion held ({}), HF "
       "source-task steps included; mean over runs with its 95% confidence interval (Student's "
       "t), and the ratio of means to scratch with a 95% bootstrap interval. Runs that never "
       "reached the threshold count at their budget (censored). Jumpstart, final success and area "
-      "come from evaluations of the policy on fixed seeds (stochastic policy; greedy in "
-      "summary.json): jumpstart at the target's first step, final at its last, area = mean "
-      "evaluated success over the common horizon, source steps included at success 0.\n\n",
-      criterion);
+      "come from evaluations of the policy on fixed seeds ({}): jumpstart at the target's first "
+      "step, final at its last, area = mean evaluated success over the common horizon, source "
+      "steps included at success 0.\n\n",
+      criterion,
+      greedy ? "jumpstart and area of the greedy policy, the one the stop criterion judges; final "
+               "success of the stochastic policy, then the greedy one's"
+             : "stochastic policy; greedy in summary.json");
   md +=
       "| condition | runs | time-to-threshold (steps, 95% CI) | ratio to scratch (95% CI) | source "
       "steps | jumpstart success | final success (greedy) | area ratio (95% CI) | censored |\n";
@@ -345,8 +357,8 @@ std::string summary_markdown(const std::vector<ConditionSummary>& summaries,
         "| {} | {} | {:.0f} [{:.0f}, {:.0f}] | {} | {:.0f} | {:.2f} | {:.2f} ({:.2f}) | {} | {}/{} "
         "|\n",
         s.name, s.runs, t.mean, t.ci_low, t.ci_high, ratio_text(s.ttt_ratio), s.offset.mean,
-        s.jumpstart_success.mean, s.final_success.mean, s.final_greedy.mean,
-        ratio_text(s.area_ratio), s.censored, s.runs);
+        greedy ? s.jumpstart_greedy.mean : s.jumpstart_success.mean, s.final_success.mean,
+        s.final_greedy.mean, ratio_text(s.area_ratio), s.censored, s.runs);
   }
   const auto cs = claims(summaries);
   if (!cs.empty()) {

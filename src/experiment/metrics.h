@@ -11,6 +11,10 @@
 //   - evaluations of its policy at fixed step intervals on fixed seeds (eval.csv, rl/evaluate.h),
 //     stochastic and greedy; jumpstart (at target step 0), asymptote, final success and area come
 //     from them, so that a run that stops early or ends many short episodes is not favoured.
+// The area and the jumpstart gain read the policy the stop criterion judges (measures_greedy):
+// with an evaluation criterion on the greedy policy, the greedy evaluations, since an exploring
+// off-policy agent's stochastic success says little of what it has learnt; otherwise the
+// stochastic policy's, the one that trains.
 // A curriculum run's target steps are offset by the HF steps it spent on its source tasks:
 // "with offset" metrics count them, as the paper does.
 #pragma once
@@ -45,8 +49,13 @@ struct MetricsConfig {
   int edge_evals = 3;      // evaluations averaged for the asymptote (the last ones)
 };
 
+// Whether a run under this criterion is measured by its greedy evaluations (area, jumpstart gain):
+// an evaluation criterion on the greedy policy. Otherwise by the stochastic policy's.
+bool measures_greedy(const rl::StopCriterion& stop);
+
 struct RunMetrics {
   long long offset = 0;  // HF steps on source tasks
+  bool greedy = false;   // measures_greedy of its criterion: which evaluations area reads
   long long budget = 0;  // steps the target was trained for
   // Target steps until the stop criterion first held; when it never did the run is censored and
   // this is the budget.
@@ -58,9 +67,9 @@ struct RunMetrics {
   // Mean of the last edge_evals evaluations, and the last one.
   double asymptote_success = 0.0, asymptote_greedy = 0.0;
   double final_success = 0.0, final_greedy = 0.0;
-  // Mean evaluated success over [0, horizon] HF steps, offset included (0 before the offset,
-  // linear between evaluations, the last one held after it); set by summarize() to a common
-  // horizon.
+  // Mean evaluated success (greedy when `greedy`) over [0, horizon] HF steps, offset included (0
+  // before the offset, linear between evaluations, the last one held after it); set by
+  // summarize() to a common horizon.
   double area = 0.0;
   std::vector<EvalPoint> evals;
 };
@@ -71,7 +80,8 @@ RunMetrics run_metrics(const std::vector<CurvePoint>& curve, const std::vector<E
 long long curve_horizon(const std::vector<std::vector<RunMetrics>>& runs);
 // A run's evaluated success (or greedy success) at HF step x, offset included (see area).
 double eval_curve_at(const RunMetrics& run, long long x, bool greedy);
-// Mean evaluated success over [0, horizon] HF steps, offset included.
+// Mean evaluated success over [0, horizon] HF steps, offset included, of the run's measured
+// policy (RunMetrics::greedy).
 double success_area(const RunMetrics& run, long long horizon);
 
 struct Stat {
@@ -111,7 +121,8 @@ struct ConditionSummary {
   // Against the scratch condition (absent for scratch itself or when there is none):
   std::optional<Ratio> ttt_ratio;   // time_to_threshold_with_offset / scratch's
   std::optional<Ratio> area_ratio;  // area / scratch's area
-  double jumpstart_gain = 0.0;      // jumpstart_success - scratch's
+  // Jumpstart of the measured policy (greedy where the runs are measured greedy) - scratch's.
+  double jumpstart_gain = 0.0;
 };
 
 // Summaries of every condition; `scratch` names the baseline condition for ratios. Areas are

@@ -145,6 +145,47 @@ TEST(MetricsTest, AreaIsTheMeanEvaluatedSuccessWithZeroBeforeTheOffset) {
   EXPECT_EQ(eval_curve_at(shifted, 999, false), 0.0);
 }
 
+// With an evaluation criterion on the greedy policy (the off-policy agents'), the area and the
+// jumpstart gain read the greedy evaluations, the ones the criterion judges; with an episode
+// criterion, or one on the stochastic policy, the stochastic ones.
+TEST(MetricsTest, AreaAndJumpstartGainReadThePolicyTheCriterionJudges) {
+  auto greedy = cfg();
+  greedy.stop.source = rl::CriterionSource::kEvaluation;
+  greedy.stop.eval_every = 100;
+  EXPECT_TRUE(measures_greedy(greedy.stop));
+  EXPECT_FALSE(measures_greedy(cfg().stop));
+  auto stochastic = greedy;
+  stochastic.stop.eval_policy = rl::EvalPolicy::kStochastic;
+  EXPECT_FALSE(measures_greedy(stochastic.stop));
+
+  // Success 1 (greedy 0.5) from step 500: the stochastic area is 0.55 (above), the greedy half.
+  EXPECT_NEAR(success_area(run_metrics({}, evals(100, 1000, 500), 0, 1000, greedy), 1000), 0.275,
+              1e-12);
+  EXPECT_NEAR(success_area(run_metrics({}, evals(100, 1000, 500), 0, 1000, stochastic), 1000), 0.55,
+              1e-12);
+
+  // A curriculum that hands over a policy with success 1 (greedy 0.5) against scratch's 0.
+  auto summary = [](const MetricsConfig& k) {
+    std::vector<std::vector<RunMetrics>> runs = {
+        {run_metrics({}, evals(100, 1000, 2000), 0, 1000, k)},
+        {run_metrics({}, evals(100, 1000, 0), 0, 1000, k)}};
+    auto s = summarize({"scratch", "lf_curriculum"}, runs, "scratch");
+    return std::pair{s, runs[1][0].area};
+  };
+  const auto [g, g_area] = summary(greedy);
+  EXPECT_DOUBLE_EQ(g[1].jumpstart_gain, 0.5);
+  EXPECT_DOUBLE_EQ(g[1].area.mean, 0.5);
+  EXPECT_DOUBLE_EQ(g_area, 0.5);
+  const std::string md = summary_markdown(g, greedy);
+  EXPECT_NE(md.find("jumpstart and area of the greedy policy"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 0 | 0.50 | 1.00 (0.50) |"), std::string::npos) << md;
+  const auto [st, st_area] = summary(stochastic);
+  EXPECT_DOUBLE_EQ(st[1].jumpstart_gain, 1.0);
+  EXPECT_DOUBLE_EQ(st_area, 1.0);
+  EXPECT_NE(summary_markdown(st, stochastic).find("stochastic policy; greedy in summary.json"),
+            std::string::npos);
+}
+
 TEST(MetricsTest, DescribeGivesMeanStdAndStudentInterval) {
   const Stat s = describe({1, 2, 3, 4});
   EXPECT_DOUBLE_EQ(s.mean, 2.5);
