@@ -100,7 +100,7 @@ long long curve_horizon(const std::vector<std::vector<RunMetrics>>& runs) {
 }
 
 double eval_curve_at(const RunMetrics& run, long long x, bool greedy) {
-  auto value = [greedy](const EvalPoint& p) { return greedy ? p.greedy_success : p.success; };
+  auto value = [greedy](const EvalPoint& p) { return p.success_of(greedy); };
   const auto& e = run.evals;
   if (e.empty() || x < run.offset + e.front().step) return 0.0;
   for (std::size_t i = 0; i + 1 < e.size(); ++i) {
@@ -117,7 +117,7 @@ double success_area(const RunMetrics& run, long long horizon) {
   // Piecewise linear between evaluations: exact trapezoids, clipped to [0, horizon].
   const auto& e = run.evals;
   if (e.empty() || horizon <= 0) return 0.0;
-  auto y = [&run](const EvalPoint& p) { return run.greedy ? p.greedy_success : p.success; };
+  auto y = [&run](const EvalPoint& p) { return p.success_of(run.greedy); };
   const double h = static_cast<double>(horizon);
   double area = 0.0;
   for (std::size_t i = 0; i + 1 < e.size(); ++i) {
@@ -223,9 +223,7 @@ std::vector<ConditionSummary> summarize(const std::vector<std::string>& names,
           column(*base, [](const RunMetrics& r) { return r.time_to_threshold_with_offset(); });
       s.ttt_ratio = mean_ratio(ttt_off, base_ttt);
       s.area_ratio = mean_ratio(areas, column(*base, [](const RunMetrics& r) { return r.area; }));
-      auto jumpstart = [](const RunMetrics& r) {
-        return r.greedy ? r.jumpstart_greedy : r.jumpstart_success;
-      };
+      auto jumpstart = [](const RunMetrics& r) { return r.measured_jumpstart(); };
       s.jumpstart_gain =
           describe(column(rs, jumpstart)).mean - describe(column(*base, jumpstart)).mean;
     }

@@ -42,6 +42,7 @@ struct EvalPoint {
   long long step = 0;  // target steps when it was evaluated
   double success = 0.0, greedy_success = 0.0;
   double episode_return = 0.0, greedy_return = 0.0;
+  double success_of(bool greedy) const { return greedy ? greedy_success : success; }
 };
 
 struct MetricsConfig {
@@ -64,6 +65,8 @@ struct RunMetrics {
   long long time_to_threshold_with_offset() const { return offset + time_to_threshold; }
   // Evaluation at target step 0: the policy the curriculum hands to the target.
   double jumpstart_success = 0.0, jumpstart_greedy = 0.0, jumpstart_return = 0.0;
+  // The jumpstart of the measured policy (`greedy`).
+  double measured_jumpstart() const { return greedy ? jumpstart_greedy : jumpstart_success; }
   // Mean of the last edge_evals evaluations, and the last one.
   double asymptote_success = 0.0, asymptote_greedy = 0.0;
   double final_success = 0.0, final_greedy = 0.0;
