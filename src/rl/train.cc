@@ -581,6 +581,9 @@ class Training {
                              st_.total_steps, r.stochastic.success_rate, r.stochastic.mean_return,
                              r.stochastic.mean_length, r.greedy.success_rate, r.greedy.mean_return,
                              r.greedy.mean_length));
+    // On disk at once: an evaluation costs episodes, and a run killed before its next
+    // checkpoint should still show what it measured (a resume cuts back to the checkpoint's).
+    evals_.flush();
   }
 
   // After the last task (st_.task == ntasks_) the run is finished: its checkpoint keeps the

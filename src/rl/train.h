@@ -36,7 +36,8 @@
 //                 are wall-clock columns, every other one is a function of the seeds
 //   eval.csv      one row per evaluation (of the last task; of every task with an evaluation
 //                 criterion): task, task_step, global_step, then success_rate,
-//                 mean_return, mean_length for the stochastic and the greedy policy
+//                 mean_return, mean_length for the stochastic and the greedy policy; each row
+//                 is on disk when its evaluation ends
 //   checkpoint.bin  the agent and the trainer's counters, written atomically (temp + rename)
 //                 at each segment's end and each task's end
 //   result.json   written last, when the run has finished (TrainResult::to_json)

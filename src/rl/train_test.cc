@@ -443,6 +443,35 @@ TEST(Train, EvaluationLeavesTrainingAsItWasAndIsWrittenToEvalCsv) {
   fs::remove_all(again);
 }
 
+// An evaluation's row is on disk when the evaluation ends, not at the next checkpoint: a run
+// killed in between still shows what it measured. Every evaluation makes its envs before it
+// plays, so the last one's maker sees the rows of all the evaluations before it.
+TEST(Train, EachEvaluationRowIsOnDiskBeforeTheNextEvaluation) {
+  const auto dir = fresh_dir("evalflush");
+  auto tasks = two_crafter_tasks();
+  const EnvMaker make = tasks[1].make_env;
+  long long most_seen = 0;  // eval.csv's data rows, the most any env's making saw
+  tasks[1].make_env = [&]() {
+    const auto p = dir / "eval.csv";
+    if (fs::exists(p)) {
+      most_seen = std::max(most_seen, static_cast<long long>(csv_rows(p).size()) - 1);
+    }
+    return make();
+  };
+  auto agent = crafter_agent(small_ppo(), 21);
+  RunOptions run;
+  run.seed = 2;
+  run.dir = dir.string();
+  run.checkpoint_every = 1'000'000;  // no checkpoint before the run's end
+  run.eval.every = 1'000;
+  run.eval.episodes = 6;
+  train(*agent, tasks, StopCriterion{}, 9'000, run);
+  const long long rows = static_cast<long long>(csv_rows(dir / "eval.csv").size()) - 1;
+  ASSERT_GE(rows, 3);
+  EXPECT_EQ(most_seen, rows - 1);
+  fs::remove_all(dir);
+}
+
 // The evaluation criterion: every task is evaluated, at its step 0 and then every eval_every
 // steps; a task stops at its first passing evaluation, whose step is its steps to threshold.
 TEST(Train, AnEvaluationCriterionStopsEachTaskAtItsFirstPassingEvaluation) {
