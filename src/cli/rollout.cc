@@ -1,15 +1,21 @@
 // lfgen rollout --spec SPEC --fidelity lf|hf [--task T.json] [--layout L.json] [--steps N]
 //               [--seed S] [--actions 0,3,4,...] [--trace]
+// lfgen rollout --policy RUN_DIR [--stochastic] [--steps N] [--seed S] [--trace]
 // Steps the fidelity's env on a task, with a uniformly random policy or the given actions
 // (played in order, repeated if --steps asks for more), resetting when an episode ends (episode
 // k is seeded with derive_seed(seed, k)). A Discrete env's actions are indices, comma-separated
 // (--actions 0,3,4); a Box env's are vectors, semicolon-separated, each comma-separated
 // (--actions "0,0,-1,1;0,0,1,-1"); the random policy draws a Box action uniformly inside its
-// bounds. --trace prints one JSON line per step; the last line is always a JSON summary with
+// bounds. --policy plays a trained run's policy (rl/run_policy.h) in the env of the run's last
+// task, greedy, or with --stochastic as it explored in training (its random stream seeded from
+// --seed), the episodes seeded as above, so `lfgen render --policy` shows the same episodes.
+// --trace prints one JSON line per step; the last line is always a JSON summary with
 // steps_per_second.
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <iostream>
+#include <span>
 #include <sstream>
 
 #include <CLI/CLI.hpp>
@@ -21,6 +27,9 @@
 #include "cli/command.h"
 #include "cli/env_setup.h"
 #include "oomdp/spec.h"
+#ifdef LFGEN_WITH_TORCH
+#include "rl/run_policy.h"
+#endif
 
 namespace lfgen::cli {
 namespace {
@@ -31,6 +40,8 @@ struct RolloutArgs {
   std::uint64_t seed = 0;
   std::string actions;
   bool trace = false;
+  std::string policy;  // a run directory: play its policy
+  bool stochastic = false;
 };
 
 std::vector<float> parse_numbers(const std::string& text, char sep, const char* example) {
@@ -75,9 +86,60 @@ std::vector<float> parse_actions(const std::string& text, const env::Space& spac
   return out;
 }
 
-void run_rollout(const RolloutArgs& args) {
+// The env the rollout steps, and what the summary says of it.
+struct RolloutEnv {
+  std::unique_ptr<env::Env> env;
+  Json about;  // env, fidelity, task, source_task (and run)
+};
+
+// The policy a rollout plays: a trained agent, or nothing (random or given actions).
+using Policy = std::function<void(std::span<const float> obs, std::span<float> action)>;
+
+RolloutEnv request_env(const RolloutArgs& args) {
+  if (args.request.spec_path.empty() || args.request.fidelity.empty()) {
+    throw Error("rollout needs --spec and --fidelity (or --policy RUN_DIR)");
+  }
+  if (args.stochastic) throw Error("rollout --stochastic samples a policy: give --policy RUN_DIR");
   BuiltEnv built = build_env(args.request);
-  env::Env& env = *built.env;
+  return {std::move(built.env), Json{{"env", built.env_name},
+                                     {"fidelity", args.request.fidelity},
+                                     {"task", built.task.describe()},
+                                     {"source_task", built.source_task}}};
+}
+
+void run_rollout(const RolloutArgs& args) {
+  RolloutEnv chosen;
+  Policy play;
+#ifdef LFGEN_WITH_TORCH
+  rl::RunPolicy run;
+#endif
+  if (!args.policy.empty()) {
+    if (!args.request.spec_path.empty() || !args.request.fidelity.empty() ||
+        !args.request.task_path.empty() || !args.request.layout_path.empty() ||
+        !args.actions.empty()) {
+      throw Error(
+          "rollout --policy plays the run's own task in its own env: leave out --spec, "
+          "--fidelity, --task, --layout and --actions");
+    }
+#ifdef LFGEN_WITH_TORCH
+    run = rl::load_run_policy(args.policy);
+    run.agent->reseed(args.seed);
+    chosen.env = run.request.make();
+    chosen.about = Json{{"env", run.request.env},
+                        {"task", run.request.task.describe()},
+                        {"source_task", run.request.options.role == env::TaskRole::kSource},
+                        {"run", args.policy},
+                        {"final_policy", run.finished}};
+    play = [&run, greedy = !args.stochastic](std::span<const float> obs, std::span<float> a) {
+      run.agent->act(obs, a, greedy);
+    };
+#else
+    throw Error("rollout --policy needs the RL agents: rebuild with -DLFGEN_WITH_TORCH=ON");
+#endif
+  } else {
+    chosen = request_env(args);
+  }
+  env::Env& env = *chosen.env;
   const env::Space& as = env.action_space();
   const int dim = as.flat_size();
   std::vector<float> actions;
@@ -99,7 +161,9 @@ void run_rollout(const RolloutArgs& args) {
   long long finished = 0, successes = 0;
   const auto t0 = std::chrono::steady_clock::now();
   for (long long t = 0; t < steps; ++t) {
-    if (!actions.empty()) {
+    if (play) {
+      play(obs, act);
+    } else if (!actions.empty()) {
       const auto from = actions.begin() + (t % given) * dim;
       std::copy(from, from + dim, act.begin());
     } else if (as.is_discrete()) {
@@ -135,26 +199,25 @@ void run_rollout(const RolloutArgs& args) {
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  Json summary{{"env", built.env_name},
-               {"fidelity", args.request.fidelity},
-               {"task", built.task.describe()},
-               {"source_task", built.source_task},
-               {"seed", args.seed},
-               {"policy", actions.empty() ? "random" : "actions"},
-               {"steps", steps},
-               {"episodes_finished", finished},
-               {"successes", successes},
-               {"mean_return", finished ? sum_return / finished : 0.0},
-               {"mean_length", finished ? sum_length / finished : 0.0},
-               {"seconds", seconds},
-               {"steps_per_second", seconds > 0 ? steps / seconds : 0.0}};
+  Json summary = chosen.about;
+  summary.update(Json{{"seed", args.seed},
+                      {"policy", play              ? (args.stochastic ? "stochastic" : "greedy")
+                                 : actions.empty() ? "random"
+                                                   : "actions"},
+                      {"steps", steps},
+                      {"episodes_finished", finished},
+                      {"successes", successes},
+                      {"mean_return", finished ? sum_return / finished : 0.0},
+                      {"mean_length", finished ? sum_length / finished : 0.0},
+                      {"seconds", seconds},
+                      {"steps_per_second", seconds > 0 ? steps / seconds : 0.0}});
   std::cout << summary.dump() << std::endl;
 }
 
 void setup_rollout(CLI::App& app) {
   auto* cmd = app.add_subcommand("rollout", "step an env (random policy by default), print JSON");
   auto args = std::make_shared<RolloutArgs>();
-  add_env_request_options(*cmd, args->request);
+  add_env_request_options(*cmd, args->request, /*required=*/false);
   cmd->add_option("--steps", args->steps,
                   "steps to take (default 1000, or the number of --actions)")
       ->check(CLI::NonNegativeNumber);
@@ -163,6 +226,11 @@ void setup_rollout(CLI::App& app) {
                   "actions to play: indices comma-separated (0,3,4), or for a Box action space "
                   "vectors separated by ';' (\"0,0,-1,1;0,0,1,-1\")");
   cmd->add_flag("--trace", args->trace, "print one JSON line per step");
+  cmd->add_option("--policy", args->policy,
+                  "run directory of `lfgen train` (or an experiment's run): play its policy in "
+                  "its last task's env instead of random actions");
+  cmd->add_flag("--stochastic", args->stochastic,
+                "with --policy: sample the policy's actions as in training (default: greedy)");
   cmd->callback([args] { run_rollout(*args); });
 }
 

@@ -582,6 +582,57 @@ TEST(CliRenderTest, PlaysATrainedPolicyIntoAnMp4OrAGif) {
   EXPECT_EQ(read_bytes(dir + "/a.mp4").substr(4, 4), "ftyp");
 }
 
+// rollout --policy plays the episodes render --policy draws (same seeds, same policy), and
+// with --trace gives their steps; what would build another env is refused.
+TEST(CliRolloutTest, PlaysATrainedPolicyAsRenderDoes) {
+  const std::string dir = temp_dir("rollout_policy");
+  std::ofstream(dir + "/task.json")
+      << R"({"goal": "navigate", "objects": {"arena": {"class": "wall", "width": 5, "height": 5},
+             "trees": {"class": "tree", "count": 1}}})";
+  const auto t = run_cli("train --spec src/domains/crafter/crafter.yaml --fidelity lf --task " +
+                         dir + "/task.json --steps 8192 --seed 1 --out " + dir + "/run");
+  ASSERT_EQ(t.status, 0) << t.err;
+  for (const bool stochastic : {false, true}) {
+    const std::string how = stochastic ? " --stochastic" : "";
+    const auto video = run_cli("render --policy " + dir + "/run --episodes 3 --seed 4 --width 64" +
+                               how + " -o " + dir + "/v.gif");
+    ASSERT_EQ(video.status, 0) << video.err;
+    const auto episodes = nlohmann::json::parse(video.out)["episodes"];
+    long long steps = 0, successes = 0;
+    double ret = 0;
+    for (const auto& e : episodes) {
+      steps += e["length"].get<long long>();
+      successes += e["success"].get<bool>();
+      ret += e["return"].get<double>();
+    }
+    const auto r = run_cli("rollout --policy " + dir + "/run --seed 4 --trace --steps " +
+                           std::to_string(steps) + how);
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::vector<nlohmann::json> lines;
+    std::istringstream in(r.out);
+    for (std::string line; std::getline(in, line);) lines.push_back(nlohmann::json::parse(line));
+    ASSERT_EQ(static_cast<long long>(lines.size()), steps + 1) << "a line a step, then the summary";
+    const auto& summary = lines.back();
+    EXPECT_EQ(summary["policy"], stochastic ? "stochastic" : "greedy");
+    EXPECT_EQ(summary["env"], "crafter_grid");
+    EXPECT_EQ(summary["episodes_finished"], 3);
+    EXPECT_EQ(summary["successes"], successes) << how;
+    EXPECT_DOUBLE_EQ(summary["mean_return"].get<double>(), ret / 3) << how;
+    EXPECT_EQ(lines[0]["episode"], 0);
+    EXPECT_TRUE(lines[0].contains("agent"));
+  }
+  for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
+           {"--policy " + dir + "/run --spec src/domains/crafter/crafter.yaml", "leave out --spec"},
+           {"--policy " + dir + "/run --actions 0,1", "leave out --spec"},
+           {"--policy " + dir + "/none", "config.json"},
+           {"--spec src/domains/crafter/crafter.yaml --fidelity lf --stochastic", "--policy"},
+           {"--steps 3", "--spec and --fidelity"}}) {
+    const auto r = run_cli("rollout " + args);
+    EXPECT_EQ(r.status, 2) << args;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
+  }
+}
+
 TEST(CliRenderTest, AVideoWithoutAPolicyOrAPolicyWithoutARunIsRefused) {
   const std::string dir = temp_dir("render_policy_bad");
   std::ofstream(dir + "/old.mp4") << "old";
