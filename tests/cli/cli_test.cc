@@ -552,14 +552,19 @@ std::string read_bytes(const std::string& path) {
 }
 
 #ifdef LFGEN_WITH_TORCH
-TEST(CliRenderTest, PlaysATrainedPolicyIntoAnMp4OrAGif) {
-  const std::string dir = temp_dir("render_policy");
+// A policy to play: 8192 PPO steps on a 5 x 5 LF navigation task, into DIR/run.
+void train_small_run(const std::string& dir) {
   std::ofstream(dir + "/task.json")
       << R"({"goal": "navigate", "objects": {"arena": {"class": "wall", "width": 5, "height": 5},
              "trees": {"class": "tree", "count": 1}}})";
   const auto t = run_cli("train --spec src/domains/crafter/crafter.yaml --fidelity lf --task " +
                          dir + "/task.json --steps 8192 --seed 1 --out " + dir + "/run");
   ASSERT_EQ(t.status, 0) << t.err;
+}
+
+TEST(CliRenderTest, PlaysATrainedPolicyIntoAnMp4OrAGif) {
+  const std::string dir = temp_dir("render_policy");
+  ASSERT_NO_FATAL_FAILURE(train_small_run(dir));
   const auto gif =
       run_cli("render --policy " + dir + "/run --episodes 2 --width 200 -o " + dir + "/a.gif");
   ASSERT_EQ(gif.status, 0) << gif.err;
@@ -586,12 +591,7 @@ TEST(CliRenderTest, PlaysATrainedPolicyIntoAnMp4OrAGif) {
 // with --trace gives their steps; what would build another env is refused.
 TEST(CliRolloutTest, PlaysATrainedPolicyAsRenderDoes) {
   const std::string dir = temp_dir("rollout_policy");
-  std::ofstream(dir + "/task.json")
-      << R"({"goal": "navigate", "objects": {"arena": {"class": "wall", "width": 5, "height": 5},
-             "trees": {"class": "tree", "count": 1}}})";
-  const auto t = run_cli("train --spec src/domains/crafter/crafter.yaml --fidelity lf --task " +
-                         dir + "/task.json --steps 8192 --seed 1 --out " + dir + "/run");
-  ASSERT_EQ(t.status, 0) << t.err;
+  ASSERT_NO_FATAL_FAILURE(train_small_run(dir));
   for (const bool stochastic : {false, true}) {
     const std::string how = stochastic ? " --stochastic" : "";
     const auto video = run_cli("render --policy " + dir + "/run --episodes 3 --seed 4 --width 64" +
