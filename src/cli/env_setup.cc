@@ -13,6 +13,11 @@
 
 namespace lfgen::cli {
 
+bool names_an_env(const EnvRequest& request) {
+  return !request.spec_path.empty() || !request.fidelity.empty() || !request.task_path.empty() ||
+         !request.layout_path.empty();
+}
+
 BuiltEnv build_env(const EnvRequest& request) {
   const oomdp::Spec spec = oomdp::load_spec(request.spec_path);
   env::SpecEnvRequest r;

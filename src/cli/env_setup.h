@@ -25,6 +25,10 @@ struct EnvRequest {
 
 using BuiltEnv = env::SpecEnv;
 
+// Whether any of --spec, --fidelity, --task and --layout was given: `render --policy` and
+// `rollout --policy` take the run's own env and refuse them.
+bool names_an_env(const EnvRequest& request);
+
 // Reads the request's files and calls env::make_spec_env. Throws lfgen::Error (bad spec, task,
 // layout, options; a task the env cannot build).
 BuiltEnv build_env(const EnvRequest& request);

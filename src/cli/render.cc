@@ -35,8 +35,7 @@ struct RenderArgs {
 
 void run_render(const RenderArgs& args) {
   if (!args.policy.empty()) {
-    if (!args.request.spec_path.empty() || !args.request.fidelity.empty() ||
-        !args.request.task_path.empty() || !args.request.layout_path.empty() || args.beams) {
+    if (names_an_env(args.request) || args.beams) {
       throw Error(
           "render --policy plays the run's own task in its own env: leave out --spec, --task, "
           "--fidelity, --layout and --beams");

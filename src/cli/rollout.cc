@@ -89,7 +89,7 @@ std::vector<float> parse_actions(const std::string& text, const env::Space& spac
 // The env the rollout steps, and what the summary says of it.
 struct RolloutEnv {
   std::unique_ptr<env::Env> env;
-  Json about;  // env, fidelity, task, source_task (and run)
+  Json about;  // env, task, source_task; the fidelity (--spec) or the run (--policy)
 };
 
 // The policy a rollout plays: a trained agent, or nothing (random or given actions).
@@ -114,9 +114,7 @@ void run_rollout(const RolloutArgs& args) {
   rl::RunPolicy run;
 #endif
   if (!args.policy.empty()) {
-    if (!args.request.spec_path.empty() || !args.request.fidelity.empty() ||
-        !args.request.task_path.empty() || !args.request.layout_path.empty() ||
-        !args.actions.empty()) {
+    if (names_an_env(args.request) || !args.actions.empty()) {
       throw Error(
           "rollout --policy plays the run's own task in its own env: leave out --spec, "
           "--fidelity, --task, --layout and --actions");
