@@ -60,6 +60,15 @@ class Env {
   virtual void draw(Canvas& canvas, bool beams) const = 0;
   // The box a picture should show (the arena and its walls).
   virtual WorldBox world_box() const { return {}; }
+
+  // An exploration aid for training episodes: the probability that an episode starts with the
+  // task's object already in the gripper (the HER paper's aid for pick-and-place: Andrychowicz
+  // et al. 2017, sec. 4.1, start half of the training episodes with the box grasped). Only the
+  // trainer's training envs get it (rl/train.h, HerConfig::held_start); evaluations, rollouts
+  // and every other use see the task as defined. Applies from the next reset. An env without a
+  // held start (has_held_start() false) ignores it; the trainer refuses such a config first.
+  virtual bool has_held_start() const { return false; }
+  virtual void set_held_start(double /*probability*/) {}
 };
 
 }  // namespace lfgen::env

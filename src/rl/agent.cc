@@ -7,6 +7,9 @@
 #include <torch/torch.h>
 
 #include <mutex>
+#include <string>
+
+#include <fmt/format.h>
 
 #include "base/error.h"
 #include "env/env.h"
@@ -50,7 +53,17 @@ std::unique_ptr<Agent> make_agent(const AgentConfig& config, const env::Space& o
 std::unique_ptr<Agent> make_agent_for(const AgentConfig& config, const env::Env& env,
                                       std::uint64_t seed) {
   if (config.algo == Algo::kHer) require_goal_env(env);
+  require_held_start(config, env);
   return make_agent(config, env.observation_space(), env.action_space(), seed);
+}
+
+void require_held_start(const AgentConfig& config, const env::Env& env,
+                        const std::string& env_name) {
+  if (config.algo != Algo::kHer || config.her.held_start == 0.0 || env.has_held_start()) return;
+  throw Error(fmt::format(
+      "her.held_start {} asks training episodes to start with the object in the gripper, but {} "
+      "has no held start: set her.held_start to 0 in the agent file for it",
+      config.her.held_start, env_name.empty() ? "the env it trains in" : "env '" + env_name + "'"));
 }
 
 }  // namespace lfgen::rl

@@ -104,6 +104,10 @@ std::unique_ptr<Agent> make_agent(const AgentConfig& config, const env::Space& o
 // is refused before a search or earlier runs have spent their time, not after.
 std::unique_ptr<Agent> make_agent_for(const AgentConfig& config, const env::Env& env,
                                       std::uint64_t seed);
+// Refuses (lfgen::Error naming `env_name` and the fix) a HER config with held starts
+// (HerConfig::held_start > 0) for an env that has none. make_agent_for and the trainer call it.
+void require_held_start(const AgentConfig& config, const env::Env& env,
+                        const std::string& env_name = "");
 
 // Sets libtorch's intra-op threads and OpenBLAS's threads (process-wide), and raises glibc's
 // mmap/trim thresholds so that libtorch's short-lived tensors do not page-fault on every

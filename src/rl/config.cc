@@ -217,6 +217,7 @@ void her_fields(HerConfig& c, F&& f) {
   f("alpha_lr", c.alpha_lr);
   f("target_entropy", c.target_entropy);
   f("reward_scale", c.reward_scale);
+  f("held_start", c.held_start);
 }
 
 template <class F>
@@ -506,6 +507,7 @@ void check_limits(const AgentFile& f, const std::string& name) {  // `name` esca
   in(h.alpha_lr, 0, 1, "her.alpha_lr");
   in(h.target_entropy, -100, 100, "her.target_entropy");
   in(h.reward_scale, 0, 1e6, "her.reward_scale", true);
+  in(h.held_start, 0, 1, "her.held_start");
   at_most(f.agent.threads, kMaxThreads, "threads");
   at_most(f.stop.min_episodes, kMaxWindow, "stop.min_episodes");
   if (f.stop.min_episodes < 0) throw Error(name + ": stop.min_episodes must be >= 0");
@@ -634,6 +636,7 @@ void to_json(Json& j, const HerConfig& c) {
   // Keys added after her runs existed appear only when set: those runs' config.json stays as it
   // was (config.h).
   if (c.reward_scale == HerConfig{}.reward_scale) j.erase("reward_scale");
+  if (c.held_start == HerConfig{}.held_start) j.erase("held_start");
 }
 void to_json(Json& j, const StopCriterion& c) {
   j = fields_to_json(stop_table, c);

@@ -143,6 +143,13 @@ struct HerConfig {
   // (configs/pick_place_lf_agent.yaml). Written into config.json only when not 1, so that the
   // config.json of earlier her runs (which a resumed run compares with its own) is unchanged.
   double reward_scale = 1.0;
+  // The HER paper's exploration aid for pick-and-place (Andrychowicz et al. 2017, sec. 4.1: half
+  // of the training episodes start with the box grasped): the probability that a training
+  // episode starts with the object in the gripper (env::Env::set_held_start). Training episodes
+  // only: evaluations see the task as defined, so a training episode's success (curve.csv, the
+  // episodes criterion) counts held starts too. 0 (default) for the paper's agent; an env without
+  // held starts refuses any other value. Written into config.json only when set.
+  double held_start = 0.0;
 
   bool operator==(const HerConfig&) const = default;
 };

@@ -11,11 +11,14 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <sstream>
 
 #include "base/error.h"
+#include "env/goal_env.h"
 #include "env/registry.h"
 #include "oomdp/task.h"
+#include "rl/agent.h"
 #include "rl/config.h"
 #include "rl/evaluate.h"
 #include "rl/run_files_test.h"
@@ -100,6 +103,12 @@ TEST(HerConfig, KeysAreCheckedAndRoundTrip) {
   EXPECT_EQ(Json(scaled.agent)["her"]["reward_scale"], 0.001);
   EXPECT_EQ(agent_config_from_json(Json(scaled.agent)), scaled.agent);
   EXPECT_NE(refused("her: {reward_scale: 0}").find("her.reward_scale"), std::string::npos);
+  // held_start likewise.
+  EXPECT_FALSE(Json(f.agent)["her"].contains("held_start"));
+  const auto held = parse_agent_file("her: {held_start: 0.5}", base);
+  EXPECT_EQ(Json(held.agent)["her"]["held_start"], 0.5);
+  EXPECT_EQ(agent_config_from_json(Json(held.agent)), held.agent);
+  EXPECT_NE(refused("her: {held_start: 1.5}").find("her.held_start"), std::string::npos);
   EXPECT_NE(refused("her: {gamma: 1.0}").find("her.gamma"), std::string::npos);
   EXPECT_NE(refused("her: {buffer_size: 0}").find("her.buffer_size"), std::string::npos);
   EXPECT_NE(refused("her: {tau: 0}").find("her.tau"), std::string::npos);
@@ -170,6 +179,81 @@ TEST(HerAgent, RefusesDiscreteActionsAndEnvsWithoutGoals) {
     FAIL() << "trained on an env without goals";
   } catch (const Error& err) {
     EXPECT_NE(std::string(err.what()).find("goal-conditioned"), std::string::npos);
+  }
+}
+
+// Forwards to a PandaEnv and logs, per reset, whether the trainer set held starts on this env
+// and whether the episode started held.
+class HeldLogEnv final : public env::GoalEnv {
+ public:
+  using Log = std::vector<std::pair<bool, bool>>;  // (held starts set, episode held)
+  HeldLogEnv(std::unique_ptr<env::Env> inner, std::shared_ptr<Log> log)
+      : inner_(std::move(inner)), goal_(*env::as_goal_env(*inner_)), log_(std::move(log)) {}
+  const env::Space& observation_space() const override { return inner_->observation_space(); }
+  const env::Space& action_space() const override { return inner_->action_space(); }
+  void reset(std::uint64_t seed, std::span<float> obs) override {
+    inner_->reset(seed, obs);
+    log_->emplace_back(set_, inner_->layout_json()["object"] == "held");
+  }
+  env::StepResult step(std::span<const float> a, std::span<float> obs) override {
+    return inner_->step(a, obs);
+  }
+  int episode_steps() const override { return inner_->episode_steps(); }
+  int max_episode_steps() const override { return inner_->max_episode_steps(); }
+  Json state_json() const override { return inner_->state_json(); }
+  Json layout_json() const override { return inner_->layout_json(); }
+  void draw(env::Canvas& c, bool beams) const override { inner_->draw(c, beams); }
+  bool has_held_start() const override { return inner_->has_held_start(); }
+  void set_held_start(double p) override {
+    set_ = p > 0;
+    inner_->set_held_start(p);
+  }
+  env::GoalLayout goal_layout() const override { return goal_.goal_layout(); }
+  float compute_reward(std::span<const float> a, std::span<const float> d) const override {
+    return goal_.compute_reward(a, d);
+  }
+  bool is_success(std::span<const float> a, std::span<const float> d) const override {
+    return goal_.is_success(a, d);
+  }
+
+ private:
+  std::unique_ptr<env::Env> inner_;
+  const env::GoalEnv& goal_;
+  std::shared_ptr<Log> log_;
+  bool set_ = false;
+};
+
+// her.held_start reaches the training envs only: every training episode starts held at 1.0,
+// no evaluation episode does; an env without held starts is refused before any step.
+TEST(HerAgent, HeldStartsAreForTrainingEpisodesOnly) {
+  AgentConfig c = small_her(OffPolicyVariant::kDdpg);
+  c.her.held_start = 1.0;
+  auto log = std::make_shared<HeldLogEnv::Log>();
+  TrainTask t = train_task({"panda_pick_place", panda_task("pick_and_place"), {}});
+  t.make_env = [log] {
+    return std::make_unique<HeldLogEnv>(
+        env::make_env("panda_pick_place", panda_task("pick_and_place")), log);
+  };
+  auto agent = panda_agent(c, 5);
+  RunOptions run;
+  run.eval = {100, 2, 9};
+  train(*agent, {t}, StopCriterion{}, 200, run);
+  int training = 0, evaluation = 0;
+  for (const auto& [set, held] : *log) {
+    EXPECT_EQ(set, held);
+    (set ? training : evaluation) += 1;
+  }
+  EXPECT_GE(training, 4);     // 2 envs x 2 episodes of 50 steps
+  EXPECT_GE(evaluation, 12);  // 3 evaluations x 2 episodes x 2 modes
+  // The LF grid has no held start: refused, naming the key.
+  auto grid = env::make_env("pick_place_grid", grid_task("reach", 3, 3, 2));
+  AgentConfig dqn = small_her(OffPolicyVariant::kDqn);
+  dqn.her.held_start = 0.5;
+  try {
+    make_agent_for(dqn, *grid, 1);
+    FAIL() << "held starts accepted for an env without them";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("her.held_start"), std::string::npos) << e.what();
   }
 }
 

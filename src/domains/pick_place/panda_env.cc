@@ -22,6 +22,8 @@ constexpr double kHandDown[9] = {1, 0, 0, 0, -1, 0, 0, 0, -1};
 constexpr double kJointMargin = 0.05;  // rad: IK targets stay this far inside the limits
 constexpr double kStartHeight = 0.15;  // m: the effector's start above the table, at most
 constexpr double kMinGap = 0.045;      // m: cube centres at least this far apart along x or y
+constexpr std::uint64_t kHeldStartStream = 0x48454c44;  // "HELD": the held start's draw
+constexpr double kHeldSqueeze = 0.0005;  // m: a held start's pads inside the cube's faces
 constexpr double kPi = 3.14159265358979323846;
 // MuJoCo's picture: width / height. It spans the picture's width under the cairo views, so that
 // `lfgen render --width W` gives a MuJoCo view of W x 3W/4 pixels (640 x 480 by default).
@@ -153,8 +155,18 @@ PandaEnv::Layout PandaEnv::parse_layout(const Json& j, const PickPlaceTask& task
     return v;
   };
   Layout l;
-  if (!j.contains("object")) throw Error(where + "needs \"object\": [x, y]");
-  l.object = read_xy("object");
+  if (!j.contains("object")) throw Error(where + "needs \"object\": [x, y] or \"held\"");
+  if (j.at("object").is_string()) {
+    if (j.at("object").get<std::string>() != "held") {
+      throw Error(where +
+                  "object must be [x, y] (m, the cube's centre) or \"held\" (in the "
+                  "gripper), got " +
+                  j.at("object").dump());
+    }
+    l.held = true;
+  } else {
+    l.object = read_xy("object");
+  }
   const bool given = j.contains("distractor") && !j.at("distractor").is_null();
   if (task.objects == 2 && !given) {
     throw Error(where + "this task has 2 cubes: give \"distractor\": [x, y]");
@@ -164,7 +176,7 @@ PandaEnv::Layout PandaEnv::parse_layout(const Json& j, const PickPlaceTask& task
   }
   if (given) {
     l.distractor = read_xy("distractor");
-    if (std::abs(l.distractor[0] - l.object[0]) < 2 * kCubeHalf &&
+    if (!l.held && std::abs(l.distractor[0] - l.object[0]) < 2 * kCubeHalf &&
         std::abs(l.distractor[1] - l.object[1]) < 2 * kCubeHalf) {
       throw Error(where +
                   "the cubes overlap; their centres must be at least 0.04 m apart along x "
@@ -267,6 +279,10 @@ void PandaEnv::reset(std::uint64_t seed, std::span<float> obs) {
   const mjModel* m = pm_->model;
   mjData* d = d_.get();
   layout_ = fixed_ ? fixed_layout_ : draw_layout(seed);
+  if (!fixed_ && held_start_ > 0.0) {
+    Rng held(derive_seed(seed, kHeldStartStream));
+    layout_.held = held.uniform() < held_start_;
+  }
   // A full restore: MuJoCo's defaults for every field (warm start, contacts, applied forces),
   // then the episode's start.
   mj_resetData(m, d);
@@ -282,9 +298,21 @@ void PandaEnv::reset(std::uint64_t seed, std::span<float> obs) {
   std::fill(d->ctrl, d->ctrl + kArmJoints, 0.0);  // torques: control() sets them every step
   d->ctrl[kArmJoints] = d->ctrl[kArmJoints + 1] = kMaxWidth / 2;
   mj_forward(m, d);
+  const double* tcp = d->site_xpos + 3 * pm_->tcp_site;
+  if (layout_.held) {
+    // The cube's centre at the effector, the fingertip pads on its faces (half a millimetre
+    // in, so that the first substep finds the contacts).
+    const double q[7] = {tcp[0], tcp[1], tcp[2], 1, 0, 0, 0};
+    std::copy(q, q + 7, d->qpos + pm_->object_qpos);
+    d->qpos[kArmJoints] = d->qpos[kArmJoints + 1] = kCubeHalf - kHeldSqueeze;
+    d->ctrl[kArmJoints] = d->ctrl[kArmJoints + 1] = kCubeHalf - kHeldSqueeze;
+    mj_forward(m, d);
+  }
   mj_jacSite(m, d, jacp_.data(), jacr_.data(), pm_->tcp_site);
   if (task_.goal == Goal::kPick) {
-    desired_ = {layout_.object[0], layout_.object[1], kCubeHalf + kLift};
+    desired_ = layout_.held
+                   ? std::array<double, 3>{tcp[0], tcp[1], kCubeHalf + kLift}
+                   : std::array<double, 3>{layout_.object[0], layout_.object[1], kCubeHalf + kLift};
   } else {
     desired_ = layout_.target;
   }
@@ -431,6 +459,13 @@ void PandaEnv::control(const double* reference, const double* speed) {
   }
 }
 
+void PandaEnv::set_held_start(double probability) {
+  if (!(probability >= 0.0 && probability <= 1.0)) {
+    throw Error(fmt::format("{}: held start probability {} is outside [0, 1]", kName, probability));
+  }
+  held_start_ = probability;
+}
+
 bool PandaEnv::is_success(std::span<const float> achieved, std::span<const float> desired) const {
   LFGEN_CHECK(achieved.size() >= kGoalSize && desired.size() >= kGoalSize);
   if (task_.goal == Goal::kPick) return achieved[2] >= desired[2];
@@ -481,7 +516,7 @@ void PandaEnv::write_obs(std::span<float> obs) const {
 
 Json PandaEnv::layout_json() const {
   Json j;
-  j["object"] = {layout_.object[0], layout_.object[1]};
+  j["object"] = layout_.held ? Json("held") : Json{layout_.object[0], layout_.object[1]};
   j["distractor"] =
       task_.objects == 2 ? Json{layout_.distractor[0], layout_.distractor[1]} : Json(nullptr);
   j["target"] = {layout_.target[0], layout_.target[1], layout_.target[2]};

@@ -56,12 +56,19 @@
 // resting cube's centre (panda-gym's rule: a push can place the cube at those targets).
 // The arm starts in the posture that puts the effector at (0, 0, min(0.15, H + 0.05)), gripper
 // pointing down and open; the posture is solved once when the env is built.
+// Held start (set_held_start(p), training episodes only: env/env.h): with probability p (a draw
+// from its own stream of the episode's seed, so the layout's draws are unchanged) the cube
+// starts between the fingertip pads at the effector, the fingers on its faces, instead of on
+// the table; the distractor and the target are drawn as always. The hand does not squeeze until
+// the first action's closing command: the agent still has to hold the cube. A pick goal is then
+// the start's height over the table (the effector's x, y at z = 0.07), which holds while the
+// cube is held.
 //
 // Fixed layouts (EnvOptions.layout, the form of Env::layout_json()), metres:
-//   {"object": [x, y], "distractor": [x, y] or null, "target": [x, y, z]}
+//   {"object": [x, y] or "held", "distractor": [x, y] or null, "target": [x, y, z]}
 // the cubes inside the workspace's floor, no closer than 4 cm along both x and y, the target
 // inside the workspace (z in [0.02, H]); "distractor" required with 2 cubes, null or absent
-// with one.
+// with one; "object": "held" starts the cube in the gripper (held start, above).
 //
 // Differences from panda-gym's PandaPickAndPlace (the paper's HF env; panda_gym/envs/tasks/
 // pick_and_place.py and robots/panda.py, read at commit 10c4d8a):
@@ -87,7 +94,9 @@
 //   target      z in [0.02, H] before the table draw; panda-gym: 0.02 + [0, 0.2] (H = 0.2 is
 //               the target task's, so [0.02, 0.2] against [0.02, 0.22]); the cube is drawn
 //               before the target (panda-gym: the goal first)
-//   start       the effector at (0, 0, min(0.15, H + 0.05)); panda-gym: its neutral joints
+//   start       the effector at (0, 0, min(0.15, H + 0.05)); panda-gym: its neutral joints.
+//               Held starts (off unless the trainer sets them) are the HER paper's, which
+//               panda-gym and baselines do not have
 //   reward      +1 / -1 (the paper's); panda-gym's sparse reward is 0 / -1
 // Shared: 50 steps of 0.04 s, 5 cm success radius, 0.05 m and 0.2 m action scales, the
 // observation's layout, targets on the table with probability 0.3, a grasp that holds.
@@ -174,6 +183,11 @@ class PandaEnv final : public env::GoalEnv {
   float compute_reward(std::span<const float> achieved,
                        std::span<const float> desired) const override;
   bool is_success(std::span<const float> achieved, std::span<const float> desired) const override;
+  // Held start (above): p in [0, 1], else lfgen::Error.
+  bool has_held_start() const override { return true; }
+  void set_held_start(double probability) override;
+  // Whether this episode started with the cube in the gripper.
+  bool held_at_start() const { return layout_.held; }
 
   // For tests and benchmarks: the shared model and this env's simulation state.
   const PandaModel& panda() const { return *pm_; }
@@ -189,8 +203,9 @@ class PandaEnv final : public env::GoalEnv {
     void operator()(mjData* d) const;
   };
   struct Layout {
-    std::array<double, 2> object{}, distractor{};
+    std::array<double, 2> object{}, distractor{};  // object: unused when held
     std::array<double, 3> target{};
+    bool held = false;  // the cube starts in the gripper
   };
 
   static Layout parse_layout(const Json& j, const PickPlaceTask& task);
@@ -218,6 +233,7 @@ class PandaEnv final : public env::GoalEnv {
   std::array<double, kArmJoints> q_lo_{}, q_hi_{};  // the IK's limits: the joints' less a margin
   bool fixed_ = false;
   Layout fixed_layout_;
+  double held_start_ = 0.0;  // set_held_start's probability
 
   // Episode state: the simulation, and what the goals need.
   std::unique_ptr<mjData, DataDeleter> d_;

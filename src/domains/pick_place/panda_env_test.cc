@@ -306,6 +306,79 @@ TEST(PandaEnv, AGraspWithTheWeakestClosingCommandHoldsThroughFullSpeedLiftsAndCa
   EXPECT_FALSE(e->state_json()["held"].get<bool>());
 }
 
+// Held starts (the HER paper's exploration aid, training episodes only): the cube starts between
+// the pads at the effector; a closing command keeps it through a full-speed lift and carry, an
+// opening one drops it; the layout records it and replays it.
+TEST(PandaEnv, AHeldStartPutsTheCubeInTheGripperUntilTheFingersOpen) {
+  const auto task = pick_place_task("pick_and_place", 0.3, 0.3, 0.2);
+  auto e = make(kPanda, task);
+  ASSERT_TRUE(e->has_held_start());
+  e->set_held_start(1.0);
+  std::vector<float> obs(25);
+  e->reset(3, obs);
+  ASSERT_TRUE(panda(e).held_at_start());
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(obs[PandaEnv::kObjectPos + i], obs[PandaEnv::kEffectorPos + i], 0.002) << i;
+  }
+  EXPECT_NEAR(obs[PandaEnv::kWidth], 0.04, 0.002);
+  EXPECT_EQ(e->layout_json()["object"], "held");
+  const auto start = std::vector<float>(obs);
+  const float moves[][4] = {{0, 0, 1, -0.05F}, {1, 0, 0, -0.05F}, {0, -1, 0, -0.05F}};
+  for (const auto& m : moves) {
+    for (int t = 0; t < 3; ++t) e->step(m, obs);
+  }
+  EXPECT_GT(obs[PandaEnv::kObjectPos + 2], 0.2F) << "the held cube did not come up";
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(obs[PandaEnv::kObjectPos + i], obs[PandaEnv::kEffectorPos + i], 0.015) << i;
+  }
+  EXPECT_TRUE(e->state_json()["held"].get<bool>());
+  const float open[4] = {0, 0, 0, 1};
+  for (int t = 0; t < 15; ++t) e->step(open, obs);
+  EXPECT_LT(obs[PandaEnv::kObjectPos + 2], 0.025F) << "the opened fingers kept the cube";
+  // The layout replays the held start.
+  auto replay = make(kPanda, task, e->layout_json());
+  std::vector<float> again(25);
+  replay->reset(11, again);
+  EXPECT_EQ(again, start);
+  // A pick goal holds while the cube is held.
+  auto pick = make(kPanda, pick_place_task("pick", 0.3, 0.3, 0.2));
+  pick->set_held_start(1.0);
+  pick->reset(3, obs);
+  const float hold[4] = {0, 0, 0, -0.05F};
+  EXPECT_TRUE(pick->step(hold, obs).success);
+  EXPECT_THROW(e->set_held_start(1.5), Error);
+  EXPECT_THROW(e->set_held_start(-0.1), Error);
+  EXPECT_THROW(make(kPanda, task, Json{{"object", "grasped"}, {"target", {0.1, 0.1, 0.1}}}), Error);
+}
+
+// A held start is drawn with its probability from a stream of its own: every other episode,
+// and the target of every episode, is what the env without held starts draws for that seed.
+TEST(PandaEnv, HeldStartsComeAtTheirProbabilityAndChangeNothingElse) {
+  const auto task = pick_place_task("pick_and_place", 0.3, 0.3, 0.2);
+  auto plain = make(kPanda, task), aided = make(kPanda, task);
+  aided->set_held_start(0.5);
+  std::vector<float> a(25), b(25);
+  int held = 0;
+  const int n = 200;
+  for (int seed = 0; seed < n; ++seed) {
+    plain->reset(seed, a);
+    aided->reset(seed, b);
+    const bool h = panda(aided).held_at_start();
+    held += h ? 1 : 0;
+    if (!h) {
+      ASSERT_EQ(a, b) << "seed " << seed;
+    }
+    for (int i = 0; i < 3; ++i) ASSERT_EQ(a[PandaEnv::kDesired + i], b[PandaEnv::kDesired + i]);
+  }
+  EXPECT_GT(held, 70);  // 100 expected; 70 and 130 are 4.2 standard deviations away
+  EXPECT_LT(held, 130);
+  aided->set_held_start(0.0);
+  for (int seed = 0; seed < 20; ++seed) {
+    aided->reset(seed, b);
+    EXPECT_FALSE(panda(aided).held_at_start());
+  }
+}
+
 // DOMAINS.md: repeated equal actions move the effector within 10% of 0.05 m * a per step, along
 // each axis and both ways, with little motion across; the first two steps from rest excepted
 // (they bring about 9.5 kg of effective hand mass up to 1.25 m/s under the 300 N force limit).
