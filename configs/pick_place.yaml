@@ -9,16 +9,17 @@
 #
 # Sizing (issue 20, items 5-6; docs/results.md, "The pick-and-place experiment"): in LF the target is
 # learnt along the floor task first (>= 0.9 after 30k target steps) and not from scratch in
-# 200k, at ~1k LF steps/s; the search's 19 nodes of up to 300k LF steps each are at most ~1.5
-# core-hours. In HF, 3 x 128 (configs/pick_place_hf_agent.yaml) runs ~590 HF steps per
-# core-second on the idle machine (a gradient step 3.1 ms, 0.4 of them per HF step, an action
-# 0.39 ms); the paper's agent learnt the target along the push task in ~550-640k HF steps on the
-# earlier arm and not from scratch in 1M. 15 runs of at most 1M HF steps are at most ~3.5 hours
-# of both cores, more than one session holds beside other work: the run goes on in the
-# background across sessions and resumes from its folder (checkpoints every 50k HF steps).
-# Measured (main f012119, 2026-12-23): the LF search 3.48M LF steps, 35 minutes with two jobs;
-# the 15 HF runs about 4.5 hours of both cores, 450-690 HF steps per second a run with two
-# running; no run reached the HF threshold (docs/results.md has the table and the causes).
+# 200k, at ~1k LF steps/s; the search's 19 nodes of up to 300k LF steps each took 35 minutes
+# with two jobs (3.48M LF steps). In HF, 3 x 128 with held starts (configs/pick_place_hf_agent.yaml)
+# learnt the push-first curriculum's target within 100k target steps after a 400k push (seed 3;
+# 3 x 256 without held starts needed 1.0M), and nothing from scratch showed a lift by 400k. A
+# run's budget is 1.5M HF steps, source steps included, so that a scratch run that learns late
+# still counts: 15 runs are at most 22.5M HF steps; at ~450-600 HF steps per second a run with
+# two running (3 x 128), at most ~6 hours of both cores, more than one session holds beside
+# other work: the run goes on in the background across sessions and resumes from its folder
+# (checkpoints every 50k HF steps).
+# The previous run (main f012119, 2026-12-23: 3 x 128 without held starts, 1M HF steps a run)
+# reached the threshold in no run (docs/results.md has that table and its causes).
 spec: ../src/domains/pick_place/pick_place.yaml
 seeds: 3
 conditions: [scratch, lf_curriculum, lf_curriculum_noisy, handcrafted, random]
@@ -35,5 +36,5 @@ hf:
   algo: her
   agent: pick_place_hf_agent.yaml
   source_steps: 400000     # per source task, each until its threshold
-  target_steps: 1000000    # every run's HF steps, source steps included
+  target_steps: 1500000    # every run's HF steps, source steps included
   stop_at_threshold: true
