@@ -12,7 +12,7 @@
 # 200k, at ~1k LF steps/s; the search's 19 nodes of up to 300k LF steps each took 35 minutes
 # with two jobs (3.48M LF steps). In HF, 3 x 128 with held starts (configs/pick_place_hf_agent.yaml)
 # learnt the push-first curriculum's target within 100k target steps after a 400k push (seed 3;
-# 3 x 256 without held starts needed 1.0M), and nothing from scratch showed a lift by 400k. A
+# 3 x 256 without held starts needed 1.0M); from scratch at 3 x 256 nothing by 400k. A
 # run's budget is 1.5M HF steps, source steps included, so that a scratch run that learns late
 # still counts: 15 runs are at most 22.5M HF steps; at ~450-600 HF steps per second a run with
 # two running (3 x 128), at most ~6 hours of both cores, more than one session holds beside
