@@ -25,8 +25,8 @@
 # 3 x 256 without them learnt the lift after 1.0M target steps (0.45 at 450k, 0.75 at 850k); with
 # them from the same push-end policy, 0.85 at 200k; at 3 x 128 with them in the push and the
 # target, 0.35 at the target's start and 0.95 at 100k. From scratch at 3 x 256 they showed
-# nothing by 400k (greedy 0.00-0.05); the experiment's first scratch run at 3 x 128 with them
-# reached the threshold at 460k (0.20 at 350k, 0.60 at 380k).
+# nothing by 400k (greedy 0.00-0.05); the experiment's three scratch runs at 3 x 128 with them
+# reached the threshold at 460k, 570k and 580k.
 her: {hidden: [128, 128, 128], held_start: 0.5}
 stop: {source: evaluation, eval_every: 10000, eval_episodes: 20, threshold: 0.85}
 checkpoint_every: 50000
