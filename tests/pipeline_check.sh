@@ -12,7 +12,9 @@
 #                     again writes the curriculum.json of an uninterrupted search
 #   experiment_resume a tiny experiment killed inside an LF search and inside an HF run (kill
 #                     points: LFGEN_KILL_AT, base/kill_point.h) and run again ends with the same
-#                     summary; its per-run time-to-threshold is the trainer's
+#                     summary; its per-run time-to-threshold is the trainer's; an archive of
+#                     it (tools/archive_experiment.sh: no checkpoints) is read back, only its
+#                     unfinished run trained again, to the same summary
 #   experiment_evaluation  a tiny experiment whose LF and HF agents stop on evaluations
 #                     (stop.source: evaluation): every task is evaluated, a target stops at its
 #                     threshold, and each run's time-to-threshold in summary.json is the
@@ -227,6 +229,22 @@ PY
     "$lfgen" experiment "$work/tiny.yaml" --out "$work/cut" --quiet --no-plot > /dev/null
     [ "$(stat -c %Y "$work/cut/runs/scratch/seed_0/result.json")" = "$before" ] || fail "a finished run ran again"
     cmp "$work/full/summary.json" "$work/cut/summary.json" || fail "re-run changed the summary"
+    # Archived without checkpoints (tools/archive_experiment.sh), with one run as if cut inside
+    # it: the archive leaves that run out, and the same command trains it alone, from its start,
+    # to the same summary.
+    cp -r "$work/full" "$work/partial"
+    rm "$work/partial/runs/random/seed_1/result.json"
+    bash "$src/tools/archive_experiment.sh" "$work/partial" "$work/archive" > /dev/null
+    [ -z "$(find "$work/archive" -name checkpoint.bin -o -name lfgen.lock)" ] ||
+      fail "the archive holds checkpoints or locks"
+    [ -e "$work/archive/runs/random/seed_1" ] && fail "the archive holds an unfinished run"
+    "$lfgen" experiment "$work/tiny.yaml" --out "$work/archive" --quiet --no-plot > /dev/null
+    trained=$(cd "$work/archive" && find . -name checkpoint.bin | sort | tr '\n' ' ')
+    [ "$trained" = "./runs/random/seed_1/checkpoint.bin " ] ||
+      fail "the archive's finished runs were trained again, or the cut one was not: $trained"
+    cmp "$work/full/summary.json" "$work/archive/summary.json" || fail "the archive's summary differs"
+    bash "$src/tools/archive_experiment.sh" "$work/partial" "$work/archive" > /dev/null 2>&1 &&
+      fail "an archive over a folder that is not empty was accepted"
     ;;
   experiment_evaluation)
     cat > "$work/eval_agent.yaml" <<YAML

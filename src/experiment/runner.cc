@@ -408,6 +408,7 @@ class Experiment {
     run.dir = dir.string();
     if (hf_agent_.checkpoint_every) run.checkpoint_every = *hf_agent_.checkpoint_every;
     run.extra = Json{{"condition", cname}, {"experiment_seed", rs.seed}};
+    run.needs_final_agent = false;  // only the result is used: an archived run needs no checkpoint
     if (hf_agent_.stop.on_evaluation()) {
       run.eval.every = hf_agent_.stop.eval_every;
       run.eval.episodes = hf_agent_.stop.eval_episodes;

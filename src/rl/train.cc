@@ -434,12 +434,15 @@ class Training {
       }
       agent_.load_state(parts.agent);
     }
-    if (fs::exists(result_path_) && fs::exists(ckpt_path_)) {
+    if (fs::exists(result_path_) && (fs::exists(ckpt_path_) || !run_.needs_final_agent)) {
       try {
         return TrainResult::from_json(parse_json_file(result_path_));  // finished: nothing to do
       } catch (const Error& e) {
-        throw Error("'" + result_path_.string() + "' is damaged (" + e.what() +
-                    "): delete it and run again to write it from the final checkpoint");
+        throw Error("'" + result_path_.string() + "' is damaged (" + e.what() + "): " +
+                    (fs::exists(ckpt_path_)
+                         ? "delete it and run again to write it from the final checkpoint"
+                         : "the run has no checkpoint to write it from: delete the run "
+                           "directory to run it again"));
       }
     }
     curve_.open(dir_ / "curve.csv", kCurveHeader, &st_.curve_bytes);

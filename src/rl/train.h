@@ -44,8 +44,9 @@
 //   lfgen.lock    held (base/folder_lock.h) while train() writes the directory: a second
 //                 train() on it, in this process or another, is refused naming the holder
 // train() on a finished directory trains nothing: it loads the final agent and returns the
-// stored result. On a cut-off directory it resumes from the checkpoint (curve.csv and eval.csv
-// are cut back to the checkpoint's rows) and ends as the uninterrupted run would have.
+// stored result (without a checkpoint too, where RunOptions::needs_final_agent is false). On a
+// cut-off directory it resumes from the checkpoint (curve.csv and eval.csv are cut back to the
+// checkpoint's rows) and ends as the uninterrupted run would have.
 //
 // A NaN or infinity in a loss, a gradient norm or a parameter stops the run with lfgen::Error;
 // the last checkpoint (all finite) stays.
@@ -116,6 +117,12 @@ struct RunOptions {
   EvalOptions eval;             // evaluation of the last task (see above); every = 0: none
   // Called for each episode the criterion sees (after it is written to curve.csv).
   std::function<void(const EpisodeRecord&)> on_episode;
+  // false: the caller does not use the agent after train() (the experiment's HF runs), so a
+  // finished directory whose checkpoint.bin was removed (it holds the replay: tens of MB; an
+  // archived run keeps its small files) still counts as finished and is read back from its
+  // result.json; the agent is then left as it was. true: a finished run needs its checkpoint,
+  // whose final agent is loaded.
+  bool needs_final_agent = true;
   // Test hook: stop (as if killed, writing nothing more) after this many updates in this call;
   // 0: never. The returned result has finished = false.
   long long stop_after_updates = 0;

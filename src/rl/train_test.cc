@@ -189,6 +189,61 @@ TEST(Train, FinishedRunIsNotRunAgainAndOtherConfigIsRefused) {
   fs::remove_all(dir);
 }
 
+// An archived run keeps its small files and drops checkpoint.bin (the replay). A caller that
+// needs no final agent (the experiment's HF runs) reads it back as finished: nothing trains and
+// no file changes. One that needs the final agent trains it again, to the same result.
+TEST(Train, AFinishedRunWithoutItsCheckpointIsReadBackWhenNoAgentIsNeeded) {
+  const auto dir = fresh_dir("archived");
+  RunOptions run;
+  run.seed = 5;
+  run.dir = dir.string();
+  auto a = crafter_agent(small_ppo(), 5);
+  const auto r1 = train(*a, two_crafter_tasks(), StopCriterion{}, 8'000, run);
+  const std::string curve = read(dir / "curve.csv");
+  const std::string result = read(dir / "result.json");
+  const auto weights = a->flat_parameters();
+  ASSERT_TRUE(fs::remove(dir / "checkpoint.bin"));
+
+  int episodes = 0;
+  run.on_episode = [&](const EpisodeRecord&) { ++episodes; };
+  run.needs_final_agent = false;
+  auto b = crafter_agent(small_ppo(), 5);
+  const auto untouched = b->flat_parameters();
+  const auto r2 = train(*b, two_crafter_tasks(), StopCriterion{}, 8'000, run);
+  EXPECT_EQ(episodes, 0);
+  EXPECT_EQ(r2.to_json(), r1.to_json());
+  EXPECT_EQ(b->flat_parameters(), untouched);
+  EXPECT_EQ(read(dir / "curve.csv"), curve);
+  EXPECT_EQ(read(dir / "result.json"), result);
+  EXPECT_FALSE(fs::exists(dir / "checkpoint.bin"));
+
+  // A damaged result.json with no checkpoint behind it names the way out that exists.
+  std::ofstream(dir / "result.json", std::ios::trunc) << "{}";
+  std::string m;
+  try {
+    train(*b, two_crafter_tasks(), StopCriterion{}, 8'000, run);
+  } catch (const Error& e) {
+    m = e.what();
+  }
+  EXPECT_NE(m.find("result.json' is damaged"), std::string::npos) << m;
+  EXPECT_NE(m.find("no checkpoint"), std::string::npos) << m;
+  std::ofstream(dir / "result.json", std::ios::trunc) << result;
+
+  run.needs_final_agent = true;
+  auto c = crafter_agent(small_ppo(), 5);
+  const auto r3 = train(*c, two_crafter_tasks(), StopCriterion{}, 8'000, run);
+  EXPECT_GT(episodes, 0);
+  Json whole = Json::parse(result);
+  whole.erase("wall_seconds");
+  EXPECT_EQ(result_without_wall(dir / "result.json"), whole);
+  EXPECT_EQ(csv_rows(dir / "curve.csv").size(),
+            static_cast<std::size_t>(std::count(curve.begin(), curve.end(), '\n')));
+  EXPECT_EQ(c->flat_parameters(), weights);
+  EXPECT_EQ(r3.tasks, r1.tasks);
+  EXPECT_TRUE(fs::exists(dir / "checkpoint.bin"));
+  fs::remove_all(dir);
+}
+
 TEST(Train, PolicyCarriesAcrossTasks) {
   // Learn the 6x6 task to threshold; the 7x7 task then starts from that policy. Its first
   // evaluation (64 episodes on fixed seeds, before any training on 7x7) succeeds far more often
