@@ -17,7 +17,7 @@
 # still counts: 15 runs are at most 22.5M HF steps; at ~450-600 HF steps per second a run with
 # two running (3 x 128), at most ~6 hours of both cores. Measured (2026-12-24, alone on the
 # machine): ~660 HF steps per second a run with two running, the LF search 18 minutes, the
-# finished runs 0.46M-0.83M HF steps each; about 3 hours in all, more than a session: the run
+# finished runs 0.46M-1.2M HF steps each; about 3 hours in all, more than a session: the run
 # goes on across sessions from its archive, results/pick_place/ (tools/archive_experiment.sh:
 # finished runs without their checkpoints; copy it to a folder and run this config on it).
 # The previous run (main f012119, 2026-12-23: 3 x 128 without held starts, 1M HF steps a run)
