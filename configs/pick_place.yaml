@@ -17,9 +17,9 @@
 # still counts: 15 runs are at most 22.5M HF steps; at ~450-600 HF steps per second a run with
 # two running (3 x 128), at most ~6 hours of both cores. Measured (2026-12-24, alone on the
 # machine): ~660 HF steps per second a run with two running, the LF search 18 minutes, the
-# finished runs 0.46M-1.2M HF steps each; about 3 hours in all, more than a session: the run
-# goes on across sessions from its archive, results/pick_place/ (tools/archive_experiment.sh:
-# finished runs without their checkpoints; copy it to a folder and run this config on it).
+# runs 0.46M-1.2M HF steps each; about 2 h 50 min in all, across two sessions (it resumed from
+# its folder). The finished run is results/pick_place/ (tools/archive_experiment.sh: without
+# checkpoints; copy it to a folder and run this config on it to get its summary again).
 # The previous run (main f012119, 2026-12-23: 3 x 128 without held starts, 1M HF steps a run)
 # reached the threshold in no run (docs/results.md has that table and its causes).
 spec: ../src/domains/pick_place/pick_place.yaml
