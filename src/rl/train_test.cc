@@ -129,7 +129,7 @@ TEST(Train, DamagedFilesFoundOnResumeAreNamed) {
   run.checkpoint_every = 2048;
   const auto dir = fresh_dir("damaged");
   run.dir = dir.string();
-  auto message = [&](RunOptions r) -> std::string {
+  auto message = [&](const RunOptions& r) -> std::string {
     auto a = crafter_agent(small_ppo(), 4);
     try {
       train(*a, two_crafter_tasks(), StopCriterion{}, 8'000, r);
