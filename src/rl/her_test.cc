@@ -182,8 +182,8 @@ TEST(HerAgent, RefusesDiscreteActionsAndEnvsWithoutGoals) {
   }
 }
 
-// Forwards to a PandaEnv and logs, per reset, whether the trainer set held starts on this env
-// and whether the episode started held.
+// Forwards to a pick-and-place env (either fidelity) and logs, per reset, whether the trainer set
+// held starts on this env and whether the episode started held.
 class HeldLogEnv final : public env::GoalEnv {
  public:
   using Log = std::vector<std::pair<bool, bool>>;  // (held starts set, episode held)
@@ -245,12 +245,33 @@ TEST(HerAgent, HeldStartsAreForTrainingEpisodesOnly) {
   }
   EXPECT_GE(training, 4);     // 2 envs x 2 episodes of 50 steps
   EXPECT_GE(evaluation, 12);  // 3 evaluations x 2 episodes x 2 modes
-  // The LF grid has no held start: refused, naming the key.
-  auto grid = env::make_env("pick_place_grid", grid_task("reach", 3, 3, 2));
+  // The LF grid has held starts too (DQN + HER): the same for its training episodes.
   AgentConfig dqn = small_her(OffPolicyVariant::kDqn);
+  dqn.her.held_start = 1.0;
+  auto grid_log = std::make_shared<HeldLogEnv::Log>();
+  TrainTask g = train_task({"pick_place_grid", grid_task("pick_and_place", 3, 3, 2), {}});
+  g.make_env = [grid_log] {
+    return std::make_unique<HeldLogEnv>(
+        env::make_env("pick_place_grid", grid_task("pick_and_place", 3, 3, 2)), grid_log);
+  };
+  auto grid = env::make_env("pick_place_grid", grid_task("pick_and_place", 3, 3, 2));
+  auto lf_agent = make_agent_for(dqn, *grid, 5);
+  train(*lf_agent, {g}, StopCriterion{}, 200, run);
+  training = evaluation = 0;
+  for (const auto& [set, held] : *grid_log) {
+    EXPECT_EQ(set, held);
+    (set ? training : evaluation) += 1;
+  }
+  EXPECT_GE(training, 4);
+  EXPECT_GE(evaluation, 12);
+  // An env without held starts (bit flipping) is refused, naming the key.
+  testing::register_test_envs();
+  env::EnvOptions bits;
+  bits.values["bits"] = 4;
+  auto flips = env::make_env("rl_bits", oomdp::Task{}, bits);
   dqn.her.held_start = 0.5;
   try {
-    make_agent_for(dqn, *grid, 1);
+    make_agent_for(dqn, *flips, 1);
     FAIL() << "held starts accepted for an env without them";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("her.held_start"), std::string::npos) << e.what();

@@ -130,7 +130,8 @@ GridEnv::Layout GridEnv::parse_layout(const Json& j) const {
     if (!j.contains(key)) throw Error(where + "needs \"" + key + "\": [x, y, z]");
     const Json& p = j.at(key);
     if (!p.is_array() || p.size() != 3) {
-      throw Error(where + key + " must be [x, y, z] (cells), got " + p.dump());
+      throw Error(where + key + " must be [x, y, z] (cells)" +
+                  (std::string(key) == "object" ? " or \"held\"" : "") + ", got " + p.dump());
     }
     int v[3];
     for (int i = 0; i < 3; ++i) {
@@ -151,9 +152,12 @@ GridEnv::Layout GridEnv::parse_layout(const Json& j) const {
   };
   Layout l;
   l.effector = read_cell("effector");
-  l.object = read_cell("object");
+  l.held = j.contains("object") && j.at("object") == "held";
+  l.object = l.held ? l.effector : read_cell("object");
   l.target = read_cell("target");
-  if (l.object.z != 0) throw Error(where + "the object must start on the floor (z = 0)");
+  if (l.object.z != 0 && !l.held) {
+    throw Error(where + "the object must start on the floor (z = 0), or be \"held\"");
+  }
   const bool wants = task_.objects == 2 && nx_ * ny_ > 1;
   const bool given = j.contains("distractor") && !j.at("distractor").is_null();
   if (wants && !given) {
@@ -191,7 +195,9 @@ void GridEnv::reset(std::uint64_t seed, std::span<float> obs) {
     target_ = fixed_layout_.target;
     distractor_ = fixed_layout_.distractor;
     has_distractor_ = fixed_layout_.has_distractor;
+    closed_ = held_ = fixed_layout_.held;
   } else {
+    closed_ = held_ = false;
     Rng rng(seed);
     const int floor = nx_ * ny_, cells = floor * nz_;
     has_distractor_ = num_distractor_cells_ > 0;
@@ -216,12 +222,23 @@ void GridEnv::reset(std::uint64_t seed, std::span<float> obs) {
       target_ = floor > skips ? cell(draw_except(rng, floor, skip, skips)) : object_;
     }
     effector_ = cells > skips ? cell(draw_except(rng, cells, skip, skips)) : object_;
+    // A held start: its own stream, so that the draws above are the same with or without it.
+    if (held_start_ > 0.0 && Rng(derive_seed(seed, kHeldStartStream)).uniform() < held_start_) {
+      object_ = effector_;
+      closed_ = held_ = true;
+    }
   }
   start_ = object_;
-  closed_ = held_ = false;
   steps_ = 0;
   done_ = false;
   write_obs(obs);
+}
+
+void GridEnv::set_held_start(double probability) {
+  if (!(probability >= 0.0 && probability <= 1.0)) {
+    throw Error(fmt::format("{}: held start probability {} is outside [0, 1]", kName, probability));
+  }
+  held_start_ = probability;
 }
 
 bool GridEnv::is_success(std::span<const float> achieved, std::span<const float> desired) const {
@@ -296,7 +313,7 @@ void GridEnv::write_obs(std::span<float> obs) const {
     case Goal::kPick:
       // Only a held cube's height counts (grid_env.h).
       put(kAchieved, object_.x, object_.y, held_ ? object_.z : 0);
-      put(kDesired, start_.x, start_.y, start_.z + 1);
+      put(kDesired, start_.x, start_.y, 1);  // one cell up: a held start's cube may start higher
       break;
     case Goal::kPickAndPlace:
       put(kAchieved, object_.x, object_.y, object_.z);
@@ -314,7 +331,7 @@ Json cell_json(int x, int y, int z) {
 Json GridEnv::layout_json() const {
   Json j;
   j["effector"] = cell_json(effector_.x, effector_.y, effector_.z);
-  j["object"] = cell_json(object_.x, object_.y, object_.z);
+  j["object"] = held_ ? Json("held") : cell_json(object_.x, object_.y, object_.z);
   j["target"] = cell_json(target_.x, target_.y, target_.z);
   j["distractor"] =
       has_distractor_ ? cell_json(distractor_.x, distractor_.y, distractor_.z) : Json(nullptr);
@@ -323,6 +340,7 @@ Json GridEnv::layout_json() const {
 
 Json GridEnv::state_json() const {
   Json j = layout_json();
+  j["object"] = cell_json(object_.x, object_.y, object_.z);  // cells, held or not
   j["steps"] = steps_;
   j["gripper"] = closed_ ? "closed" : "open";
   j["held"] = held_;

@@ -64,9 +64,19 @@
 // out (it would block nothing the effector can reach; docs/user-guide.md lists it among the
 // differences from DOMAINS.md).
 //
+// Held start (set_held_start(p), training episodes only: env/env.h; the LF twin of
+// panda_env.h's): with probability p (a draw from its own stream of the episode's seed, so the
+// placement's draws above are unchanged) the cube starts held in the effector's cell, the
+// gripper closed, instead of on its floor cell; the distractor, the target and the effector
+// are drawn as always. The agent keeps it by not toggling: a toggle releases it, and it falls.
+// A pick goal is then one cell above the floor under the effector, which holds while the cube
+// is held off the floor. Only random layouts draw held starts.
+//
 // Fixed layouts (EnvOptions.layout, the form of Env::layout_json()):
-//   {"effector": [x, y, z], "object": [x, y, 0], "target": [x, y, z],
+//   {"effector": [x, y, z], "object": [x, y, 0] or "held", "target": [x, y, z],
 //    "distractor": [x, y, 0] or null}
+// "held": the cube in the effector's cell and the gripper closed (layout_json() writes it while
+// the cube is held, so a held start or any held state replays; state_json() keeps its cell).
 // "distractor" is required (a floor cell) in a 2-object task with more than one floor cell and
 // must be null or absent otherwise; no two of effector, cube, target may be on the distractor.
 //
@@ -128,6 +138,9 @@ class GridEnv final : public env::GoalEnv {
                        std::span<const float> desired) const override;
   bool is_success(std::span<const float> achieved, std::span<const float> desired) const override;
   bool terminates_on_success() const override { return true; }
+  bool has_held_start() const override { return true; }
+  // Throws lfgen::Error when `probability` is outside [0, 1].
+  void set_held_start(double probability) override;
 
  private:
   struct Cell {
@@ -137,6 +150,7 @@ class GridEnv final : public env::GoalEnv {
   struct Layout {
     Cell effector, object, target, distractor;
     bool has_distractor = false;
+    bool held = false;  // "object": "held": in the effector's cell, the gripper closed
   };
 
   int index(const Cell& c) const { return c.x + nx_ * (c.y + ny_ * c.z); }
@@ -160,6 +174,7 @@ class GridEnv final : public env::GoalEnv {
   env::Space obs_space_, act_space_;
   bool fixed_ = false;
   Layout fixed_layout_;
+  double held_start_ = 0.0;  // set_held_start's probability
   // Floor cells where a distractor leaves the rest connected (ascending indices).
   std::array<std::int16_t, kMaxSide * kMaxSide> distractor_cells_{};
   int num_distractor_cells_ = 0;

@@ -512,5 +512,90 @@ TEST(PickPlaceGrid, ScriptedPolicySolvesEveryGoalOnRandomTasks) {
   }
 }
 
+// Held starts (the LF twin of panda_env's, training episodes only): the cube starts held in the
+// effector's cell, the gripper closed; moves carry it, a toggle drops it to the floor; the
+// layout records it as "held" and replays it; a pick goal holds once the held cube is a cell up.
+TEST(PickPlaceGrid, AHeldStartPutsTheCubeInTheEffectorsCellUntilAToggle) {
+  const auto task = pick_place_task("pick_and_place", 4, 4, 3);
+  auto e = make(kGrid, task);
+  ASSERT_TRUE(e->has_held_start());
+  e->set_held_start(1.0);
+  std::vector<float> obs(GridEnv::kObsSize);
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    e->reset(seed, obs);
+    const Cell ef = cell_at(obs, GridEnv::kEffectorPos), t = cell_at(obs, GridEnv::kTargetPos);
+    ASSERT_EQ(cell_at(obs, GridEnv::kObjectPos), ef) << "seed " << seed;
+    ASSERT_EQ(obs, expected(ef, ef, t, true, true)) << "seed " << seed;
+    EXPECT_EQ(e->layout_json()["object"], "held");
+    EXPECT_EQ(e->state_json()["object"].get<Cell>(), ef);  // traces keep the cell
+    // The layout replays the held start.
+    auto replay = make(kGrid, task, e->layout_json());
+    std::vector<float> again(GridEnv::kObsSize);
+    replay->reset(7, again);
+    ASSERT_EQ(again, obs) << "seed " << seed;
+    if (ef == t) continue;  // the goal holds at the start: nothing to carry
+    // A move the workspace allows carries the cube; a toggle drops it to the floor.
+    const int a = ef[0] + 1 < 4 ? GridEnv::kPlusX : GridEnv::kMinusX;
+    const Cell moved{ef[0] + (a == GridEnv::kPlusX ? 1 : -1), ef[1], ef[2]};
+    if (moved == t) continue;
+    act(*e, a, obs);
+    ASSERT_EQ(obs, expected(moved, moved, t, true, true)) << "seed " << seed;
+    act(*e, GridEnv::kToggle, obs);
+    const Cell fell{moved[0], moved[1], 0};
+    if (fell == t) continue;
+    ASSERT_EQ(obs, expected(moved, fell, t, false, false)) << "seed " << seed;
+  }
+  // A pick goal: one cell above the floor under the effector; the held cube meets it once it is
+  // a cell up (at once when it starts there).
+  auto pick = make(kGrid, pick_place_task("pick", 4, 4, 3));
+  pick->set_held_start(1.0);
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    pick->reset(seed, obs);
+    const Cell ef = cell_at(obs, GridEnv::kEffectorPos);
+    EXPECT_EQ(desired_at(obs), (Cell{ef[0], ef[1], 1})) << "seed " << seed;
+    EXPECT_TRUE(act(*pick, GridEnv::kPlusZ, obs).success) << "seed " << seed;
+  }
+  EXPECT_THROW(e->set_held_start(1.5), Error);
+  EXPECT_THROW(e->set_held_start(-0.1), Error);
+  EXPECT_THROW(make(kGrid, task, layout({0, 0, 1}, {0, 0, 1}, {1, 1, 1})), Error);
+  EXPECT_THROW(make(kGrid, task,
+                    Json{{"effector", {0, 0, 1}},
+                         {"object", "grasped"},
+                         {"target", {1, 1, 1}},
+                         {"distractor", nullptr}}),
+               Error);
+}
+
+// A held start is drawn with its probability from a stream of its own: every other episode is
+// what the env without held starts draws for that seed, and so are the effector, the target and
+// the distractor of every episode.
+TEST(PickPlaceGrid, HeldStartsComeAtTheirProbabilityAndChangeNothingElse) {
+  const auto task = pick_place_task("pick_and_place", 4, 3, 2, 2);
+  auto plain = make(kGrid, task), aided = make(kGrid, task);
+  aided->set_held_start(0.5);
+  std::vector<float> a(GridEnv::kObsSize), b(GridEnv::kObsSize);
+  int held = 0;
+  const int n = 200;
+  for (int seed = 0; seed < n; ++seed) {
+    plain->reset(seed, a);
+    aided->reset(seed, b);
+    const bool h = b[GridEnv::kHeld] > 0.5F;
+    held += h ? 1 : 0;
+    if (!h) {
+      ASSERT_EQ(a, b) << "seed " << seed;
+    }
+    EXPECT_EQ(cell_at(a, GridEnv::kEffectorPos), cell_at(b, GridEnv::kEffectorPos));
+    EXPECT_EQ(cell_at(a, GridEnv::kTargetPos), cell_at(b, GridEnv::kTargetPos));
+    EXPECT_EQ(plain->state_json()["distractor"], aided->state_json()["distractor"]);
+  }
+  EXPECT_GT(held, 70);  // 100 expected; 70 and 130 are 4.2 standard deviations away
+  EXPECT_LT(held, 130);
+  aided->set_held_start(0.0);
+  for (int seed = 0; seed < 20; ++seed) {
+    aided->reset(seed, b);
+    EXPECT_EQ(b[GridEnv::kHeld], 0.0F);
+  }
+}
+
 }  // namespace
 }  // namespace lfgen::domains::pick_place

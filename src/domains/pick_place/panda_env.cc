@@ -22,7 +22,6 @@ constexpr double kHandDown[9] = {1, 0, 0, 0, -1, 0, 0, 0, -1};
 constexpr double kJointMargin = 0.05;  // rad: IK targets stay this far inside the limits
 constexpr double kStartHeight = 0.15;  // m: the effector's start above the table, at most
 constexpr double kMinGap = 0.045;      // m: cube centres at least this far apart along x or y
-constexpr std::uint64_t kHeldStartStream = 0x48454c44;  // "HELD": the held start's draw
 constexpr double kHeldSqueeze = 0.0005;  // m: a held start's pads inside the cube's faces
 constexpr double kPi = 3.14159265358979323846;
 // MuJoCo's picture: width / height. It spans the picture's width under the cairo views, so that

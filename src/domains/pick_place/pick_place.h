@@ -22,6 +22,7 @@
 //   pick_and_place  the cube at the target (LF: in the target's cell; HF: within 5 cm)
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <span>
 #include <string>
@@ -41,6 +42,9 @@ namespace lfgen::domains::pick_place {
 // One LF cell is this many metres (the spec's discretization X), so HF = 0.05 * LF.
 inline constexpr double kCellSize = 0.05;
 inline constexpr int kMaxObjects = 2;
+// The stream of an episode's seed that a held start draws from (both envs: env::Env::
+// set_held_start), apart from the layout's draws, so a probability of 0 changes no episode.
+inline constexpr std::uint64_t kHeldStartStream = 0x48454c44;  // "HELD"
 
 enum class Goal { kReach, kPick, kPickAndPlace };
 // Throws lfgen::Error naming `env` and the known goals.
