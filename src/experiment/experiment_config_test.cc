@@ -6,6 +6,7 @@
 
 #include "base/error.h"
 #include "oomdp/spec.h"
+#include "rl/config.h"
 
 namespace lfgen::experiment {
 namespace {
@@ -61,6 +62,29 @@ TEST(ExperimentConfig, AcceptsHerAndTheShippedPickPlaceConfig) {
   const auto smoke =
       load_experiment_config(std::string(LFGEN_SOURCE_DIR) + "/configs/pick_place_smoke.yaml");
   EXPECT_EQ(smoke.hf.agent_file, pp.hf.agent_file);
+}
+
+// configs/pick_place_lf_held.yaml is configs/pick_place.yaml with held starts in LF: the same
+// experiment but for the LF agent, whose file is the LF agent's with her.held_start 0.5.
+TEST(ExperimentConfig, TheLfHeldConfigIsPickPlaceWithHeldStartsInLf) {
+  const std::string dir = std::string(LFGEN_SOURCE_DIR) + "/configs/";
+  const auto pp = load_experiment_config(dir + "pick_place.yaml");
+  const auto held = load_experiment_config(dir + "pick_place_lf_held.yaml");
+  Json a = pp.to_json(), b = held.to_json();
+  EXPECT_NE(a["lf"]["agent"], b["lf"]["agent"]);
+  a["lf"].erase("agent");
+  b["lf"].erase("agent");
+  EXPECT_EQ(a, b);
+  const auto lf = rl::agent_file_for(rl::Algo::kHer, oomdp::Fidelity::kLow, pp.lf.agent_file);
+  const auto lf_held =
+      rl::agent_file_for(rl::Algo::kHer, oomdp::Fidelity::kLow, held.lf.agent_file);
+  EXPECT_EQ(lf.agent.her.held_start, 0.0);
+  EXPECT_EQ(lf_held.agent.her.held_start, 0.5);
+  Json x = lf.agent, y = lf_held.agent;
+  x["her"].erase("held_start");
+  y["her"].erase("held_start");
+  EXPECT_EQ(x, y);
+  EXPECT_EQ(Json(lf.stop), Json(lf_held.stop));
 }
 
 TEST(ExperimentConfig, RefusesPastItsLimits) {
