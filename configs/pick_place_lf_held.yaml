@@ -7,6 +7,10 @@
 # handcrafted and random runs are the same runs as there (same configs and seeds: the same
 # result bit for bit); only the LF search and the two conditions that use it differ.
 # `lfgen experiment configs/pick_place_lf_held.yaml --out OUT --jobs 2`.
+# Measured (2026-12-24, results/pick_place_lf_held/): LF search 18 minutes (19 nodes, 2.91M LF
+# steps); its root still short of the threshold (0.675), the curriculum reach -> a 7 x 7 x 2
+# pick_and_place -> target; searched / scratch 1.35 [0.88, 1.79], noisy / scratch 1.30 [1.08,
+# 1.53], searched / random 0.83 [0.51, 1.35] (docs/results.md has why).
 spec: ../src/domains/pick_place/pick_place.yaml
 seeds: 3
 conditions: [scratch, lf_curriculum, lf_curriculum_noisy, handcrafted, random]
