@@ -226,44 +226,33 @@ class HeldLogEnv final : public env::GoalEnv {
 // her.held_start reaches the training envs only: every training episode starts held at 1.0,
 // no evaluation episode does; an env without held starts is refused before any step.
 TEST(HerAgent, HeldStartsAreForTrainingEpisodesOnly) {
-  AgentConfig c = small_her(OffPolicyVariant::kDdpg);
-  c.her.held_start = 1.0;
-  auto log = std::make_shared<HeldLogEnv::Log>();
-  TrainTask t = train_task({"panda_pick_place", panda_task("pick_and_place"), {}});
-  t.make_env = [log] {
-    return std::make_unique<HeldLogEnv>(
-        env::make_env("panda_pick_place", panda_task("pick_and_place")), log);
-  };
-  auto agent = panda_agent(c, 5);
   RunOptions run;
   run.eval = {100, 2, 9};
-  train(*agent, {t}, StopCriterion{}, 200, run);
-  int training = 0, evaluation = 0;
-  for (const auto& [set, held] : *log) {
-    EXPECT_EQ(set, held);
-    (set ? training : evaluation) += 1;
-  }
-  EXPECT_GE(training, 4);     // 2 envs x 2 episodes of 50 steps
-  EXPECT_GE(evaluation, 12);  // 3 evaluations x 2 episodes x 2 modes
-  // The LF grid has held starts too (DQN + HER): the same for its training episodes.
+  // Trains `agent` 200 steps on logged `name` envs and checks the log.
+  auto check = [&run](Agent& agent, const std::string& name, const oomdp::Task& task) {
+    auto log = std::make_shared<HeldLogEnv::Log>();
+    TrainTask t = train_task({name, task, {}});
+    t.make_env = [log, name, task] {
+      return std::make_unique<HeldLogEnv>(env::make_env(name, task), log);
+    };
+    train(agent, {t}, StopCriterion{}, 200, run);
+    int training = 0, evaluation = 0;
+    for (const auto& [set, held] : *log) {
+      EXPECT_EQ(set, held) << name;
+      (set ? training : evaluation) += 1;
+    }
+    EXPECT_GE(training, 4) << name;     // 2 envs x 2 episodes of 50 steps
+    EXPECT_GE(evaluation, 12) << name;  // 3 evaluations x 2 episodes x 2 modes
+  };
+  AgentConfig c = small_her(OffPolicyVariant::kDdpg);
+  c.her.held_start = 1.0;
+  check(*panda_agent(c, 5), "panda_pick_place", panda_task("pick_and_place"));
+  // The LF grid has held starts too (DQN + HER).
   AgentConfig dqn = small_her(OffPolicyVariant::kDqn);
   dqn.her.held_start = 1.0;
-  auto grid_log = std::make_shared<HeldLogEnv::Log>();
-  TrainTask g = train_task({"pick_place_grid", grid_task("pick_and_place", 3, 3, 2), {}});
-  g.make_env = [grid_log] {
-    return std::make_unique<HeldLogEnv>(
-        env::make_env("pick_place_grid", grid_task("pick_and_place", 3, 3, 2)), grid_log);
-  };
-  auto grid = env::make_env("pick_place_grid", grid_task("pick_and_place", 3, 3, 2));
-  auto lf_agent = make_agent_for(dqn, *grid, 5);
-  train(*lf_agent, {g}, StopCriterion{}, 200, run);
-  training = evaluation = 0;
-  for (const auto& [set, held] : *grid_log) {
-    EXPECT_EQ(set, held);
-    (set ? training : evaluation) += 1;
-  }
-  EXPECT_GE(training, 4);
-  EXPECT_GE(evaluation, 12);
+  const oomdp::Task cells = grid_task("pick_and_place", 3, 3, 2);
+  check(*make_agent_for(dqn, *env::make_env("pick_place_grid", cells), 5), "pick_place_grid",
+        cells);
   // An env without held starts (bit flipping) is refused, naming the key.
   testing::register_test_envs();
   env::EnvOptions bits;

@@ -222,8 +222,7 @@ void GridEnv::reset(std::uint64_t seed, std::span<float> obs) {
       target_ = floor > skips ? cell(draw_except(rng, floor, skip, skips)) : object_;
     }
     effector_ = cells > skips ? cell(draw_except(rng, cells, skip, skips)) : object_;
-    // A held start: its own stream, so that the draws above are the same with or without it.
-    if (held_start_ > 0.0 && Rng(derive_seed(seed, kHeldStartStream)).uniform() < held_start_) {
+    if (held_start_drawn(seed, held_start_)) {
       object_ = effector_;
       closed_ = held_ = true;
     }
@@ -235,10 +234,7 @@ void GridEnv::reset(std::uint64_t seed, std::span<float> obs) {
 }
 
 void GridEnv::set_held_start(double probability) {
-  if (!(probability >= 0.0 && probability <= 1.0)) {
-    throw Error(fmt::format("{}: held start probability {} is outside [0, 1]", kName, probability));
-  }
-  held_start_ = probability;
+  held_start_ = check_held_start(probability, kName);
 }
 
 bool GridEnv::is_success(std::span<const float> achieved, std::span<const float> desired) const {

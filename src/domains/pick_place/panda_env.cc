@@ -19,9 +19,9 @@ namespace {
 // The hand's orientation: z down, y along -y of the world (the fingers close along y), x along
 // x: the orientation the home pose has, so the IK never turns the wrist round.
 constexpr double kHandDown[9] = {1, 0, 0, 0, -1, 0, 0, 0, -1};
-constexpr double kJointMargin = 0.05;  // rad: IK targets stay this far inside the limits
-constexpr double kStartHeight = 0.15;  // m: the effector's start above the table, at most
-constexpr double kMinGap = 0.045;      // m: cube centres at least this far apart along x or y
+constexpr double kJointMargin = 0.05;    // rad: IK targets stay this far inside the limits
+constexpr double kStartHeight = 0.15;    // m: the effector's start above the table, at most
+constexpr double kMinGap = 0.045;        // m: cube centres at least this far apart along x or y
 constexpr double kHeldSqueeze = 0.0005;  // m: a held start's pads inside the cube's faces
 constexpr double kPi = 3.14159265358979323846;
 // MuJoCo's picture: width / height. It spans the picture's width under the cairo views, so that
@@ -278,10 +278,7 @@ void PandaEnv::reset(std::uint64_t seed, std::span<float> obs) {
   const mjModel* m = pm_->model;
   mjData* d = d_.get();
   layout_ = fixed_ ? fixed_layout_ : draw_layout(seed);
-  if (!fixed_ && held_start_ > 0.0) {
-    Rng held(derive_seed(seed, kHeldStartStream));
-    layout_.held = held.uniform() < held_start_;
-  }
+  if (!fixed_ && held_start_drawn(seed, held_start_)) layout_.held = true;
   // A full restore: MuJoCo's defaults for every field (warm start, contacts, applied forces),
   // then the episode's start.
   mj_resetData(m, d);
@@ -459,10 +456,7 @@ void PandaEnv::control(const double* reference, const double* speed) {
 }
 
 void PandaEnv::set_held_start(double probability) {
-  if (!(probability >= 0.0 && probability <= 1.0)) {
-    throw Error(fmt::format("{}: held start probability {} is outside [0, 1]", kName, probability));
-  }
-  held_start_ = probability;
+  held_start_ = check_held_start(probability, kName);
 }
 
 bool PandaEnv::is_success(std::span<const float> achieved, std::span<const float> desired) const {

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/random.h"
 #include "domains/pick_place/grid_env.h"
 #include "domains/pick_place/panda_env.h"
 #include "env/canvas.h"
@@ -97,6 +98,18 @@ PickPlaceTask read_task(const oomdp::Task& task, const SizeLimits& limits, const
   }
   t.objects = static_cast<int>(n);
   return t;
+}
+
+double check_held_start(double probability, const char* env) {
+  if (!(probability >= 0.0 && probability <= 1.0)) {
+    throw Error(fmt::format("{}: held start probability {} is outside [0, 1]", env, probability));
+  }
+  return probability;
+}
+
+bool held_start_drawn(std::uint64_t seed, double probability) {
+  constexpr std::uint64_t kHeldStartStream = 0x48454c44;  // "HELD"
+  return probability > 0.0 && Rng(derive_seed(seed, kHeldStartStream)).uniform() < probability;
 }
 
 int read_max_steps(const std::map<std::string, double>& options, const std::string& env) {

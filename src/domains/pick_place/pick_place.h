@@ -42,9 +42,6 @@ namespace lfgen::domains::pick_place {
 // One LF cell is this many metres (the spec's discretization X), so HF = 0.05 * LF.
 inline constexpr double kCellSize = 0.05;
 inline constexpr int kMaxObjects = 2;
-// The stream of an episode's seed that a held start draws from (both envs: env::Env::
-// set_held_start), apart from the layout's draws, so a probability of 0 changes no episode.
-inline constexpr std::uint64_t kHeldStartStream = 0x48454c44;  // "HELD"
 
 enum class Goal { kReach, kPick, kPickAndPlace };
 // Throws lfgen::Error naming `env` and the known goals.
@@ -73,6 +70,14 @@ PickPlaceTask read_task(const oomdp::Task& task, const SizeLimits& limits, const
 int read_max_steps(const std::map<std::string, double>& options, const std::string& env);
 float read_reward(const std::map<std::string, double>& options, const char* key,
                   const std::string& env);
+
+// Held starts (env::Env::set_held_start), as both envs take and draw them. check_held_start
+// returns `probability`, or throws lfgen::Error naming `env` when it is outside [0, 1].
+// held_start_drawn: whether the episode of `seed` starts held, a draw from a stream of the seed
+// of its own, so the layout's draws are the same with or without held starts (0: never, and
+// nothing drawn).
+double check_held_start(double probability, const char* env);
+bool held_start_drawn(std::uint64_t seed, double probability);
 
 // step()'s preconditions, shared by both envs: the episode is running and `action` is one
 // member of `space` (Discrete: one integral index; Box: flat_size finite floats inside the
