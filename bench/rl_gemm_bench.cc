@@ -20,6 +20,7 @@
 #include "env/vec_env.h"
 #include "oomdp/task.h"
 #include "rl/agent.h"
+#include "rl/her_config.h"
 
 namespace {
 
@@ -54,15 +55,16 @@ void BM_Sgemm(benchmark::State& state) {
 void BM_HerGradientStep(benchmark::State& state) {
   const int width = static_cast<int>(state.range(0));
   rl::AgentConfig config;
-  config.algo = rl::Algo::kHer;
-  config.her.hidden = {width, width, width};
-  config.her.update_every = 1;  // a round at every batch step: the updates dominate
-  config.her.gradient_steps = 20;
+  config.algo = "her";
+  config.section<rl::HerConfig>().hidden = {width, width, width};
+  config.section<rl::HerConfig>().update_every =
+      1;  // a round at every batch step: the updates dominate
+  config.section<rl::HerConfig>().gradient_steps = 20;
   const oomdp::Task task("pick_and_place",
                          {{"workspace", "wall", {{"length", 0.3}, {"width", 0.3}, {"height", 0.2}}},
                           {"cubes", "object", {{"count", 1.0}}}});
   std::vector<std::unique_ptr<env::Env>> envs;
-  for (int i = 0; i < config.her.num_envs; ++i)
+  for (int i = 0; i < config.section<rl::HerConfig>().num_envs; ++i)
     envs.push_back(env::make_env("panda_pick_place", task));
   env::VecEnv vec(std::move(envs), 1);
   auto agent = rl::make_agent(config, vec.observation_space(), vec.action_space(), 1);
@@ -71,7 +73,7 @@ void BM_HerGradientStep(benchmark::State& state) {
   long long steps = 0;
   for (auto _ : state) {
     agent->step(vec);
-    steps += config.her.gradient_steps;
+    steps += config.section<rl::HerConfig>().gradient_steps;
   }
   state.counters["gradient_steps_per_second"] =
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);

@@ -15,6 +15,7 @@
 #include "env/vec_env.h"
 #include "oomdp/task.h"
 #include "rl/agent.h"
+#include "rl/her_config.h"
 
 namespace {
 
@@ -34,10 +35,10 @@ std::unique_ptr<env::VecEnv> batch(int n) {
 
 void her_throughput(benchmark::State& state, bool updates, int width = 256) {
   rl::AgentConfig config;
-  config.algo = rl::Algo::kHer;
-  config.her.hidden = {width, width, width};
-  if (!updates) config.her.update_every = 1 << 30;
-  auto vec = batch(config.her.num_envs);
+  config.algo = "her";
+  config.section<rl::HerConfig>().hidden = {width, width, width};
+  if (!updates) config.section<rl::HerConfig>().update_every = 1 << 30;
+  auto vec = batch(config.section<rl::HerConfig>().num_envs);
   auto agent = rl::make_agent(config, vec->observation_space(), vec->action_space(), 1);
   agent->begin_task(1'000'000'000);
   // Warm up: a replay with episodes in it, the first rounds done.

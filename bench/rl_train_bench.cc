@@ -9,6 +9,8 @@
 #include "env/vec_env.h"
 #include "oomdp/task.h"
 #include "rl/agent.h"
+#include "rl/ppo_config.h"
+#include "rl/reinforce_config.h"
 
 namespace {
 
@@ -22,7 +24,7 @@ oomdp::Task target(double size) {
                                {"robot", "agent", {{"wood", 0.0}, {"stone", 0.0}}}});
 }
 
-void train_throughput(benchmark::State& state, rl::Algo algo, oomdp::Fidelity fidelity) {
+void train_throughput(benchmark::State& state, const std::string& algo, oomdp::Fidelity fidelity) {
   const bool lf = fidelity == oomdp::Fidelity::kLow;
   const char* name = lf ? "crafter_grid" : "crafter_turtlebot";
   const oomdp::Task task = target(lf ? 12.0 : 3.0);
@@ -34,8 +36,8 @@ void train_throughput(benchmark::State& state, rl::Algo algo, oomdp::Fidelity fi
   env::VecEnv vec(std::move(envs), 1);
   agent->begin_task(1'000'000'000);
   long long steps = 0;
-  const int batch_steps =
-      algo == rl::Algo::kPpo ? config.ppo.rollout_steps : 8192 / config.reinforce.num_envs;
+  const int batch_steps = algo == "ppo" ? config.section<rl::PpoConfig>().rollout_steps
+                                        : 8192 / config.section<rl::ReinforceConfig>().num_envs;
   for (auto _ : state) {
     for (int t = 0; t < batch_steps; ++t) agent->step(vec);
     steps += static_cast<long long>(batch_steps) * agent->num_envs();
@@ -46,16 +48,16 @@ void train_throughput(benchmark::State& state, rl::Algo algo, oomdp::Fidelity fi
 }
 
 void BM_PpoTrainLF(benchmark::State& s) {
-  train_throughput(s, rl::Algo::kPpo, oomdp::Fidelity::kLow);
+  train_throughput(s, "ppo", oomdp::Fidelity::kLow);
 }
 void BM_PpoTrainHF(benchmark::State& s) {
-  train_throughput(s, rl::Algo::kPpo, oomdp::Fidelity::kHigh);
+  train_throughput(s, "ppo", oomdp::Fidelity::kHigh);
 }
 void BM_ReinforceTrainLF(benchmark::State& s) {
-  train_throughput(s, rl::Algo::kReinforce, oomdp::Fidelity::kLow);
+  train_throughput(s, "reinforce", oomdp::Fidelity::kLow);
 }
 void BM_ReinforceTrainHF(benchmark::State& s) {
-  train_throughput(s, rl::Algo::kReinforce, oomdp::Fidelity::kHigh);
+  train_throughput(s, "reinforce", oomdp::Fidelity::kHigh);
 }
 
 // Acting alone (the policy's forward pass and sampling for a batch of num_envs observations, as
@@ -63,9 +65,9 @@ void BM_ReinforceTrainHF(benchmark::State& s) {
 void act_throughput(benchmark::State& state, oomdp::Fidelity fidelity) {
   const bool lf = fidelity == oomdp::Fidelity::kLow;
   const char* name = lf ? "crafter_grid" : "crafter_turtlebot";
-  const auto config = rl::AgentConfig::defaults(rl::Algo::kPpo, fidelity);
+  const auto config = rl::AgentConfig::defaults("ppo", fidelity);
   std::vector<std::unique_ptr<env::Env>> envs;
-  for (int i = 0; i < config.ppo.num_envs; ++i)
+  for (int i = 0; i < config.section<rl::PpoConfig>().num_envs; ++i)
     envs.push_back(env::make_env(name, target(lf ? 12.0 : 3.0)));
   env::VecEnv vec(std::move(envs), 1);
   auto agent = rl::make_agent(config, vec.observation_space(), vec.action_space(), 1);

@@ -9,7 +9,7 @@
 namespace lfgen::fuzz {
 namespace {
 
-void over(const std::string& text, rl::Algo algo, oomdp::Fidelity fid) {
+void over(const std::string& text, const std::string& algo, oomdp::Fidelity fid) {
   rl::AgentFile base;
   base.agent = rl::AgentConfig::defaults(algo, fid);
   base.stop = rl::StopCriterion::defaults(fid);
@@ -22,8 +22,8 @@ void over(const std::string& text, rl::Algo algo, oomdp::Fidelity fid) {
 
 void agent_config_target(std::string_view input) {
   const std::string text(input);
-  refusal_allowed([&] { over(text, rl::Algo::kPpo, oomdp::Fidelity::kLow); });
-  refusal_allowed([&] { over(text, rl::Algo::kReinforce, oomdp::Fidelity::kHigh); });
+  refusal_allowed([&] { over(text, "ppo", oomdp::Fidelity::kLow); });
+  refusal_allowed([&] { over(text, "reinforce", oomdp::Fidelity::kHigh); });
 }
 
 }  // namespace

@@ -24,6 +24,7 @@
 #include "experiment/spec_train.h"
 #endif
 #include "oomdp/spec.h"
+#include "rl/algorithm.h"
 
 namespace lfgen::python {
 namespace {
@@ -203,6 +204,23 @@ py::object run_fidelity(const std::string&, const std::string&, const std::strin
 }  // namespace
 
 void bind_pipeline(py::module_& m) {
+  m.def(
+      "algorithms",
+      [] {
+        py::list out;
+        for (const rl::Algorithm& a : rl::algorithms()) {
+          py::dict d;
+          d["name"] = a.name;
+          d["summary"] = a.summary;
+          d["discrete_actions"] = a.discrete_actions;
+          d["box_actions"] = a.box_actions;
+          d["goal_env"] = a.goal_env;
+          out.append(d);
+        }
+        return out;
+      },
+      R"(The registered algorithms, in order: a list of dicts with name (what `algo` takes),
+summary, and what each needs of an env (discrete_actions, box_actions, goal_env).)");
   m.def("train", &train, py::arg("spec"), py::arg("fidelity"), py::kw_only(),
         py::arg("task") = py::none(), py::arg("curriculum") = py::none(), py::arg("algo") = "ppo",
         py::arg("steps") = 0, py::arg("seed") = 0, py::arg("config") = "", py::arg("out") = "",
@@ -212,11 +230,12 @@ void bind_pipeline(py::module_& m) {
 spec: spec file (YAML). fidelity: "lf" or "hf".
 task: one task (dict or lfgen.Task); default the fidelity's target task.
 curriculum: {"tasks": [...]} or a list of tasks, the last one the target (not with task).
-algo: "ppo" or "reinforce". steps: step budget of each task; 0: LF the spec's curriculum
+algo: a registered algorithm (lfgen.algorithms() lists them). steps: step budget of each task; 0: LF the spec's curriculum
   budgets (source_steps / target_steps), HF 20,000,000.
 seed: seeds the agent (derive_seed(seed, 1)) and the envs (derive_seed(seed, 2)); the same
   seed gives the same result as `lfgen train --seed`.
-config: agent file (YAML: threads, ppo, reinforce, stop, checkpoint_every); "" the defaults.
+config: agent file (YAML: threads, a section per algorithm, stop, checkpoint_every); "" the
+  defaults.
 out: run directory (config.json, curve.csv, checkpoint.bin, result.json); "" writes nothing.
   A finished directory is not trained again; a cut-off one resumes.
 eval_every, eval_episodes: evaluate the target's policy every N steps into out/eval.csv.

@@ -35,11 +35,11 @@ from .envs import Env, GoalEnv, make
 from .spaces import HAVE_GYMNASIUM
 from .vector import VectorEnv
 
-_PIPELINE = ("experiment", "fidelity", "optimize", "train")
+_PIPELINE = ("algorithms", "experiment", "fidelity", "optimize", "train")
 
 
 def __getattr__(name):
-    """lfgen.train, optimize, experiment and fidelity: the extension _lfgen_rl's functions, that
+    """lfgen.train, optimize, experiment, fidelity and algorithms: the extension _lfgen_rl's functions, that
     module (and libtorch with it) imported on the first use of one."""
     if name in _PIPELINE:
         from . import _lfgen_rl
@@ -63,6 +63,7 @@ __all__ = [
     "HAVE_GYMNASIUM",
     "Task",
     "VectorEnv",
+    "algorithms",
     "derive_seed",
     "env_names",
     "experiment",

@@ -1,8 +1,10 @@
 # Type stubs of the C++ extension lfgen._lfgen_rl (python/core/rl_module.cc): the pipeline's
 # runs, which load libtorch; the package imports this module on their first use.
-from typing import Any, Callable, Optional, Sequence, Union
+from typing import Any, Callable, Dict, List, Optional, Sequence, Union
 
 from ._lfgen import TaskLike
+
+def algorithms() -> List[Dict[str, Any]]: ...
 
 def train(spec: str, fidelity: str, *, task: Optional[TaskLike] = None,
           curriculum: Union[None, dict, Sequence[TaskLike]] = None, algo: str = "ppo",

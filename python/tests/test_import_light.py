@@ -58,5 +58,5 @@ def test_the_pipeline_loads_libtorch_on_first_use_and_raises_lfgen_error():
 def test_the_pipeline_names_are_listed_before_their_first_use():
     import lfgen
 
-    for name in ("train", "optimize", "experiment", "fidelity"):
+    for name in ("train", "optimize", "experiment", "fidelity", "algorithms"):
         assert name in dir(lfgen) and name in lfgen.__all__

@@ -12,6 +12,7 @@
 #include "cli/command.h"
 #include "experiment/spec_optimize.h"
 #include "oomdp/spec.h"
+#include "rl/algorithm.h"
 
 namespace lfgen::cli {
 namespace {
@@ -52,7 +53,7 @@ void setup_optimize(CLI::App& app) {
   cmd->add_option("--seed", a->seed, "seed of the search");
   cmd->add_option("--jobs", a->jobs, "candidates trained in parallel")->check(CLI::PositiveNumber);
   cmd->add_option("--config", a->config, "agent file (YAML) for the LF agent");
-  cmd->add_option("--algo", a->algo, "ppo or reinforce");
+  cmd->add_option("--algo", a->algo, "the LF agent's algorithm: " + rl::algorithm_names());
   cmd->add_option("--candidates", a->candidates, "candidate tasks per node")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--width", a->width, "beam width")->check(CLI::PositiveNumber);

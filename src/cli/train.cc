@@ -1,5 +1,5 @@
 // lfgen train --spec SPEC --fidelity lf|hf [--task T.json | --curriculum C.json]
-//             --algo ppo|reinforce|her [--steps N] [--seed S] [--config AGENT.yaml] --out DIR
+//             --algo ALGO [--steps N] [--seed S] [--config AGENT.yaml] --out DIR
 // Trains an agent on one task (default: the fidelity's target task) or along a curriculum
 // ({"tasks": [TASK, ...]}, the last one the target), writing the run directory DIR (config.json,
 // curve.csv, checkpoint.bin, result.json; see rl/train.h). Run again on a finished DIR it does
@@ -20,6 +20,7 @@
 #include "curriculum/curriculum.h"
 #include "experiment/spec_train.h"
 #include "oomdp/spec.h"
+#include "rl/algorithm.h"
 #include "rl/train.h"
 
 namespace lfgen::cli {
@@ -80,17 +81,21 @@ void setup_train(CLI::App& app) {
                   "task file (JSON); default: the target task of that fidelity");
   cmd->add_option("--curriculum", args->curriculum_path,
                   "curriculum file (JSON {\"tasks\": [TASK, ...]}, the last one the target)");
-  cmd->add_option(
-         "--algo", args->algo,
-         "ppo, reinforce or her (goal envs: DDPG/TD3/SAC + HER for Box actions, DQN + HER for "
-         "Discrete)")
-      ->check(CLI::IsMember({"ppo", "reinforce", "her"}));
+  std::vector<std::string> algos;
+  std::string algo_help = "the algorithm:";
+  for (const rl::Algorithm& a : rl::algorithms()) {
+    algos.push_back(a.name);
+    algo_help += " " + a.name + " (" + a.summary + ");";
+  }
+  algo_help.back() = '.';
+  cmd->add_option("--algo", args->algo, algo_help)->check(CLI::IsMember(algos));
   cmd->add_option("--steps", args->steps,
                   "step budget per task (default: LF the spec's curriculum budgets, HF 2e7)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--seed", args->seed, "seed of the agent and the envs");
-  cmd->add_option("--config", args->config_path,
-                  "agent settings (YAML: threads, ppo, reinforce, her, stop, checkpoint_every)");
+  cmd->add_option(
+      "--config", args->config_path,
+      "agent settings (YAML: threads, " + rl::algorithm_names() + ", stop, checkpoint_every)");
   cmd->add_option("--eval-every", args->eval_every,
                   "evaluate the last task's policy every N steps (and at its start and end) "
                   "into OUT/eval.csv; 0: never")

@@ -7,17 +7,18 @@
 
 #include "oomdp/spec.h"
 #include "rl/agent.h"
+#include "rl/her_config.h"
 
 namespace lfgen::experiment {
 namespace {
 
 rl::AgentConfig small_dqn(bool keep_replay) {
   rl::AgentConfig c;
-  c.algo = rl::Algo::kHer;
-  c.her.hidden = {32, 32};
-  c.her.batch_size = 32;
-  c.her.update_every = 10;
-  c.her.keep_replay = keep_replay;
+  c.algo = "her";
+  c.section<rl::HerConfig>().hidden = {32, 32};
+  c.section<rl::HerConfig>().batch_size = 32;
+  c.section<rl::HerConfig>().update_every = 10;
+  c.section<rl::HerConfig>().keep_replay = keep_replay;
   return c;
 }
 

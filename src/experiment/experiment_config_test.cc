@@ -7,6 +7,7 @@
 #include "base/error.h"
 #include "oomdp/spec.h"
 #include "rl/config.h"
+#include "rl/her_config.h"
 
 namespace lfgen::experiment {
 namespace {
@@ -75,11 +76,10 @@ TEST(ExperimentConfig, TheLfHeldConfigIsPickPlaceWithHeldStartsInLf) {
   a["lf"].erase("agent");
   b["lf"].erase("agent");
   EXPECT_EQ(a, b);
-  const auto lf = rl::agent_file_for(rl::Algo::kHer, oomdp::Fidelity::kLow, pp.lf.agent_file);
-  const auto lf_held =
-      rl::agent_file_for(rl::Algo::kHer, oomdp::Fidelity::kLow, held.lf.agent_file);
-  EXPECT_EQ(lf.agent.her.held_start, 0.0);
-  EXPECT_EQ(lf_held.agent.her.held_start, 0.5);
+  const auto lf = rl::agent_file_for("her", oomdp::Fidelity::kLow, pp.lf.agent_file);
+  const auto lf_held = rl::agent_file_for("her", oomdp::Fidelity::kLow, held.lf.agent_file);
+  EXPECT_EQ(lf.agent.section<rl::HerConfig>().held_start, 0.0);
+  EXPECT_EQ(lf_held.agent.section<rl::HerConfig>().held_start, 0.5);
   Json x = lf.agent, y = lf_held.agent;
   x["her"].erase("held_start");
   y["her"].erase("held_start");

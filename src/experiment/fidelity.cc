@@ -65,7 +65,7 @@ Json stage_json(const FidelityStage& s) {
 }
 
 rl::AgentFile agent_file(const FidelityStage& s, oomdp::Fidelity f) {
-  return rl::agent_file_for(rl::parse_algo(s.algo), f, s.agent_file);
+  return rl::agent_file_for(s.algo, f, s.agent_file);
 }
 
 // What a run trains: a drawn task from scratch (runs/F/task_K), the target from scratch

@@ -57,7 +57,7 @@ Json search_file(const fs::path& p) {
 }
 
 rl::AgentFile agent_file(const StageConfig& s, oomdp::Fidelity f) {
-  return rl::agent_file_for(rl::parse_algo(s.algo), f, s.agent_file);
+  return rl::agent_file_for(s.algo, f, s.agent_file);
 }
 
 // One HF run's target-task data, as it crosses between ranks.

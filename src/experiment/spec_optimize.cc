@@ -50,7 +50,7 @@ SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeR
   namespace fs = std::filesystem;
   if (a.out.empty()) throw Error("the search needs an output folder (out)");
   const auto lf = lf_gen(spec);
-  const rl::Algo algo = rl::parse_algo(a.algo);
+  const std::string& algo = rl::algorithm(a.algo).name;
   const rl::AgentFile agent = rl::agent_file_for(algo, oomdp::Fidelity::kLow, a.config_path);
 
   const auto space = curriculum::TaskSpace::for_spec(spec, lf);

@@ -22,7 +22,7 @@ rl::TrainResult train_on_spec(const oomdp::Spec& spec, const SpecTrainRequest& r
   if (const std::string why = oomdp::step_budget_problem(request.source_steps); !why.empty()) {
     throw Error("source steps: " + why);
   }
-  const rl::Algo algo = rl::parse_algo(request.algo);
+  const std::string& algo = rl::algorithm(request.algo).name;
   const oomdp::Fidelity fidelity = request.fidelity;
   const bool lf = fidelity == oomdp::Fidelity::kLow;
   const LfGenResult gen = lf_gen(spec);

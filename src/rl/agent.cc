@@ -9,11 +9,9 @@
 #include <mutex>
 #include <string>
 
-#include <fmt/format.h>
-
 #include "base/error.h"
 #include "env/env.h"
-#include "rl/algorithms.h"
+#include "rl/algorithm.h"
 
 namespace lfgen::rl {
 
@@ -41,29 +39,14 @@ std::unique_ptr<Agent> make_agent(const AgentConfig& config, const env::Space& o
     throw Error("the agents need a Box observation space, got " + observation_space.describe());
   }
   configure_runtime(config.threads);
-  if (config.algo == Algo::kPpo) {
-    return make_ppo_agent(config, observation_space, action_space, seed);
-  }
-  if (config.algo == Algo::kHer) {
-    return make_her_agent(config, observation_space, action_space, seed);
-  }
-  return make_reinforce_agent(config, observation_space, action_space, seed);
+  return config.algorithm().make(config, observation_space, action_space, seed);
 }
 
 std::unique_ptr<Agent> make_agent_for(const AgentConfig& config, const env::Env& env,
                                       std::uint64_t seed) {
-  if (config.algo == Algo::kHer) require_goal_env(env);
-  require_held_start(config, env);
+  const Algorithm& algorithm = config.algorithm();
+  if (algorithm.check_env != nullptr) algorithm.check_env(config, env, "");
   return make_agent(config, env.observation_space(), env.action_space(), seed);
-}
-
-void require_held_start(const AgentConfig& config, const env::Env& env,
-                        const std::string& env_name) {
-  if (config.algo != Algo::kHer || config.her.held_start == 0.0 || env.has_held_start()) return;
-  throw Error(fmt::format(
-      "her.held_start {} asks training episodes to start with the object in the gripper, but {} "
-      "has no held start: set her.held_start to 0 in the agent file for it",
-      config.her.held_start, env_name.empty() ? "the env it trains in" : "env '" + env_name + "'"));
 }
 
 }  // namespace lfgen::rl

@@ -1,6 +1,6 @@
-// Agent: an RL learner (PPO, REINFORCE or HER) behind a small interface with no libtorch in sight,
-// so that the curriculum search and the experiment runner can hold, copy and train policies
-// without compiling torch.
+// Agent: an RL learner (any registered algorithm, rl/algorithm.h) behind a small interface with no
+// libtorch in sight, so that the curriculum search and the experiment runner can hold, copy and
+// train policies without compiling torch.
 //
 // An agent sees only spaces (env::Space) and a batch of envs (env::VecEnv). It learns by being
 // stepped: each step() acts in every env of the batch at once, stores the transitions and,
@@ -92,23 +92,19 @@ class Agent {
   virtual std::vector<float> flat_parameters() const = 0;
 };
 
-// Builds an agent for these spaces. PPO takes Discrete or Box actions; REINFORCE Discrete only;
-// HER (rl/her.h) bounded one-dimensional Box actions, and goal-conditioned envs (else
-// lfgen::Error). The observation space must be a Box.
+// Builds an agent of config.algo (rl/algorithm.h) for these spaces: PPO takes Discrete or Box
+// actions; REINFORCE Discrete only; HER (rl/her.h) Discrete or bounded one-dimensional Box
+// actions, and goal-conditioned envs (else lfgen::Error). The observation space must be a Box.
 std::unique_ptr<Agent> make_agent(const AgentConfig& config, const env::Space& observation_space,
                                   const env::Space& action_space, std::uint64_t seed);
 
 // make_agent for `env`'s spaces, refusing too what the agent would refuse only at its first
-// step: HER in an env that is not goal-conditioned. Commands call it on a probe env of each
-// fidelity they train in before any work, so that an agent config that cannot learn in an env
-// is refused before a search or earlier runs have spent their time, not after.
+// step (the algorithm's Algorithm::check_env: HER in an env that is not goal-conditioned). Commands
+// call it on a probe env of each fidelity they train in before any work, so that an agent config
+// that cannot learn in an env is refused before a search or earlier runs have spent their time, not
+// after.
 std::unique_ptr<Agent> make_agent_for(const AgentConfig& config, const env::Env& env,
                                       std::uint64_t seed);
-// Refuses (lfgen::Error naming `env_name` and the fix) a HER config with held starts
-// (HerConfig::held_start > 0) for an env that has none. make_agent_for and the trainer call it.
-void require_held_start(const AgentConfig& config, const env::Env& env,
-                        const std::string& env_name = "");
-
 // Sets libtorch's intra-op threads and OpenBLAS's threads (process-wide), and raises glibc's
 // mmap/trim thresholds so that libtorch's short-lived tensors do not page-fault on every
 // allocation (5x faster training here). make_agent() and train() call it with config.threads.

@@ -49,15 +49,7 @@ class AgentBase : public Agent {
 
  private:
   static int num_envs_of(const AgentConfig& c) {
-    switch (c.algo) {
-      case Algo::kPpo:
-        return c.ppo.num_envs;
-      case Algo::kReinforce:
-        return c.reinforce.num_envs;
-      case Algo::kHer:
-        return c.her.num_envs;
-    }
-    return 0;
+    return c.algorithm().settings->num_envs(c.section(c.algo));
   }
 };
 

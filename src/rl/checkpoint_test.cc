@@ -12,6 +12,7 @@
 
 #include "base/error.h"
 #include "base/files.h"
+#include "rl/ppo_config.h"
 #include "rl/test_envs_test.h"
 #include "rl/train.h"
 
@@ -69,8 +70,8 @@ TEST(Checkpoint, TrainRefusesCountersOutOfRange) {
       fs::temp_directory_path() / ("lfgen_ckpt_" + std::to_string(static_cast<long>(getpid())));
   fs::remove_all(dir);
   AgentConfig c;
-  c.ppo.num_envs = 4;
-  c.ppo.rollout_steps = 32;
+  c.section<PpoConfig>().num_envs = 4;
+  c.section<PpoConfig>().rollout_steps = 32;
   const auto task = testing::small_navigate_task();
   const std::vector<TrainTask> tasks = {train_task({"crafter_grid", task, {}})};
   auto make = [&] {

@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "rl/ppo_config.h"
+#include "rl/reinforce_config.h"
 
 namespace lfgen::rl {
 namespace {
@@ -19,31 +21,31 @@ std::string refusal(const std::string& text) {
 }
 
 TEST(AgentConfig, DefaultsPerFidelity) {
-  const auto lf = AgentConfig::defaults(Algo::kReinforce, oomdp::Fidelity::kLow);
-  const auto hf = AgentConfig::defaults(Algo::kReinforce, oomdp::Fidelity::kHigh);
-  EXPECT_EQ(lf.reinforce.hidden, std::vector<int>{10});
-  EXPECT_EQ(hf.reinforce.hidden, std::vector<int>{16});
-  EXPECT_DOUBLE_EQ(lf.reinforce.gamma, 0.95);
-  EXPECT_DOUBLE_EQ(hf.reinforce.gamma, 0.995);
-  EXPECT_DOUBLE_EQ(lf.reinforce.learning_rate, 1e-3);
-  EXPECT_DOUBLE_EQ(lf.reinforce.rmsprop_alpha, 0.99);
-  EXPECT_DOUBLE_EQ(lf.reinforce.epsilon, 0.1);
+  const auto lf = AgentConfig::defaults("reinforce", oomdp::Fidelity::kLow);
+  const auto hf = AgentConfig::defaults("reinforce", oomdp::Fidelity::kHigh);
+  EXPECT_EQ(lf.section<ReinforceConfig>().hidden, std::vector<int>{10});
+  EXPECT_EQ(hf.section<ReinforceConfig>().hidden, std::vector<int>{16});
+  EXPECT_DOUBLE_EQ(lf.section<ReinforceConfig>().gamma, 0.95);
+  EXPECT_DOUBLE_EQ(hf.section<ReinforceConfig>().gamma, 0.995);
+  EXPECT_DOUBLE_EQ(lf.section<ReinforceConfig>().learning_rate, 1e-3);
+  EXPECT_DOUBLE_EQ(lf.section<ReinforceConfig>().rmsprop_alpha, 0.99);
+  EXPECT_DOUBLE_EQ(lf.section<ReinforceConfig>().epsilon, 0.1);
   EXPECT_EQ(StopCriterion::defaults(oomdp::Fidelity::kLow).min_episodes, 30);
   EXPECT_EQ(StopCriterion::defaults(oomdp::Fidelity::kHigh).min_episodes, 40);
 }
 
 TEST(AgentConfig, YamlOverridesOnlyWhatItSays) {
   AgentFile base;
-  base.agent = AgentConfig::defaults(Algo::kPpo, oomdp::Fidelity::kHigh);
+  base.agent = AgentConfig::defaults("ppo", oomdp::Fidelity::kHigh);
   const auto f = parse_agent_file(
       "threads: 2\nppo: {epochs: 3, hidden: [32, 16], activation: tanh}\n"
       "stop: {threshold: 0.9, windows: [20], min_mean_return: 5}\ncheckpoint_every: 5000\n",
       base);
   EXPECT_EQ(f.agent.threads, 2);
-  EXPECT_EQ(f.agent.ppo.epochs, 3);
-  EXPECT_EQ(f.agent.ppo.hidden, (std::vector<int>{32, 16}));
-  EXPECT_EQ(f.agent.ppo.activation, Activation::kTanh);
-  EXPECT_DOUBLE_EQ(f.agent.ppo.gamma, 0.995);  // the HF default stays
+  EXPECT_EQ(f.agent.section<PpoConfig>().epochs, 3);
+  EXPECT_EQ(f.agent.section<PpoConfig>().hidden, (std::vector<int>{32, 16}));
+  EXPECT_EQ(f.agent.section<PpoConfig>().activation, Activation::kTanh);
+  EXPECT_DOUBLE_EQ(f.agent.section<PpoConfig>().gamma, 0.995);  // the HF default stays
   EXPECT_DOUBLE_EQ(f.stop.threshold, 0.9);
   EXPECT_EQ(f.stop.windows, std::vector<int>{20});
   EXPECT_EQ(f.stop.min_mean_return, 5.0);
@@ -89,9 +91,9 @@ TEST(AgentConfig, YamlRefusesUnknownKeysAndBadValues) {
 }
 
 TEST(AgentConfig, JsonRoundTrip) {
-  AgentConfig c = AgentConfig::defaults(Algo::kReinforce, oomdp::Fidelity::kHigh);
-  c.ppo.hidden = {7};
-  c.ppo.linear_lr_decay = true;
+  AgentConfig c = AgentConfig::defaults("reinforce", oomdp::Fidelity::kHigh);
+  c.section<PpoConfig>().hidden = {7};
+  c.section<PpoConfig>().linear_lr_decay = true;
   c.threads = 3;
   const Json j = c;
   EXPECT_EQ(agent_config_from_json(j), c);

@@ -13,7 +13,8 @@
 #include "base/error.h"
 #include "env/vec_env.h"
 #include "rl/agent_base.h"
-#include "rl/algorithms.h"
+#include "rl/her.h"
+#include "rl/her_config.h"
 #include "rl/her_memory.h"
 #include "rl/nets.h"
 
@@ -40,7 +41,7 @@ class DqnAgent final : public AgentBase<DqnAgent> {
   DqnAgent(AgentConfig config, const env::Space& obs_space, const env::Space& act_space,
            std::uint64_t seed)
       : AgentBase(std::move(config), obs_space, act_space, seed),
-        c_(config_.her),
+        c_(config_.section<HerConfig>()),
         obs_dim_(obs_space.flat_size()),
         actions_n_(act_space.is_discrete() ? act_space.n() : 0),
         memory_(c_, obs_dim_, 1, n_) {
@@ -123,7 +124,7 @@ class DqnAgent final : public AgentBase<DqnAgent> {
   std::vector<float> flat_parameters() const override { return flatten_parameters(*nets_); }
 
  private:
-  std::string identity() const { return agent_identity("her", c_, obs_space_, act_space_); }
+  std::string identity() const { return agent_identity(config_, obs_space_, act_space_); }
 
   void make_optimizer() {
     opt_ = std::make_unique<torch::optim::Adam>(nets_->q->parameters(),

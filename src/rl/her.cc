@@ -18,7 +18,7 @@
 #include "env/goal_env.h"
 #include "env/vec_env.h"
 #include "rl/agent_base.h"
-#include "rl/algorithms.h"
+#include "rl/her_config.h"
 #include "rl/her_memory.h"
 #include "rl/nets.h"
 
@@ -76,7 +76,7 @@ class HerAgent final : public AgentBase<HerAgent> {
   HerAgent(AgentConfig config, const env::Space& obs_space, const env::Space& act_space,
            std::uint64_t seed)
       : AgentBase(std::move(config), obs_space, act_space, seed),
-        c_(config_.her),
+        c_(config_.section<HerConfig>()),
         obs_dim_(obs_space.flat_size()),
         act_dim_(act_space.flat_size()),
         sac_(c_.variant == OffPolicyVariant::kSac),
@@ -191,7 +191,7 @@ class HerAgent final : public AgentBase<HerAgent> {
   std::vector<float> flat_parameters() const override { return flatten_parameters(*nets_); }
 
  private:
-  std::string identity() const { return agent_identity("her", c_, obs_space_, act_space_); }
+  std::string identity() const { return agent_identity(config_, obs_space_, act_space_); }
 
   void make_optimizers() {
     actor_opt_ = std::make_unique<torch::optim::Adam>(nets_->actor->parameters(),
@@ -449,8 +449,9 @@ std::unique_ptr<Agent> make_her_agent(const AgentConfig& config,
                                       const env::Space& observation_space,
                                       const env::Space& action_space, std::uint64_t seed) {
   AgentConfig resolved = config;
-  resolved.her.variant = resolve_variant(config.her.variant, action_space);
-  if (resolved.her.variant == OffPolicyVariant::kDqn) {
+  auto& her = resolved.section<HerConfig>();
+  her.variant = resolve_variant(config.section<HerConfig>().variant, action_space);
+  if (her.variant == OffPolicyVariant::kDqn) {
     return make_dqn_agent(resolved, observation_space, action_space, seed);
   }
   return std::make_unique<HerAgent>(resolved, observation_space, action_space, seed);

@@ -1,8 +1,8 @@
 // The HER agent (`--algo her`): off-policy learning from a replay of whole episodes with
 // hindsight relabelling, for goal-conditioned envs (env/goal_env.h): an actor-critic for a
 // one-dimensional Box action space, DQN for a Discrete one. No libtorch here; the agent is
-// built by make_agent() (rl/agent.h) with AgentConfig::algo = Algo::kHer and configured by
-// HerConfig (rl/config.h).
+// built by make_agent() (rl/agent.h) with AgentConfig::algo = "her" and configured by
+// HerConfig (rl/her_config.h).
 //
 // Variants (HerConfig::variant; auto, the default, is ddpg for Box actions and dqn for
 // Discrete ones, and the agent's config() holds the concrete one):
@@ -55,10 +55,12 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 
 #include "env/space.h"
 #include "rl/agent.h"
 #include "rl/config.h"
+#include "rl/her_config.h"
 
 namespace lfgen::env {
 class Env;
@@ -80,5 +82,14 @@ OffPolicyVariant resolve_variant(OffPolicyVariant variant, const env::Space& act
 std::unique_ptr<Agent> make_her_agent(const AgentConfig& config,
                                       const env::Space& observation_space,
                                       const env::Space& action_space, std::uint64_t seed);
+// The DQN variant (rl/dqn.cc); config's her.variant must be dqn (make_her_agent resolves it).
+std::unique_ptr<Agent> make_dqn_agent(const AgentConfig& config,
+                                      const env::Space& observation_space,
+                                      const env::Space& action_space, std::uint64_t seed);
+
+// Refuses (lfgen::Error naming `env_name` and the fix) a HER config with held starts
+// (HerConfig::held_start > 0) for an env that has none. The registry entry's env checks call it.
+void require_held_start(const AgentConfig& config, const env::Env& env,
+                        const std::string& env_name = "");
 
 }  // namespace lfgen::rl

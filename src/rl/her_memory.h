@@ -25,6 +25,7 @@
 #include "base/random.h"
 #include "env/goal_env.h"
 #include "rl/config.h"
+#include "rl/her_config.h"
 #include "rl/normalizer.h"
 #include "rl/replay_buffer.h"
 

@@ -21,6 +21,7 @@
 #include "rl/agent.h"
 #include "rl/config.h"
 #include "rl/evaluate.h"
+#include "rl/her_config.h"
 #include "rl/run_files_test.h"
 #include "rl/test_envs_test.h"
 #include "rl/train.h"
@@ -56,13 +57,13 @@ std::unique_ptr<Agent> grid_agent(const AgentConfig& c, std::uint64_t seed) {
 
 AgentConfig small_her(OffPolicyVariant v) {
   AgentConfig c;
-  c.algo = Algo::kHer;
-  c.her.variant = v;
-  c.her.hidden = {32, 32};
-  c.her.batch_size = 32;
-  c.her.update_every = 25;
-  c.her.gradient_steps = 4;
-  c.her.target_update_every = 2;
+  c.algo = "her";
+  c.section<HerConfig>().variant = v;
+  c.section<HerConfig>().hidden = {32, 32};
+  c.section<HerConfig>().batch_size = 32;
+  c.section<HerConfig>().update_every = 25;
+  c.section<HerConfig>().gradient_steps = 4;
+  c.section<HerConfig>().target_update_every = 2;
   return c;
 }
 
@@ -72,15 +73,15 @@ using run_files::read;
 
 TEST(HerConfig, KeysAreCheckedAndRoundTrip) {
   AgentFile base;
-  base.agent.algo = Algo::kHer;
+  base.agent.algo = "her";
   const auto f = parse_agent_file(
       "her: {variant: td3, batch_size: 128, hidden: [64, 64], replay_k: 8, keep_replay: true}",
       base);
-  EXPECT_EQ(f.agent.her.variant, OffPolicyVariant::kTd3);
-  EXPECT_EQ(f.agent.her.batch_size, 128);
-  EXPECT_EQ(f.agent.her.replay_k, 8);
-  EXPECT_TRUE(f.agent.her.keep_replay);
-  EXPECT_EQ(f.agent.her.gamma, 0.98);
+  EXPECT_EQ(f.agent.section<HerConfig>().variant, OffPolicyVariant::kTd3);
+  EXPECT_EQ(f.agent.section<HerConfig>().batch_size, 128);
+  EXPECT_EQ(f.agent.section<HerConfig>().replay_k, 8);
+  EXPECT_TRUE(f.agent.section<HerConfig>().keep_replay);
+  EXPECT_EQ(f.agent.section<HerConfig>().gamma, 0.98);
   EXPECT_EQ(agent_config_from_json(Json(f.agent)), f.agent);
   auto refused = [&](const std::string& yaml) {
     try {
@@ -94,7 +95,7 @@ TEST(HerConfig, KeysAreCheckedAndRoundTrip) {
             std::string::npos);
   EXPECT_NE(refused("her: {variant: ppo}").find("ddpg, td3, sac"), std::string::npos);
   EXPECT_NE(refused("her: {variant: ppo}").find("dqn"), std::string::npos);
-  EXPECT_EQ(parse_agent_file("her: {variant: dqn}", base).agent.her.variant,
+  EXPECT_EQ(parse_agent_file("her: {variant: dqn}", base).agent.section<HerConfig>().variant,
             OffPolicyVariant::kDqn);
   EXPECT_EQ(HerConfig{}.variant, OffPolicyVariant::kAuto);
   // reward_scale came after her runs existed: written only when set (their config.json stays).
@@ -112,23 +113,23 @@ TEST(HerConfig, KeysAreCheckedAndRoundTrip) {
   EXPECT_NE(refused("her: {gamma: 1.0}").find("her.gamma"), std::string::npos);
   EXPECT_NE(refused("her: {buffer_size: 0}").find("her.buffer_size"), std::string::npos);
   EXPECT_NE(refused("her: {tau: 0}").find("her.tau"), std::string::npos);
-  EXPECT_EQ(parse_algo("her"), Algo::kHer);
+  EXPECT_EQ(algorithm("her").name, "her");
   // PPO's config.json has no her section (old run directories stay valid).
   EXPECT_FALSE(Json(AgentConfig{}).contains("her"));
 }
 
 TEST(HerAgent, AutoPicksTheVariantOfTheActionsAndConfigJsonRecordsIt) {
   AgentConfig c;
-  c.algo = Algo::kHer;
-  ASSERT_EQ(c.her.variant, OffPolicyVariant::kAuto);
+  c.algo = "her";
+  ASSERT_EQ(c.section<HerConfig>().variant, OffPolicyVariant::kAuto);
   auto panda = panda_agent(c, 1);
-  EXPECT_EQ(panda->config().her.variant, OffPolicyVariant::kDdpg);
+  EXPECT_EQ(panda->config().section<HerConfig>().variant, OffPolicyVariant::kDdpg);
   // A Box run's config.json is what it was when ddpg was the default: byte for byte.
   AgentConfig before = c;
-  before.her.variant = OffPolicyVariant::kDdpg;
+  before.section<HerConfig>().variant = OffPolicyVariant::kDdpg;
   EXPECT_EQ(Json(panda->config()).dump(2), Json(before).dump(2));
   auto grid = grid_agent(c, 1);
-  EXPECT_EQ(grid->config().her.variant, OffPolicyVariant::kDqn);
+  EXPECT_EQ(grid->config().section<HerConfig>().variant, OffPolicyVariant::kDqn);
   EXPECT_EQ(Json(grid->config())["her"]["variant"], "dqn");
   // A clone, and a state loaded into an agent made from the unresolved config, are the same
   // agent.
@@ -245,11 +246,11 @@ TEST(HerAgent, HeldStartsAreForTrainingEpisodesOnly) {
     EXPECT_GE(evaluation, 12) << name;  // 3 evaluations x 2 episodes x 2 modes
   };
   AgentConfig c = small_her(OffPolicyVariant::kDdpg);
-  c.her.held_start = 1.0;
+  c.section<HerConfig>().held_start = 1.0;
   check(*panda_agent(c, 5), "panda_pick_place", panda_task("pick_and_place"));
   // The LF grid has held starts too (DQN + HER).
   AgentConfig dqn = small_her(OffPolicyVariant::kDqn);
-  dqn.her.held_start = 1.0;
+  dqn.section<HerConfig>().held_start = 1.0;
   const oomdp::Task cells = grid_task("pick_and_place", 3, 3, 2);
   check(*make_agent_for(dqn, *env::make_env("pick_place_grid", cells), 5), "pick_place_grid",
         cells);
@@ -258,7 +259,7 @@ TEST(HerAgent, HeldStartsAreForTrainingEpisodesOnly) {
   env::EnvOptions bits;
   bits.values["bits"] = 4;
   auto flips = env::make_env("rl_bits", oomdp::Task{}, bits);
-  dqn.her.held_start = 0.5;
+  dqn.section<HerConfig>().held_start = 0.5;
   try {
     make_agent_for(dqn, *flips, 1);
     FAIL() << "held starts accepted for an env without them";
@@ -333,7 +334,7 @@ TEST(HerAgent, NewTaskClearsTheReplayUnlessKeptAndKeepsTheNetworks) {
   std::size_t state_bytes[2];
   for (int keep = 0; keep < 2; ++keep) {
     AgentConfig c = small_her(OffPolicyVariant::kDdpg);
-    c.her.keep_replay = keep == 1;
+    c.section<HerConfig>().keep_replay = keep == 1;
     auto agent = panda_agent(c, 5);
     train(*agent, {train_task({"panda_pick_place", panda_task("reach"), {}})}, StopCriterion{},
           400);
@@ -356,7 +357,7 @@ TEST(HerAgent, FinishedRunKeepsNoReplayYetGoesOnAsTheLiveAgent) {
   // the one that trained.
   for (int keep = 0; keep < 2; ++keep) {
     AgentConfig c = small_her(OffPolicyVariant::kDdpg);
-    c.her.keep_replay = keep == 1;
+    c.section<HerConfig>().keep_replay = keep == 1;
     RunOptions run;
     run.seed = 6;
     const auto dir = fresh_dir("final_" + std::to_string(keep));
@@ -390,7 +391,7 @@ TEST(HerAgent, FinishedRunKeepsNoReplayYetGoesOnAsTheLiveAgent) {
 
 AgentConfig small_dqn() {
   AgentConfig c = small_her(OffPolicyVariant::kDqn);
-  c.her.update_every = 10;
+  c.section<HerConfig>().update_every = 10;
   return c;
 }
 
@@ -463,13 +464,13 @@ TEST(HerDqn, LearnsBitFlipping) {
   opts.values["bits"] = 8;
   auto probe = env::make_env("rl_bits", oomdp::Task{}, opts);
   AgentConfig c;
-  c.algo = Algo::kHer;
-  c.her.hidden = {64, 64};
-  c.her.batch_size = 64;
-  c.her.update_every = 8;
-  c.her.gradient_steps = 4;
-  c.her.target_update_every = 4;
-  c.her.random_eps = 0.2;
+  c.algo = "her";
+  c.section<HerConfig>().hidden = {64, 64};
+  c.section<HerConfig>().batch_size = 64;
+  c.section<HerConfig>().update_every = 8;
+  c.section<HerConfig>().gradient_steps = 4;
+  c.section<HerConfig>().target_update_every = 4;
+  c.section<HerConfig>().random_eps = 0.2;
   auto agent = make_agent(c, probe->observation_space(), probe->action_space(), 1);
   StopCriterion stop;
   stop.threshold = 1.0;
@@ -497,7 +498,7 @@ TEST(HerDqn, LearnsBitFlipping) {
 // off the table). A policy that stops beside the cube is still being learnt, not a broken env.
 TEST(HerLearn, DdpgReachesTheCube) {
   AgentConfig c;
-  c.algo = Algo::kHer;
+  c.algo = "her";
   auto agent = panda_agent(c, 1);
   StopCriterion stop;
   stop.threshold = 1.0;  // never holds: train the whole budget

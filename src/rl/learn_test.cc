@@ -5,6 +5,7 @@
 
 #include "env/registry.h"
 #include "rl/agent.h"
+#include "rl/ppo_config.h"
 #include "rl/test_envs_test.h"
 #include "rl/train.h"
 
@@ -24,9 +25,9 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 TEST(Learn, PpoContinuousPointReachesGoal) {
   testing::register_test_envs();
   AgentConfig c;
-  c.ppo.num_envs = 16;
-  c.ppo.rollout_steps = 64;
-  c.ppo.entropy_coef = 0.0;
+  c.section<PpoConfig>().num_envs = 16;
+  c.section<PpoConfig>().rollout_steps = 64;
+  c.section<PpoConfig>().entropy_coef = 0.0;
   auto agent = agent_for(c, "rl_point", oomdp::Task{}, 1);
   // Success > 0.9 comes within ~20k steps; train on to 150k for a precise deterministic policy
   // (the criterion's threshold above 1 never holds).
@@ -83,10 +84,10 @@ TEST(Learn, PpoLearnsSmallCrafterNavigate) {
 TEST(Learn, PpoSharedTrunkTanhValueClipLearnsSmallCrafterNavigate) {
   const auto task = testing::small_navigate_task();
   AgentConfig c;
-  c.ppo.shared_network = true;
-  c.ppo.activation = Activation::kTanh;
-  c.ppo.value_clip = 0.2;
-  c.ppo.linear_lr_decay = true;
+  c.section<PpoConfig>().shared_network = true;
+  c.section<PpoConfig>().activation = Activation::kTanh;
+  c.section<PpoConfig>().value_clip = 0.2;
+  c.section<PpoConfig>().linear_lr_decay = true;
   auto agent = agent_for(c, "crafter_grid", task, 8);
   StopCriterion stop;
   stop.threshold = 0.9;
@@ -99,7 +100,7 @@ TEST(Learn, PpoSharedTrunkTanhValueClipLearnsSmallCrafterNavigate) {
 
 TEST(Learn, ReinforceLearnsSmallCrafterNavigate) {
   const auto task = testing::small_navigate_task();
-  auto c = AgentConfig::defaults(Algo::kReinforce, oomdp::Fidelity::kLow);
+  auto c = AgentConfig::defaults("reinforce", oomdp::Fidelity::kLow);
   auto agent = agent_for(c, "crafter_grid", task, 7);
   const auto t0 = std::chrono::steady_clock::now();
   const auto r = train(*agent, {train_task({"crafter_grid", task, {}})}, StopCriterion{}, 3'000'000,

@@ -196,11 +196,11 @@ void archive_from_bytes(torch::serialize::InputArchive& archive, const std::stri
   }
 }
 
-std::string agent_identity(const char* algo, const Json& algo_config, const env::Space& obs,
+std::string agent_identity(const AgentConfig& config, const env::Space& obs,
                            const env::Space& act) {
   Json j;
-  j["algo"] = algo;
-  j[algo] = algo_config;
+  j["algo"] = config.algo;
+  j[config.algo] = config.algorithm().settings->to_json(config.section(config.algo));
   j["observation_space"] = obs;
   j["action_space"] = act;
   return j.dump();

@@ -17,6 +17,7 @@
 #include "base/random.h"
 #include "rl/agent.h"
 #include "rl/config.h"
+#include "rl/ppo_config.h"
 
 namespace lfgen::rl {
 
@@ -84,8 +85,7 @@ void archive_from_bytes(torch::serialize::InputArchive& archive, const std::stri
 // of its algorithm, that algorithm's config and the spaces; a state loads only into an agent
 // with the same. "rng" and "last_update": its random stream and last update's statistics. Each
 // agent adds its own entries (networks, optimisers, counters) around them.
-std::string agent_identity(const char* algo, const Json& algo_config, const env::Space& obs,
-                           const env::Space& act);
+std::string agent_identity(const AgentConfig& config, const env::Space& obs, const env::Space& act);
 void write_identity(torch::serialize::OutputArchive& archive, const std::string& identity);
 void write_rng_and_stats(torch::serialize::OutputArchive& archive, const Rng& rng,
                          const UpdateStats& last);

@@ -14,9 +14,9 @@
 #include "base/error.h"
 #include "env/vec_env.h"
 #include "rl/agent_base.h"
-#include "rl/algorithms.h"
 #include "rl/categorical.h"
 #include "rl/nets.h"
+#include "rl/ppo_config.h"
 
 namespace lfgen::rl {
 namespace {
@@ -46,7 +46,7 @@ class PpoAgent final : public AgentBase<PpoAgent> {
   PpoAgent(AgentConfig config, const env::Space& obs_space, const env::Space& act_space,
            std::uint64_t seed)
       : AgentBase(std::move(config), obs_space, act_space, seed),
-        c_(config_.ppo),
+        c_(config_.section<PpoConfig>()),
         t_max_(c_.rollout_steps),
         obs_dim_(obs_space.flat_size()),
         act_dim_(act_space.flat_size()),
@@ -174,7 +174,7 @@ class PpoAgent final : public AgentBase<PpoAgent> {
   std::vector<float> flat_parameters() const override { return flatten_parameters(*net_); }
 
  private:
-  std::string identity() const { return agent_identity("ppo", c_, obs_space_, act_space_); }
+  std::string identity() const { return agent_identity(config_, obs_space_, act_space_); }
 
   // Chooses actions from the head's output (logits or means) for every row. t >= 0: also
   // stores them in the rollout at step t.

@@ -17,9 +17,9 @@
 #include "base/error.h"
 #include "env/vec_env.h"
 #include "rl/agent_base.h"
-#include "rl/algorithms.h"
 #include "rl/categorical.h"
 #include "rl/nets.h"
+#include "rl/reinforce_config.h"
 
 namespace lfgen::rl {
 namespace {
@@ -29,7 +29,7 @@ class ReinforceAgent final : public AgentBase<ReinforceAgent> {
   ReinforceAgent(AgentConfig config, const env::Space& obs_space, const env::Space& act_space,
                  std::uint64_t seed)
       : AgentBase(std::move(config), obs_space, act_space, seed),
-        c_(config_.reinforce),
+        c_(config_.section<ReinforceConfig>()),
         obs_dim_(obs_space.flat_size()) {
     if (!act_space.is_discrete()) {
       throw Error("REINFORCE (the paper's) takes Discrete actions only, got " +
@@ -136,7 +136,7 @@ class ReinforceAgent final : public AgentBase<ReinforceAgent> {
                                                        .eps(c_.rmsprop_epsilon));
   }
 
-  std::string identity() const { return agent_identity("reinforce", c_, obs_space_, act_space_); }
+  std::string identity() const { return agent_identity(config_, obs_space_, act_space_); }
 
   // Epsilon-greedy over the softmax policy: with probability epsilon a uniform action, else a
   // sample from the policy (deterministic: the most likely action, no epsilon).

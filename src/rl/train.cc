@@ -283,13 +283,15 @@ std::unique_ptr<env::VecEnv> make_batch(const TrainTask& t, const Agent& agent,
                                         std::uint64_t seed) {
   std::vector<std::unique_ptr<env::Env>> envs;
   envs.reserve(agent.num_envs());
-  // Training envs only get the agent's exploration aid (HerConfig::held_start); evaluations make
+  // Training envs only get the agent's exploration aid (Algorithm::prepare_training_env: HER's
+  // held starts); evaluations make
   // their own envs from t.make_env and see the task as defined.
   for (int i = 0; i < agent.num_envs(); ++i) {
     envs.push_back(t.make_env());
-    require_held_start(agent.config(), *envs.back(), t.env);
-    if (agent.config().algo == Algo::kHer)
-      envs.back()->set_held_start(agent.config().her.held_start);
+    const Algorithm& algorithm = agent.config().algorithm();
+    if (algorithm.prepare_training_env != nullptr) {
+      algorithm.prepare_training_env(agent.config(), *envs.back(), t.env);
+    }
   }
   auto batch = std::make_unique<env::VecEnv>(std::move(envs), seed);
   if (!(batch->observation_space() == agent.observation_space()) ||

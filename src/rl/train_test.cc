@@ -13,6 +13,7 @@
 
 #include "base/error.h"
 #include "env/registry.h"
+#include "rl/ppo_config.h"
 #include "rl/run_files_test.h"
 #include "rl/test_envs_test.h"
 
@@ -48,8 +49,8 @@ std::vector<std::vector<std::string>> csv_rows(const fs::path& p) {
 
 AgentConfig small_ppo() {
   AgentConfig c;
-  c.ppo.num_envs = 8;
-  c.ppo.rollout_steps = 64;
+  c.section<PpoConfig>().num_envs = 8;
+  c.section<PpoConfig>().rollout_steps = 64;
   return c;
 }
 
@@ -65,12 +66,12 @@ std::unique_ptr<Agent> crafter_agent(const AgentConfig& c, std::uint64_t seed) {
 }
 
 TEST(Train, SameSeedSameCurve) {
-  for (Algo algo : {Algo::kPpo, Algo::kReinforce}) {
+  for (const std::string algo : {"ppo", "reinforce"}) {
     AgentConfig c = small_ppo();
     c.algo = algo;
     std::string curves[2];
     for (int k = 0; k < 2; ++k) {
-      const auto dir = fresh_dir(std::string("det") + algo_name(algo) + std::to_string(k));
+      const auto dir = fresh_dir("det" + algo + std::to_string(k));
       auto agent = crafter_agent(c, 11);
       RunOptions run;
       run.seed = 5;
@@ -81,24 +82,24 @@ TEST(Train, SameSeedSameCurve) {
       fs::remove_all(dir);
     }
     EXPECT_GT(curves[0].size(), 1000U);
-    EXPECT_EQ(curves[0], curves[1]) << algo_name(algo);
+    EXPECT_EQ(curves[0], curves[1]) << algo;
   }
 }
 
 TEST(Train, KilledAndResumedEqualsUninterrupted) {
-  for (Algo algo : {Algo::kPpo, Algo::kReinforce}) {
+  for (const std::string algo : {"ppo", "reinforce"}) {
     AgentConfig c = small_ppo();
     c.algo = algo;
     RunOptions run;
     run.seed = 9;
     run.checkpoint_every = 2048;
-    const auto full = fresh_dir(std::string("full") + algo_name(algo));
+    const auto full = fresh_dir("full" + algo);
     run.dir = full.string();
     auto a = crafter_agent(c, 4);
     const auto ra = train(*a, two_crafter_tasks(), StopCriterion{}, 15'000, run);
     ASSERT_TRUE(ra.finished);
 
-    const auto cut = fresh_dir(std::string("cut") + algo_name(algo));
+    const auto cut = fresh_dir("cut" + algo);
     run.dir = cut.string();
     int sessions = 0;
     TrainResult rb;
@@ -112,9 +113,9 @@ TEST(Train, KilledAndResumedEqualsUninterrupted) {
     } while (!rb.finished);
     EXPECT_GT(sessions, 3);
     EXPECT_EQ(result_without_wall(full / "result.json"), result_without_wall(cut / "result.json"))
-        << algo_name(algo);
+        << algo;
     EXPECT_EQ(curve_without_wall(full / "curve.csv"), curve_without_wall(cut / "curve.csv"))
-        << algo_name(algo);
+        << algo;
     fs::remove_all(full);
     fs::remove_all(cut);
   }
@@ -307,7 +308,7 @@ TEST(Train, PolicyCarriesAcrossTasks) {
 TEST(Train, ReseedGivesALoadedPolicyItsOwnSamples) {
   // Beam children load their parent's state, random stream included: without reseeding they
   // would all sample the same actions.
-  for (Algo algo : {Algo::kPpo, Algo::kReinforce}) {
+  for (const std::string algo : {"ppo", "reinforce"}) {
     AgentConfig c = small_ppo();
     c.algo = algo;
     const std::string parent = crafter_agent(c, 3)->save_state();
@@ -326,10 +327,10 @@ TEST(Train, ReseedGivesALoadedPolicyItsOwnSamples) {
       child->act(obs, actions, /*deterministic=*/false);
       return actions;
     };
-    EXPECT_EQ(sample(std::nullopt), sample(std::nullopt)) << algo_name(algo);
-    EXPECT_EQ(sample(1), sample(1)) << algo_name(algo);
-    EXPECT_NE(sample(1), sample(2)) << algo_name(algo);
-    EXPECT_NE(sample(1), sample(std::nullopt)) << algo_name(algo);
+    EXPECT_EQ(sample(std::nullopt), sample(std::nullopt)) << algo;
+    EXPECT_EQ(sample(1), sample(1)) << algo;
+    EXPECT_NE(sample(1), sample(2)) << algo;
+    EXPECT_NE(sample(1), sample(std::nullopt)) << algo;
   }
 }
 
@@ -347,7 +348,7 @@ TEST(Train, CloneIsIndependent) {
   EXPECT_EQ(a->flat_parameters(), b->flat_parameters());
   // A state of another shape is refused.
   AgentConfig other = small_ppo();
-  other.ppo.hidden = {8};
+  other.section<PpoConfig>().hidden = {8};
   auto d = crafter_agent(other, 3);
   EXPECT_THROW(d->load_state(a->save_state()), Error);
 }
@@ -355,9 +356,9 @@ TEST(Train, CloneIsIndependent) {
 std::unique_ptr<Agent> fixed_agent(int num_envs) {
   testing::register_test_envs();
   AgentConfig c;
-  c.ppo.num_envs = num_envs;
-  c.ppo.rollout_steps = 16;
-  c.ppo.minibatches = 2;
+  c.section<PpoConfig>().num_envs = num_envs;
+  c.section<PpoConfig>().rollout_steps = 16;
+  c.section<PpoConfig>().minibatches = 2;
   auto e = env::make_env("rl_fixed", oomdp::Task{});
   return make_agent(c, e->observation_space(), e->action_space(), 1);
 }

@@ -1,0 +1,55 @@
+// REINFORCE's field table and registry entry.
+#include "rl/reinforce_config.h"
+
+#include "rl/config_fields.h"
+
+namespace lfgen::rl {
+
+namespace {
+
+using fields::InRange;
+using fields::NoLimit;
+using fields::Positive;
+using fields::Widths;
+
+struct ReinforceTable {
+  template <class F>
+  static void fields(ReinforceConfig& c, F&& f) {
+    f("num_envs", c.num_envs, Positive{kMaxEnvs});
+    f("batch_episodes", c.batch_episodes, Positive{kMaxBatchEpisodes});
+    f("hidden", c.hidden, Widths{});
+    f("activation", c.activation, NoLimit{});
+    f("learning_rate", c.learning_rate, InRange{0, 1, true});
+    f("rmsprop_alpha", c.rmsprop_alpha, InRange{0, 1});
+    f("rmsprop_epsilon", c.rmsprop_epsilon, InRange{0, 1, true});
+    f("epsilon", c.epsilon, InRange{0, 1});
+    f("gamma", c.gamma, InRange{0, 1});
+    f("normalize_returns", c.normalize_returns, NoLimit{});
+  }
+};
+
+}  // namespace
+
+ReinforceConfig ReinforceConfig::defaults(oomdp::Fidelity fidelity) {
+  ReinforceConfig c;
+  if (fidelity == oomdp::Fidelity::kHigh) {
+    c.hidden = {16};
+    c.gamma = 0.995;
+  }
+  return c;
+}
+
+Algorithm reinforce_algorithm() {
+  static const fields::FieldSection<ReinforceConfig, ReinforceTable> settings(
+      ReinforceConfig::kAlgorithm);
+  Algorithm a;
+  a.name = ReinforceConfig::kAlgorithm;
+  a.summary = "REINFORCE as the paper's reference (epsilon-greedy, RMSProp): Discrete actions";
+  a.settings = &settings;
+  a.make = make_reinforce_agent;
+  a.discrete_actions = true;
+  a.always_in_json = true;
+  return a;
+}
+
+}  // namespace lfgen::rl
