@@ -16,6 +16,7 @@
 #include <mujoco/mujoco.h>
 
 #include "base/random.h"
+#include "domains/pick_place/panda_arm.h"
 #include "domains/pick_place/panda_env.h"
 #include "env/registry.h"
 #include "oomdp/task.h"
@@ -70,6 +71,7 @@ void BM_PandaBare(benchmark::State& state) {
   // exactly that physics: per action, the targets, then 20 times the gravity compensation copy
   // (9 doubles) and mj_step. Same trajectory, without IK, kinematics and observation.
   using lfgen::domains::pick_place::kRobotDofs;
+  using lfgen::domains::pick_place::PandaArm;
   using lfgen::domains::pick_place::PandaEnv;
   constexpr int kEpisodes = 40;
   auto env = make_env("panda_pick_place", target(0.3, 0.3, 0.2));
@@ -103,7 +105,7 @@ void BM_PandaBare(benchmark::State& state) {
     }
     mju_copy(d->ctrl, ctrl[episode].data() + at, kRobotDofs);
     at += kRobotDofs;
-    for (int s = 0; s < PandaEnv::kSubsteps; ++s) {
+    for (int s = 0; s < PandaArm::kSubsteps; ++s) {
       mju_copy(d->qfrc_applied, d->qfrc_bias, kRobotDofs);
       mj_step(m, d);
     }
@@ -112,7 +114,7 @@ void BM_PandaBare(benchmark::State& state) {
   state.counters["actions_per_second"] =
       benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["mj_step_per_second"] = benchmark::Counter(
-      double(state.iterations()) * PandaEnv::kSubsteps, benchmark::Counter::kIsRate);
+      double(state.iterations()) * PandaArm::kSubsteps, benchmark::Counter::kIsRate);
   mj_deleteData(d);
   for (mjData* s : starts) mj_deleteData(s);
 }
@@ -129,6 +131,7 @@ double thread_seconds() {
 // calls, timing both in CPU time. Reports env time / bare time - 1.
 void BM_PandaOverhead(benchmark::State& state) {
   using lfgen::domains::pick_place::kRobotDofs;
+  using lfgen::domains::pick_place::PandaArm;
   using lfgen::domains::pick_place::PandaEnv;
   auto env = make_env("panda_pick_place", target(0.3, 0.3, 0.2));
   auto& panda = dynamic_cast<PandaEnv&>(*env);
@@ -154,7 +157,7 @@ void BM_PandaOverhead(benchmark::State& state) {
     const bool done = env->step(action, obs).done();
     const double t1 = thread_seconds();
     mju_copy(d->ctrl, e->ctrl, kRobotDofs);
-    for (int s = 0; s < PandaEnv::kSubsteps; ++s) {
+    for (int s = 0; s < PandaArm::kSubsteps; ++s) {
       mju_copy(d->qfrc_applied, d->qfrc_bias, kRobotDofs);
       mj_step(m, d);
     }

@@ -7,24 +7,15 @@
 // [0.05, 0.4]). The scene (panda.xml, panda_model.h) is a Panda written from its published DH
 // parameters, a table, 4 cm cubes (0.1 kg) and the target (a site that nothing touches).
 //
-// Action (Box [-1, 1]^4), one every 0.04 s (20 MuJoCo steps of 2 ms):
+// Action (Box [-1, 1]^4), one every 0.04 s (20 MuJoCo steps of 2 ms), the arm's (panda_arm.h):
 //   a[0:3]  effector displacement 0.05 m * a[0:3] from the effector's current position, the
 //           target then clipped to the effector box: the workspace plus 0.05 m on x and y and
 //           above, and z >= 0.02 (the height of a cube's centre, so that the fingertips clear
 //           the table)
 //   a[3]    finger width target = current width + 0.2 m * a[3], clipped to [0, 0.08] m
-// The effector (the hand's site `tcp`, between the fingertip pads) is driven through damped
-// least-squares IK on the site's Jacobian (mj_jacSite, panda_ik.h), gripper down at a fixed yaw
-// (fingers closing along y): three IK steps from the current posture, each from the last's
-// kinematics, give the joints' goal (at most 0.2 rad a joint, 0.05 rad inside the limits). The
-// joints follow a ramp to it over the 40 ms under computed-torque control (control(): each
-// joint a critically damped spring, omega 100 rad/s, about the ramp, its speed fed forward;
-// tau = M qdd + bias, so gravity is compensated), so that repeated equal actions move the
-// effector by the commanded step. The torques are scaled down together so that the hand's
-// force stays under 300 N (2 kN for braking), no joint heads into
-// a limit faster than it can stop, and every joint stays within its torque limit.
-// The fingers are position servos (kp 4000 N/m, +-70 N, damping 150) with stiff contacts, so that a
-// closing command of any size (a[3] <= -0.05) holds a cube through full-speed lifts and carries.
+// The effector (the hand's site `tcp`, between the fingertip pads) is driven through IK into
+// force-limited computed-torque control, and the fingers are position servos that hold a cube
+// through full-speed lifts and carries: panda_arm.h describes the controller.
 //
 // Observation (25 floats; panda-gym's layout, then the goals):
 //   [0, 3)    effector position (m)               [3, 6)    effector velocity (m/s)
@@ -74,22 +65,12 @@
 // pick_and_place.py and robots/panda.py, read at commit 10c4d8a):
 //   simulator   MuJoCo 2.2 with this arm written from the DH parameters (capsules and boxes);
 //               panda-gym: PyBullet with Franka's URDF and meshes
-//   control     three DLS IK steps into computed-torque joint control with force and torque
-//               limits (above); panda-gym: PyBullet's iterative IK into position motors
-//               (87/12/120 N m). DOMAINS.md asks for "IK into joint position actuators":
-//               MuJoCo's position servos that track within 10% of the commanded step press a
-//               finger on a cube hard enough to sink it 2 cm into the table (soft contacts),
-//               while ones soft enough not to fall 20-30% short; the force-limited torque
-//               controller does both. Repeated equal actions move the effector 0.99-1.01 x
-//               0.05 m * a per step once up to speed (the first two steps from rest bring about
-//               9.5 kg of effective hand mass to 1.25 m/s; panda_env_test.cc measures it).
-//               Torque limits 174 N m (joints 1-4) and 24 N m (5-7), twice Franka's: this
-//               model's stretched arm at the largest workspace's far side needs more than 87 N m
-//               at the shoulder to move
-//   fingers     position servos kp 4000 N/m, +-70 N; panda-gym: 170 N motors
+//   arm         the controller, the fingers and the effector's clip: panda_arm.h lists them
+//               (DLS IK into force-limited computed-torque control, not PyBullet's IK into
+//               position motors; finger servos of +-70 N, not 170 N motors; targets kept in the
+//               workspace plus 5 cm and z >= 0.02, not z >= 0 only)
 //   scene       a floor 0.75 m below the table top: a cube that the hand strikes at full speed
 //               can leave the table, and lies there (panda-gym's falls to its plane too)
-//   effector    targets kept in the workspace plus 5 cm, z >= 0.02; panda-gym clips z >= 0 only
 //   cube        0.1 kg, pads' friction 1.5; panda-gym: 1 kg, fingers' lateral friction 1.0
 //   target      z in [0.02, H] before the table draw; panda-gym: 0.02 + [0, 0.2] (H = 0.2 is
 //               the target task's, so [0.02, 0.2] against [0.02, 0.22]); the cube is drawn
@@ -113,7 +94,7 @@
 #include <string>
 #include <vector>
 
-#include "domains/pick_place/panda_ik.h"
+#include "domains/pick_place/panda_arm.h"
 #include "domains/pick_place/panda_model.h"
 #include "domains/pick_place/pick_place.h"
 #include "env/goal_env.h"
@@ -128,33 +109,22 @@ class PandaEnv final : public env::GoalEnv {
  public:
   static constexpr const char* kName = "panda_pick_place";
   static constexpr int kObsSize = 25;
-  static constexpr int kActionSize = 4;
+  static constexpr int kActionSize = PandaArm::kActionSize;
   static constexpr SizeLimits kSizeLimits{0.05, 0.4, false, "m"};
   // Observation offsets.
   static constexpr int kEffectorPos = 0, kEffectorVel = 3, kWidth = 6, kObjectPos = 7,
                        kObjectEuler = 10, kObjectVel = 13, kObjectAngVel = 16, kAchieved = 19,
                        kDesired = 22, kGoalSize = 3;
-  // Dynamics (DOMAINS.md).
-  static constexpr double kMoveScale = 0.05;              // m per unit action
-  static constexpr double kWidthScale = 0.2;              // m per unit action
-  static constexpr double kMaxWidth = 0.08;               // m, both fingers
-  static constexpr int kSubsteps = 20;                    // MuJoCo steps per action
+  static_assert(kEffectorPos == PandaArm::kEffectorPos && kEffectorVel == PandaArm::kEffectorVel &&
+                    kWidth == PandaArm::kWidth && kObjectPos == PandaArm::kObsSize,
+                "the observation starts with the arm's (PandaArm::get_obs)");
+  // The task's geometry (DOMAINS.md); the arm's scales and controller are PandaArm's.
   static constexpr double kMargin = 0.05;                 // effector box beyond the workspace, m
   static constexpr double kCubeHalf = 0.02;               // m
   static constexpr double kMinEffectorZ = 0.02;           // m
   static constexpr double kGoalDistance = 0.05;           // m
   static constexpr double kLift = 0.05;                   // m
   static constexpr double kTableTargetProbability = 0.3;  // panda-gym's
-  // The arm's controller (control()): IK iterations per action; the joints' tracking, omega
-  // 100 rad/s critically damped (1/s^2, 1/s); the hand's force limit (N) and the largest
-  // inertia the limit assumes the hand to have (kg).
-  static constexpr int kIkIterations = 3;
-  static constexpr double kStiffness = 1e4, kDamping = 200.0;
-  static constexpr double kMaxForce = 300.0, kMaxHandMass = 100.0;
-  // Braking (N) may be stronger, at hand speeds above kBrakeSpeed (m/s).
-  static constexpr double kMaxBrake = 2000.0, kBrakeSpeed = 0.05;
-  // A joint brakes for its limit once stopping before it needs this much (rad/s^2).
-  static constexpr double kLimitDeceleration = 20.0;
 
   // Registry entry: name, doc, options, make, can_build.
   static env::EnvInfo info();
@@ -189,14 +159,11 @@ class PandaEnv final : public env::GoalEnv {
   // Whether this episode started with the cube in the gripper.
   bool held_at_start() const { return layout_.held; }
 
-  // For tests and benchmarks: the shared model and this env's simulation state.
+  // For tests and benchmarks: the shared model, this env's simulation state and its arm (the
+  // effector box, the start posture).
   const PandaModel& panda() const { return *pm_; }
   const mjData* data() const { return d_.get(); }
-  // The effector box (lo, hi per axis) that action targets are clipped to.
-  const std::array<double, 3>& effector_lo() const { return box_lo_; }
-  const std::array<double, 3>& effector_hi() const { return box_hi_; }
-  // The posture the arm starts in.
-  const std::array<double, kArmJoints>& start_posture() const { return q_start_; }
+  const PandaArm& arm() const { return arm_; }
 
  private:
   struct DataDeleter {
@@ -210,15 +177,6 @@ class PandaEnv final : public env::GoalEnv {
 
   static Layout parse_layout(const Json& j, const PickPlaceTask& task);
   Layout draw_layout(std::uint64_t seed) const;
-  void solve_start_posture();
-  // Position-dependent quantities and the effector's Jacobian for the current qpos.
-  void update_kinematics();
-  // One IK step from the current posture towards an effector position (at the fixed
-  // orientation): writes the joints' change dq, returns the squared 6D error it started from.
-  double ik_step(const DlsIk& ik, const double* target, double* dq) const;
-  // The arm's joint torques (ctrl) for one MuJoCo step, after mj_step1: the joints towards
-  // `reference` (rad) moving at `speed` (rad/s), the hand's force limited (kMaxForce).
-  void control(const double* reference, const double* speed);
   void write_obs(std::span<float> obs) const;
   TwoViews views() const;
 
@@ -228,20 +186,13 @@ class PandaEnv final : public env::GoalEnv {
   int max_steps_ = 50;
   float step_reward_ = -1.0F, goal_reward_ = 1.0F;
   env::Space obs_space_, act_space_;
-  std::array<double, 3> box_lo_{}, box_hi_{};
-  std::array<double, kArmJoints> q_start_{};
-  std::array<double, kArmJoints> q_lo_{}, q_hi_{};  // the IK's limits: the joints' less a margin
   bool fixed_ = false;
   Layout fixed_layout_;
   double held_start_ = 0.0;  // set_held_start's probability
 
-  // Episode state: the simulation, and what the goals need.
+  // Episode state: the simulation (the arm works on it too), and what the goals need.
   std::unique_ptr<mjData, DataDeleter> d_;
-  std::vector<double> jacp_, jacr_;          // 3 x nv each, for the current qpos
-  std::vector<double> jac_, minv_jt_;        // 3 x nv each: control()'s scratch
-  std::vector<double> qdd_, tau_;            // nv each: control()'s scratch
-  std::array<double, kArmJoints> q_goal_{};  // this step's IK goal
-  DlsIk ik_;
+  PandaArm arm_;                     // after d_, which it steps
   std::array<double, 3> desired_{};  // the desired goal (pick: start + lift; else the target)
   Layout layout_;                    // this episode's start
   int steps_ = 0;

@@ -44,7 +44,7 @@ void drive(env::Env& e, const double* to, int steps, std::vector<float>& obs, fl
   for (int t = 0; t < steps; ++t) {
     float a[4];
     for (int i = 0; i < 3; ++i) {
-      a[i] = static_cast<float>(std::clamp((to[i] - obs[i]) / PandaEnv::kMoveScale, -1.0, 1.0));
+      a[i] = static_cast<float>(std::clamp((to[i] - obs[i]) / PandaArm::kMoveScale, -1.0, 1.0));
     }
     a[3] = grip;
     e.step(a, obs);
@@ -115,10 +115,10 @@ TEST(PandaEnv, TargetsAreClippedToTheEffectorBox) {
   auto e = make(kPanda, pick_place_task("reach", 0.2, 0.1, 0.1),
                 Json{{"object", {0.1, 0.05}}, {"target", {0.0, 0.0, 0.05}}});
   PandaEnv& p = panda(e);
-  EXPECT_DOUBLE_EQ(p.effector_hi()[0], 0.15);
-  EXPECT_DOUBLE_EQ(p.effector_lo()[1], -0.1);
-  EXPECT_DOUBLE_EQ(p.effector_lo()[2], 0.02);
-  EXPECT_DOUBLE_EQ(p.effector_hi()[2], 0.15);
+  EXPECT_DOUBLE_EQ(p.arm().effector_hi()[0], 0.15);
+  EXPECT_DOUBLE_EQ(p.arm().effector_lo()[1], -0.1);
+  EXPECT_DOUBLE_EQ(p.arm().effector_lo()[2], 0.02);
+  EXPECT_DOUBLE_EQ(p.arm().effector_hi()[2], 0.15);
   std::vector<float> obs(25);
   e->reset(0, obs);
   const float up_left[4] = {-1, 1, 1, 1};
@@ -174,7 +174,8 @@ TEST(PandaEnv, TenThousandRandomActionsBreakNothing) {
         worst_limit = std::max(worst_limit, ex);
       }
       for (int i = 0; i < 3; ++i) {
-        const double ex = std::max(p.effector_lo()[i] - obs[i], obs[i] - p.effector_hi()[i]);
+        const double ex =
+            std::max(p.arm().effector_lo()[i] - obs[i], obs[i] - p.arm().effector_hi()[i]);
         worst_box = std::max(worst_box, ex);
       }
       // A cube stays above the table's top while over it (0.7 m each way from the centre);
@@ -393,15 +394,16 @@ TEST(PandaEnv, RepeatedEqualActionsMoveTheEffectorAtTheCommandedSpeed) {
     for (float a : {1.0F, -1.0F, 0.5F, -0.5F}) {
       // From rest near the far side of the effector box along `axis`, the box's centre across.
       double from[3];
-      for (int i = 0; i < 3; ++i) from[i] = 0.5 * (p.effector_lo()[i] + p.effector_hi()[i]);
-      from[axis] = a > 0 ? p.effector_lo()[axis] + 0.02 : p.effector_hi()[axis] - 0.02;
+      for (int i = 0; i < 3; ++i)
+        from[i] = 0.5 * (p.arm().effector_lo()[i] + p.arm().effector_hi()[i]);
+      from[axis] = a > 0 ? p.arm().effector_lo()[axis] + 0.02 : p.arm().effector_hi()[axis] - 0.02;
       drive(*e, from, 25, obs);
       const float still[4] = {0, 0, 0, 1};
       for (int t = 0; t < 10; ++t) e->step(still, obs);
       const double room =
-          a > 0 ? p.effector_hi()[axis] - obs[axis] : obs[axis] - p.effector_lo()[axis];
+          a > 0 ? p.arm().effector_hi()[axis] - obs[axis] : obs[axis] - p.arm().effector_lo()[axis];
       // Steps whose target stays inside the box (a clipped one is not the commanded step).
-      const int steps = static_cast<int>(room / (PandaEnv::kMoveScale * std::abs(a))) - 1;
+      const int steps = static_cast<int>(room / (PandaArm::kMoveScale * std::abs(a))) - 1;
       ASSERT_GE(steps, 4) << axis;
       float act[4] = {0, 0, 0, 1};
       act[axis] = a;
@@ -414,7 +416,7 @@ TEST(PandaEnv, RepeatedEqualActionsMoveTheEffectorAtTheCommandedSpeed) {
         for (int i = 0; i < 3; ++i) {
           const double moved = obs[i] - prev[i];
           if (i == axis) {
-            worst_along = std::max(worst_along, std::abs(moved / (PandaEnv::kMoveScale * a) - 1.0));
+            worst_along = std::max(worst_along, std::abs(moved / (PandaArm::kMoveScale * a) - 1.0));
           } else {
             worst_across = std::max(worst_across, std::abs(moved));
           }

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "domains/pick_place/grid_env.h"
+#include "domains/pick_place/panda_arm.h"
 #include "domains/pick_place/panda_env.h"
 #include "env/registry.h"
 #include "oomdp/task.h"
@@ -153,7 +154,7 @@ class PandaScript {
     }
     std::array<float, 4> a{};
     for (int i = 0; i < 3; ++i) {
-      a[i] = static_cast<float>(std::clamp((to[i] - p[i]) / PandaEnv::kMoveScale, -1.0, 1.0));
+      a[i] = static_cast<float>(std::clamp((to[i] - p[i]) / PandaArm::kMoveScale, -1.0, 1.0));
     }
     a[3] = grip;
     return a;
