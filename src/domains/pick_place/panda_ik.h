@@ -1,5 +1,5 @@
 // Damped-least-squares (DLS) inverse kinematics for the Panda's 7 joints, on plain arrays so
-// that it needs no simulator: panda_env.cc feeds it the hand site's Jacobian (mj_jacSite).
+// that it needs no simulator: panda_arm.cc feeds it the hand site's Jacobian (mj_jacSite).
 //
 // The task is 6D: the effector's position (metres) and its orientation (radians, as a small
 // rotation vector), so that the gripper keeps pointing down with a fixed yaw while it moves.
