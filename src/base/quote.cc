@@ -72,6 +72,15 @@ std::string escape_impl(std::string_view text, std::size_t max_bytes, bool in_qu
 
 }  // namespace
 
+std::string join(const std::vector<std::string>& names, JoinNames how,
+                 std::string_view when_empty) {
+  std::string s;
+  for (const auto& x : names) {
+    s += (s.empty() ? "" : ", ") + (how == JoinNames::kEscape ? escape(x) : x);
+  }
+  return s.empty() ? std::string(when_empty) : s;
+}
+
 std::size_t first_invalid_utf8(std::string_view text) {
   for (std::size_t i = 0; i < text.size();) {
     const std::size_t n = utf8_length(text, i);

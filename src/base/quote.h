@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace lfgen {
 
@@ -21,6 +22,14 @@ inline constexpr std::size_t kQuoteMaxBytes = 200;
 std::string escape(std::string_view text, std::size_t max_bytes = kQuoteMaxBytes);
 // `text` escaped and in single quotes: quote("a\x01b") == "'a\\x01b'".
 std::string quote(std::string_view text, std::size_t max_bytes = kQuoteMaxBytes);
+
+// Whether join() escapes each name: kEscape for names that come from the user's input (a spec's
+// classes, keys), kRaw for names the program made or that are escaped already.
+enum class JoinNames { kEscape, kRaw };
+// "a, b, c": `names` joined with ", " for a message's list of what is valid; `when_empty` when
+// there is none.
+std::string join(const std::vector<std::string>& names, JoinNames how = JoinNames::kEscape,
+                 std::string_view when_empty = "");
 
 // The offset of the first byte of `text` that is not part of a well-formed UTF-8 sequence, or
 // std::string_view::npos when it is all UTF-8. The YAML readers refuse text that is not: every

@@ -65,5 +65,12 @@ TEST(Utf8, FindsTheFirstInvalidByte) {
   EXPECT_NO_THROW(require_utf8("domain: caf\xC3\xA9\n", "spec.yaml"));
 }
 
+TEST(Join, ListsNamesEscapedOrRaw) {
+  EXPECT_EQ(join({"a", "b\x01"}), "a, b\\x01");
+  EXPECT_EQ(join({"a", "b\x01"}, JoinNames::kRaw), "a, b\x01");
+  EXPECT_EQ(join({}), "");
+  EXPECT_EQ(join({}, JoinNames::kRaw, "(none)"), "(none)");
+}
+
 }  // namespace
 }  // namespace lfgen

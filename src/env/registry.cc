@@ -6,15 +6,6 @@
 #include "base/quote.h"
 
 namespace lfgen::env {
-namespace {
-
-std::string join(const std::vector<std::string>& names) {
-  std::string out;
-  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out.empty() ? "(none)" : out;
-}
-
-}  // namespace
 
 Registry& Registry::global() {
   // Built on first use (thread-safe static initialisation), never torn down before its users.
@@ -45,7 +36,8 @@ void Registry::add(EnvInfo info) {
 const EnvInfo& Registry::get(const std::string& name) const {
   auto it = envs_.find(name);
   if (it == envs_.end()) {
-    throw Error("unknown env " + quote(name) + "; registered envs: " + join(names()));
+    throw Error("unknown env " + quote(name) +
+                "; registered envs: " + join(names(), JoinNames::kRaw, "(none)"));
   }
   return it->second;
 }
@@ -84,7 +76,7 @@ std::map<std::string, double> resolve_options(const EnvInfo& info, const EnvOpti
       std::vector<std::string> valid;
       for (const auto& o : info.options) valid.push_back(o.name);
       throw Error("env '" + info.name + "' has no option " + quote(name) +
-                  "; valid options: " + join(valid));
+                  "; valid options: " + join(valid, JoinNames::kRaw, "(none)"));
     }
     out[name] = value;
   }

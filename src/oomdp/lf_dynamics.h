@@ -5,10 +5,10 @@
 // class or parameter that does not exist, a rule that can never fire, a goal that is not in
 // `goals`: file, line, key and what would be valid).
 //
-// This header holds the declaration as the loader compiled it: expressions are flat stack
-// programs over constants, task parameters (by index into `params`), counters and the faced
-// cell, positions and what the agent holds; effects and rules are small structs. The env binds the
-// parameters to a task's values once, at construction, and then only walks these tables.
+// This header holds the declaration as the loader compiled it: expressions (oomdp/lf_expr.h) are
+// flat stack programs over constants, task parameters (by index into `params`), counters and the
+// faced cell, positions and what the agent holds; effects and rules are small structs. The env
+// binds the parameters to a task's values once, at construction, and then only walks these tables.
 #pragma once
 
 #include <cstdint>
@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "oomdp/domain.h"
+#include "oomdp/lf_expr.h"
 
 namespace lfgen::oomdp {
 
@@ -24,94 +25,12 @@ namespace lfgen::oomdp {
 inline constexpr int kMaxDeclaredSide = 62;
 inline constexpr int kMaxDeclaredEntities = 256;
 inline constexpr int kMaxDeclaredCounters = 32;
-// Deepest value stack an expression may need (checked when it is compiled).
-inline constexpr int kMaxExprStack = 16;
 
 // A cell's kind: 0 empty, 1 the grid's bounds (the border's class when it has one), 2 + i the
 // i-th entity (an entity that occupies its cell; the others are not in cells, see
 // DeclaredEntity::occupies).
 inline constexpr int kKindEmpty = 0;
 inline constexpr int kKindBorder = 1;
-
-enum class ExprOp : std::uint8_t {
-  kConst,    // push value
-  kParam,    // push the task's total of params[index] (bound to a constant by the env)
-  kCounter,  // push counters[index]
-  kFaced,    // push 1 when the faced cell's kind is in `mask` (bit k: kind k), else 0
-  kPos,      // push a coordinate (axis `mask`: 0 x, 1 y, 2 z) of body `index` (-1: the agent, else
-             // the first instance of entity `index`), in cells
-  kStart,    // the same, at reset (where the body was placed)
-  kHeld,     // push 1 when the agent holds an instance of an entity in `mask` (bit i: entity i)
-  kAdd,
-  kSub,
-  kMul,
-  kDiv,
-  kLt,
-  kLe,
-  kGt,
-  kGe,
-  kEq,
-  kNe,
-  kAnd,
-  kOr,
-  kMin,
-  kMax,  // pop 2, push 1
-  kNot,
-  kNeg,  // pop 1, push 1
-};
-
-// The value of a two-operand op (kAdd .. kMax; 0 for any other): one definition for the env's
-// interpreter and the reader's constant folding. Division by 0 gives 0; booleans are 0 / 1.
-inline double apply_binary(ExprOp op, double a, double b) {
-  switch (op) {
-    case ExprOp::kAdd:
-      return a + b;
-    case ExprOp::kSub:
-      return a - b;
-    case ExprOp::kMul:
-      return a * b;
-    case ExprOp::kDiv:
-      return b != 0.0 ? a / b : 0.0;
-    case ExprOp::kLt:
-      return a < b;
-    case ExprOp::kLe:
-      return a <= b;
-    case ExprOp::kGt:
-      return a > b;
-    case ExprOp::kGe:
-      return a >= b;
-    case ExprOp::kEq:
-      return a == b;
-    case ExprOp::kNe:
-      return a != b;
-    case ExprOp::kAnd:
-      return a != 0.0 && b != 0.0;
-    case ExprOp::kOr:
-      return a != 0.0 || b != 0.0;
-    case ExprOp::kMin:
-      return b < a ? b : a;
-    case ExprOp::kMax:
-      return a < b ? b : a;
-    default:
-      return 0.0;
-  }
-}
-
-struct ExprInstr {
-  ExprOp op = ExprOp::kConst;
-  double value = 0.0;
-  int index = 0;
-  std::uint64_t mask = 0;
-};
-
-// An expression, e.g. "wood >= min(2, tree.count) and stone >= 1". Booleans are 0 / 1.
-struct Expr {
-  std::vector<ExprInstr> code;  // empty: the constant 1 (true)
-  std::string text;             // as written, for messages
-  bool reads_faced() const;
-  bool reads_counters() const;
-  bool reads_bodies() const;  // positions or what is held
-};
 
 enum class EffectKind : std::uint8_t {
   kMoveForward,  // one cell along the heading, when that cell is empty

@@ -16,13 +16,6 @@
 
 namespace lfgen::oomdp {
 
-// "a, b, c", each name escaped (names come from the spec).
-inline std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + escape(x);
-  return s;
-}
-
 class Reader {
  public:
   explicit Reader(std::string file) : file_(std::move(file)) {}

@@ -34,17 +34,17 @@
 
 #include "base/random.h"
 #include "domains/crafter/crafter.h"
-#include "domains/declared/grid_packing.h"
 #include "env/env.h"
+#include "env/grid_packing.h"
 #include "env/registry.h"
 
 namespace lfgen::domains::crafter {
 
-// The packing (src/domains/declared/grid_packing.h) is shared with the declared_grid env.
-using declared::GridPacking;
-using declared::kMaxPackingNarrowSide;
-using declared::max_grid_packing;
-using declared::reference_packing_capacity;
+// The packing (src/env/grid_packing.h) is shared with the declared_grid env.
+using env::GridPacking;
+using env::kMaxPackingNarrowSide;
+using env::max_grid_packing;
+using env::reference_packing_capacity;
 
 class GridEnv final : public env::Env {
  public:

@@ -9,7 +9,7 @@
 
 #include "base/error.h"
 #include "domains/crafter/test_util.h"
-#include "domains/declared/grid_packing.h"
+#include "env/grid_packing.h"
 
 namespace lfgen::domains::crafter {
 namespace {

@@ -5,7 +5,7 @@
 
 #include "domains/crafter/crafter.h"
 #include "domains/crafter/test_util.h"
-#include "domains/declared/grid_packing.h"
+#include "env/grid_packing.h"
 #include "env/registry.h"
 #include "lfgen/lf_gen.h"
 #include "oomdp/spec.h"
@@ -13,7 +13,7 @@
 namespace lfgen::domains::crafter {
 namespace {
 
-using declared::reference_packing_capacity;
+using env::reference_packing_capacity;
 using testing::act;
 
 const oomdp::Spec& spec() {

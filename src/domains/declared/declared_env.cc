@@ -25,12 +25,6 @@ bool is_integer(double v) {
   return std::isfinite(v) && std::floor(v) == v;
 }
 
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
-}
-
 }  // namespace
 
 std::vector<env::OptionInfo> DeclaredEnv::options_of(const oomdp::LfDynamics& d) {
@@ -194,7 +188,7 @@ int goal_index(const oomdp::LfDynamics& d, const oomdp::Task& task) {
   throw Error(
       fmt::format("declared_grid: the task's goal {} has no predicate; the declaration's "
                   "goals are: {}",
-                  quote(task.goal()), join(d.goal_names)));
+                  quote(task.goal()), join(d.goal_names, JoinNames::kRaw)));
 }
 
 }  // namespace
@@ -391,14 +385,14 @@ DeclaredEnv::DeclaredEnv(std::shared_ptr<const oomdp::LfDynamics> dynamics, cons
   // Capacity: the placement rules decide how many entities an arena holds.
   const bool packed = d.spaced || d.connected;
   if (packed) {
-    if (items_ > reference_packing_capacity(w_, h_)) {
-      if (std::min(w_, h_) > kMaxPackingNarrowSide) {
+    if (items_ > env::reference_packing_capacity(w_, h_)) {
+      if (std::min(w_, h_) > env::kMaxPackingNarrowSide) {
         throw Error(
             fmt::format("{}: {} entities in a {} x {} arena are more than its reference "
                         "packing holds ({}); use fewer entities",
-                        kName, items_, w_, h_, reference_packing_capacity(w_, h_)));
+                        kName, items_, w_, h_, env::reference_packing_capacity(w_, h_)));
       }
-      packing_ = &max_grid_packing(w_, h_);
+      packing_ = &env::max_grid_packing(w_, h_);
       if (items_ > packing_->capacity) {
         throw Error(fmt::format(
             "{}: {} entities cannot be placed in a {} x {} arena: {}every free cell must be "

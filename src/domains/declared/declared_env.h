@@ -32,7 +32,7 @@
 #include <vector>
 
 #include "base/random.h"
-#include "domains/declared/grid_packing.h"
+#include "env/grid_packing.h"
 #include "env/env.h"
 #include "env/goal_env.h"
 #include "env/registry.h"
@@ -196,7 +196,7 @@ class DeclaredEnv final : public env::Env {
   std::vector<Item> fixed_items_;
   std::vector<Body> fixed_bodies_;
   int fixed_heading_ = 0;
-  const GridPacking* packing_ = nullptr;
+  const env::GridPacking* packing_ = nullptr;
   // The cells an optional keeps_connected entity may take when it is placed first (unpadded,
   // ascending), found once: the grid is empty then in every episode.
   int pre_entity_ = -1;

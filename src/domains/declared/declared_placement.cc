@@ -27,12 +27,6 @@ int json_int(const Json& j, const std::string& what) {
   return static_cast<int>(j.get<double>());
 }
 
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
-}
-
 }  // namespace
 
 DeclaredEnv::Body DeclaredEnv::body_at(int u) const {
@@ -54,7 +48,7 @@ void DeclaredEnv::parse_layout(const Json& j) {
   for (const auto& [key, value] : j.items()) {
     if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
       throw Error("declared_grid layout: unknown key " + quote(key) +
-                  "; valid keys: " + join(keys));
+                  "; valid keys: " + join(keys, JoinNames::kRaw));
     }
   }
   const std::string shape = d.dims == 3 ? "[x, y, z]" : "[x, y]";

@@ -1,6 +1,6 @@
 // max_grid_packing: the frontier dynamic programme of grid_packing.h, with back-pointers to
 // recover one placement.
-#include "domains/declared/grid_packing.h"
+#include "env/grid_packing.h"
 
 #include <algorithm>
 #include <array>
@@ -11,7 +11,7 @@
 
 #include "base/error.h"
 
-namespace lfgen::domains::declared {
+namespace lfgen::env {
 namespace {
 
 // A frontier cell: an item, outside the arena (above the first row, left of the first
@@ -169,4 +169,4 @@ const GridPacking& max_grid_packing(int width, int height) {
   return *slot;
 }
 
-}  // namespace lfgen::domains::declared
+}  // namespace lfgen::env

@@ -1,4 +1,5 @@
-// The most items a crafter_grid arena holds, and a placement that holds them.
+// The most items a crafter_grid arena holds, and a placement that holds them (crafter_grid and
+// declared_grid, whose packing fallback places under the same rules, share it).
 //
 // The env's placement rules (grid_env.h, DOMAINS.md): items lie on distinct interior cells of
 // the w x h arena, no two sharing an edge, the free cells form one 4-connected region of at
@@ -23,7 +24,7 @@
 #include <utility>
 #include <vector>
 
-namespace lfgen::domains::declared {
+namespace lfgen::env {
 
 struct GridPacking {
   int capacity = 0;  // the most items the arena holds
@@ -44,4 +45,4 @@ inline int reference_packing_capacity(int width, int height) {
   return ((width + 1) / 2) * ((height + 1) / 2);
 }
 
-}  // namespace lfgen::domains::declared
+}  // namespace lfgen::env

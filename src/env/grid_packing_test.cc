@@ -1,12 +1,12 @@
 // max_grid_packing against an exhaustive search of every arena up to 6 x 6, and its
 // placements checked against the env's rules for every arena size crafter_grid accepts.
-#include "domains/declared/grid_packing.h"
+#include "env/grid_packing.h"
 
 #include <gtest/gtest.h>
 
 #include "domains/crafter/test_util.h"
 
-namespace lfgen::domains::declared {
+namespace lfgen::env {
 namespace {
 
 // The most items by trying every set of cells that share no edge (branch and bound on the
@@ -18,7 +18,7 @@ int exhaustive_capacity(int w, int h) {
   auto search = [&](auto&& self, int c) -> void {
     if (static_cast<int>(chosen.size()) + (w * h - c + 1) / 2 <= best) return;
     if (c == w * h) {
-      if (crafter::testing::valid_grid_placement(w, h, chosen))
+      if (domains::crafter::testing::valid_grid_placement(w, h, chosen))
         best = static_cast<int>(chosen.size());
       return;
     }
@@ -46,7 +46,7 @@ TEST(GridPacking, EqualsExhaustiveSearch) {
   for (const auto& [w, h] : sizes) {
     const GridPacking& p = max_grid_packing(w, h);
     EXPECT_EQ(p.capacity, exhaustive_capacity(w, h)) << w << " x " << h;
-    EXPECT_TRUE(crafter::testing::valid_grid_placement(w, h, p.cells)) << w << " x " << h;
+    EXPECT_TRUE(domains::crafter::testing::valid_grid_placement(w, h, p.cells)) << w << " x " << h;
     EXPECT_EQ(static_cast<int>(p.cells.size()), p.capacity);
   }
   // 4 x 7 holds 9, one fewer than the counting bound (grid_packing.h) allows.
@@ -63,7 +63,8 @@ TEST(GridPacking, ValidForEveryArenaTheEnvMayAsk) {
     for (int h = 2; h <= 30; ++h) {
       if (reference_packing_capacity(w, h) >= 36) continue;
       const GridPacking& p = max_grid_packing(w, h);
-      ASSERT_TRUE(crafter::testing::valid_grid_placement(w, h, p.cells)) << w << " x " << h;
+      ASSERT_TRUE(domains::crafter::testing::valid_grid_placement(w, h, p.cells))
+          << w << " x " << h;
       EXPECT_EQ(static_cast<int>(p.cells.size()), p.capacity);
       EXPECT_GE(p.capacity, reference_packing_capacity(w, h)) << w << " x " << h;
       // The counting bound: sum over items of (degree - 1) <= (w - 1)(h - 1).
@@ -82,8 +83,8 @@ TEST(GridPacking, ValidForEveryArenaTheEnvMayAsk) {
   // Every prefix of a placement is a placement (the env uses the first k cells).
   const GridPacking& p = max_grid_packing(5, 9);
   for (std::size_t k = 0; k <= p.cells.size(); ++k) {
-    EXPECT_TRUE(
-        crafter::testing::valid_grid_placement(5, 9, {p.cells.begin(), p.cells.begin() + k}))
+    EXPECT_TRUE(domains::crafter::testing::valid_grid_placement(
+        5, 9, {p.cells.begin(), p.cells.begin() + k}))
         << k;
   }
 }
@@ -94,4 +95,4 @@ TEST(GridPacking, SamePlacementOnEveryCall) {
 }
 
 }  // namespace
-}  // namespace lfgen::domains::declared
+}  // namespace lfgen::env
