@@ -2,10 +2,12 @@
 // docs/lf_dynamics.md), so that a domain whose LF side is a gridworld needs no C++.
 //
 // Built, like every env, from an LF task and EnvOptions; the declaration comes in
-// EnvOptions::dynamics (env::spec_env_options sets it from the spec). At construction the
-// declaration is compiled once more, against the task: every task parameter an expression names
-// becomes a constant, and all expressions land in one flat instruction table that step() walks
-// with a fixed-size value stack. reset() and step() allocate nothing.
+// EnvOptions::dynamics (env::spec_env_options sets it from the spec). The registry's make
+// compiles the declaration against the task into a DeclaredProgram (declared_program.h: every
+// task parameter an expression names becomes a constant, all expressions land in one flat
+// instruction table), shared by the envs of a batch; a DeclaredEnv holds that program and the
+// episode's state only, and step() walks the program's tables with a fixed-size value stack.
+// reset() and step() allocate nothing.
 //
 // Cells: a grid of width x height (2D) or length x width x height (3D) cells, 0-based, y
 // upwards (2D) and z upwards (3D, z = 0 the floor), inside one cell of padding on every side
@@ -26,19 +28,23 @@
 
 #include <array>
 #include <cstdint>
-#include <map>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "base/random.h"
-#include "env/grid_packing.h"
+#include "domains/declared/declared_program.h"
 #include "env/env.h"
 #include "env/goal_env.h"
 #include "env/registry.h"
 #include "oomdp/lf_dynamics.h"
 
 namespace lfgen::domains::declared {
+
+// The 8 absolute directions of the beams, 45 degrees apart, counter-clockwise from +x.
+inline constexpr int kDx[8] = {1, 1, 0, -1, -1, -1, 0, 1};
+inline constexpr int kDy[8] = {0, 1, 1, 1, 0, -1, -1, -1};
 
 class DeclaredEnv final : public env::Env {
  public:
@@ -49,21 +55,19 @@ class DeclaredEnv final : public env::Env {
   // The options a declaration's env accepts, with its defaults.
   static std::vector<env::OptionInfo> options_of(const oomdp::LfDynamics& d);
 
-  // Throws lfgen::Error when the task cannot be built (a size or count out of its limits, more
-  // entities than the arena holds, a goal without a predicate) or the layout is invalid.
-  DeclaredEnv(std::shared_ptr<const oomdp::LfDynamics> dynamics, const oomdp::Task& task,
-              const std::map<std::string, double>& options, const Json& layout, env::TaskRole role);
+  // An env that runs `program` (DeclaredProgram::compile, or shared_program for a batch).
+  explicit DeclaredEnv(std::shared_ptr<const DeclaredProgram> program);
 
-  const env::Space& observation_space() const override { return obs_space_; }
-  const env::Space& action_space() const override { return act_space_; }
+  const env::Space& observation_space() const override { return prog_->obs_space; }
+  const env::Space& action_space() const override { return prog_->act_space; }
   void reset(std::uint64_t seed, std::span<float> obs) override;
   env::StepResult step(std::span<const float> action, std::span<float> obs) override;
   int episode_steps() const override { return steps_; }
-  int max_episode_steps() const override { return max_steps_; }
-  Json state_json() const override;
-  Json layout_json() const override;
-  void draw(env::Canvas& canvas, bool beams) const override;
-  env::WorldBox world_box() const override;
+  int max_episode_steps() const override { return prog_->max_steps; }
+  Json state_json() const override;                           // declared_json.cc
+  Json layout_json() const override;                          // declared_json.cc
+  void draw(env::Canvas& canvas, bool beams) const override;  // declared_draw.cc
+  env::WorldBox world_box() const override;                   // declared_draw.cc
 
   // Whether the task's goal holds at reset whatever the layout: the goal reads no cell and holds
   // with the counters' initial values. Never for goal vectors here; the registry entry's
@@ -71,61 +75,18 @@ class DeclaredEnv final : public env::Env {
   static bool goal_holds_at_reset(const oomdp::LfDynamics& d, const oomdp::Task& task);
 
   // Goal vectors (a goal-conditioned declaration; DeclaredGoalEnv serves them as a GoalEnv).
-  env::GoalLayout goal_layout() const { return goal_layout_; }
+  env::GoalLayout goal_layout() const { return prog_->goal_layout; }
   bool goal_success(std::span<const float> achieved, std::span<const float> desired) const;
   float goal_reward(std::span<const float> achieved, std::span<const float> desired) const {
-    return goal_success(achieved, desired) ? goal_reward_ : step_reward_;
+    return goal_success(achieved, desired) ? prog_->goal_reward : prog_->step_reward;
   }
-  bool terminates_on_goal() const { return dyn_->terminates_on_goal; }
+  bool terminates_on_goal() const { return prog_->dyn->terminates_on_goal; }
+
+  // The program this env runs (shared with the other envs of its batch).
+  const std::shared_ptr<const DeclaredProgram>& program() const { return prog_; }
 
  private:
-  // An instruction of the bound program: parameters are constants by now, bodies are indices
-  // into bodies_.
-  struct Instr {
-    oomdp::ExprOp op;
-    std::int16_t index;
-    double value;
-    std::uint64_t mask;
-  };
-  struct Prog {
-    std::int32_t begin = 0, end = 0;  // [begin, end) of code_; empty: true
-  };
-  struct Effect {
-    oomdp::EffectKind kind;
-    std::int16_t index;
-    std::int16_t amount;
-    Prog value;
-    float reward;  // events: the reward they give (when they apply in this task)
-    bool applies;  // events: false for a source-only event in a target task
-  };
-  struct Rule {
-    Prog when;
-    std::int32_t begin, end;  // [begin, end) of effects_
-  };
-  struct Item {
-    int kind, cell;  // an occupying entity's kind and padded cell
-  };
-  // The agent (body 0) or a token instance: its cell (padded index) and coordinates (cells).
-  struct Body {
-    int cell = 0;
-    int p[3] = {0, 0, 0};
-  };
-  // An observed value: one instruction read directly (a coordinate, a counter, what is held),
-  // else a program evaluated.
-  struct Term {
-    oomdp::ExprOp op;  // kPos, kStart, kCounter, kHeld, or kConst for "evaluate `prog`"
-    std::int16_t index;
-    std::uint64_t mask;
-    Prog prog;
-  };
-  struct Block {
-    oomdp::ObsBlockKind kind;
-    std::int32_t begin, end;  // [begin, end) of obs_bodies_ or flags_
-  };
-
-  Prog bind(const oomdp::Expr& e, const std::vector<double>& params);
   double eval(Prog p) const;
-  Term term(Prog p) const;
   double value(const Term& t) const {
     switch (t.op) {
       case oomdp::ExprOp::kPos:
@@ -135,20 +96,16 @@ class DeclaredEnv final : public env::Env {
       case oomdp::ExprOp::kCounter:
         return counters_[t.index];
       case oomdp::ExprOp::kHeld:
-        return held_ >= 0 && ((t.mask >> body_entity_[held_]) & 1ULL) ? 1.0 : 0.0;
+        return held_ >= 0 && ((t.mask >> prog_->body_entity[held_]) & 1ULL) ? 1.0 : 0.0;
       default:
         return eval(t.prog);
     }
   }
-  int body_of(int entity) const;  // -1 (the agent) -> 0; a token -> its first instance
-  // Padded index of an interior cell, from coordinates or from an unpadded index
-  // x + w * (y + h * z).
-  int cell(int x, int y, int z = 0) const {
-    return (z + pz_) * plane_ + (y + 1) * stride_ + (x + 1);
-  }
-  Body body_at(int unpadded) const;
   int front() const;
-  void parse_layout(const Json& j);
+  void cast_beams();
+  void write_obs(std::span<float> obs);
+  void move_agent(int to, int axis, int delta);
+  // Placement (declared_placement.cc).
   void clear_interior();
   bool place_random(Rng& rng);
   void place_fallback(Rng& rng);
@@ -157,55 +114,17 @@ class DeclaredEnv final : public env::Env {
   int region_of(Rng& rng, const oomdp::DeclaredEntity& e, int* lo) const;
   int pick_cell(Rng& rng, int lo, int n, int excluded);
   int exclude_tokens(const std::vector<int>& entities, int placed_before, int at);
-  int connected_cells(int lo, int n, std::int32_t* out);
   bool reachable();
-  void cast_beams();
-  void write_obs(std::span<float> obs);
-  void move_agent(int to, int axis, int delta);
+  // JSON (declared_json.cc) and drawing (declared_draw.cc).
   Json items_json(int kind) const;
   Json cell_json(const Body& b) const;
   Json agent_json() const;
   void draw_3d(env::Canvas& canvas) const;
 
-  // Constant after construction.
-  std::shared_ptr<const oomdp::LfDynamics> dyn_;
-  std::vector<Instr> code_;
-  std::vector<Effect> effects_;
-  std::vector<Rule> rules_;
-  std::vector<std::int32_t> action_rules_;  // action a's rules: [action_rules_[a], [a + 1])
-  Prog goal_;
-  std::vector<int> counts_;        // per entity
-  std::vector<int> first_body_;    // per entity: its first body (tokens), -1 (occupying)
-  std::vector<int> body_entity_;   // per body: its entity, -1 for the agent
-  std::vector<double> init_;       // per counter
-  std::vector<int> slot_of_kind_;  // beam slot of each kind, -1 when the beams do not see it
-  std::vector<Block> blocks_;
-  std::vector<int> obs_bodies_;  // bodies the positions blocks write
-  std::vector<Term> flags_;
-  std::vector<Term> achieved_, desired_;  // the task's goal vectors
-  std::vector<oomdp::GoalMatch> match_;
-  env::GoalLayout goal_layout_;
-  float cell_size_ = 1.0F, tolerance_ = 0.5F;  // metres per cell; the goals' tolerance (metres)
-  int slots_ = 0;
-  int w_ = 0, h_ = 0, d_ = 1, pz_ = 0, stride_ = 0, plane_ = 0, cells_ = 0;
-  int axis_step_[6] = {};
-  int items_ = 0;
-  float step_reward_ = -1.0F, goal_reward_ = 1.0F;
-  int max_steps_ = 100;
-  bool fixed_ = false;
-  std::vector<Item> fixed_items_;
-  std::vector<Body> fixed_bodies_;
-  int fixed_heading_ = 0;
-  const env::GridPacking* packing_ = nullptr;
-  // The cells an optional keeps_connected entity may take when it is placed first (unpadded,
-  // ascending), found once: the grid is empty then in every episode.
-  int pre_entity_ = -1;
-  std::vector<std::int32_t> pre_cells_;
-  env::Space obs_space_, act_space_;
-  std::array<std::vector<float>, 2> prox_;  // [diagonal][k]: 1 - d / range
+  std::shared_ptr<const DeclaredProgram> prog_;  // constant, shared read-only
 
   // Episode state (sized at construction).
-  std::vector<std::uint8_t> grid_;
+  std::vector<std::uint8_t> grid_;  // padded cells' kinds
   std::vector<Body> bodies_, start_;
   int held_ = -1;  // the body the agent holds, -1 none
   int heading_ = 0;
