@@ -13,11 +13,13 @@
 #include <string>
 #include <vector>
 
+#include "actions.h"
 #include "base/error.h"
 #include "base/random.h"
 #include "bindings.h"
 #include "convert.h"
 #include "env/canvas.h"
+#include "env/episode_record.h"
 #include "env/goal_env.h"
 #include "env/spec_env.h"
 #include "env/vec_env.h"
@@ -39,87 +41,6 @@ py::dict space_dict(const env::Space& s) {
   return d;
 }
 
-// "(1, 4)", "(4,)", "()": a shape as Python writes it.
-template <typename Int>
-std::string shape_text(const Int* dims, std::size_t ndim) {
-  std::string s = "(";
-  for (std::size_t d = 0; d < ndim; ++d) {
-    if (d > 0) s += ", ";
-    s += std::to_string(dims[d]);
-  }
-  return s + (ndim == 1 ? ",)" : ")");
-}
-
-// "the action" (one env's) or "actions[i]" (row i of a batch): built only for a message.
-std::string action_name(int index) {
-  return index < 0 ? std::string("the action") : "actions[" + std::to_string(index) + "]";
-}
-
-// A Box action's finite values clipped to the bounds, as panda-gym and Gymnasium-Robotics clip
-// theirs (an agent adding Gaussian noise relies on it); NaN and infinities are refused. An
-// action inside the bounds is left bit for bit as it is.
-void clip_box_action(std::span<float> a, const env::Space& space, int index) {
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    if (!std::isfinite(a[k])) {
-      throw Error(action_name(index) + " has " + std::to_string(a[k]) + " at element " +
-                  std::to_string(k) + "; give finite numbers (finite values outside " +
-                  space.describe() + " are clipped to its bounds)");
-    }
-    a[k] = std::clamp(a[k], space.low()[k], space.high()[k]);
-  }
-}
-
-// Reads one action into `out`. Discrete: one integer (a Python int, a numpy integer or a 0-d
-// array; an integral float is taken too), never an array of shape (1,) or a list. Box: numbers
-// of exactly the space's shape (a (4,) action, not (1, 4) or (2, 2)), clipped as above.
-// Anything else is refused with a message naming the space.
-void read_action(const py::handle& action, const env::Space& space, std::span<float> out) {
-  const auto shown = [&] { return py::repr(action).cast<std::string>(); };
-  if (space.is_discrete()) {
-    const std::string want = "the action must be one integer in [0, " + std::to_string(space.n()) +
-                             ") for " + space.describe() + ", got ";
-    if (py::isinstance<py::array>(action)) {
-      const auto a = py::reinterpret_borrow<py::array>(action);
-      if (a.ndim() != 0) {
-        throw Error(want + "an array of shape " +
-                    shape_text(a.shape(), static_cast<std::size_t>(a.ndim())) + ": " + shown());
-      }
-    } else if (py::isinstance<py::sequence>(action)) {
-      throw Error(want + shown());
-    }
-    double v = 0.0;
-    try {
-      v = action.cast<double>();
-    } catch (const py::cast_error&) {
-      throw Error(want + shown());
-    }
-    out[0] = static_cast<float>(v);
-    if (!space.contains(out)) {
-      throw Error("the action " + shown() + " is outside " + space.describe() +
-                  "; give one inside the action space");
-    }
-    return;
-  }
-  py::array_t<float, py::array::c_style | py::array::forcecast> a;
-  try {
-    a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(action);
-  } catch (const py::error_already_set&) {
-  }
-  const std::vector<int>& shape = space.shape();
-  const std::string want = "the action must be " + std::to_string(out.size()) +
-                           " numbers of shape " + shape_text(shape.data(), shape.size()) + " for " +
-                           space.describe() + ", got ";
-  if (!a) throw Error(want + shown());
-  bool same = a.ndim() == static_cast<py::ssize_t>(shape.size());
-  for (std::size_t d = 0; same && d < shape.size(); ++d) same = a.shape(d) == shape[d];
-  if (!same) {
-    throw Error(want + "shape " + shape_text(a.shape(), static_cast<std::size_t>(a.ndim())) + ": " +
-                shown());
-  }
-  std::copy(a.data(), a.data() + out.size(), out.begin());
-  clip_box_action(out, space, -1);
-}
-
 py::array_t<std::uint8_t> render_rgb(const env::Env& e, int width_px, bool beams) {
   if (width_px < 16 || width_px > 8192) {
     throw Error("render width must be 16..8192 pixels, got " + std::to_string(width_px));
@@ -133,24 +54,31 @@ py::array_t<std::uint8_t> render_rgb(const env::Env& e, int width_px, bool beams
   return out;
 }
 
-// One env of a spec: lfgen.Env's core. It keeps the current episode's seed and actions, so
-// that lfgen.Env can be pickled and copied: the C++ envs cannot hand their state out, but every
-// draw of an episode comes from its seed, so replaying its actions from the seed rebuilds the
-// state exactly.
+// The env of a spec file at a fidelity, for a task (None: the fidelity's target) and env
+// options given from Python.
+env::SpecEnv spec_env_from_py(const std::string& spec_path, const std::string& fidelity,
+                              const py::object& task, const py::dict& options) {
+  const oomdp::Spec spec = oomdp::load_spec(spec_path);
+  env::SpecEnvRequest r;
+  r.fidelity = fidelity_from_py(fidelity);
+  r.task = task_from_py(task, "task");
+  r.overrides = env_options_from_py(options);
+  return env::make_spec_env(spec, r);
+}
+
+// One env of a spec: lfgen.Env's core. It keeps the current episode's seed and actions (an
+// env::EpisodeRecord), so that lfgen.Env can be pickled and copied: episode() hands them out,
+// replay() rebuilds the state from them (env/episode_record.h).
 class EnvCore {
  public:
   EnvCore(const std::string& spec_path, const std::string& fidelity, const py::object& task,
-          const py::dict& options) {
-    const oomdp::Spec spec = oomdp::load_spec(spec_path);
-    env::SpecEnvRequest r;
-    r.fidelity = fidelity_from_py(fidelity);
-    r.task = task_from_py(task, "task");
-    r.overrides = env_options_from_py(options);
-    built_ = env::make_spec_env(spec, r);
+          const py::dict& options)
+      : built_(spec_env_from_py(spec_path, fidelity, task, options)),
+        record_(built_.env->action_space().flat_size()) {
     obs_.assign(env().observation_space().flat_size(), 0.0F);
     act_.assign(env().action_space().flat_size(), 0.0F);
     goal_ = env::as_goal_env(env());
-    episode_actions_.reserve(std::size_t(std::min(env().max_episode_steps(), 4096)) * act_.size());
+    record_.reserve(std::min(env().max_episode_steps(), 4096));
   }
 
   env::Env& env() const { return *built_.env; }
@@ -158,8 +86,7 @@ class EnvCore {
   py::array_t<float> reset(std::uint64_t seed) {
     env().reset(seed, obs_);
     started_ = true;
-    episode_seed_ = seed;
-    episode_actions_.clear();
+    record_.start(seed);
     return observation();
   }
 
@@ -170,7 +97,7 @@ class EnvCore {
     }
     read_action(action, env().action_space(), act_);
     const env::StepResult r = env().step(act_, obs_);
-    episode_actions_.insert(episode_actions_.end(), act_.begin(), act_.end());
+    record_.record(act_);
     return py::make_tuple(observation(), r.reward, r.terminated, r.truncated, r.success);
   }
 
@@ -179,10 +106,10 @@ class EnvCore {
   py::object episode() const {
     if (!started_) return py::none();
     const auto dim = static_cast<py::ssize_t>(act_.size());
-    const auto steps = static_cast<py::ssize_t>(episode_actions_.size()) / dim;
-    py::array_t<float> actions({steps, dim});
-    std::copy(episode_actions_.begin(), episode_actions_.end(), actions.mutable_data());
-    return py::make_tuple(episode_seed_, actions);
+    const std::span<const float> taken = record_.actions();
+    py::array_t<float> actions({static_cast<py::ssize_t>(record_.steps()), dim});
+    std::copy(taken.begin(), taken.end(), actions.mutable_data());
+    return py::make_tuple(record_.seed(), actions);
   }
 
   // Replays an episode read by episode(): reset(seed), then its actions in order. Returns the
@@ -194,11 +121,12 @@ class EnvCore {
     if (actions.ndim() != 2 || actions.shape(1) != dim) {
       throw Error("replay: actions must have shape (steps, " + std::to_string(dim) + ")");
     }
-    reset(seed);
-    for (py::ssize_t t = 0; t < actions.shape(0); ++t) {
-      const std::span<const float> a(actions.data() + t * dim, static_cast<std::size_t>(dim));
-      env().step(a, obs_);
-      episode_actions_.insert(episode_actions_.end(), a.begin(), a.end());
+    record_.assign(seed, std::span<const float>(actions.data(), std::size_t(actions.size())));
+    started_ = true;
+    const env::Replayed r = env::replay_episode(env(), record_, obs_);
+    if (r.steps < record_.steps()) {
+      // An action after the episode's end: the env refuses it with its own message, as step().
+      env().step(record_.actions().subspan(std::size_t(r.steps) * act_.size(), act_.size()), obs_);
     }
     return observation();
   }
@@ -245,16 +173,14 @@ class EnvCore {
   env::SpecEnv built_;
   std::vector<float> obs_, act_;
   const env::GoalEnv* goal_ = nullptr;
+  env::EpisodeRecord record_;  // the current episode, with started_
   bool started_ = false;
-  std::uint64_t episode_seed_ = 0;
-  std::vector<float> episode_actions_;  // steps x action size
 };
 
 // A batch of envs of a spec: lfgen.VectorEnv's core. Observations, rewards and flags live in
-// the C++ VecEnv's buffers; the numpy arrays handed out are views of them. It keeps each env's
-// current episode's actions (as EnvCore does), so that lfgen.VectorEnv can be pickled and
-// copied: state() and restore() (VecEnv::restore_env replays them from the episode's seed). The
-// per-env buffers grow to the longest episode and are reused, so steps allocate nothing then.
+// the C++ VecEnv's buffers; the numpy arrays handed out are views of them. Its VecEnv records
+// each env's current episode (env/episode_record.h), so that lfgen.VectorEnv can be pickled and
+// copied: state() hands the records out, restore() replays them (VecEnv::restore_env).
 class VecEnvCore {
  public:
   VecEnvCore(const std::string& spec_path, const std::string& fidelity, int num_envs,
@@ -262,18 +188,13 @@ class VecEnvCore {
     if (num_envs < 1 || num_envs > 65536) {
       throw Error("num_envs must be 1..65536, got " + std::to_string(num_envs));
     }
-    const oomdp::Spec spec = oomdp::load_spec(spec_path);
-    env::SpecEnvRequest r;
-    r.fidelity = fidelity_from_py(fidelity);
-    r.task = task_from_py(task, "task");
-    r.overrides = env_options_from_py(options);
-    env::SpecEnv first = env::make_spec_env(spec, r);
+    env::SpecEnv first = spec_env_from_py(spec_path, fidelity, task, options);
     const env::EnvInfo& info = env::Registry::global().get(first.env_name);
     std::vector<std::unique_ptr<env::Env>> envs;
     envs.push_back(std::move(first.env));
     for (int i = 1; i < num_envs; ++i) envs.push_back(info.make(first.task, first.options));
     built_ = std::move(first);
-    vec_ = std::make_unique<env::VecEnv>(std::move(envs), seed);
+    vec_ = std::make_unique<env::VecEnv>(std::move(envs), seed, /*record_episodes=*/true);
     actions_.assign(std::size_t(num_envs) * vec_->action_dim(), 0.0F);
     done_.assign(num_envs, 0);
     success_.assign(num_envs, 0);
@@ -281,7 +202,6 @@ class VecEnvCore {
     ep_success_.assign(num_envs, 0);
     ep_return_.assign(num_envs, 0.0);
     ep_length_.assign(num_envs, 0);
-    episode_actions_.resize(num_envs);
   }
 
   env::VecEnv& vec() { return *vec_; }
@@ -293,7 +213,7 @@ class VecEnvCore {
     py::list episodes, actions;
     for (int i = 0; i < vec_->num_envs(); ++i) {
       episodes.append(vec_->episode_index(i));
-      const std::vector<float>& a = episode_actions_[i];
+      const std::span<const float> a = vec_->episode_record(i).actions();
       py::array_t<float> rows({static_cast<py::ssize_t>(a.size()) / dim, dim});
       std::copy(a.begin(), a.end(), rows.mutable_data());
       actions.append(rows);
@@ -311,7 +231,6 @@ class VecEnvCore {
       auto a = actions[i].cast<py::array_t<float, py::array::c_style | py::array::forcecast>>();
       const std::span<const float> rows(a.data(), static_cast<std::size_t>(a.size()));
       vec_->restore_env(i, episodes[i].cast<std::uint64_t>(), rows);
-      episode_actions_[i].assign(rows.begin(), rows.end());
     }
     vec_->set_total_steps(total_steps);
     any_done_ = true;  // the episode buffers are cleared at the next step
@@ -321,23 +240,20 @@ class VecEnvCore {
   void reset(std::uint64_t seed) {
     py::gil_scoped_release release;
     vec_->reset(seed);
-    for (auto& a : episode_actions_) a.clear();
   }
 
   void start_next_episodes() {
     py::gil_scoped_release release;
     vec_->start_next_episodes();
-    for (auto& a : episode_actions_) a.clear();
   }
 
   // Steps every env; returns how many episodes ended, whose statistics are then in the
   // episode buffers (episode_views).
   int step(const py::array& actions) {
-    read_actions(actions);
+    read_actions(actions, vec_->action_space(), vec_->num_envs(), actions_);
     {
       py::gil_scoped_release release;
       vec_->step(actions_);
-      record_actions();
     }
     // The step info of the envs whose episode went on, as Gymnasium's vector envs batch it:
     // an ended episode's is its final_info, and the env's row of `success` is left 0.
@@ -392,87 +308,14 @@ class VecEnvCore {
         }
       }
       vec_->step(actions_);
-      record_actions();
     }
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 
  private:
-  // After a step: each env's row of actions_ joins its episode's actions, or, where the
-  // episode ended, its buffer is emptied for the next episode.
-  void record_actions() {
-    const auto dim = static_cast<std::size_t>(vec_->action_dim());
-    const auto terminated = vec_->terminated();
-    const auto truncated = vec_->truncated();
-    for (std::size_t i = 0; i < episode_actions_.size(); ++i) {
-      std::vector<float>& e = episode_actions_[i];
-      if (terminated[i] || truncated[i]) {
-        e.clear();
-      } else {
-        e.insert(e.end(), actions_.begin() + i * dim, actions_.begin() + (i + 1) * dim);
-      }
-    }
-  }
-
-  template <typename T>
-  void convert(const py::array& a) {
-    const T* src = static_cast<const T*>(a.data());
-    for (std::size_t i = 0; i < actions_.size(); ++i) actions_[i] = static_cast<float>(src[i]);
-  }
-
-  // The batch's actions -> actions_ (no allocation for C-contiguous int or float arrays);
-  // every action is checked (Box rows clipped as one env's are) before any env steps, so a
-  // refused batch changes nothing.
-  void read_actions(const py::array& actions) {
-    const int n = vec_->num_envs();
-    const int dim = vec_->action_dim();
-    const env::Space& as = vec_->action_space();
-    const bool shape_ok = as.is_discrete() ? (actions.ndim() == 1 && actions.shape(0) == n)
-                                           : (actions.ndim() == 2 && actions.shape(0) == n &&
-                                              actions.shape(1) == dim);
-    if (!shape_ok) {
-      const std::string got = shape_text(actions.shape(), static_cast<std::size_t>(actions.ndim()));
-      throw Error("actions must have shape " +
-                  (as.is_discrete() ? "(" + std::to_string(n) + ",)"
-                                    : "(" + std::to_string(n) + ", " + std::to_string(dim) + ")") +
-                  " (num_envs" + (as.is_discrete() ? "" : " x action size") + ") for " +
-                  as.describe() + ", got " + got);
-    }
-    const py::dtype dt = actions.dtype();
-    const bool contiguous = (actions.flags() & py::array::c_style) != 0;
-    if (contiguous && dt.is(py::dtype::of<std::int64_t>())) {
-      convert<std::int64_t>(actions);
-    } else if (contiguous && dt.is(py::dtype::of<std::int32_t>())) {
-      convert<std::int32_t>(actions);
-    } else if (contiguous && dt.is(py::dtype::of<float>())) {
-      convert<float>(actions);
-    } else if (contiguous && dt.is(py::dtype::of<double>())) {
-      convert<double>(actions);
-    } else {
-      const char kind = dt.kind();
-      if (kind != 'i' && kind != 'u' && kind != 'f' && kind != 'b') {
-        throw Error("actions must be a numeric numpy array, got dtype " +
-                    py::repr(dt).cast<std::string>());
-      }
-      auto f = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(actions);
-      std::copy(f.data(), f.data() + actions_.size(), actions_.begin());
-    }
-    for (int i = 0; i < n; ++i) {
-      const std::span<float> a(actions_.data() + std::size_t(i) * dim, dim);
-      if (!as.is_discrete()) {
-        clip_box_action(a, as, i);
-      } else if (!as.contains(a)) {
-        throw Error("actions[" + std::to_string(i) +
-                    "] = " + (dim == 1 ? std::to_string(a[0]) : std::string("(vector)")) +
-                    " is outside " + as.describe() + "; give actions inside the action space");
-      }
-    }
-  }
-
   env::SpecEnv built_;
   std::unique_ptr<env::VecEnv> vec_;
   std::vector<float> actions_;
-  std::vector<std::vector<float>> episode_actions_;  // per env: steps x action size
   bool any_done_ = false;
 };
 

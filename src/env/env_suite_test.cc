@@ -21,18 +21,12 @@
 namespace lfgen::env {
 namespace {
 
+using testing::random_action;
 using testing::SuiteCase;
 
 const std::vector<SuiteCase>& cases() {
   static const std::vector<SuiteCase> c = testing::suite_cases();
   return c;
-}
-
-std::vector<float> random_action(const Space& s, Rng& rng) {
-  if (s.is_discrete()) return {static_cast<float>(rng.below(s.n()))};
-  std::vector<float> a(s.flat_size());
-  for (int i = 0; i < s.flat_size(); ++i) a[i] = float(rng.uniform(s.low()[i], s.high()[i]));
-  return a;
 }
 
 // A trajectory of `steps` steps with auto-reset (episode k seeded derive_seed(seed, k)), the

@@ -32,6 +32,14 @@ struct SuiteCase {
   int steps(int n) const { return Registry::global().get(env).expensive_steps ? n / 10 : n; }
 };
 
+// An action drawn uniformly from `s`: an index of a Discrete space, a point of a Box.
+inline std::vector<float> random_action(const Space& s, Rng& rng) {
+  if (s.is_discrete()) return {static_cast<float>(rng.below(s.n()))};
+  std::vector<float> a(s.flat_size());
+  for (int i = 0; i < s.flat_size(); ++i) a[i] = float(rng.uniform(s.low()[i], s.high()[i]));
+  return a;
+}
+
 inline oomdp::Task random_task(const oomdp::Domain& domain, const oomdp::Task& like, Rng& rng) {
   std::vector<oomdp::Object> objects = like.objects();
   for (auto& o : objects) {

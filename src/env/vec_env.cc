@@ -9,7 +9,7 @@
 
 namespace lfgen::env {
 
-VecEnv::VecEnv(std::vector<std::unique_ptr<Env>> envs, std::uint64_t seed)
+VecEnv::VecEnv(std::vector<std::unique_ptr<Env>> envs, std::uint64_t seed, bool record_episodes)
     : envs_(std::move(envs)), seed_(seed) {
   if (envs_.empty()) throw Error("a VecEnv needs at least one env");
   for (std::size_t i = 0; i < envs_.size(); ++i) {
@@ -36,14 +36,31 @@ VecEnv::VecEnv(std::vector<std::unique_ptr<Env>> envs, std::uint64_t seed)
   ep_return_.assign(n, 0.0);
   ep_length_.assign(n, 0);
   finished_.reserve(n);  // at most one episode per env ends in a step: no reallocation
+  if (record_episodes) records_.assign(n, EpisodeRecord(act_dim_));
   for (int i = 0; i < num_envs(); ++i) reset_env(i);
 }
 
+std::uint64_t VecEnv::episode_seed(int i) const {
+  return derive_seed(derive_seed(seed_, i), episode_index_[i]);
+}
+
+std::span<float> VecEnv::obs_row(int i) {
+  return std::span<float>(obs_).subspan(std::size_t(i) * obs_dim_, obs_dim_);
+}
+
 void VecEnv::reset_env(int i) {
-  const std::uint64_t s = derive_seed(derive_seed(seed_, i), episode_index_[i]);
-  envs_[i]->reset(s, std::span<float>(obs_).subspan(std::size_t(i) * obs_dim_, obs_dim_));
+  const std::uint64_t s = episode_seed(i);
+  envs_[i]->reset(s, obs_row(i));
   ep_return_[i] = 0.0;
   ep_length_[i] = 0;
+  if (!records_.empty()) records_[i].start(s);
+}
+
+const EpisodeRecord& VecEnv::episode_record(int i) const {
+  if (records_.empty()) {
+    throw Error("VecEnv::episode_record: the batch was built without record_episodes");
+  }
+  return records_.at(std::size_t(i));
 }
 
 void VecEnv::clear_step_results() {
@@ -78,8 +95,9 @@ void VecEnv::step(std::span<const float> actions) {
   finished_.clear();
   for (int i = 0; i < num_envs(); ++i) {
     const std::size_t row = std::size_t(i) * obs_dim_;
-    std::span<float> obs = std::span<float>(obs_).subspan(row, obs_dim_);
-    const StepResult r = envs_[i]->step(actions.subspan(std::size_t(i) * act_dim_, act_dim_), obs);
+    const std::span<float> obs = obs_row(i);
+    const std::span<const float> action = actions.subspan(std::size_t(i) * act_dim_, act_dim_);
+    const StepResult r = envs_[i]->step(action, obs);
     rewards_[i] = r.reward;
     terminated_[i] = r.terminated;
     truncated_[i] = r.truncated;
@@ -91,6 +109,8 @@ void VecEnv::step(std::span<const float> actions) {
       finished_.push_back({i, ep_return_[i], ep_length_[i], r.success});
       ++episode_index_[i];
       reset_env(i);
+    } else if (!records_.empty()) {
+      records_[i].record(action);
     }
   }
   total_steps_ += num_envs();
@@ -104,18 +124,16 @@ void VecEnv::restore_env(int i, std::uint64_t episode, std::span<const float> ac
   }
   clear_step_results();
   episode_index_[i] = episode;
-  reset_env(i);
-  std::span<float> obs = std::span<float>(obs_).subspan(std::size_t(i) * obs_dim_, obs_dim_);
-  for (std::size_t t = 0; t < actions.size(); t += act_dim_) {
-    const StepResult r = envs_[i]->step(actions.subspan(t, act_dim_), obs);
-    ep_return_[i] += r.reward;
-    ++ep_length_[i];
-    if (r.done()) {
-      throw Error("VecEnv::restore_env: env " + std::to_string(i) + "'s episode ended at step " +
-                  std::to_string(ep_length_[i]) + " of the " +
-                  std::to_string(actions.size() / act_dim_) + " replayed");
-    }
+  const std::uint64_t s = episode_seed(i);
+  const Replayed r = replay_episode(*envs_[i], s, actions, obs_row(i));
+  ep_return_[i] = r.episode_return;
+  ep_length_[i] = r.steps;
+  if (r.last.done()) {
+    throw Error("VecEnv::restore_env: env " + std::to_string(i) + "'s episode ended at step " +
+                std::to_string(ep_length_[i]) + " of the " +
+                std::to_string(actions.size() / act_dim_) + " replayed");
   }
+  if (!records_.empty()) records_[i].assign(s, actions);
 }
 
 }  // namespace lfgen::env

@@ -6,6 +6,10 @@
 //
 // Seeding: env i's k-th episode is seeded with derive_seed(derive_seed(seed, i), k), so a batch
 // is reproducible from its seed alone.
+//
+// Copying (lfgen.VectorEnv's pickling): a batch built with record_episodes keeps each env's
+// current episode as an EpisodeRecord (env/episode_record.h); a batch built with the same seed
+// is put where it stands by restore_env with each env's episode index and recorded actions.
 #pragma once
 
 #include <cstdint>
@@ -14,6 +18,7 @@
 #include <vector>
 
 #include "env/env.h"
+#include "env/episode_record.h"
 
 namespace lfgen::env {
 
@@ -26,8 +31,9 @@ struct EpisodeStats {
 
 class VecEnv {
  public:
-  // All envs must have equal spaces (else lfgen::Error). Resets every env.
-  VecEnv(std::vector<std::unique_ptr<Env>> envs, std::uint64_t seed);
+  // All envs must have equal spaces (else lfgen::Error). Resets every env. record_episodes:
+  // keep each env's current episode's seed and actions (episode_record); a trainer needs none.
+  VecEnv(std::vector<std::unique_ptr<Env>> envs, std::uint64_t seed, bool record_episodes = false);
 
   int num_envs() const { return static_cast<int>(envs_.size()); }
   const Space& observation_space() const { return envs_.front()->observation_space(); }
@@ -44,7 +50,8 @@ class VecEnv {
   // finished(). Allocates nothing.
   void start_next_episodes();
 
-  // Steps every env with its row of `actions` (num_envs x action_dim floats).
+  // Steps every env with its row of `actions` (num_envs x action_dim floats). With
+  // record_episodes, each record grows to the longest episode and is reused after that.
   void step(std::span<const float> actions);
 
   // After construction or step(): current observations (num_envs x obs_dim).
@@ -69,16 +76,22 @@ class VecEnv {
   // draw of an episode comes from the episode's seed, so a copy built with the same seed puts
   // env i back at its episode of the stream and replays the actions that episode has taken.
   std::uint64_t seed() const { return seed_; }
+  // Env i's current episode: its seed and the actions it has taken (built with
+  // record_episodes, else lfgen::Error). Started afresh as each episode starts.
+  const EpisodeRecord& episode_record(int i) const;
   // Env i's episode counter: its current episode is seeded derive_seed(derive_seed(seed, i), k).
   std::uint64_t episode_index(int i) const { return episode_index_[i]; }
   // Resets env i to episode `episode` of its stream and steps it with `actions` (steps x
   // action_dim floats, taken in that episode: none may end it, else lfgen::Error), as they were
-  // taken; its observation row and episode statistics follow. The last step's results (rewards,
-  // flags, finished()) are cleared. Allocates nothing.
+  // taken (replay_episode); its observation row, episode statistics and record follow. The last
+  // step's results (rewards, flags, finished()) are cleared. Allocates nothing unless it
+  // records more actions than its record has held.
   void restore_env(int i, std::uint64_t episode, std::span<const float> actions);
   void set_total_steps(long long n) { total_steps_ = n; }
 
  private:
+  std::uint64_t episode_seed(int i) const;
+  std::span<float> obs_row(int i);
   void reset_env(int i);
   void clear_step_results();
 
@@ -92,6 +105,7 @@ class VecEnv {
   std::vector<double> ep_return_;
   std::vector<int> ep_length_;
   std::vector<EpisodeStats> finished_;
+  std::vector<EpisodeRecord> records_;  // per env, with record_episodes; else empty
   long long total_steps_ = 0;
 };
 
