@@ -7,7 +7,9 @@ if(NOT LFGEN_FUZZ AND NOT LFGEN_BUILD_TESTS)
 endif()
 add_library(lfgen_fuzz_rl OBJECT ${PROJECT_SOURCE_DIR}/src/rl/config.cc
                                  ${PROJECT_SOURCE_DIR}/src/rl/checkpoint.cc
-                                 ${PROJECT_SOURCE_DIR}/src/experiment/experiment_config.cc)
+                                 ${PROJECT_SOURCE_DIR}/src/experiment/config_yaml.cc
+                                 ${PROJECT_SOURCE_DIR}/src/experiment/experiment_config.cc
+                                 ${PROJECT_SOURCE_DIR}/src/experiment/stage_config.cc)
 target_link_libraries(lfgen_fuzz_rl PUBLIC lfgen_domains lfgen_curriculum yaml-cpp fmt::fmt)
 
 if(LFGEN_FUZZ)

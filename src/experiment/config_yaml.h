@@ -1,12 +1,14 @@
 // The checks every lfgen YAML config (the experiment's, the fidelity report's) reads its keys
-// through, so that each file's messages have one form: "FILE:LINE: KEY: problem; what is valid".
-// Each throws lfgen::Error.
+// (and its stages) through, so that each file's messages have one form: "FILE:LINE: KEY: problem;
+// what is valid". Each throws lfgen::Error.
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
+
+#include "experiment/stage_config.h"
 
 namespace lfgen::experiment::config_yaml {
 
@@ -29,5 +31,11 @@ long long integer(const std::string& file, const YAML::Node& n, const std::strin
                   long long min, long long max);
 // `p` relative to the folder of `base_file` (absolute and empty paths unchanged).
 std::string resolve(const std::string& base_file, const std::string& p);
+
+// A campaign's stage (`where`: "lf", "hf") as every kind's config reads it: algo (checked by
+// rl::parse_algo), agent (resolved against the config's folder), source_steps, and the keys of
+// `has`; `n` undefined: every default.
+StageConfig read_stage(const std::string& file, const YAML::Node& n, const std::string& where,
+                       const StageKeys& has);
 
 }  // namespace lfgen::experiment::config_yaml

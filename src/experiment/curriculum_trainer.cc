@@ -1,13 +1,14 @@
 #include "experiment/curriculum_trainer.h"
 
-#include "base/random.h"
+#include <optional>
+
+#include "experiment/campaign.h"
 #include "lfgen/lf_gen.h"
 #include "rl/agent.h"
 #include "rl/train.h"
 
 namespace lfgen::experiment {
 
-using rl::RunOptions;
 using rl::TaskResult;
 using rl::TrainResult;
 
@@ -18,22 +19,23 @@ curriculum::Trainer make_curriculum_trainer(const CurriculumTrainerConfig& confi
   rl::make_agent_for(config.agent, *probe, 0);
   const env::Space obs = probe->observation_space();
   const env::Space act = probe->action_space();
-  return [config, obs, act](const curriculum::PolicyBlob& start, const oomdp::Task& task,
-                            long long budget, std::uint64_t seed) {
-    auto agent = rl::make_agent(config.agent, obs, act, derive_seed(seed, 1));
-    if (!start.empty()) {
-      agent->load_state(start);
-      // load_state brings the parent's random stream: each child samples from its own seed.
-      agent->reseed(derive_seed(seed, 1));
-    }
-    RunOptions run;
-    run.seed = derive_seed(seed, 2);
+  // The search's runs checkpoint nothing: no checkpoint_every (segments of the default length).
+  const rl::AgentFile file{config.agent, config.stop, std::nullopt};
+  return [config, file, obs, act](const curriculum::PolicyBlob& start, const oomdp::Task& task,
+                                  long long budget, std::uint64_t seed) {
     // Source tasks get the env's source-task rewards (crafter: the break bonus); the target not.
     env::EnvRequest request{config.env_name, task, config.options};
     request.options.role =
         task == config.reference_task ? env::TaskRole::kTarget : env::TaskRole::kSource;
-    const TrainResult r =
-        rl::train(*agent, {rl::train_task(std::move(request), budget)}, config.stop, budget, run);
+    StageRun run;
+    run.tasks = {rl::train_task(std::move(request), budget)};
+    run.budget = budget;
+    run.seed = seed;
+    run.observation_space = obs;
+    run.action_space = act;
+    run.start = start;
+    const StageResult trained = train_stage(file, run);
+    const TrainResult& r = trained.result;
     curriculum::TrainOutcome out;
     const TaskResult& t = r.tasks.front();
     out.reached = t.steps_to_threshold.has_value();
@@ -42,7 +44,7 @@ curriculum::Trainer make_curriculum_trainer(const CurriculumTrainerConfig& confi
     // A beam node's policy only ever starts a new task (which clears an off-policy replay):
     // its final state, without the replay (rl/agent.h), is the same start in a fraction of the
     // bytes.
-    out.policy = agent->save_final_state();
+    out.policy = trained.agent->save_final_state();
     return out;
   };
 }

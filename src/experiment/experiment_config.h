@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "base/json.h"
+#include "experiment/stage_config.h"
 
 namespace lfgen::experiment {
 
@@ -38,16 +39,6 @@ enum class Condition { kScratch, kLfCurriculum, kLfCurriculumNoisy, kHandcrafted
 const char* condition_name(Condition c);
 // Throws lfgen::Error naming the valid conditions.
 Condition parse_condition(const std::string& s);
-
-struct StageConfig {
-  std::string algo = "ppo";
-  std::string agent_file;  // empty: the defaults for the algorithm and fidelity
-  std::optional<int> candidates, beam_width, depth;  // LF only
-  std::optional<long long> source_steps, target_steps;
-  bool stop_at_threshold = false;       // HF only
-  std::optional<long long> eval_every;  // HF only
-  std::optional<int> eval_episodes;     // HF only
-};
 
 struct ExperimentConfig {
   std::string path;  // the config file
@@ -57,8 +48,8 @@ struct ExperimentConfig {
   bool optimize_once = false;
   std::string handcrafted;
   double noise_scale = 1.0;
-  StageConfig lf;
-  StageConfig hf;
+  StageConfig lf;  // algo, agent, beam, source_steps, target_steps (stage_config.h)
+  StageConfig hf;  // algo, agent, source_steps, target_steps, stop_at_threshold, eval
 
   Json to_json() const;
 };

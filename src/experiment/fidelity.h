@@ -57,15 +57,16 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "base/json.h"
 #include "curriculum/task_space.h"
 #include "experiment/agreement.h"
+#include "experiment/campaign.h"
 #include "experiment/comm.h"
 #include "experiment/metrics.h"
-#include "experiment/runner.h"
 #include "oomdp/task.h"
 
 namespace lfgen::experiment {
@@ -75,13 +76,6 @@ inline constexpr long long kFidelityHfDefaultSteps = 2'000'000;
 // The experiment's default HF source budget (experiment_config.h, hf.source_steps).
 inline constexpr long long kFidelityHfDefaultSourceSteps = 2'000'000;
 
-struct FidelityStage {
-  std::string algo = "ppo";  // ppo | reinforce | her
-  std::string agent_file;    // empty: the defaults of the algorithm and fidelity
-  std::optional<long long> steps;
-  std::optional<long long> source_steps;  // a transfer pair's source budget
-};
-
 struct FidelityConfig {
   std::string path;  // the config file ("" when none: every default)
   int tasks = 10;
@@ -89,7 +83,7 @@ struct FidelityConfig {
   std::optional<int> transfer;     // source tasks paired with the target (default: every task)
   std::vector<std::string> goals;  // empty: every goal of the spec
   double max_size = 1.0;
-  FidelityStage lf, hf;
+  StageConfig lf, hf;  // algo, agent, steps, source_steps
 
   Json to_json() const;
 };

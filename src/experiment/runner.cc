@@ -1,10 +1,8 @@
 #include "experiment/runner.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <iostream>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -14,22 +12,18 @@
 
 #include "base/error.h"
 #include "base/files.h"
-#include "base/folder_lock.h"
 #include "base/json_parse.h"
-#include "base/parallel.h"
 #include "base/quote.h"
 #include "base/random.h"
 #include "curriculum/baselines.h"
 #include "curriculum/beam_search.h"
 #include "curriculum/schema_transfer.h"
+#include "experiment/campaign.h"
 #include "experiment/curriculum_trainer.h"
 #include "experiment/inputs.h"
-#include "experiment/run_files.h"
 #include "experiment/spec_optimize.h"
 #include "lfgen/lf_gen.h"
-#include "rl/agent.h"
 #include "rl/config.h"
-#include "rl/train.h"
 
 namespace lfgen::experiment {
 
@@ -54,59 +48,6 @@ Json search_file(const fs::path& p) {
   } catch (const Error& e) {
     throw Error(fmt::format("{}: {}", e.what(), kRedoSearch));
   }
-}
-
-rl::AgentFile agent_file(const StageConfig& s, oomdp::Fidelity f) {
-  return rl::agent_file_for(rl::parse_algo(s.algo), f, s.agent_file);
-}
-
-// One HF run's target-task data, as it crosses between ranks.
-struct RunData {
-  std::string condition;
-  std::uint64_t seed = 0;
-  long long offset = 0;
-  long long budget = 0;
-  std::vector<CurvePoint> curve;
-  std::vector<EvalPoint> evals;
-  Json hf_curriculum;
-  rl::TrainResult train_result;  // the trainer's (its result.json)
-};
-
-Json run_data_json(const RunData& d) {
-  Json curve = Json::array();
-  for (const auto& p : d.curve)
-    curve.push_back(Json::array({p.step, p.success ? 1 : 0, p.episode_return, p.length}));
-  Json evals = Json::array();
-  for (const auto& e : d.evals) {
-    evals.push_back(
-        Json::array({e.step, e.success, e.greedy_success, e.episode_return, e.greedy_return}));
-  }
-  return Json{{"condition", d.condition},
-              {"seed", d.seed},
-              {"offset", d.offset},
-              {"budget", d.budget},
-              {"curve", curve},
-              {"evals", evals},
-              {"hf_curriculum", d.hf_curriculum},
-              {"train_result", d.train_result.to_json()}};
-}
-
-RunData run_data_from_json(const Json& j) {
-  RunData d;
-  d.condition = j.at("condition").get<std::string>();
-  d.seed = j.at("seed").get<std::uint64_t>();
-  d.offset = j.at("offset").get<long long>();
-  d.budget = j.at("budget").get<long long>();
-  for (const auto& p : j.at("curve"))
-    d.curve.push_back(
-        {p[0].get<long long>(), p[1].get<int>() != 0, p[2].get<double>(), p[3].get<int>()});
-  for (const auto& e : j.at("evals")) {
-    d.evals.push_back({e[0].get<long long>(), e[1].get<double>(), e[2].get<double>(),
-                       e[3].get<double>(), e[4].get<double>()});
-  }
-  d.hf_curriculum = j.at("hf_curriculum");
-  d.train_result = rl::TrainResult::from_json(j.at("train_result"));
-  return d;
 }
 
 // curves.csv: for each condition, the mean and 95% band over seeds of the target's evaluated
@@ -145,13 +86,12 @@ class Experiment {
  public:
   Experiment(const ExperimentConfig& cfg, const RunnerOptions& opts, Comm& comm)
       : cfg_(cfg),
-        opts_(opts),
-        comm_(comm),
+        campaign_(opts, comm),
         spec_(oomdp::load_spec(cfg.spec)),
         lf_(lf_gen(spec_)),
         out_(opts.out_dir),
-        lf_agent_(agent_file(cfg.lf, oomdp::Fidelity::kLow)),
-        hf_agent_(agent_file(cfg.hf, oomdp::Fidelity::kHigh)),
+        lf_agent_(cfg.lf.agent(oomdp::Fidelity::kLow)),
+        hf_agent_(cfg.hf.agent(oomdp::Fidelity::kHigh)),
         hf_env_(spec_.domain.env_name(oomdp::Fidelity::kHigh)),
         hf_opts_(env::spec_env_options(spec_, oomdp::Fidelity::kHigh)),
         space_(curriculum::TaskSpace::for_spec(spec_, lf_)),
@@ -163,13 +103,13 @@ class Experiment {
   }
 
   ExperimentResult run() {
-    fs::create_directories(out_);
-    lock_folder();
-    check_folder();
+    // The config a folder was made with, and its inputs by content (the spec and the agent
+    // files, experiment/inputs.h): another in the same folder is refused.
+    campaign_.open(cfg_.to_json(), experiment_inputs(spec_, lf_agent_, hf_agent_), "an experiment");
     lf_searches();
-    const auto gathered = comm_.all_gather(hf_runs());
-    if (comm_.rank() != 0) return {};
-    return write_summary(gathered);
+    const std::vector<RunRecord> records = hf_runs();
+    if (!campaign_.writer()) return {};
+    return write_summary(records);
   }
 
  private:
@@ -177,10 +117,6 @@ class Experiment {
     Condition condition;
     std::uint64_t seed;
   };
-
-  void say(const std::string& s) const {
-    if (!opts_.quiet) std::cerr << fmt::format("[rank {}] {}\n", comm_.rank(), s);
-  }
 
   // With an evaluation criterion the HF target's evaluations are the criterion's: hf.eval may
   // only repeat them. Checked before any work.
@@ -240,18 +176,6 @@ class Experiment {
     check(hf_agent_, oomdp::Fidelity::kHigh, spec_.target, "hf");
   }
 
-  // One experiment per folder at a time (experiment/inputs.h).
-  void lock_folder() { lock_ = lock_folder_for_ranks(out_.string(), comm_); }
-
-  // The config a folder was made with; another config in the same folder is refused.
-  // Its inputs by content (the spec and the agent files, experiment/inputs.h) likewise.
-  void check_folder() {
-    check_folder_config(out_.string(), cfg_.to_json(), "an experiment", false);
-    check_inputs(out_.string(), experiment_inputs(spec_, lf_agent_, hf_agent_), "an experiment",
-                 comm_.rank() == 0);
-    if (comm_.rank() == 0) check_folder_config(out_.string(), cfg_.to_json(), "an experiment");
-  }
-
   // 1. The LF curriculum searches (one, or one per seed), each kept in lf/seed_S/; every rank
   // ends with all of them in searches_.
   void lf_searches() {
@@ -259,7 +183,7 @@ class Experiment {
         beam_search_config(spec_,
                            {cfg_.lf.candidates, cfg_.lf.beam_width, cfg_.lf.depth,
                             cfg_.lf.source_steps, cfg_.lf.target_steps},
-                           opts_.jobs);
+                           campaign_.options().jobs);
     std::vector<std::uint64_t> search_seeds;
     if (needs_search()) {
       if (cfg_.optimize_once) {
@@ -268,12 +192,11 @@ class Experiment {
         search_seeds = cfg_.seeds;
       }
     }
-    std::vector<std::string> mine;
-    for (std::size_t i = 0; i < search_seeds.size(); ++i) {
-      if (static_cast<int>(i % comm_.size()) != comm_.rank()) continue;
-      mine.push_back(lf_search(search_seeds[i], bcfg).dump());
-    }
-    for (const auto& s : comm_.all_gather(mine)) {
+    // One search at a time on each rank: a search spreads its own nodes over the jobs.
+    const auto gathered = campaign_.spread(static_cast<int>(search_seeds.size()), 1, [&](int i) {
+      return lf_search(search_seeds[i], bcfg).dump();
+    });
+    for (const auto& s : gathered) {
       Json j = Json::parse(s);
       searches_[j.at("seed").get<std::uint64_t>()] = j;
     }
@@ -284,8 +207,8 @@ class Experiment {
   Json lf_search(std::uint64_t seed, const curriculum::BeamSearchConfig& bcfg) {
     const fs::path dir = out_ / "lf" / fmt::format("seed_{}", seed);
     if (!fs::exists(dir / "curriculum.json")) {
-      say(fmt::format("LF curriculum search, seed {} ({} candidates, width {}, depth {})", seed,
-                      bcfg.candidates, bcfg.beam_width, bcfg.depth));
+      campaign_.say(fmt::format("LF curriculum search, seed {} ({} candidates, width {}, depth {})",
+                                seed, bcfg.candidates, bcfg.beam_width, bcfg.depth));
       auto trainer = make_curriculum_trainer(
           curriculum_trainer_config(spec_, oomdp::Fidelity::kLow, lf_agent_.agent, lf_agent_.stop));
       std::string log;
@@ -297,7 +220,7 @@ class Experiment {
       b.log = [&](const std::string& line) {
         std::lock_guard<std::mutex> lock(log_mu);
         log += line + "\n";
-        say(line);
+        campaign_.say(line);
       };
       const auto result = curriculum::beam_search(space_, trainer, b);
       const Json cost =
@@ -324,39 +247,29 @@ class Experiment {
     return curriculum::curriculum_from_json(j);
   }
 
-  // 2. This rank's HF runs, one per (condition, seed), on opts.jobs threads: each run's data
-  // (RunData as JSON).
-  std::vector<std::string> hf_runs() {
+  // 2. The HF runs, one per (condition, seed), spread over the ranks and the jobs: every
+  // run's record.
+  std::vector<RunRecord> hf_runs() {
     std::vector<RunSpec> all_runs;
     for (Condition c : cfg_.conditions) {
       for (std::uint64_t s : cfg_.seeds) all_runs.push_back({c, s});
     }
-    std::vector<int> my_runs;
-    for (std::size_t i = 0; i < all_runs.size(); ++i) {
-      if (static_cast<int>(i % comm_.size()) == comm_.rank())
-        my_runs.push_back(static_cast<int>(i));
-    }
     const auto probe = env::make_env(hf_env_, spec_.target, hf_opts_);
     const env::Space obs_space = probe->observation_space();
     const env::Space act_space = probe->action_space();
-    std::vector<std::string> run_items(my_runs.size());
-    std::mutex say_mu;
-    int finished = 0;
-    parallel_for(static_cast<int>(my_runs.size()), opts_.jobs, [&](int k) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const RunData d = hf_run(all_runs[my_runs[k]], obs_space, act_space);
-      const rl::TaskResult& last = d.train_result.tasks.back();  // the target's
-      run_items[k] = run_data_json(d).dump();
-      std::lock_guard<std::mutex> lock(say_mu);
-      ++finished;
-      say(fmt::format(
-          "[{}/{}] {} seed {}: source steps {}, target {} ({:.0f} s)", finished, my_runs.size(),
-          d.condition, d.seed, d.offset,
-          last.steps_to_threshold ? fmt::format("reached in {} steps", *last.steps_to_threshold)
-                                  : fmt::format("not reached in {} steps", last.steps),
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()));
-    });
-    return run_items;
+    return campaign_.run_all(
+        static_cast<int>(all_runs.size()),
+        [&](int k) { return hf_run(all_runs[k], obs_space, act_space); },
+        [](const RunRecord& d, double seconds) {
+          const rl::TaskResult& last = d.train_result.tasks.back();  // the target's
+          return fmt::format("{} seed {}: source steps {}, target {} ({:.0f} s)",
+                             d.key.at("condition").get<std::string>(),
+                             d.key.at("seed").get<std::uint64_t>(), d.offset,
+                             last.steps_to_threshold
+                                 ? fmt::format("reached in {} steps", *last.steps_to_threshold)
+                                 : fmt::format("not reached in {} steps", last.steps),
+                             seconds);
+        });
   }
 
   // The LF curriculum of a condition for a seed.
@@ -382,7 +295,7 @@ class Experiment {
 
   // One HF run (runs/CONDITION/seed_S/): the condition's curriculum mapped to HF, trained with a
   // fresh agent along it; resumed or read back when it is already there.
-  RunData hf_run(const RunSpec& rs, const env::Space& obs_space, const env::Space& act_space) {
+  RunRecord hf_run(const RunSpec& rs, const env::Space& obs_space, const env::Space& act_space) {
     const std::string cname = condition_name(rs.condition);
     curriculum::NoiseConfig noise;
     const curriculum::Curriculum lf_c = lf_curriculum_for(rs, &noise);
@@ -391,7 +304,7 @@ class Experiment {
     });
     const fs::path dir = out_ / "runs" / cname / fmt::format("seed_{}", rs.seed);
     write_atomic(dir / "hf_curriculum.json", curriculum::curriculum_json(hf_c).dump(2) + "\n");
-    std::vector<rl::TrainTask> tasks;
+    StageRun run;
     for (auto& r : env::curriculum_requests(hf_env_, hf_c.tasks, hf_opts_)) {
       const bool source = r.options.role == env::TaskRole::kSource;
       rl::TrainTask t = rl::train_task(std::move(r), source ? hf_source_ : hf_target_);
@@ -400,13 +313,11 @@ class Experiment {
         t.until_total_steps = hf_target_;
         t.stop_at_threshold = cfg_.hf.stop_at_threshold;
       }
-      tasks.push_back(std::move(t));
+      run.tasks.push_back(std::move(t));
     }
-    auto agent = rl::make_agent(hf_agent_.agent, obs_space, act_space, derive_seed(rs.seed, 1));
-    rl::RunOptions run;
-    run.seed = derive_seed(rs.seed, 2);
+    run.budget = hf_target_;
+    run.seed = rs.seed;
     run.dir = dir.string();
-    if (hf_agent_.checkpoint_every) run.checkpoint_every = *hf_agent_.checkpoint_every;
     run.extra = Json{{"condition", cname}, {"experiment_seed", rs.seed}};
     run.needs_final_agent = false;  // only the result is used: an archived run needs no checkpoint
     if (hf_agent_.stop.on_evaluation()) {
@@ -416,31 +327,23 @@ class Experiment {
       run.eval.every = cfg_.hf.eval_every.value_or(std::max<long long>(1, hf_target_ / 40));
       run.eval.episodes = cfg_.hf.eval_episodes.value_or(32);
     }
-    const rl::TrainResult r = rl::train(*agent, tasks, hf_agent_.stop, hf_target_, run);
-    long long offset = 0;
-    for (std::size_t i = 0; i + 1 < r.tasks.size(); ++i) offset += r.tasks[i].steps;
-    RunData d;
-    d.condition = cname;
-    d.seed = rs.seed;
-    d.offset = offset;
-    d.budget = r.tasks.back().steps;
-    d.curve = target_curve(dir / "curve.csv", static_cast<int>(tasks.size()) - 1, offset);
-    d.evals = target_evals(dir / "eval.csv", static_cast<int>(tasks.size()) - 1);
-    d.hf_curriculum = curriculum::curriculum_json(hf_c);
-    d.train_result = r;
-    return d;
+    run.observation_space = obs_space;
+    run.action_space = act_space;
+    const rl::TrainResult r = train_stage(hf_agent_, run).result;
+    return read_run_record(dir.string(), r, Json{{"condition", cname}, {"seed", rs.seed}},
+                           r.tasks.back().steps, true);
   }
 
   // 3. Metrics over seeds, in the config's order of conditions and seeds (rank 0): summary.json,
   // summary.md, timing.json, curves.csv.
-  ExperimentResult write_summary(const std::vector<std::string>& gathered) {
+  ExperimentResult write_summary(const std::vector<RunRecord>& records) {
     ExperimentResult result;
     MetricsConfig mcfg;
     mcfg.stop = hf_agent_.stop;
-    std::map<std::pair<std::string, std::uint64_t>, RunData> by_key;
-    for (const auto& s : gathered) {
-      RunData d = run_data_from_json(Json::parse(s));
-      by_key[{d.condition, d.seed}] = std::move(d);
+    std::map<std::pair<std::string, std::uint64_t>, const RunRecord*> by_key;
+    for (const auto& d : records) {
+      by_key[{d.key.at("condition").get<std::string>(), d.key.at("seed").get<std::uint64_t>()}] =
+          &d;
     }
     std::vector<std::string> names;
     std::vector<std::vector<RunMetrics>> metrics;
@@ -448,8 +351,7 @@ class Experiment {
       names.emplace_back(condition_name(c));
       std::vector<RunMetrics> rs;
       for (std::uint64_t s : cfg_.seeds) {
-        const RunData& d = by_key.at({names.back(), s});
-        rs.push_back(run_metrics(d.curve, d.evals, d.offset, d.budget, mcfg));
+        rs.push_back(by_key.at({names.back(), s})->metrics(mcfg.stop));
       }
       metrics.push_back(std::move(rs));
     }
@@ -479,7 +381,7 @@ class Experiment {
       for (std::size_t s = 0; s < cfg_.seeds.size(); ++s) {
         const auto& m = metrics[c][s];
         const auto& trainer_ttt =
-            by_key.at({names[c], cfg_.seeds[s]}).train_result.total_steps_to_threshold;
+            by_key.at({names[c], cfg_.seeds[s]})->train_result.total_steps_to_threshold;
         per_seed.push_back(
             Json{{"seed", cfg_.seeds[s]},
                  {"source_steps", m.offset},
@@ -530,8 +432,7 @@ class Experiment {
   }
 
   const ExperimentConfig& cfg_;
-  const RunnerOptions& opts_;
-  Comm& comm_;
+  Campaign campaign_;
   const oomdp::Spec spec_;
   const LfGenResult lf_;
   const fs::path out_;
@@ -542,7 +443,6 @@ class Experiment {
   const long long hf_source_, hf_target_;
   const std::optional<curriculum::Curriculum> handcrafted_;  // with the handcrafted condition
   std::map<std::uint64_t, Json> searches_;  // by seed: curriculum.json, seed and cost
-  FolderLock lock_;                         // rank 0's, while the experiment runs
 };
 
 }  // namespace

@@ -10,7 +10,8 @@
 //      curves.csv (for tools/plot.py).
 // Every run is a directory; a finished one is never run again and a cut-off one resumes, so the
 // same command after a kill finishes the experiment. Runs go to a thread pool (`jobs`), and
-// over the ranks of a Comm (MPI); rank 0 writes the summary.
+// over the ranks of a Comm (MPI); rank 0 writes the summary. The experiment is a run plan on a
+// campaign (experiment/campaign.h), as the fidelity report is.
 //
 // Output folder:
 //   config.json                 the experiment config as resolved
@@ -29,17 +30,12 @@
 #include <nlohmann/json.hpp>  // ExperimentResult holds a Json
 
 #include "base/json.h"
+#include "experiment/campaign.h"  // RunnerOptions
 #include "experiment/comm.h"
 #include "experiment/experiment_config.h"
 #include "experiment/metrics.h"
 
 namespace lfgen::experiment {
-
-struct RunnerOptions {
-  std::string out_dir;
-  int jobs = 1;
-  bool quiet = false;  // no progress lines on stderr
-};
 
 struct ExperimentResult {
   Json summary;              // summary.json's content (rank 0; empty elsewhere)

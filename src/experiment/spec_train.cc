@@ -6,10 +6,9 @@
 #include <fmt/format.h>
 
 #include "base/error.h"
-#include "base/random.h"
 #include "env/registry.h"
+#include "experiment/campaign.h"
 #include "lfgen/lf_gen.h"
-#include "rl/agent.h"
 #include "rl/config.h"
 
 namespace lfgen::experiment {
@@ -73,13 +72,11 @@ rl::TrainResult train_on_spec(const oomdp::Spec& spec, const SpecTrainRequest& r
     train_tasks.push_back(rl::train_task(std::move(r), budget));
   }
 
-  const rl::AgentFile file = rl::agent_file_for(algo, fidelity, request.config_path);
-  auto probe = train_tasks.front().make_env();
-  auto agent = rl::make_agent_for(file.agent, *probe, derive_seed(request.seed, 1));
-  rl::RunOptions run;
-  run.seed = derive_seed(request.seed, 2);
+  StageRun run;
+  run.budget = train_tasks.front().budget;
+  run.tasks = std::move(train_tasks);
+  run.seed = request.seed;
   run.dir = request.out;
-  if (file.checkpoint_every) run.checkpoint_every = *file.checkpoint_every;
   run.eval.every = request.eval_every;
   run.eval.episodes = request.eval_episodes;
   run.progress = request.progress;
@@ -88,7 +85,7 @@ rl::TrainResult train_on_spec(const oomdp::Spec& spec, const SpecTrainRequest& r
                    {"fidelity", oomdp::fidelity_name(fidelity)},
                    {"seed", request.seed},
                    {"command", "train"}};
-  return rl::train(*agent, train_tasks, file.stop, train_tasks.front().budget, run);
+  return train_stage(rl::agent_file_for(algo, fidelity, request.config_path), run).result;
 }
 
 }  // namespace lfgen::experiment
