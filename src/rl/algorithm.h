@@ -90,7 +90,9 @@ const std::vector<Algorithm>& algorithms();
 const Algorithm& algorithm(std::string_view name);
 // The position of `name` in algorithms() (an internal invariant that it is registered).
 std::size_t algorithm_index(std::string_view name);
-// "ppo, reinforce, her, random": the registered names, for messages and help.
+// "ppo, reinforce, her, random": the registered names, for messages and help; with a `last`
+// separator, e.g. (", ", " or "): "ppo, reinforce, her or random".
 std::string algorithm_names(std::string_view separator = ", ");
+std::string algorithm_names(std::string_view separator, std::string_view last);
 
 }  // namespace lfgen::rl

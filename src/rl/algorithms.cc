@@ -48,8 +48,15 @@ std::size_t algorithm_index(std::string_view name) {
 }
 
 std::string algorithm_names(std::string_view separator) {
+  return algorithm_names(separator, separator);
+}
+
+std::string algorithm_names(std::string_view separator, std::string_view last) {
+  const auto& all = algorithms();
   std::string s;
-  for (const Algorithm& a : algorithms()) s += (s.empty() ? "" : std::string(separator)) + a.name;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    s += std::string(i == 0 ? "" : i + 1 == all.size() ? last : separator) + all[i].name;
+  }
   return s;
 }
 
