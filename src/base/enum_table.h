@@ -8,6 +8,9 @@
 //   kActivations.parse("relu")             // Activation::kRelu; else lfgen::Error
 //                                          // "unknown activation 'x': valid ones are relu, tanh"
 //   kActivations.alternatives()            // "relu or tanh"
+//
+// An enum whose table is found by argument lookup (`constexpr const auto& table_of(E)` beside
+// the enum) has name_of(e) and parse_enum<E>(s) too, and the field tables read and write it.
 #pragma once
 
 #include <array>
@@ -59,5 +62,17 @@ struct EnumTable {
     return s;
   }
 };
+
+// The name of `e` in its table (table_of(E), found by argument lookup).
+template <class E>
+const char* name_of(E e) {
+  return table_of(e).name(e);
+}
+
+// The value named `s` in E's table; throws lfgen::Error naming the valid ones.
+template <class E>
+E parse_enum(std::string_view s) {
+  return table_of(E{}).parse(s);
+}
 
 }  // namespace lfgen

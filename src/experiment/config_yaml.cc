@@ -10,6 +10,7 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "base/quote.h"
+#include "base/yaml_reader.h"
 #include "oomdp/spec.h"
 #include "rl/config.h"
 
@@ -17,47 +18,27 @@ namespace lfgen::experiment {
 
 namespace config_yaml {
 
-// "FILE:LINE: KEY: MSG", the file and key escaped; `msg` quotes what it repeats of the input.
+// Each of these is base/yaml_reader.h's check for file `file`: one message contract for every
+// YAML input.
 void fail(const std::string& file, const YAML::Node& n, const std::string& key,
           const std::string& msg) {
-  const int line = n.IsDefined() ? n.Mark().line + 1 : 0;
-  throw Error(fmt::format("{}:{}: {}: {}", escape(file), line, escape(key), msg));
+  yaml::Reader(file).fail(n, key, msg);
 }
 
 std::string text(const std::string& file, const YAML::Node& n, const std::string& key) {
-  if (!n.IsScalar()) fail(file, n, key, "must be a string");
-  // An escape such as "\uD800" can make a scalar that is not UTF-8 (JSON holds UTF-8 only).
-  if (first_invalid_utf8(n.Scalar()) != std::string::npos) {
-    fail(file, n, key, quote(n.Scalar()) + " is not UTF-8 text");
-  }
-  return n.Scalar();
+  return yaml::Reader(file).string(n, key);
 }
 
 void check_keys(const std::string& file, const YAML::Node& map, const std::string& where,
                 const std::vector<std::string>& allowed) {
-  if (!map.IsMap()) fail(file, map, where.empty() ? "(top level)" : where, "must be a mapping");
-  std::set<std::string> seen;
-  for (const auto& kv : map) {
-    const auto k = text(file, kv.first, where.empty() ? "(key)" : where);
-    const std::string key = where.empty() ? k : where + "." + k;
-    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
-      std::string valid;
-      for (const auto& a : allowed) valid += (valid.empty() ? "" : ", ") + a;
-      fail(file, kv.first, key, "unknown key; valid keys here: " + valid);
-    }
-    if (!seen.insert(k).second) fail(file, kv.first, key, "given twice");
-  }
+  const yaml::Reader r(file);
+  if (!map.IsMap()) r.fail(map, where.empty() ? "(top level)" : where, "must be a mapping");
+  r.check_keys(map, where, allowed);
 }
 
-// An integer in [min, max].
 long long integer(const std::string& file, const YAML::Node& n, const std::string& key,
                   long long min, long long max) {
-  double v = 0;
-  if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v) ||
-      v != std::floor(v) || v < static_cast<double>(min) || v > static_cast<double>(max)) {
-    fail(file, n, key, fmt::format("must be an integer in {}..{}", min, max));
-  }
-  return static_cast<long long>(v);
+  return yaml::Reader(file).integer(n, key, min, max);
 }
 
 std::string resolve(const std::string& base_file, const std::string& p) {
@@ -68,17 +49,7 @@ std::string resolve(const std::string& base_file, const std::string& p) {
 
 YAML::Node load_root(const std::string& yaml_text, const std::string& path,
                      const std::string& what) {
-  if (yaml_text.size() > oomdp::kMaxSpecBytes) {
-    throw Error(fmt::format("{}: the config is {} bytes, more than the {} {} may be", escape(path),
-                            yaml_text.size(), oomdp::kMaxSpecBytes, what));
-  }
-  require_utf8(yaml_text, path);
-  try {
-    return YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw Error(
-        fmt::format("{}:{}: not valid YAML: {}", escape(path), e.mark.line + 1, escape(e.msg)));
-  }
+  return yaml::load(yaml_text, path, what, oomdp::kMaxSpecBytes);
 }
 
 StageConfig read_stage(const std::string& file, const YAML::Node& n, const std::string& where,

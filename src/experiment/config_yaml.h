@@ -1,6 +1,7 @@
-// The checks every lfgen YAML config (the experiment's, the fidelity report's) reads its keys
-// (and its stages) through, so that each file's messages have one form: "FILE:LINE: KEY: problem;
-// what is valid". Each throws lfgen::Error.
+// The experiment layer's configs (the experiment's, the fidelity report's) read their keys and
+// their stages through these: each is base/yaml_reader.h's check for the file, so that every
+// YAML input's messages have one form: "FILE:LINE: KEY: problem; what is valid". Each throws
+// lfgen::Error.
 #pragma once
 
 #include <string>

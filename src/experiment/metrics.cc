@@ -326,8 +326,8 @@ std::string summary_markdown(const std::vector<ConditionSummary>& summaries,
           ? fmt::format(
                 "the first evaluation, every {} steps on {} episodes, whose {} success "
                 "rate is above {:.2f}: the cadence is the measure's resolution",
-                cfg.stop.eval_every, cfg.stop.eval_episodes,
-                rl::eval_policy_name(cfg.stop.eval_policy), cfg.stop.threshold)
+                cfg.stop.eval_every, cfg.stop.eval_episodes, name_of(cfg.stop.eval_policy),
+                cfg.stop.threshold)
           : fmt::format(
                 "success rate above {:.2f} over the last {} episodes, at least {} "
                 "episodes, episodes in start order",

@@ -7,11 +7,13 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "base/yaml_reader.h"
 #include "oomdp/domain.h"
 #include "oomdp/lf_dynamics.h"
-#include "oomdp/spec_reader.h"
 
 namespace lfgen::oomdp {
+
+using yaml::Reader;
 
 // `node` is the section itself (a mapping) or a file name (relative to the spec's folder) that
 // holds it. Throws lfgen::Error "FILE:LINE: lf_dynamics.KEY: problem; what is valid".

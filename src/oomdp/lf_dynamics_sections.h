@@ -4,7 +4,7 @@
 // then the actions (lf_dynamics_rules.cc), the observation and the goals
 // (lf_dynamics_observation.cc), the rewards (lf_dynamics_rules.cc); last, the events raised
 // against those rewarded. Every refusal is "FILE:LINE: lf_dynamics.KEY: problem; what is valid"
-// (spec_reader.h).
+// (base/yaml_reader.h).
 #pragma once
 
 #include <memory>
@@ -13,11 +13,13 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "base/yaml_reader.h"
 #include "oomdp/domain.h"
 #include "oomdp/lf_dynamics.h"
-#include "oomdp/spec_reader.h"
 
 namespace lfgen::oomdp {
+
+using yaml::Reader;
 
 class DynamicsReader {
  public:

@@ -1,6 +1,7 @@
 // The expression compiler of lf_expr.h: a recursive-descent parser that emits stack code as it
 // goes, resolving names against the declaration read so far.
 #include "oomdp/lf_expr.h"
+#include "base/yaml_reader.h"
 
 #include <algorithm>
 #include <cctype>
@@ -12,7 +13,6 @@
 #include "base/quote.h"
 #include "oomdp/domain.h"
 #include "oomdp/lf_dynamics.h"
-#include "oomdp/spec_reader.h"
 
 namespace lfgen::oomdp {
 

@@ -30,10 +30,14 @@ namespace YAML {
 class Node;
 }
 
+namespace lfgen::yaml {
+class Reader;
+}
+
 namespace lfgen::oomdp {
 
 class Domain;
-class Reader;
+using yaml::Reader;
 struct LfDynamics;
 
 // Deepest value stack an expression may need (checked when it is compiled).

@@ -11,11 +11,13 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "base/quote.h"
+#include "base/yaml_reader.h"
 #include "oomdp/lf_dynamics_reader.h"
 #include "oomdp/spec.h"
-#include "oomdp/spec_reader.h"
 
 namespace lfgen::oomdp {
+
+using yaml::Reader;
 
 namespace {
 
@@ -502,18 +504,7 @@ std::string step_budget_problem(long long steps) {
 
 Spec parse_spec(const std::string& yaml_text, const std::string& name) {
   Reader r(name);
-  if (yaml_text.size() > kMaxSpecBytes) {
-    throw Error(fmt::format("{}: the spec is {} bytes, more than the {} a spec may be",
-                            escape(name), yaml_text.size(), kMaxSpecBytes));
-  }
-  require_utf8(yaml_text, name);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw Error(
-        fmt::format("{}:{}: not valid YAML: {}", escape(name), e.mark.line + 1, escape(e.msg)));
-  }
+  const YAML::Node root = yaml::load(yaml_text, name, "a spec", kMaxSpecBytes);
   try {
     return read_spec(r, root);
   } catch (const YAML::Exception& e) {

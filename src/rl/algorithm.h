@@ -26,6 +26,10 @@ namespace YAML {
 class Node;
 }  // namespace YAML
 
+namespace lfgen::yaml {
+class Reader;
+}  // namespace lfgen::yaml
+
 namespace lfgen::env {
 class Env;
 class Space;
@@ -45,9 +49,9 @@ class SectionType {
   virtual Section defaults(oomdp::Fidelity fidelity) const = 0;
   // The struct as default-constructed (what config.json leaves out for an unused algorithm).
   virtual Section initial() const = 0;
-  // Applies the keys of the YAML mapping `node` (the section `key` of file `file`) on top of
-  // `s`; throws lfgen::Error "FILE:LINE: KEY.FIELD: problem; what is valid".
-  virtual void read_yaml(Section& s, const YAML::Node& node, const std::string& file,
+  // Applies the keys of the YAML mapping `node` (the section `key` of r's file) on top of `s`;
+  // throws lfgen::Error "FILE:LINE: KEY.FIELD: problem; what is valid" (base/yaml_reader.h).
+  virtual void read_yaml(Section& s, const YAML::Node& node, const yaml::Reader& r,
                          const std::string& key) const = 0;
   virtual Json to_json(const Section& s) const = 0;
   // Keys of `j` on top of `s`; `what` prefixes messages.

@@ -19,15 +19,6 @@
 namespace lfgen::rl {
 namespace {
 
-std::string refusal(const std::string& text) {
-  try {
-    parse_agent_file(text, AgentFile{}, "agent.yaml");
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(accepted)";
-}
-
 TEST(AlgorithmRegistry, ListsEveryAlgorithmInOrderAndRefusesOthersNamingThem) {
   EXPECT_EQ(algorithm_names(), "ppo, reinforce, her, random");
   EXPECT_EQ(algorithm("her").name, "her");
@@ -41,21 +32,6 @@ TEST(AlgorithmRegistry, ListsEveryAlgorithmInOrderAndRefusesOthersNamingThem) {
               "unknown algorithm 'sarsa': valid ones are ppo, reinforce, her, random");
   }
   EXPECT_THROW(AgentConfig::defaults("sarsa", oomdp::Fidelity::kLow), Error);
-}
-
-TEST(AlgorithmRegistry, EverySectionIsReadFromAnAgentFileAndCheckedByItsTable) {
-  const auto f = parse_agent_file("random: {num_envs: 3}\nppo: {epochs: 2}", AgentFile{});
-  EXPECT_EQ(f.agent.section<RandomConfig>().num_envs, 3);
-  EXPECT_EQ(f.agent.section<PpoConfig>().epochs, 2);
-  EXPECT_NE(refusal("random: {num_envs: 0}").find("agent.yaml: random.num_envs must be positive"),
-            std::string::npos);
-  EXPECT_NE(refusal("random: {num_envs: 5000}").find("random.num_envs = 5000 is more than"),
-            std::string::npos);
-  EXPECT_NE(refusal("random: {steps: 1}").find("random: unknown key 'steps'; valid keys: num_envs"),
-            std::string::npos);
-  EXPECT_NE(refusal("sarsa: {}")
-                .find("valid keys: threads, ppo, reinforce, her, random, stop, checkpoint_every"),
-            std::string::npos);
 }
 
 TEST(AlgorithmRegistry, ConfigJsonHoldsAnAlgorithmsSectionOnlyForItsRunsOrWhenSet) {

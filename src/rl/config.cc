@@ -14,6 +14,7 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "base/quote.h"
+#include "base/yaml_reader.h"
 #include "oomdp/spec.h"
 #include "rl/config_fields.h"
 
@@ -70,8 +71,6 @@ bool StopCriterion::holds(long long episodes, const std::vector<unsigned char>& 
 
 namespace {
 
-using fields::at;
-using fields::key_of;
 using fields::NoLimit;
 using fields::NonNegative;
 using fields::Positive;
@@ -118,35 +117,21 @@ void validate(const AgentFile& f, const std::string& file) {
   }
 }
 
-// "threads, ppo, reinforce, her, ..., stop, checkpoint_every": an agent file's keys.
-std::string agent_file_keys() {
-  return "threads, " + algorithm_names() + ", stop, checkpoint_every";
-}
-
-void read_agent_yaml(const YAML::Node& root, AgentFile& base, const std::string& name) {
-  std::set<std::string> seen;
+void read_agent_yaml(const YAML::Node& root, AgentFile& base, const yaml::Reader& r) {
+  std::vector<std::string> keys = {"threads"};
+  for (const Algorithm& a : algorithms()) keys.push_back(a.name);
+  keys.insert(keys.end(), {"stop", "checkpoint_every"});
+  r.check_keys(root, "", keys);
   for (const auto& kv : root) {
-    const auto key = key_of(kv.first, at(name, kv.first));
-    if (!seen.insert(key).second) {
-      throw Error(at(name, kv.first) + ": " + escape(key) + ": given twice; give it once");
-    }
-    const auto where = at(name, kv.second) + ": " + escape(key);
-    const auto& all = algorithms();
-    const auto algo =
-        std::find_if(all.begin(), all.end(), [&](const Algorithm& a) { return a.name == key; });
-    if (algo != all.end()) {
-      algo->settings->read_yaml(base.agent.section(key), kv.second, name, key);
-    } else if (key == "stop") {
-      fields::from_yaml<StopTable>(base.stop, kv.second, name, "stop");
+    const std::string key = kv.first.Scalar();
+    if (key == "stop") {
+      fields::from_yaml<StopTable>(base.stop, kv.second, r, "stop");
     } else if (key == "threads") {
-      yget(kv.second, base.agent.threads, where);
+      yget(r, kv.second, base.agent.threads, key);
     } else if (key == "checkpoint_every") {
-      long long v = 0;
-      yget(kv.second, v, where);
-      base.checkpoint_every = v;
+      base.checkpoint_every = r.integer(kv.second, key);
     } else {
-      throw Error(at(name, kv.first) + ": unknown key " + quote(key) +
-                  "; valid keys: " + agent_file_keys());
+      algorithm(key).settings->read_yaml(base.agent.section(key), kv.second, r, key);
     }
   }
 }
@@ -154,21 +139,12 @@ void read_agent_yaml(const YAML::Node& root, AgentFile& base, const std::string&
 }  // namespace
 
 AgentFile parse_agent_file(const std::string& yaml_text, AgentFile base, const std::string& name) {
-  if (yaml_text.size() > oomdp::kMaxSpecBytes) {
-    throw Error(fmt::format("{}: the agent config is {} bytes, more than the {} it may be",
-                            escape(name), yaml_text.size(), oomdp::kMaxSpecBytes));
-  }
-  require_utf8(yaml_text, name);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw Error(fmt::format("{}:{}: bad YAML: {}", escape(name), e.mark.line + 1, escape(e.msg)));
-  }
+  const YAML::Node root = yaml::load(yaml_text, name, "an agent file", oomdp::kMaxSpecBytes);
   if (root.IsNull()) return base;
-  if (!root.IsMap()) throw Error(escape(name) + ": expected a mapping of agent settings");
+  const yaml::Reader r(name);
+  if (!root.IsMap()) r.fail(root, "(top level)", "must be a mapping of agent settings");
   try {
-    read_agent_yaml(root, base, name);
+    read_agent_yaml(root, base, r);
   } catch (const YAML::Exception& e) {
     throw Error(fmt::format("{}:{}: {}", escape(name), e.mark.line + 1, escape(e.msg)));
   }

@@ -30,12 +30,6 @@ inline constexpr EnumTable<Activation, 2> kActivations{
 constexpr const auto& table_of(Activation) {
   return kActivations;
 }
-inline const char* activation_name(Activation a) {
-  return kActivations.name(a);
-}
-inline Activation parse_activation(const std::string& s) {
-  return kActivations.parse(s);
-}
 
 // An agent's settings: which algorithm (a registered name, rl/algorithm.h), libtorch's threads,
 // and a settings section for every registered algorithm (an agent file may set several; the
@@ -89,12 +83,6 @@ inline constexpr EnumTable<CriterionSource, 2> kCriterionSources{
 constexpr const auto& table_of(CriterionSource) {
   return kCriterionSources;
 }
-inline const char* criterion_source_name(CriterionSource s) {
-  return kCriterionSources.name(s);
-}
-inline CriterionSource parse_criterion_source(const std::string& s) {
-  return kCriterionSources.parse(s);
-}
 // Which policy an evaluation criterion reads.
 enum class EvalPolicy { kGreedy, kStochastic };
 inline constexpr EnumTable<EvalPolicy, 2> kEvalPolicies{
@@ -102,12 +90,6 @@ inline constexpr EnumTable<EvalPolicy, 2> kEvalPolicies{
     {{{EvalPolicy::kGreedy, "greedy"}, {EvalPolicy::kStochastic, "stochastic"}}}};
 constexpr const auto& table_of(EvalPolicy) {
   return kEvalPolicies;
-}
-inline const char* eval_policy_name(EvalPolicy p) {
-  return kEvalPolicies.name(p);
-}
-inline EvalPolicy parse_eval_policy(const std::string& s) {
-  return kEvalPolicies.parse(s);
 }
 
 // When a task counts as learnt. Two sources (`source`):

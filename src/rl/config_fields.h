@@ -28,6 +28,7 @@
 
 #include "base/error.h"
 #include "base/quote.h"
+#include "base/yaml_reader.h"
 #include "rl/algorithm.h"
 #include "rl/config.h"
 
@@ -166,87 +167,51 @@ void from_json(C& c, const Json& j, const std::string& what) {
   }
 }
 
-// ---- YAML ------------------------------------------------------------------------------------
+// ---- YAML (through base/yaml_reader.h: "FILE:LINE: KEY: problem; what is valid") -------------
 
-// "FILE:LINE" of a node, the file escaped.
-inline std::string at(const std::string& file, const YAML::Node& n) {
-  return fmt::format("{}:{}", escape(file), n.Mark().line + 1);
+inline void yget(const yaml::Reader& r, const YAML::Node& n, int& v, const std::string& key) {
+  v = static_cast<int>(r.integer(n, key, INT_MIN, INT_MAX));
 }
-
-// A mapping key (a scalar); `where` prefixes the message.
-inline std::string key_of(const YAML::Node& k, const std::string& where) {
-  if (!k.IsScalar()) throw Error(where + ": a key must be a plain name, not a list or mapping");
-  return k.Scalar();
+inline void yget(const yaml::Reader& r, const YAML::Node& n, long long& v, const std::string& key) {
+  v = r.integer(n, key);
 }
-
-template <class T>
-T scalar(const YAML::Node& n, const std::string& where, const std::string& expected) {
-  if (!n.IsScalar()) throw Error(where + ": expected " + expected);
-  try {
-    return n.as<T>();
-  } catch (const YAML::Exception&) {
-    throw Error(where + ": expected " + expected + ", got " + quote(n.Scalar()));
-  }
+inline void yget(const yaml::Reader& r, const YAML::Node& n, double& v, const std::string& key) {
+  v = r.number(n, key);
 }
-
-inline void yget(const YAML::Node& n, int& v, const std::string& w) {
-  v = scalar<int>(n, w, "an integer");
-}
-inline void yget(const YAML::Node& n, long long& v, const std::string& w) {
-  v = scalar<long long>(n, w, "an integer");
-}
-inline void yget(const YAML::Node& n, double& v, const std::string& w) {
-  v = scalar<double>(n, w, "a number");
-  if (!std::isfinite(v)) throw Error(w + ": expected a finite number");
-}
-inline void yget(const YAML::Node& n, bool& v, const std::string& w) {
-  v = scalar<bool>(n, w, "true or false");
+inline void yget(const yaml::Reader& r, const YAML::Node& n, bool& v, const std::string& key) {
+  v = r.boolean(n, key);
 }
 template <Enum E>
-void yget(const YAML::Node& n, E& v, const std::string& w) {
-  const auto& table = table_of(E{});
-  try {
-    v = table.parse(scalar<std::string>(n, w, table.alternatives()));
-  } catch (const Error& e) {
-    throw Error(w + ": " + e.what());
-  }
+void yget(const yaml::Reader& r, const YAML::Node& n, E& v, const std::string& key) {
+  v = r.choice(n, key, table_of(E{}));
 }
-inline void yget(const YAML::Node& n, std::optional<double>& v, const std::string& w) {
+inline void yget(const yaml::Reader& r, const YAML::Node& n, std::optional<double>& v,
+                 const std::string& key) {
   if (n.IsNull()) {
     v.reset();
-    return;
+  } else {
+    v = r.number(n, key);
   }
-  double d = 0;
-  yget(n, d, w);
-  v = d;
 }
-inline void yget(const YAML::Node& n, std::vector<int>& v, const std::string& w) {
-  if (!n.IsSequence()) throw Error(w + ": expected a list of integers, e.g. [64, 64]");
+inline void yget(const yaml::Reader& r, const YAML::Node& n, std::vector<int>& v,
+                 const std::string& key) {
+  if (!n.IsSequence()) r.fail(n, key, "must be a list of integers, e.g. [64, 64]");
   v.clear();
-  for (const auto& e : n) v.push_back(scalar<int>(e, w, "a list of integers"));
+  for (const auto& e : n) v.push_back(static_cast<int>(r.integer(e, key, INT_MIN, INT_MAX)));
 }
 
-// The keys of the mapping `node` (section `section` of file `file`) on top of `c`.
+// The keys of the mapping `node` (the section `section` of r's file) on top of `c`.
 template <class Table, class C>
-void from_yaml(C& c, const YAML::Node& node, const std::string& file, const std::string& section) {
-  if (!node.IsMap()) throw Error(at(file, node) + ": " + section + ": expected a mapping");
-  std::set<std::string> seen;  // yaml-cpp keeps a key given twice; one of them would be lost
+void from_yaml(C& c, const YAML::Node& node, const yaml::Reader& r, const std::string& section) {
+  if (!node.IsMap()) r.fail(node, section, "must be a mapping of " + section + " settings");
+  std::vector<std::string> keys;
+  Table::fields(c, [&](const char* name, auto&&...) { keys.emplace_back(name); });
+  r.check_keys(node, section, keys);
   for (const auto& kv : node) {
-    const auto key = key_of(kv.first, at(file, kv.first) + ": " + section);
-    if (!seen.insert(key).second) {
-      throw Error(at(file, kv.first) + ": " + section + "." + escape(key) +
-                  ": given twice; give it once");
-    }
-    bool found = false;
+    const std::string key = kv.first.Scalar();
     Table::fields(c, [&](const char* field, auto& v, auto&&...) {
-      if (key != field) return;
-      found = true;
-      yget(kv.second, v, at(file, kv.second) + ": " + section + "." + escape(key));
+      if (key == field) yget(r, kv.second, v, section + "." + key);
     });
-    if (!found) {
-      throw Error(at(file, kv.first) + ": " + section + ": unknown key " + quote(key) +
-                  "; valid keys: " + valid_keys<Table>(c));
-    }
   }
 }
 
@@ -270,9 +235,9 @@ class FieldSection final : public SectionType {
   explicit FieldSection(std::string name) : name_(std::move(name)) {}
   Section defaults(oomdp::Fidelity f) const override { return Section(C::defaults(f)); }
   Section initial() const override { return Section(C{}); }
-  void read_yaml(Section& s, const YAML::Node& node, const std::string& file,
+  void read_yaml(Section& s, const YAML::Node& node, const yaml::Reader& r,
                  const std::string& key) const override {
-    from_yaml<Table>(s.as<C>(), node, file, key);
+    from_yaml<Table>(s.as<C>(), node, r, key);
   }
   Json to_json(const Section& s) const override {
     Json j = fields::to_json<Table>(s.as<C>());
@@ -292,5 +257,18 @@ class FieldSection final : public SectionType {
  private:
   std::string name_;
 };
+
+// The registry entry of config struct C read through Table: named C::kAlgorithm, made by `make`.
+// The caller sets what the algorithm needs of an env (rl/algorithm.h).
+template <class C, class Table>
+Algorithm entry(std::string summary, AgentFactory make) {
+  static const FieldSection<C, Table> settings(C::kAlgorithm);
+  Algorithm a;
+  a.name = C::kAlgorithm;
+  a.summary = std::move(summary);
+  a.settings = &settings;
+  a.make = make;
+  return a;
+}
 
 }  // namespace lfgen::rl::fields

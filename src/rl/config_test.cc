@@ -5,6 +5,7 @@
 
 #include "base/error.h"
 #include "rl/ppo_config.h"
+#include "rl/random_agent.h"
 #include "rl/reinforce_config.h"
 
 namespace lfgen::rl {
@@ -117,7 +118,7 @@ TEST(AgentConfig, YamlRefusesPastTheLimits) {
             std::string::npos);
   EXPECT_NE(refusal("threads: 100000\n").find("threads = 100000"), std::string::npos);
   EXPECT_NE(refusal("stop: {windows: [1000000000]}\n").find("stop.windows"), std::string::npos);
-  EXPECT_NE(refusal("ppo: {num_envs: 99999999999}\n").find("expected an integer"),
+  EXPECT_NE(refusal("ppo: {num_envs: 99999999999}\n").find("ppo.num_envs: must be an integer in"),
             std::string::npos);
   EXPECT_NE(refusal("ppo: {gamma: 1.5}\n").find("ppo.gamma = 1.5 must be in [0, 1]"),
             std::string::npos);
@@ -126,7 +127,7 @@ TEST(AgentConfig, YamlRefusesPastTheLimits) {
   // What the user wrote is quoted safely, and bytes that are not UTF-8 are refused.
   EXPECT_NE(refusal("ppo: {epo\x01"
                     "chs: 3}\n")
-                .find("'epo\\x01chs'"),
+                .find("ppo.epo\\x01chs: unknown key"),
             std::string::npos);
   EXPECT_NE(refusal("ppo: {activation: \"re\x1blu\"}\n").find("'re\\x1blu'"), std::string::npos);
   EXPECT_NE(refusal("threads: 1\xff\n").find("byte 0xff is not UTF-8"), std::string::npos);
@@ -187,6 +188,24 @@ TEST(StopCriterion, AnEvaluationSourceIsReadCheckedAndWrittenOnlyWhenUsed) {
             std::string::npos);
   EXPECT_NE(refusal("stop: {eval_episodes: 1000000}\n").find("stop.eval_episodes"),
             std::string::npos);
+}
+
+TEST(AlgorithmRegistry, EverySectionIsReadFromAnAgentFileAndCheckedByItsTable) {
+  const auto f = parse_agent_file("random: {num_envs: 3}\nppo: {epochs: 2}", AgentFile{});
+  EXPECT_EQ(f.agent.section<RandomConfig>().num_envs, 3);
+  EXPECT_EQ(f.agent.section<PpoConfig>().epochs, 2);
+  EXPECT_NE(refusal("random: {num_envs: 0}").find("agent.yaml: random.num_envs must be positive"),
+            std::string::npos);
+  EXPECT_NE(refusal("random: {num_envs: 5000}").find("random.num_envs = 5000 is more than"),
+            std::string::npos);
+  EXPECT_NE(refusal("random: {steps: 1}")
+                .find("agent.yaml:1: random.steps: unknown key; valid keys here: num_envs"),
+            std::string::npos);
+  EXPECT_NE(
+      refusal("sarsa: {}")
+          .find("sarsa: unknown key; valid keys here: threads, ppo, reinforce, her, random, stop, "
+                "checkpoint_every"),
+      std::string::npos);
 }
 
 }  // namespace

@@ -434,7 +434,7 @@ OffPolicyVariant resolve_variant(OffPolicyVariant variant, const env::Space& act
     throw Error(
         fmt::format("her.variant {} learns Box actions; this env's actions are {}: set "
                     "her.variant to dqn, {}",
-                    variant_name(variant), action_space.describe(), auto_note));
+                    name_of(variant), action_space.describe(), auto_note));
   }
   if (!discrete && variant == OffPolicyVariant::kDqn) {
     throw Error(

@@ -6,18 +6,14 @@
 #include <fmt/format.h>
 
 #include "env/env.h"
+#include "env/goal_env.h"
 #include "rl/config_fields.h"
 #include "rl/her.h"
 
 namespace lfgen::rl {
 
+namespace fields {
 namespace {
-
-using fields::InRange;
-using fields::NoLimit;
-using fields::NonNegative;
-using fields::Positive;
-using fields::Widths;
 
 struct HerTable {
   template <class F>
@@ -82,6 +78,15 @@ void prepare_her_training_env(const AgentConfig& config, env::Env& env,
 }
 
 }  // namespace
+}  // namespace fields
+
+void require_goal_env(const env::Env& env) {
+  if (env::as_goal_env(env) == nullptr) {
+    throw Error(
+        "her needs a goal-conditioned env (env/goal_env.h: achieved and desired goals in the "
+        "observation, compute_reward); this env is not one: use ppo or reinforce");
+  }
+}
 
 void require_held_start(const AgentConfig& config, const env::Env& env,
                         const std::string& env_name) {
@@ -94,19 +99,14 @@ void require_held_start(const AgentConfig& config, const env::Env& env,
 }
 
 Algorithm her_algorithm() {
-  static const fields::FieldSection<HerConfig, HerTable> settings(HerConfig::kAlgorithm);
-  Algorithm a;
-  a.name = HerConfig::kAlgorithm;
-  a.summary =
-      "hindsight experience replay: DDPG/TD3/SAC for Box actions, DQN for Discrete ones; goal "
-      "envs";
-  a.settings = &settings;
-  a.make = make_her_agent;
+  Algorithm a = fields::entry<HerConfig, fields::HerTable>(
+      "hindsight experience replay: DDPG/TD3/SAC for Box actions, DQN for Discrete ones; goal envs",
+      make_her_agent);
   a.discrete_actions = true;
   a.box_actions = true;
   a.goal_env = true;
-  a.check_env = check_her_env;
-  a.prepare_training_env = prepare_her_training_env;
+  a.check_env = fields::check_her_env;
+  a.prepare_training_env = fields::prepare_her_training_env;
   return a;
 }
 

@@ -32,12 +32,6 @@ inline constexpr EnumTable<OffPolicyVariant, 5> kOffPolicyVariants{
 constexpr const auto& table_of(OffPolicyVariant) {
   return kOffPolicyVariants;
 }
-inline const char* variant_name(OffPolicyVariant v) {
-  return kOffPolicyVariants.name(v);
-}
-inline OffPolicyVariant parse_variant(const std::string& s) {
-  return kOffPolicyVariants.parse(s);
-}
 
 // DDPG + HER with the defaults of the paper's Panda runs and of the HER paper's code (OpenAI
 // baselines): actor and critic 3 x 256 ReLU, Adam 1e-3, gamma 0.98, polyak tau 0.05, batch 256,

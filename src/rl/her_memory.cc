@@ -24,14 +24,6 @@ HerMemory::HerMemory(const HerConfig& config, int obs_dim, int act_dim, int num_
   raw_next_.assign(b * obs_dim_, 0.0F);
 }
 
-void require_goal_env(const env::Env& env) {
-  if (env::as_goal_env(env) == nullptr) {
-    throw Error(
-        "her needs a goal-conditioned env (env/goal_env.h: achieved and desired goals in the "
-        "observation, compute_reward); this env is not one: use ppo or reinforce");
-  }
-}
-
 void HerMemory::bind(env::VecEnv& envs) {
   require_goal_env(envs.env(0));
   goal_env_ = env::as_goal_env(envs.env(0));

@@ -91,7 +91,7 @@ TEST(HerConfig, KeysAreCheckedAndRoundTrip) {
     }
     return std::string();
   };
-  EXPECT_NE(refused("her: {batchsize: 3}").find("valid keys: variant, num_envs"),
+  EXPECT_NE(refused("her: {batchsize: 3}").find("valid keys here: variant, num_envs"),
             std::string::npos);
   EXPECT_NE(refused("her: {variant: ppo}").find("ddpg, td3, sac"), std::string::npos);
   EXPECT_NE(refused("her: {variant: ppo}").find("dqn"), std::string::npos);
@@ -151,7 +151,7 @@ TEST(HerAgent, RefusesAVariantThatCannotLearnTheActionsNamingTheFix) {
   };
   for (auto v : {OffPolicyVariant::kDdpg, OffPolicyVariant::kTd3, OffPolicyVariant::kSac}) {
     const auto why = refusal(v, env::Space::discrete(7));
-    EXPECT_NE(why.find(std::string("her.variant ") + variant_name(v) + " learns Box actions"),
+    EXPECT_NE(why.find(std::string("her.variant ") + name_of(v) + " learns Box actions"),
               std::string::npos)
         << why;
     EXPECT_NE(why.find("set her.variant to dqn"), std::string::npos) << why;
@@ -278,7 +278,7 @@ TEST(HerAgent, EachVariantIsDeterministicAndFinite) {
       const auto r = train(*agent, {train_task({"panda_pick_place", panda_task("reach"), {}})},
                            StopCriterion{}, 400, run);
       EXPECT_EQ(r.total_steps, 400);
-      EXPECT_GE(agent->updates(), 7) << variant_name(v);
+      EXPECT_GE(agent->updates(), 7) << name_of(v);
       EXPECT_TRUE(agent->last_update().finite);
       EXPECT_TRUE(std::isfinite(agent->last_update().value_loss));
       EXPECT_TRUE(std::isfinite(agent->last_update().policy_loss));
@@ -290,7 +290,7 @@ TEST(HerAgent, EachVariantIsDeterministicAndFinite) {
       copy->act(obs, a2, true);
       EXPECT_EQ(a1, a2);
     }
-    EXPECT_EQ(params[0], params[1]) << variant_name(v);
+    EXPECT_EQ(params[0], params[1]) << name_of(v);
   }
 }
 
@@ -304,12 +304,12 @@ TEST(HerAgent, KilledAndResumedEqualsUninterrupted) {
     RunOptions run;
     run.seed = 4;
     run.checkpoint_every = 200;
-    const auto full = fresh_dir(std::string("full_") + variant_name(v));
+    const auto full = fresh_dir(std::string("full_") + name_of(v));
     run.dir = full.string();
     auto a = panda_agent(small_her(v), 2);
     ASSERT_TRUE(train(*a, tasks, StopCriterion{}, 600, run).finished);
 
-    const auto cut = fresh_dir(std::string("cut_") + variant_name(v));
+    const auto cut = fresh_dir(std::string("cut_") + name_of(v));
     run.dir = cut.string();
     int sessions = 0;
     TrainResult rb;
@@ -323,8 +323,8 @@ TEST(HerAgent, KilledAndResumedEqualsUninterrupted) {
     } while (!rb.finished);
     EXPECT_GT(sessions, 3);
     EXPECT_EQ(curve_without_wall(full / "curve.csv"), curve_without_wall(cut / "curve.csv"))
-        << variant_name(v);
-    EXPECT_EQ(a->flat_parameters(), b->flat_parameters()) << variant_name(v);
+        << name_of(v);
+    EXPECT_EQ(a->flat_parameters(), b->flat_parameters()) << name_of(v);
     fs::remove_all(full);
     fs::remove_all(cut);
   }

@@ -7,12 +7,8 @@
 
 namespace lfgen::rl {
 
+namespace fields {
 namespace {
-
-using fields::InRange;
-using fields::NoLimit;
-using fields::Positive;
-using fields::Widths;
 
 struct PpoTable {
   template <class F>
@@ -59,6 +55,7 @@ struct PpoTable {
 };
 
 }  // namespace
+}  // namespace fields
 
 PpoConfig PpoConfig::defaults(oomdp::Fidelity fidelity) {
   PpoConfig c;
@@ -67,12 +64,8 @@ PpoConfig PpoConfig::defaults(oomdp::Fidelity fidelity) {
 }
 
 Algorithm ppo_algorithm() {
-  static const fields::FieldSection<PpoConfig, PpoTable> settings(PpoConfig::kAlgorithm);
-  Algorithm a;
-  a.name = PpoConfig::kAlgorithm;
-  a.summary = "PPO (clipped surrogate, GAE): Discrete or Box actions";
-  a.settings = &settings;
-  a.make = make_ppo_agent;
+  Algorithm a = fields::entry<PpoConfig, fields::PpoTable>(
+      "PPO (clipped surrogate, GAE): Discrete or Box actions", make_ppo_agent);
   a.discrete_actions = true;
   a.box_actions = true;
   a.always_in_json = true;

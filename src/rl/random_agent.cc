@@ -86,14 +86,16 @@ class RandomAgent final : public AgentBase<RandomAgent> {
   std::vector<float> actions_;  // the batch's actions, reused every step
 };
 
+}  // namespace
+
+namespace fields {
 struct RandomTable {
   template <class F>
   static void fields(RandomConfig& c, F&& f) {
-    f("num_envs", c.num_envs, fields::Positive{kMaxEnvs});
+    f("num_envs", c.num_envs, Positive{kMaxEnvs});
   }
 };
-
-}  // namespace
+}  // namespace fields
 
 std::unique_ptr<Agent> make_random_agent(const AgentConfig& config,
                                          const env::Space& observation_space,
@@ -102,12 +104,8 @@ std::unique_ptr<Agent> make_random_agent(const AgentConfig& config,
 }
 
 Algorithm random_algorithm() {
-  static const fields::FieldSection<RandomConfig, RandomTable> settings(RandomConfig::kAlgorithm);
-  Algorithm a;
-  a.name = RandomConfig::kAlgorithm;
-  a.summary = "uniform random actions, no learning: the floor a learner should clear";
-  a.settings = &settings;
-  a.make = make_random_agent;
+  Algorithm a = fields::entry<RandomConfig, fields::RandomTable>(
+      "uniform random actions, no learning: the floor a learner should clear", make_random_agent);
   a.discrete_actions = true;
   a.box_actions = true;
   return a;

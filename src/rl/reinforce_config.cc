@@ -5,12 +5,8 @@
 
 namespace lfgen::rl {
 
+namespace fields {
 namespace {
-
-using fields::InRange;
-using fields::NoLimit;
-using fields::Positive;
-using fields::Widths;
 
 struct ReinforceTable {
   template <class F>
@@ -29,6 +25,7 @@ struct ReinforceTable {
 };
 
 }  // namespace
+}  // namespace fields
 
 ReinforceConfig ReinforceConfig::defaults(oomdp::Fidelity fidelity) {
   ReinforceConfig c;
@@ -40,13 +37,9 @@ ReinforceConfig ReinforceConfig::defaults(oomdp::Fidelity fidelity) {
 }
 
 Algorithm reinforce_algorithm() {
-  static const fields::FieldSection<ReinforceConfig, ReinforceTable> settings(
-      ReinforceConfig::kAlgorithm);
-  Algorithm a;
-  a.name = ReinforceConfig::kAlgorithm;
-  a.summary = "REINFORCE as the paper's reference (epsilon-greedy, RMSProp): Discrete actions";
-  a.settings = &settings;
-  a.make = make_reinforce_agent;
+  Algorithm a = fields::entry<ReinforceConfig, fields::ReinforceTable>(
+      "REINFORCE as the paper's reference (epsilon-greedy, RMSProp): Discrete actions",
+      make_reinforce_agent);
   a.discrete_actions = true;
   a.always_in_json = true;
   return a;

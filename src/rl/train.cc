@@ -27,6 +27,9 @@
 #include "env/vec_env.h"
 #include "rl/checkpoint.h"
 #include "rl/criterion.h"
+#include "rl/row_file.h"
+#include "rl/train_progress.h"
+#include "rl/train_state.h"
 
 namespace lfgen::rl {
 
@@ -83,7 +86,10 @@ TrainResult TrainResult::from_json(const Json& j) {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using training::Clock;
+using training::ProgressPrinter;
+using training::RowFile;
+using training::State;
 
 void write_atomic(const fs::path& path, const std::string& bytes) {
   write_file_atomic(path.string(), bytes);
@@ -102,152 +108,6 @@ Json parse_json_file(const fs::path& path) {
     throw Error(std::string(e.what()) + "; delete the run directory to start again");
   }
 }
-
-// The trainer's counters: everything besides the agent that a resumed run needs.
-struct State {
-  int task = 0;               // the task being trained (== tasks.size() when done)
-  bool started = false;       // begin_task() was called for `task`
-  long long task_budget = 0;  // the task's budget, fixed when it began
-  long long task_steps = 0;
-  long long task_episodes = 0;  // episodes the stop criterion has seen
-  long long segment = 0;        // segments of `task` completed
-  long long total_steps = 0;
-  std::optional<long long> reached;  // the task's steps to threshold, once the criterion held
-  long long next_eval = 0;           // task step of the next evaluation (evaluated task only)
-  long long last_eval = -1;          // task step of the last evaluation
-  double eval_success = 0.0;         // its success rate (the criterion's policy)
-  double wall_before = 0.0;          // wall seconds of earlier sessions
-  std::vector<TaskResult> done;      // finished tasks
-  std::uintmax_t curve_bytes = 0;
-  std::uintmax_t eval_bytes = 0;
-  Json criterion = Json(nullptr);  // CriterionTracker::to_json at the checkpoint
-
-  // Clears the counters of the task being trained (at its start and after it ends).
-  void reset_task() {
-    task_budget = 0;
-    task_steps = 0;
-    task_episodes = 0;
-    segment = 0;
-    reached.reset();
-    next_eval = 0;
-    last_eval = -1;
-    eval_success = 0.0;
-    criterion = Json(nullptr);
-  }
-
-  Json to_json() const {
-    Json j = Json::object();
-    j["task"] = task;
-    j["started"] = started;
-    j["task_budget"] = task_budget;
-    j["task_steps"] = task_steps;
-    j["task_episodes"] = task_episodes;
-    j["segment"] = segment;
-    j["total_steps"] = total_steps;
-    j["reached"] = reached ? Json(*reached) : Json(nullptr);
-    j["next_eval"] = next_eval;
-    j["last_eval"] = last_eval;
-    j["eval_success"] = eval_success;
-    j["wall_before"] = wall_before;
-    TrainResult r;
-    r.tasks = done;
-    j["done"] = r.to_json()["tasks"];
-    j["curve_bytes"] = curve_bytes;
-    j["eval_bytes"] = eval_bytes;
-    j["criterion"] = criterion;
-    return j;
-  }
-
-  static State from_json(const Json& j) {
-    State s;
-    s.task = j.at("task").get<int>();
-    s.started = j.at("started").get<bool>();
-    s.task_budget = j.at("task_budget").get<long long>();
-    s.task_steps = j.at("task_steps").get<long long>();
-    s.task_episodes = j.at("task_episodes").get<long long>();
-    s.segment = j.at("segment").get<long long>();
-    s.total_steps = j.at("total_steps").get<long long>();
-    if (!j.at("reached").is_null()) s.reached = j.at("reached").get<long long>();
-    s.next_eval = j.at("next_eval").get<long long>();
-    s.last_eval = j.at("last_eval").get<long long>();
-    // Absent from checkpoints written before the evaluation criterion existed.
-    s.eval_success = j.value("eval_success", 0.0);
-    s.wall_before = j.at("wall_before").get<double>();
-    Json r = Json::object();
-    r["tasks"] = j.at("done");
-    r["total_steps"] = 0;
-    r["total_steps_to_threshold"] = nullptr;
-    r["final_success_rate"] = 0.0;
-    r["wall_seconds"] = 0.0;
-    r["finished"] = false;
-    s.done = TrainResult::from_json(r).tasks;
-    s.curve_bytes = j.at("curve_bytes").get<std::uintmax_t>();
-    s.eval_bytes = j.at("eval_bytes").get<std::uintmax_t>();
-    s.criterion = j.at("criterion");
-    return s;
-  }
-};
-
-std::string human_count(double v) {
-  if (v >= 1e9) return fmt::format("{:.2f}G", v / 1e9);
-  if (v >= 1e6) return fmt::format("{:.2f}M", v / 1e6);
-  if (v >= 1e3) return fmt::format("{:.1f}k", v / 1e3);
-  return fmt::format("{:.0f}", v);
-}
-
-std::string human_time(double s) {
-  if (!std::isfinite(s) || s < 0) return "?";
-  const long long t = std::llround(s);
-  return fmt::format("{}:{:02}:{:02}", t / 3600, (t / 60) % 60, t % 60);
-}
-
-class ProgressPrinter {
- public:
-  ProgressPrinter(Progress mode, double every) : every_(every) {
-    if (mode == Progress::kAuto) mode = isatty(STDERR_FILENO) ? Progress::kTty : Progress::kPlain;
-    mode_ = mode;
-  }
-
-  // Called every batch step; prints when due.
-  void tick(const State& st, int tasks, long long budget, double sps, double success, bool force) {
-    if (mode_ == Progress::kNone) return;
-    const auto now = Clock::now();
-    const double since = std::chrono::duration<double>(now - last_).count();
-    if (!force && since < (mode_ == Progress::kTty ? 0.25 : every_)) return;
-    last_ = now;
-    const double eta = sps > 0 ? static_cast<double>(budget - st.task_steps) / sps : NAN;
-    const std::string line =
-        fmt::format("task {}/{}  steps {}/{}  {} steps/s  episodes {}  success {:.2f}  ETA<={}",
-                    st.task + 1, tasks, human_count(static_cast<double>(st.task_steps)),
-                    human_count(static_cast<double>(budget)), human_count(sps), st.task_episodes,
-                    success, human_time(eta));
-    if (mode_ == Progress::kTty) {
-      std::fprintf(stderr, "\r\033[K%s", line.c_str());
-      live_ = true;
-    } else {
-      std::fprintf(stderr, "[train] %s\n", line.c_str());
-    }
-    std::fflush(stderr);
-  }
-
-  void message(const std::string& text) {
-    if (mode_ == Progress::kNone) return;
-    if (live_) std::fprintf(stderr, "\r\033[K");
-    live_ = false;
-    std::fprintf(stderr, "[train] %s\n", text.c_str());
-    std::fflush(stderr);
-  }
-
-  ~ProgressPrinter() {
-    if (live_) std::fprintf(stderr, "\n");
-  }
-
- private:
-  Progress mode_ = Progress::kNone;
-  double every_;
-  bool live_ = false;
-  Clock::time_point last_ = Clock::now();
-};
 
 Json config_json(const Agent& agent, const std::vector<TrainTask>& tasks, const StopCriterion& stop,
                  long long budget, const RunOptions& run) {
@@ -304,52 +164,6 @@ std::unique_ptr<env::VecEnv> make_batch(const TrainTask& t, const Agent& agent,
   }
   return batch;
 }
-
-// A text file the run appends rows to (curve.csv, eval.csv): cut back to `bytes` on resume.
-class RowFile {
- public:
-  RowFile() = default;
-  void open(const fs::path& path, const char* header, std::uintmax_t* bytes) {
-    path_ = path;
-    if (*bytes > 0) {
-      // The checkpoint recorded this many bytes: a file that is gone or shorter was cut or
-      // replaced after it, and resuming would leave a hole in the rows.
-      std::error_code ec;
-      const std::uintmax_t have = fs::file_size(path, ec);
-      if (ec || have < *bytes) {
-        throw Error("'" + path.string() + "' is " +
-                    (ec ? std::string("missing")
-                        : "shorter than the checkpoint recorded (" + std::to_string(have) + " < " +
-                              std::to_string(*bytes) + " bytes)") +
-                    ": the run cannot resume; delete the run directory to start again");
-      }
-      fs::resize_file(path, *bytes);
-      out_.open(path, std::ios::app | std::ios::binary);
-    } else {
-      out_.open(path, std::ios::trunc | std::ios::binary);
-      out_ << header;
-      out_.flush();
-      *bytes = fs::file_size(path);
-    }
-    if (!out_) throw Error("cannot write '" + path.string() + "'");
-    open_ = true;
-  }
-  void write(const std::string& row) {
-    if (open_) out_ << row;
-  }
-  // Flushes and returns the file's size (for the checkpoint).
-  std::uintmax_t flush() {
-    if (!open_) return 0;
-    out_.flush();
-    if (!out_) throw Error("cannot write '" + path_.string() + "': is the disk full?");
-    return fs::file_size(path_);
-  }
-
- private:
-  fs::path path_;
-  std::ofstream out_;
-  bool open_ = false;
-};
 
 }  // namespace
 

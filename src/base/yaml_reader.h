@@ -1,9 +1,16 @@
-// The spec reader's checking machinery, shared by the spec loader and the lf_dynamics reader
-// (internal to lfgen::core: it exposes yaml-cpp). Every refusal is "FILE:LINE: KEY: MSG".
+// lfgen's one YAML reading kit (internal to lfgen's libraries: it exposes yaml-cpp). Every YAML
+// input (the spec, its lf_dynamics declaration, agent files, experiment and fidelity configs) is
+// loaded by yaml::load and read through a yaml::Reader, so that every refusal has one form:
+//
+//   FILE:LINE: KEY: problem; what is valid
+//
+// the file and the key escaped (base/quote.h), the problem quoting what it repeats of the input.
+// Field tables (rl/config_fields.h) and enum tables (base/enum_table.h) read through it too.
 #pragma once
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <set>
 #include <string>
 #include <vector>
@@ -11,10 +18,17 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "base/enum_table.h"
 #include "base/error.h"
 #include "base/quote.h"
 
-namespace lfgen::oomdp {
+namespace lfgen::yaml {
+
+// The document of `text` (file `file`): refused when it is larger than `max_bytes` ("FILE: N
+// bytes, more than the MAX WHAT may be", WHAT e.g. "a spec"), not UTF-8, or not YAML
+// ("FILE:LINE: not valid YAML: ...").
+YAML::Node load(const std::string& text, const std::string& file, const std::string& what,
+                std::size_t max_bytes);
 
 class Reader {
  public:
@@ -101,6 +115,33 @@ class Reader {
     return static_cast<long long>(v);
   }
 
+  // An integer in [min, max].
+  long long integer(const YAML::Node& node, const std::string& key, long long min,
+                    long long max) const {
+    double v = 0;
+    if (!node.IsScalar() || !YAML::convert<double>::decode(node, v) || !std::isfinite(v) ||
+        v != std::floor(v) || v < static_cast<double>(min) || v > static_cast<double>(max)) {
+      fail(node, key, fmt::format("must be an integer in {}..{}", min, max));
+    }
+    return static_cast<long long>(v);
+  }
+
+  // One of an enum's names (base/enum_table.h); else "unknown WHAT 'x': valid ones are ...".
+  template <class E, std::size_t N>
+  E choice(const YAML::Node& node, const std::string& key, const EnumTable<E, N>& table) const {
+    if (!node.IsScalar()) fail(node, key, "must be one of " + table.alternatives());
+    const std::string s = utf8(node, key);
+    for (const auto& [v, n] : table.entries) {
+      if (s == n) return v;
+    }
+    try {
+      table.parse(s);
+    } catch (const Error& e) {
+      fail(node, key, e.what());
+    }
+    return table.entries[0].first;  // not reached: parse() refused `s`
+  }
+
   bool boolean(const YAML::Node& node, const std::string& key) const {
     bool b = false;
     if (!node.IsScalar() || !YAML::convert<bool>::decode(node, b)) {
@@ -115,4 +156,4 @@ class Reader {
   std::string file_;
 };
 
-}  // namespace lfgen::oomdp
+}  // namespace lfgen::yaml
