@@ -48,6 +48,39 @@ def test_a_tiny_train_equals_the_cli_run(tmp_path, algo, steps):
     assert curve(tmp_path / "seed6") != curve(py_dir)
 
 
+FIRST_TASK = {"goal": "navigate",
+              "objects": {"arena": {"class": "wall", "width": 6, "height": 6},
+                          "trees": {"class": "tree", "count": 1}}}
+
+
+def test_the_random_baseline_trains_as_the_cli_does_and_its_seed_draws_its_actions(tmp_path):
+    task = tmp_path / "task.json"
+    task.write_text(json.dumps(FIRST_TASK))
+    py = lfgen.train(CRAFTER, "lf", task=FIRST_TASK, algo="random", steps=4000, seed=5,
+                     out=str(tmp_path / "py"))
+    cli = json.loads(run_cli("train", "--spec", CRAFTER, "--fidelity", "lf", "--task", task,
+                             "--algo", "random", "--steps", 4000, "--seed", 5, "--out",
+                             tmp_path / "cli"))
+    assert without_wall(py) == without_wall(cli)
+    assert curve(tmp_path / "py") == curve(tmp_path / "cli")
+    # It succeeds by chance on this task, and another seed draws other episodes.
+    assert 0 < py["final_success_rate"] < 1
+    lfgen.train(CRAFTER, "lf", task=FIRST_TASK, algo="random", steps=4000, seed=6,
+                out=str(tmp_path / "seed6"))
+    assert curve(tmp_path / "seed6") != curve(tmp_path / "py")
+    with open(tmp_path / "py" / "config.json") as f:
+        assert json.load(f)["agent"]["random"] == {"num_envs": 8}
+
+
+def test_the_algorithms_are_the_registrys_and_train_refuses_others(tmp_path):
+    algos = lfgen.algorithms()
+    assert [a["name"] for a in algos] == ["ppo", "reinforce", "her", "random"]
+    assert next(a for a in algos if a["name"] == "her")["goal_env"]
+    with pytest.raises(lfgen.Error, match="unknown algorithm 'sarsa': valid ones are ppo, "
+                                          "reinforce, her, random"):
+        lfgen.train(CRAFTER, "lf", algo="sarsa", steps=1000, out=str(tmp_path / "x"))
+
+
 def test_train_along_a_curriculum_given_as_a_list(tmp_path):
     with open(HANDCRAFTED) as f:
         cur = json.load(f)

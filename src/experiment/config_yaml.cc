@@ -14,9 +14,7 @@
 #include "oomdp/spec.h"
 #include "rl/config.h"
 
-namespace lfgen::experiment {
-
-namespace config_yaml {
+namespace lfgen::experiment::config_yaml {
 
 // Each of these is base/yaml_reader.h's check for file `file`: one message contract for every
 // YAML input.
@@ -125,6 +123,4 @@ StageConfig read_stage(const std::string& file, const YAML::Node& n, const std::
   return s;
 }
 
-}  // namespace config_yaml
-
-}  // namespace lfgen::experiment
+}  // namespace lfgen::experiment::config_yaml
