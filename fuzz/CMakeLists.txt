@@ -1,22 +1,20 @@
 # Fuzz targets (fuzz/README.md). One file per target, *_fuzz.cc. The torch-free readers of the
 # layers above the domains (rl's agent configs and the algorithm registry, checkpoint framing, the
 # experiment config) are compiled here once, so that no target needs libtorch (the fuzz build has
-# no rl layer; torch_agents_absent.cc stands for the torch agents' factories).
+# no rl layer: its registry is built with LFGEN_NO_AGENTS, entries without factories).
 file(GLOB fuzz_targets CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_fuzz.cc)
 if(NOT LFGEN_FUZZ AND NOT LFGEN_BUILD_TESTS)
   return()
 endif()
+# The registry's entries and field tables (NAME_config.cc), without the agents' factories.
+file(GLOB rl_configs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/rl/*_config.cc)
 add_library(lfgen_fuzz_rl OBJECT ${PROJECT_SOURCE_DIR}/src/rl/config.cc
                                  ${PROJECT_SOURCE_DIR}/src/rl/checkpoint.cc
+                                 ${PROJECT_SOURCE_DIR}/src/rl/algorithms.cc ${rl_configs}
                                  ${PROJECT_SOURCE_DIR}/src/experiment/config_yaml.cc
                                  ${PROJECT_SOURCE_DIR}/src/experiment/experiment_config.cc
-                                 ${PROJECT_SOURCE_DIR}/src/experiment/stage_config.cc
-                                 ${PROJECT_SOURCE_DIR}/src/rl/algorithms.cc
-                                 ${PROJECT_SOURCE_DIR}/src/rl/ppo_config.cc
-                                 ${PROJECT_SOURCE_DIR}/src/rl/reinforce_config.cc
-                                 ${PROJECT_SOURCE_DIR}/src/rl/her_config.cc
-                                 ${PROJECT_SOURCE_DIR}/src/rl/random_agent.cc
-                                 ${CMAKE_CURRENT_SOURCE_DIR}/torch_agents_absent.cc)
+                                 ${PROJECT_SOURCE_DIR}/src/experiment/stage_config.cc)
+target_compile_definitions(lfgen_fuzz_rl PRIVATE LFGEN_NO_AGENTS=1)
 target_link_libraries(lfgen_fuzz_rl PUBLIC lfgen_domains lfgen_curriculum yaml-cpp fmt::fmt)
 
 if(LFGEN_FUZZ)

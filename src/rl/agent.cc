@@ -39,7 +39,12 @@ std::unique_ptr<Agent> make_agent(const AgentConfig& config, const env::Space& o
     throw Error("the agents need a Box observation space, got " + observation_space.describe());
   }
   configure_runtime(config.threads);
-  return config.algorithm().make(config, observation_space, action_space, seed);
+  const Algorithm& algorithm = config.algorithm();
+  if (algorithm.make == nullptr) {
+    throw Error("this build of lfgen has no agents (built without libtorch): " + algorithm.name +
+                " cannot train here");
+  }
+  return algorithm.make(config, observation_space, action_space, seed);
 }
 
 std::unique_ptr<Agent> make_agent_for(const AgentConfig& config, const env::Env& env,

@@ -5,8 +5,9 @@
 // to config.json and checked from that table alone), how to make the agent and what env it
 // needs. Everything that names or lists algorithms asks this registry.
 //
-// Adding an algorithm: its files (the agent, its config struct and table, an entry function
-// `Algorithm NAME_algorithm()`) and one line in rl/algorithms.cc's list. Nothing else names it.
+// Adding an algorithm: its files (the agent and its factory `make_NAME_agent`, its config struct,
+// and NAME_config.cc with its field table and entry function `Algorithm NAME_algorithm()`) and
+// one line in rl/algorithms.cc's list. Nothing else names it.
 //
 // No libtorch here: non-RL code may include this header.
 #pragma once
@@ -71,7 +72,9 @@ struct Algorithm {
   std::string name;     // lower case, as users write it
   std::string summary;  // one line: what it is, the actions and env it takes
   const SectionType* settings = nullptr;
-  AgentFactory make = nullptr;  // throws lfgen::Error for spaces it cannot learn
+  // Throws lfgen::Error for spaces it cannot learn. Set by rl/algorithms.cc (make_NAME_agent);
+  // null in a build without agents (the fuzz build).
+  AgentFactory make = nullptr;
   // What the algorithm needs of an env (the factory refuses other action spaces itself).
   bool discrete_actions = false;
   bool box_actions = false;

@@ -14,7 +14,7 @@
 #include "rl/agent.h"
 #include "rl/config.h"
 #include "rl/ppo_config.h"
-#include "rl/random_agent.h"
+#include "rl/random_config.h"
 
 namespace lfgen::rl {
 namespace {

@@ -4,7 +4,7 @@
 //
 // The algorithms and their own settings are entries of the algorithm registry
 // (rl/algorithm.h); each one's config struct lives beside it (rl/ppo_config.h,
-// rl/reinforce_config.h, rl/her_config.h, rl/random_agent.h). An AgentConfig carries the
+// rl/reinforce_config.h, rl/her_config.h, rl/random_config.h). An AgentConfig carries the
 // section of every registered algorithm and names none of them.
 //
 // No libtorch here: non-RL code may include this header.

@@ -258,16 +258,15 @@ class FieldSection final : public SectionType {
   std::string name_;
 };
 
-// The registry entry of config struct C read through Table: named C::kAlgorithm, made by `make`.
-// The caller sets what the algorithm needs of an env (rl/algorithm.h).
+// The registry entry of config struct C read through Table, named C::kAlgorithm. The caller sets
+// what the algorithm needs of an env (rl/algorithm.h); rl/algorithms.cc adds the factory.
 template <class C, class Table>
-Algorithm entry(std::string summary, AgentFactory make) {
+Algorithm entry(std::string summary) {
   static const FieldSection<C, Table> settings(C::kAlgorithm);
   Algorithm a;
   a.name = C::kAlgorithm;
   a.summary = std::move(summary);
   a.settings = &settings;
-  a.make = make;
   return a;
 }
 

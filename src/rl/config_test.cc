@@ -5,7 +5,7 @@
 
 #include "base/error.h"
 #include "rl/ppo_config.h"
-#include "rl/random_agent.h"
+#include "rl/random_config.h"
 #include "rl/reinforce_config.h"
 
 namespace lfgen::rl {

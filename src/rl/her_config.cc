@@ -100,8 +100,8 @@ void require_held_start(const AgentConfig& config, const env::Env& env,
 
 Algorithm her_algorithm() {
   Algorithm a = fields::entry<HerConfig, fields::HerTable>(
-      "hindsight experience replay: DDPG/TD3/SAC for Box actions, DQN for Discrete ones; goal envs",
-      make_her_agent);
+      "hindsight experience replay: DDPG/TD3/SAC for Box actions, DQN for Discrete ones; goal "
+      "envs");
   a.discrete_actions = true;
   a.box_actions = true;
   a.goal_env = true;

@@ -65,7 +65,7 @@ PpoConfig PpoConfig::defaults(oomdp::Fidelity fidelity) {
 
 Algorithm ppo_algorithm() {
   Algorithm a = fields::entry<PpoConfig, fields::PpoTable>(
-      "PPO (clipped surrogate, GAE): Discrete or Box actions", make_ppo_agent);
+      "PPO (clipped surrogate, GAE): Discrete or Box actions");
   a.discrete_actions = true;
   a.box_actions = true;
   a.always_in_json = true;

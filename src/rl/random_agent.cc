@@ -1,15 +1,16 @@
-// The random baseline: uniform actions from the agent's own stream, no learning, no libtorch.
-#include "rl/random_agent.h"
+// The random baseline's agent: uniform actions from its own stream, no learning, no libtorch.
+#include "rl/random_config.h"
 
 #include <cmath>
 #include <cstring>
 #include <string>
 #include <type_traits>
 
+#include <nlohmann/json.hpp>
+
 #include "base/error.h"
 #include "env/vec_env.h"
 #include "rl/agent_base.h"
-#include "rl/config_fields.h"
 
 namespace lfgen::rl {
 
@@ -88,27 +89,10 @@ class RandomAgent final : public AgentBase<RandomAgent> {
 
 }  // namespace
 
-namespace fields {
-struct RandomTable {
-  template <class F>
-  static void fields(RandomConfig& c, F&& f) {
-    f("num_envs", c.num_envs, Positive{kMaxEnvs});
-  }
-};
-}  // namespace fields
-
 std::unique_ptr<Agent> make_random_agent(const AgentConfig& config,
                                          const env::Space& observation_space,
                                          const env::Space& action_space, std::uint64_t seed) {
   return std::make_unique<RandomAgent>(config, observation_space, action_space, seed);
-}
-
-Algorithm random_algorithm() {
-  Algorithm a = fields::entry<RandomConfig, fields::RandomTable>(
-      "uniform random actions, no learning: the floor a learner should clear", make_random_agent);
-  a.discrete_actions = true;
-  a.box_actions = true;
-  return a;
 }
 
 }  // namespace lfgen::rl

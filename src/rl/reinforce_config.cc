@@ -38,8 +38,7 @@ ReinforceConfig ReinforceConfig::defaults(oomdp::Fidelity fidelity) {
 
 Algorithm reinforce_algorithm() {
   Algorithm a = fields::entry<ReinforceConfig, fields::ReinforceTable>(
-      "REINFORCE as the paper's reference (epsilon-greedy, RMSProp): Discrete actions",
-      make_reinforce_agent);
+      "REINFORCE as the paper's reference (epsilon-greedy, RMSProp): Discrete actions");
   a.discrete_actions = true;
   a.always_in_json = true;
   return a;
