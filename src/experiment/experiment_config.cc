@@ -17,41 +17,7 @@
 
 namespace lfgen::experiment {
 
-namespace {
-
-constexpr Condition kAll[] = {Condition::kScratch, Condition::kLfCurriculum,
-                              Condition::kLfCurriculumNoisy, Condition::kHandcrafted,
-                              Condition::kRandom};
-
-}  // namespace
-
 using namespace config_yaml;
-
-const char* condition_name(Condition c) {
-  switch (c) {
-    case Condition::kScratch:
-      return "scratch";
-    case Condition::kLfCurriculum:
-      return "lf_curriculum";
-    case Condition::kLfCurriculumNoisy:
-      return "lf_curriculum_noisy";
-    case Condition::kHandcrafted:
-      return "handcrafted";
-    case Condition::kRandom:
-      return "random";
-  }
-  return "?";
-}
-
-Condition parse_condition(const std::string& s) {
-  for (Condition c : kAll) {
-    if (s == condition_name(c)) return c;
-  }
-  throw Error(
-      fmt::format("unknown condition {}; valid: scratch, lf_curriculum, lf_curriculum_noisy, "
-                  "handcrafted, random",
-                  quote(s)));
-}
 
 ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std::string& path) {
   const YAML::Node root = load_root(yaml_text, path, "an experiment config");
@@ -105,7 +71,7 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
       }
       if (c.conditions.empty()) fail(path, cs, "conditions", "list at least one condition");
     } else {
-      c.conditions.assign(std::begin(kAll), std::end(kAll));
+      for (const auto& [cond, name] : kConditions.entries) c.conditions.push_back(cond);
     }
     if (const YAML::Node o = root["lf_optimization"]; o) {
       const auto v = text(path, o, "lf_optimization");

@@ -30,15 +30,31 @@
 #include <string>
 #include <vector>
 
+#include "base/enum_table.h"
 #include "base/json.h"
 #include "experiment/stage_config.h"
 
 namespace lfgen::experiment {
 
 enum class Condition { kScratch, kLfCurriculum, kLfCurriculumNoisy, kHandcrafted, kRandom };
-const char* condition_name(Condition c);
+// Every condition, in the order a config without `conditions` runs them.
+inline constexpr EnumTable<Condition, 5> kConditions{
+    "condition",
+    {{{Condition::kScratch, "scratch"},
+      {Condition::kLfCurriculum, "lf_curriculum"},
+      {Condition::kLfCurriculumNoisy, "lf_curriculum_noisy"},
+      {Condition::kHandcrafted, "handcrafted"},
+      {Condition::kRandom, "random"}}}};
+constexpr const auto& table_of(Condition) {
+  return kConditions;
+}
+inline const char* condition_name(Condition c) {
+  return kConditions.name(c);
+}
 // Throws lfgen::Error naming the valid conditions.
-Condition parse_condition(const std::string& s);
+inline Condition parse_condition(const std::string& s) {
+  return kConditions.parse(s);
+}
 
 struct ExperimentConfig {
   std::string path;  // the config file

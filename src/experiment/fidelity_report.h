@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "base/enum_table.h"
 #include "base/json.h"
 #include "experiment/campaign.h"
 #include "experiment/fidelity.h"
@@ -30,6 +31,12 @@ struct FidelityVariant {
 // What a run trains: a drawn task from scratch (runs/F/task_K), the target from scratch
 // (runs/F/target) or the source task K and then the target (runs/F/transfer_K).
 enum class RunKind { kTask, kTarget, kTransfer };
+inline constexpr EnumTable<RunKind, 3> kRunKinds{
+    "fidelity run kind",
+    {{{RunKind::kTask, "task"}, {RunKind::kTarget, "target"}, {RunKind::kTransfer, "transfer"}}}};
+constexpr const auto& table_of(RunKind) {
+  return kRunKinds;
+}
 
 struct RunKey {
   RunKind kind = RunKind::kTask;

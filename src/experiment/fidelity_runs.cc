@@ -16,28 +16,6 @@ namespace lfgen::experiment {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-const char* kind_name(RunKind k) {
-  switch (k) {
-    case RunKind::kTask:
-      return "task";
-    case RunKind::kTarget:
-      return "target";
-    case RunKind::kTransfer:
-      return "transfer";
-  }
-  return "";
-}
-
-RunKind kind_from_name(const std::string& s) {
-  if (s == "target") return RunKind::kTarget;
-  if (s == "transfer") return RunKind::kTransfer;
-  return RunKind::kTask;
-}
-
-}  // namespace
-
 FidelityReport::FidelityReport(const std::string& spec_path, const FidelityConfig& cfg,
                                const RunnerOptions& opts, Comm& comm, FidelityVariant variant)
     : spec_path_(fs::absolute(spec_path).lexically_normal().string()),
@@ -208,14 +186,13 @@ RunRecord FidelityReport::run_one(const RunKey& key) {
   const rl::TrainResult result = train_on_spec(lf ? spec_ : base_spec_, req);
   return read_run_record(
       dir.string(), result,
-      Json{{"fidelity", fidelity}, {"kind", kind_name(key.kind)}, {"task", key.task}}, budget,
-      false);
+      Json{{"fidelity", fidelity}, {"kind", name_of(key.kind)}, {"task", key.task}}, budget, false);
 }
 
 FidelityRun FidelityReport::fidelity_run(const RunRecord& record) const {
   FidelityRun r;
   r.fidelity = record.key.at("fidelity").get<std::string>();
-  r.kind = kind_from_name(record.key.at("kind").get<std::string>());
+  r.kind = parse_enum<RunKind>(record.key.at("kind").get<std::string>());
   r.task = record.key.at("task").get<int>();
   r.budget = record.budget;
   r.metrics = record.metrics(r.fidelity == "lf" ? lf_agent_.stop : hf_agent_.stop);

@@ -29,26 +29,6 @@ int read_count(double v, const std::string& what, int hi, const std::string& env
 
 }  // namespace
 
-Goal parse_goal(const std::string& goal) {
-  if (goal == "navigate") return Goal::kNavigate;
-  if (goal == "break") return Goal::kBreak;
-  if (goal == "craft") return Goal::kCraft;
-  throw Error("unknown crafter goal " + quote(goal) +
-              "; the crafter envs know: navigate, break, craft");
-}
-
-const char* goal_name(Goal g) {
-  switch (g) {
-    case Goal::kNavigate:
-      return "navigate";
-    case Goal::kBreak:
-      return "break";
-    case Goal::kCraft:
-      return "craft";
-  }
-  return "?";
-}
-
 const char* layout_key(Kind kind) {
   switch (kind) {
     case Kind::kTree:

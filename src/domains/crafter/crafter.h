@@ -57,6 +57,7 @@
 #include <string>
 #include <vector>
 
+#include "base/enum_table.h"
 #include "base/json.h"
 #include "env/registry.h"
 #include "oomdp/task.h"
@@ -87,8 +88,13 @@ inline constexpr int kMaxStartStone = 16;
 inline constexpr int kMaxEpisodeSteps = 100000;
 
 enum class Goal { kNavigate, kBreak, kCraft };
-Goal parse_goal(const std::string& goal);  // throws lfgen::Error naming the known goals
-const char* goal_name(Goal g);
+inline constexpr EnumTable<Goal, 3> kGoals{
+    "crafter goal",
+    {{{Goal::kNavigate, "navigate"}, {Goal::kBreak, "break"}, {Goal::kCraft, "craft"}}}};
+constexpr const auto& table_of(Goal) { return kGoals; }
+// Throws lfgen::Error naming the known goals.
+inline Goal parse_goal(const std::string& goal) { return kGoals.parse(goal); }
+inline const char* goal_name(Goal g) { return kGoals.name(g); }
 
 // A crafter task as both envs read it.
 struct CrafterTask {

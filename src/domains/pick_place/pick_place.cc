@@ -22,23 +22,11 @@ bool is_integer(double v) {
 }  // namespace
 
 Goal parse_goal(const std::string& goal, const std::string& env) {
-  if (goal == "reach") return Goal::kReach;
-  if (goal == "pick") return Goal::kPick;
-  if (goal == "pick_and_place") return Goal::kPickAndPlace;
-  throw Error(env + ": unknown pick-and-place goal '" + goal +
-              "'; the pick-and-place envs know: reach, pick, pick_and_place");
-}
-
-const char* goal_name(Goal g) {
-  switch (g) {
-    case Goal::kReach:
-      return "reach";
-    case Goal::kPick:
-      return "pick";
-    case Goal::kPickAndPlace:
-      return "pick_and_place";
+  try {
+    return kGoals.parse(goal);
+  } catch (const Error& e) {
+    throw Error(env + ": " + e.what());
   }
-  return "?";
 }
 
 PickPlaceTask read_task(const oomdp::Task& task, const SizeLimits& limits, const std::string& env) {

@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "base/enum_table.h"
 #include "env/env.h"
 #include "env/registry.h"
 #include "oomdp/task.h"
@@ -44,9 +45,13 @@ inline constexpr double kCellSize = 0.05;
 inline constexpr int kMaxObjects = 2;
 
 enum class Goal { kReach, kPick, kPickAndPlace };
+inline constexpr EnumTable<Goal, 3> kGoals{
+    "pick-and-place goal",
+    {{{Goal::kReach, "reach"}, {Goal::kPick, "pick"}, {Goal::kPickAndPlace, "pick_and_place"}}}};
+constexpr const auto& table_of(Goal) { return kGoals; }
 // Throws lfgen::Error naming `env` and the known goals.
 Goal parse_goal(const std::string& goal, const std::string& env);
-const char* goal_name(Goal g);
+inline const char* goal_name(Goal g) { return kGoals.name(g); }
 
 // The workspace sizes a fidelity accepts: [lo, hi], integral or not, in `unit`.
 struct SizeLimits {
