@@ -52,7 +52,8 @@ TEST(ExperimentConfig, ReadsAndResolvesPaths) {
 TEST(ExperimentConfig, AcceptsHerAndTheShippedPickPlaceConfig) {
   const auto c = parse_experiment_config(with("hf:\n", "hf:\n  algo: her\n"), "configs/x.yaml");
   EXPECT_EQ(c.hf.algo, "her");
-  EXPECT_NE(refusal(with("algo: ppo", "algo: ddpg")).find("'ddpg' is unknown: use ppo, reinforce, her or random"),
+  EXPECT_NE(refusal(with("algo: ppo", "algo: ddpg"))
+                .find("'ddpg' is unknown: use ppo, reinforce, her or random"),
             std::string::npos);
   const auto pp =
       load_experiment_config(std::string(LFGEN_SOURCE_DIR) + "/configs/pick_place.yaml");

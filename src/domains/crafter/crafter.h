@@ -91,10 +91,16 @@ enum class Goal { kNavigate, kBreak, kCraft };
 inline constexpr EnumTable<Goal, 3> kGoals{
     "crafter goal",
     {{{Goal::kNavigate, "navigate"}, {Goal::kBreak, "break"}, {Goal::kCraft, "craft"}}}};
-constexpr const auto& table_of(Goal) { return kGoals; }
+constexpr const auto& table_of(Goal) {
+  return kGoals;
+}
 // Throws lfgen::Error naming the known goals.
-inline Goal parse_goal(const std::string& goal) { return kGoals.parse(goal); }
-inline const char* goal_name(Goal g) { return kGoals.name(g); }
+inline Goal parse_goal(const std::string& goal) {
+  return kGoals.parse(goal);
+}
+inline const char* goal_name(Goal g) {
+  return kGoals.name(g);
+}
 
 // A crafter task as both envs read it.
 struct CrafterTask {

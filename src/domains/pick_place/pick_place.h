@@ -48,10 +48,14 @@ enum class Goal { kReach, kPick, kPickAndPlace };
 inline constexpr EnumTable<Goal, 3> kGoals{
     "pick-and-place goal",
     {{{Goal::kReach, "reach"}, {Goal::kPick, "pick"}, {Goal::kPickAndPlace, "pick_and_place"}}}};
-constexpr const auto& table_of(Goal) { return kGoals; }
+constexpr const auto& table_of(Goal) {
+  return kGoals;
+}
 // Throws lfgen::Error naming `env` and the known goals.
 Goal parse_goal(const std::string& goal, const std::string& env);
-inline const char* goal_name(Goal g) { return kGoals.name(g); }
+inline const char* goal_name(Goal g) {
+  return kGoals.name(g);
+}
 
 // The workspace sizes a fidelity accepts: [lo, hi], integral or not, in `unit`.
 struct SizeLimits {
