@@ -233,10 +233,19 @@ std::vector<ConditionSummary> summarize(const std::vector<std::string>& names,
 }
 
 std::vector<Claim> claims(const std::vector<ConditionSummary>& summaries) {
-  static constexpr std::array<std::array<const char*, 3>, 3> kClaims = {{
+  static constexpr std::array<std::array<const char*, 3>, 12> kClaims = {{
       {"searched_vs_scratch", "lf_curriculum", "scratch"},
       {"noisy_vs_scratch", "lf_curriculum_noisy", "scratch"},
       {"searched_vs_random", "lf_curriculum", "random"},
+      {"priced_vs_scratch", "lf_priced", "scratch"},
+      {"priced_vs_random", "lf_priced", "random"},
+      {"priced_vs_searched", "lf_priced", "lf_curriculum"},
+      {"raced_vs_scratch", "lf_raced", "scratch"},
+      {"raced_vs_random", "lf_raced", "random"},
+      {"raced_vs_searched", "lf_raced", "lf_curriculum"},
+      {"teacher_vs_scratch", "teacher_lf", "scratch"},
+      {"teacher_vs_random", "teacher_lf", "random"},
+      {"teacher_vs_searched", "teacher_lf", "lf_curriculum"},
   }};
   auto find = [&](const std::string& name) -> const ConditionSummary* {
     for (const auto& s : summaries) {
@@ -251,12 +260,20 @@ std::vector<Claim> claims(const std::vector<ConditionSummary>& summaries) {
     if (n == nullptr || d == nullptr || n->ttt_with_offset.empty() || d->ttt_with_offset.empty()) {
       continue;
     }
-    Claim c{name, num, den, mean_ratio(n->ttt_with_offset, d->ttt_with_offset), ""};
+    Claim c{name,
+            num,
+            den,
+            mean_ratio(n->ttt_with_offset, d->ttt_with_offset),
+            permutation_test(n->ttt_with_offset, d->ttt_with_offset),
+            n->runs,
+            d->runs,
+            ""};
+    const bool significant = c.permutation.p < kClaimAlpha;
     if (std::isnan(c.ratio.ci_low) || std::isnan(c.ratio.ci_high)) {
       c.verdict = "undefined";
-    } else if (c.ratio.ci_high < 1.0) {
+    } else if (c.ratio.ci_high < 1.0 && significant) {
       c.verdict = "supported";
-    } else if (c.ratio.ci_low > 1.0) {
+    } else if (c.ratio.ci_low > 1.0 && significant) {
       c.verdict = "contradicted";
     } else {
       c.verdict = "not resolved";
@@ -277,6 +294,11 @@ std::string ratio_text(const std::optional<Ratio>& r) {
   const std::string value = std::isnan(r->value) ? "undefined" : fmt::format("{:.2f}", r->value);
   if (std::isnan(r->ci_low)) return value + " [undefined]";
   return fmt::format("{} [{:.2f}, {:.2f}]", value, r->ci_low, r->ci_high);
+}
+
+std::string p_text(const PermutationTest& t) {
+  if (std::isnan(t.p)) return "undefined";
+  return fmt::format("{:.2g}{}", t.p, t.exact ? "" : " (sampled)");
 }
 
 }  // namespace
@@ -312,6 +334,9 @@ Json summary_json(const std::vector<ConditionSummary>& summaries, const MetricsC
     j["claims"].push_back(Json{{"claim", c.name},
                                {"ratio_of", Json::array({c.numerator, c.denominator})},
                                {"ttt_ratio", ratio_json(c.ratio)},
+                               {"permutation_p", c.permutation.p},
+                               {"smallest_p", c.permutation.min_p},
+                               {"p_exact", c.permutation.exact},
                                {"verdict", c.verdict}});
   }
   return j;
@@ -362,10 +387,16 @@ std::string summary_markdown(const std::vector<ConditionSummary>& summaries,
   if (!cs.empty()) {
     md +=
         "\nClaims (ratio of mean time-to-threshold, source steps included, with its 95% "
-        "bootstrap interval; supported when the interval lies below 1):\n";
+        "bootstrap interval, and the two-sided permutation p of the difference in mean, exact "
+        "or from 10^6 random splits, with the smallest p the run counts allow): supported when "
+        "the interval lies below 1 and p < 0.05, contradicted when it lies above 1 and p < "
+        "0.05, not resolved otherwise. Where the smallest p is 0.05 or more, no verdict is "
+        "possible at these run counts.\n";
     for (const Claim& c : cs) {
-      md += fmt::format("- {}: {} / {} = {}: {}\n", c.name, c.numerator, c.denominator,
-                        ratio_text(c.ratio), c.verdict);
+      md += fmt::format(
+          "- {}: {} / {} = {}, p = {} (smallest possible {:.2g}, {} vs {} runs): {}\n", c.name,
+          c.numerator, c.denominator, ratio_text(c.ratio), p_text(c.permutation),
+          c.permutation.min_p, c.runs_numerator, c.runs_denominator, c.verdict);
     }
   }
   return md;

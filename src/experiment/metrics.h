@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "base/json.h"
+#include "experiment/permutation.h"
 #include "rl/config.h"
 
 namespace lfgen::experiment {
@@ -134,18 +135,26 @@ std::vector<ConditionSummary> summarize(const std::vector<std::string>& names,
                                         std::vector<std::vector<RunMetrics>>& runs,
                                         const std::string& scratch);
 
-// The paper's claims about a searched curriculum, each a ratio of mean time-to-threshold (source
-// steps included, censored runs at their budget) with its 95% bootstrap interval (mean_ratio):
+// The claims about a chosen curriculum, each a ratio of mean time-to-threshold (source steps
+// included, censored runs at their budget) with its 95% bootstrap interval (mean_ratio) and the
+// two-sided permutation p of the difference in mean (experiment/permutation.h):
 //   searched_vs_scratch  lf_curriculum / scratch        (the curriculum found in LF helps)
 //   noisy_vs_scratch     lf_curriculum_noisy / scratch  (it helps through a noisy mapping)
 //   searched_vs_random   lf_curriculum / random         (the search beats random curricula)
-// A claim is "supported" when the interval lies below 1, "contradicted" when it lies above 1,
-// "not resolved" when it holds 1, and "undefined" without an interval. A claim whose two
-// conditions are not both in the experiment is left out. With censored runs in the denominator
-// a ratio is an upper bound (their true time is beyond the budget); in the numerator a lower one.
+// and, for each of lf_priced (priced_), lf_raced (raced_) and teacher_lf (teacher_), the same
+// against scratch, random and lf_curriculum (X_vs_scratch, X_vs_random, X_vs_searched).
+// A claim is "supported" when the interval lies below 1 and p < kClaimAlpha, "contradicted"
+// when it lies above 1 and p < kClaimAlpha, "not resolved" otherwise (so at run counts whose
+// smallest possible p is kClaimAlpha or more, 3 against 3 say, no claim is ever decided), and
+// "undefined" without an interval. A claim whose two conditions are not both in the experiment
+// is left out. With censored runs in the denominator a ratio is an upper bound (their true time
+// is beyond the budget); in the numerator a lower one.
+inline constexpr double kClaimAlpha = 0.05;
 struct Claim {
   std::string name, numerator, denominator;
   Ratio ratio;
+  PermutationTest permutation;
+  int runs_numerator = 0, runs_denominator = 0;
   std::string verdict;
 };
 std::vector<Claim> claims(const std::vector<ConditionSummary>& s);

@@ -220,9 +220,10 @@ TEST(MetricsTest, ARatioToAZeroMeanIsUndefined) {
   EXPECT_FALSE(std::isnan(most.ci_low));
 }
 
-// The claims are ratios between conditions, with the interval of mean_ratio and a verdict that
-// reads it: the curriculum learning 5x sooner than scratch is supported, the noisy one learning
-// later is contradicted, and one as fast as random is not resolved.
+// The claims are ratios between conditions, with the interval of mean_ratio, a permutation p and
+// a verdict that reads both: at 6 runs against 6, the curriculum learning 5x sooner than scratch
+// is supported, the noisy one learning later is contradicted, and one as fast as random is not
+// resolved.
 TEST(MetricsTest, ClaimsCompareTheSearchedCurriculumWithScratchAndRandom) {
   auto runs_learning_at = [](std::initializer_list<int> at) {
     std::vector<RunMetrics> rs;
@@ -233,14 +234,18 @@ TEST(MetricsTest, ClaimsCompareTheSearchedCurriculumWithScratchAndRandom) {
   const std::vector<std::string> names = {"scratch", "lf_curriculum", "lf_curriculum_noisy",
                                           "random"};
   std::vector<std::vector<RunMetrics>> runs = {
-      runs_learning_at({50, 52, 54}), runs_learning_at({10, 11, 12}),
-      runs_learning_at({90, 92, 94}), runs_learning_at({12, 10, 11})};
+      runs_learning_at({50, 52, 54, 51, 53, 55}), runs_learning_at({10, 11, 12, 13, 10, 11}),
+      runs_learning_at({90, 92, 94, 91, 93, 95}), runs_learning_at({12, 10, 11, 10, 13, 11})};
   const auto s = summarize(names, runs, "scratch");
   const auto cs = claims(s);
   ASSERT_EQ(cs.size(), 3U);
   EXPECT_EQ(cs[0].name, "searched_vs_scratch");
   EXPECT_EQ(cs[0].verdict, "supported");
   EXPECT_LT(cs[0].ratio.ci_high, 1.0);
+  // Every curriculum run beats every scratch run: only that split and its mirror are as extreme.
+  EXPECT_DOUBLE_EQ(cs[0].permutation.p, 2.0 / 924.0);
+  EXPECT_DOUBLE_EQ(cs[0].permutation.min_p, 2.0 / 924.0);
+  EXPECT_EQ(cs[0].runs_numerator, 6);
   // The table's ratio to scratch is the same number with the same interval.
   EXPECT_DOUBLE_EQ(cs[0].ratio.value, s[1].ttt_ratio->value);
   EXPECT_DOUBLE_EQ(cs[0].ratio.ci_low, s[1].ttt_ratio->ci_low);
@@ -266,11 +271,34 @@ TEST(MetricsTest, ClaimsCompareTheSearchedCurriculumWithScratchAndRandom) {
   EXPECT_EQ(j["claims"][2]["ratio_of"], Json::array({"lf_curriculum", "random"}));
   EXPECT_DOUBLE_EQ(j["claims"][0]["ttt_ratio"]["ci95"][1].get<double>(), cs[0].ratio.ci_high);
   const std::string md = summary_markdown(s, cfg());
+  EXPECT_DOUBLE_EQ(j["claims"][0]["permutation_p"].get<double>(), 2.0 / 924.0);
+  EXPECT_DOUBLE_EQ(j["claims"][2]["permutation_p"].get<double>(), 1.0);
   EXPECT_NE(md.find(fmt::format("- searched_vs_random: lf_curriculum / random = 1.00 [{:.2f}, "
-                                "{:.2f}]: not resolved",
+                                "{:.2f}], p = 1 (smallest possible 0.0022, 6 vs 6 runs): not "
+                                "resolved",
                                 cs[2].ratio.ci_low, cs[2].ratio.ci_high)),
             std::string::npos)
       << md;
+
+  // At 3 runs against 3 the smallest p is 0.1: an interval below 1 decides nothing.
+  std::vector<std::vector<RunMetrics>> three = {runs_learning_at({50, 52, 54}),
+                                                runs_learning_at({10, 11, 12})};
+  const auto few = claims(summarize({"scratch", "lf_curriculum"}, three, "scratch"));
+  ASSERT_EQ(few.size(), 1U);
+  EXPECT_LT(few[0].ratio.ci_high, 1.0);
+  EXPECT_DOUBLE_EQ(few[0].permutation.p, 0.1);
+  EXPECT_EQ(few[0].verdict, "not resolved");
+
+  // The new conditions' claims compare each with scratch, random and the LF search's curriculum.
+  std::vector<std::vector<RunMetrics>> five = {runs[0], runs[1], runs[3], runs[1], runs[0]};
+  const auto priced = claims(summarize(
+      {"scratch", "lf_curriculum", "random", "lf_priced", "teacher_lf"}, five, "scratch"));
+  std::vector<std::string> names_found;
+  for (const auto& c : priced) names_found.push_back(c.name);
+  EXPECT_EQ(names_found, (std::vector<std::string>{"searched_vs_scratch", "searched_vs_random",
+                                                   "priced_vs_scratch", "priced_vs_random",
+                                                   "priced_vs_searched", "teacher_vs_scratch",
+                                                   "teacher_vs_random", "teacher_vs_searched"}));
 
   // A claim whose conditions are not both there is left out.
   std::vector<std::vector<RunMetrics>> two = {runs[0], runs[1]};
