@@ -15,6 +15,9 @@
 #                     summary; its per-run time-to-threshold is the trainer's; an archive of
 #                     it (tools/archive_experiment.sh: no checkpoints) is read back, only its
 #                     unfinished run trained again, to the same summary
+#   experiment_race   a tiny experiment with lf_raced (experiment/race.h): race.json's winner
+#                     and charges are the summary's, its time-to-threshold is the winner's
+#                     trainer's plus the charges, and a race killed inside a run ends the same
 #   experiment_evaluation  a tiny experiment whose LF and HF agents stop on evaluations
 #                     (stop.source: evaluation): every task is evaluated, a target stops at its
 #                     threshold, and each run's time-to-threshold in summary.json is the
@@ -73,7 +76,8 @@ for cond, per_seed in runs.items():
         if r["censored"]:
             assert t is None, (cond, r)
         else:
-            assert t == r["time_to_threshold_with_offset"], (cond, r)
+            # lf_raced: the winner's trainer counts its own steps, the race's charges come on top
+            assert t + r.get("race_overhead_steps", 0) == r["time_to_threshold_with_offset"], (cond, r)
             n += 1
 assert n > 0, "no run reached the threshold: the check checked nothing"
 PY
@@ -245,6 +249,38 @@ PY
     cmp "$work/full/summary.json" "$work/archive/summary.json" || fail "the archive's summary differs"
     bash "$src/tools/archive_experiment.sh" "$work/partial" "$work/archive" > /dev/null 2>&1 &&
       fail "an archive over a folder that is not empty was accepted"
+    ;;
+  experiment_race)
+    # lf_raced beside scratch and the searched curriculum: the race's files, its charges in the
+    # time to threshold, and a race killed inside a rung ends with the same summary.
+    sed -e 's/^conditions: .*/conditions: [scratch, lf_curriculum, lf_raced]/' -e 's/^seeds: 2/seeds: 1/' \
+        "$work/tiny.yaml" > "$work/race.yaml"
+    echo "race: {candidates: 2, rung_steps: 20000, eta: 2}" >> "$work/race.yaml"
+    "$lfgen" experiment "$work/race.yaml" --out "$work/full" --quiet --no-plot > /dev/null
+    check_trainer_threshold "$work/full/summary.json"
+    /usr/bin/python3 - "$work/full" <<'PY' || fail "the race's record"
+import json, os, sys
+out = sys.argv[1]
+race = json.load(open(os.path.join(out, "runs/lf_raced/seed_0/race.json")))
+r = json.load(open(os.path.join(out, "summary.json")))["runs"]["lf_raced"][0]
+assert r["race_winner"] == race["winner"] and r["race_overhead_steps"] == race["overhead"], (r, race)
+assert race["overhead"] == sum(race["charged"]) and race["charged"][race["winner"]] == 0, race
+assert len(race["charged"]) == 3 and race["overhead"] > 0, race  # scratch and two LF curricula
+assert race["rungs"][0]["budget"] == 20000 and len(race["rungs"][0]["standings"]) == 3, race
+scratch = json.load(open(os.path.join(out, "runs/lf_raced/seed_0/candidate_0/hf_curriculum.json")))
+assert len(scratch["tasks"]) == 1, scratch  # candidate 0 is no curriculum
+PY
+    # The searches and the other runs copied, so that the kills fall inside the race.
+    cp -r "$work/full" "$work/cut"
+    rm -r "$work/cut/runs/lf_raced" "$work/cut/summary.json"
+    for kill in train_update:4 train_update:9; do
+      LFGEN_KILL_AT=$kill "$lfgen" experiment "$work/race.yaml" --out "$work/cut" --quiet --no-plot \
+        > /dev/null 2>&1 && fail "the race was not killed at $kill"
+    done
+    "$lfgen" experiment "$work/race.yaml" --out "$work/cut" --quiet --no-plot > /dev/null
+    cmp "$work/full/summary.json" "$work/cut/summary.json" || fail "the resumed race's summary differs"
+    cmp "$work/full/runs/lf_raced/seed_0/race.json" "$work/cut/runs/lf_raced/seed_0/race.json" ||
+      fail "the resumed race differs"
     ;;
   experiment_evaluation)
     cat > "$work/eval_agent.yaml" <<YAML

@@ -10,8 +10,13 @@ n = 0
 for cond, rs in items:
     for r in (rs if isinstance(rs, list) else [rs]):
         c = cond or r["condition"]
-        res = json.load(open(os.path.join(out, "runs", c, f"seed_{r['seed']}", "result.json")))
+        run_dir = os.path.join(out, "runs", c, f"seed_{r['seed']}")
+        if "race_winner" in r:  # lf_raced: the winner's trainer, plus the race's charges
+            run_dir = os.path.join(run_dir, f"candidate_{r['race_winner']}")
+        res = json.load(open(os.path.join(run_dir, "result.json")))
         want = res.get("total_steps_to_threshold")
+        if want is not None:
+            want += r.get("race_overhead_steps", 0)
         got = r.get("time_to_threshold_with_offset", r.get("steps_to_threshold"))
         cens = r.get("censored")
         ok = (want is None and cens) or (want is not None and not cens and got == want)

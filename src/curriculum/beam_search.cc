@@ -60,6 +60,14 @@ bool better(const SearchNode& a, const SearchNode& b) {
   return a.id < b.id;  // deterministic ties: the earlier node
 }
 
+}  // namespace
+
+bool ranks_before(const SearchNode& a, const SearchNode& b) {
+  return better(a, b);
+}
+
+namespace {
+
 std::uint64_t node_seed(std::uint64_t seed, int id) {
   return derive_seed(seed, 1000003ULL * id + 17);
 }

@@ -105,6 +105,11 @@ SearchNode score_curriculum(const TaskSpace& space, const Trainer& train,
                             const std::vector<oomdp::Task>& sources, const BeamSearchConfig& config,
                             std::uint64_t seed);
 
+// Whether node `a` ranks before `b` in the search (reached first; among the unreached the higher
+// target success; then the lower score; then the earlier node): the order that picks the beam
+// and the result, and the HF race's order of LF candidates (experiment/race.h).
+bool ranks_before(const SearchNode& a, const SearchNode& b);
+
 Json node_json(const SearchNode& n);
 SearchNode node_from_json(const Json& j);  // throws lfgen::Error on a malformed node
 Json search_json(const SearchResult& r, const oomdp::Task& lf_target);

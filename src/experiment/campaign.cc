@@ -37,6 +37,8 @@ StageResult train_stage(const rl::AgentFile& file, const StageRun& run) {
   options.seed = derive_seed(run.seed, 2);
   options.dir = run.dir;
   if (file.checkpoint_every) options.checkpoint_every = *file.checkpoint_every;
+  if (run.checkpoint_every) options.checkpoint_every = *run.checkpoint_every;
+  options.pause_at_total_steps = run.pause_at_total_steps;
   options.progress = run.progress;
   options.extra = run.extra;
   options.eval = run.eval;

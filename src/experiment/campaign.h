@@ -57,6 +57,9 @@ struct StageRun {
   // An agent state to start from (Agent::save_final_state bytes; empty: a fresh agent). The agent
   // is reseeded with its own seed after loading it.
   std::string start;
+  // Steps per segment, in place of the agent file's checkpoint_every (rl::RunOptions).
+  std::optional<long long> checkpoint_every;
+  long long pause_at_total_steps = 0;  // rl::RunOptions::pause_at_total_steps
 };
 
 struct StageResult {

@@ -26,7 +26,7 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
   try {
     check_keys(path, root, "",
                {"spec", "seeds", "conditions", "lf_optimization", "handcrafted", "noise_scale",
-                "lf", "hf"});
+                "lf", "hf", "race"});
     if (!root["spec"])
       throw Error(fmt::format("{}: spec: missing; name the spec file", escape(path)));
     c.spec = resolve(path, text(path, root["spec"], "spec"));
@@ -71,7 +71,8 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
       }
       if (c.conditions.empty()) fail(path, cs, "conditions", "list at least one condition");
     } else {
-      for (const auto& [cond, name] : kConditions.entries) c.conditions.push_back(cond);
+      for (int i = 0; i < kPaperConditions; ++i)
+        c.conditions.push_back(kConditions.entries[i].first);
     }
     if (const YAML::Node o = root["lf_optimization"]; o) {
       const auto v = text(path, o, "lf_optimization");
@@ -90,6 +91,18 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
         fail(path, ns, "noise_scale", "must be a number in [0, 1e6] (1: the paper's sigma)");
       }
       c.noise_scale = v;
+    }
+    if (const YAML::Node r = root["race"]; r) {
+      if (!r.IsMap()) fail(path, r, "race", "must be a map {candidates, rung_steps, eta}");
+      check_keys(path, r, "race", {"candidates", "rung_steps", "eta"});
+      if (r["candidates"]) {
+        c.race.candidates =
+            static_cast<int>(integer(path, r["candidates"], "race.candidates", 1, 64));
+      }
+      if (r["rung_steps"]) {
+        c.race.rung_steps = integer(path, r["rung_steps"], "race.rung_steps", 1, 1'000'000'000'000);
+      }
+      if (r["eta"]) c.race.eta = static_cast<int>(integer(path, r["eta"], "race.eta", 2, 16));
     }
     c.lf = read_stage(path, root["lf"], "lf", {.target_steps = true, .beam = true});
     c.hf = read_stage(path, root["hf"], "hf", {.target_steps = true, .eval = true});
@@ -126,7 +139,13 @@ Json ExperimentConfig::to_json() const {
   j["noise_scale"] = noise_scale;
   j["lf"] = lf.to_json();
   j["hf"] = hf.to_json();
+  // Only with the condition, so that folders made before the race keep their config.json.
+  if (has(Condition::kLfRaced)) j["race"] = race.to_json();
   return j;
+}
+
+bool ExperimentConfig::has(Condition c) const {
+  return std::find(conditions.begin(), conditions.end(), c) != conditions.end();
 }
 
 }  // namespace lfgen::experiment

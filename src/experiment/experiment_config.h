@@ -14,6 +14,10 @@
 //     beam: {candidates: 15, width: 4, depth: 3}   # default: the spec's curriculum.beam
 //     source_steps: 200000        # budget per source task; default: the spec's
 //     target_steps: 1000000
+//   race: {candidates: 3, rung_steps: 50000, eta: 2}   # lf_raced (experiment/race.h): the LF
+//                                 # search's best `candidates` curricula and scratch raced in HF,
+//                                 # rungs of rung_steps * eta^i HF steps (a multiple of the HF
+//                                 # agent's batch), the best 1 / eta kept
 //   hf:                           # the HF runs, one per (condition, seed)
 //     algo: ppo
 //     agent: hf_agent.yaml
@@ -32,19 +36,30 @@
 
 #include "base/enum_table.h"
 #include "base/json.h"
+#include "experiment/race_config.h"
 #include "experiment/stage_config.h"
 
 namespace lfgen::experiment {
 
-enum class Condition { kScratch, kLfCurriculum, kLfCurriculumNoisy, kHandcrafted, kRandom };
-// Every condition, in the order a config without `conditions` runs them.
-inline constexpr EnumTable<Condition, 5> kConditions{
+enum class Condition {
+  kScratch,
+  kLfCurriculum,
+  kLfCurriculumNoisy,
+  kHandcrafted,
+  kRandom,
+  kLfRaced,
+};
+// Every condition, in the order a config without `conditions` runs them (the paper's five).
+inline constexpr EnumTable<Condition, 6> kConditions{
     "condition",
     {{{Condition::kScratch, "scratch"},
       {Condition::kLfCurriculum, "lf_curriculum"},
       {Condition::kLfCurriculumNoisy, "lf_curriculum_noisy"},
       {Condition::kHandcrafted, "handcrafted"},
-      {Condition::kRandom, "random"}}}};
+      {Condition::kRandom, "random"},
+      {Condition::kLfRaced, "lf_raced"}}}};
+// The conditions a config without `conditions` runs.
+inline constexpr int kPaperConditions = 5;
 constexpr const auto& table_of(Condition) {
   return kConditions;
 }
@@ -64,8 +79,11 @@ struct ExperimentConfig {
   bool optimize_once = false;
   std::string handcrafted;
   double noise_scale = 1.0;
-  StageConfig lf;  // algo, agent, beam, source_steps, target_steps (stage_config.h)
-  StageConfig hf;  // algo, agent, source_steps, target_steps, stop_at_threshold, eval
+  StageConfig lf;   // algo, agent, beam, source_steps, target_steps (stage_config.h)
+  StageConfig hf;   // algo, agent, source_steps, target_steps, stop_at_threshold, eval
+  RaceConfig race;  // the lf_raced condition's race (experiment/race.h)
+
+  bool has(Condition c) const;
 
   Json to_json() const;
 };

@@ -21,6 +21,7 @@
 #include "experiment/campaign.h"
 #include "experiment/curriculum_trainer.h"
 #include "experiment/inputs.h"
+#include "experiment/race.h"
 #include "experiment/spec_optimize.h"
 #include "lfgen/lf_gen.h"
 #include "rl/config.h"
@@ -140,7 +141,7 @@ class Experiment {
   bool needs_search() const {
     return std::any_of(cfg_.conditions.begin(), cfg_.conditions.end(), [](Condition c) {
       return c == Condition::kLfCurriculum || c == Condition::kLfCurriculumNoisy ||
-             c == Condition::kRandom;
+             c == Condition::kRandom || c == Condition::kLfRaced;
     });
   }
 
@@ -289,21 +290,102 @@ class Experiment {
         return curriculum::random_curriculum(
             space_, static_cast<int>(lf_curriculum_of(rs.seed).tasks.size()) - 1,
             derive_seed(rs.seed, 55));
+      case Condition::kLfRaced:
+        break;  // its candidates: race_candidates
     }
     return {};
+  }
+
+  // An LF curriculum mapped to HF (with `noise`), written to dir/hf_curriculum.json.
+  curriculum::Curriculum hf_curriculum(const curriculum::Curriculum& lf_c,
+                                       const curriculum::NoiseConfig& noise,
+                                       const fs::path& dir) const {
+    auto hf_c = curriculum::transfer(lf_c, spec_, lf_, noise, [&](const oomdp::Task& t) {
+      return env::can_build(hf_env_, t, hf_opts_);
+    });
+    write_atomic(dir / "hf_curriculum.json", curriculum::curriculum_json(hf_c).dump(2) + "\n");
+    return hf_c;
   }
 
   // One HF run (runs/CONDITION/seed_S/): the condition's curriculum mapped to HF, trained with a
   // fresh agent along it; resumed or read back when it is already there.
   RunRecord hf_run(const RunSpec& rs, const env::Space& obs_space, const env::Space& act_space) {
+    if (rs.condition == Condition::kLfRaced) return hf_race(rs, obs_space, act_space);
     const std::string cname = condition_name(rs.condition);
     curriculum::NoiseConfig noise;
     const curriculum::Curriculum lf_c = lf_curriculum_for(rs, &noise);
-    const auto hf_c = curriculum::transfer(lf_c, spec_, lf_, noise, [&](const oomdp::Task& t) {
-      return env::can_build(hf_env_, t, hf_opts_);
-    });
     const fs::path dir = out_ / "runs" / cname / fmt::format("seed_{}", rs.seed);
-    write_atomic(dir / "hf_curriculum.json", curriculum::curriculum_json(hf_c).dump(2) + "\n");
+    const auto hf_c = hf_curriculum(lf_c, noise, dir);
+    const StageRun run = hf_stage_run(hf_c, dir, cname, rs.seed, obs_space, act_space);
+    const rl::TrainResult r = train_stage(hf_agent_, run).result;
+    return read_run_record(dir.string(), r, Json{{"condition", cname}, {"seed", rs.seed}},
+                           r.tasks.back().steps, true);
+  }
+
+  // The race's candidates for a seed (experiment/race.h): scratch, then the LF search's best
+  // distinct curricula in its own ranking (curriculum::ranks_before), at most race.candidates.
+  std::vector<curriculum::Curriculum> race_candidates(std::uint64_t seed) const {
+    std::vector<curriculum::Curriculum> out = {curriculum::none_curriculum(space_)};
+    const Json& search = searches_.at(cfg_.optimize_once ? cfg_.seeds.front() : seed);
+    std::vector<curriculum::SearchNode> nodes;
+    for (const Json& n : search.at("search").at("nodes")) {
+      nodes.push_back(curriculum::node_from_json(n));
+    }
+    std::sort(nodes.begin(), nodes.end(), curriculum::ranks_before);
+    for (const auto& n : nodes) {
+      if (static_cast<int>(out.size()) > cfg_.race.candidates) break;
+      if (n.sources.empty()) continue;  // the root: scratch is candidate 0
+      curriculum::Curriculum c;
+      c.fidelity = "lf";
+      c.tasks = n.sources;
+      c.tasks.push_back(space_.lf_target());
+      if (std::find(out.begin(), out.end(), c) == out.end()) out.push_back(std::move(c));
+    }
+    return out;
+  }
+
+  // The lf_raced run of a seed (runs/lf_raced/seed_S/): its candidates raced in HF
+  // (candidate_K/, race.json); the record is the winner's run with every other candidate's
+  // charged HF steps added to its source steps, so that its time to threshold counts them.
+  RunRecord hf_race(const RunSpec& rs, const env::Space& obs_space, const env::Space& act_space) {
+    const std::string cname = condition_name(rs.condition);
+    const fs::path dir = out_ / "runs" / cname / fmt::format("seed_{}", rs.seed);
+    std::vector<StageRun> runs;
+    std::vector<int> tasks;
+    for (const auto& lf_c : race_candidates(rs.seed)) {
+      const fs::path cdir = dir / fmt::format("candidate_{}", runs.size());
+      const auto hf_c = hf_curriculum(lf_c, {}, cdir);
+      StageRun run = hf_stage_run(hf_c, cdir, cname, rs.seed, obs_space, act_space);
+      // Segments of a quarter rung: a pause falls at most that far past its rung's budget.
+      run.checkpoint_every = std::max<long long>(1, cfg_.race.rung_steps / 4);
+      run.extra["race_candidate"] = runs.size();
+      tasks.push_back(static_cast<int>(hf_c.tasks.size()));
+      runs.push_back(std::move(run));
+    }
+    const RaceResult race = run_race(
+        tasks,
+        [&](int k, long long pause_at) {
+          StageRun run = runs[k];
+          run.pause_at_total_steps = pause_at;
+          return train_stage(hf_agent_, run).result;
+        },
+        cfg_.race, (dir / "race.json").string());
+    const rl::TrainResult& r = race.winner_result;
+    RunRecord record = read_run_record(runs[race.winner].dir, r,
+                                       Json{{"condition", cname},
+                                            {"seed", rs.seed},
+                                            {"race_winner", race.winner},
+                                            {"race_overhead", race.overhead}},
+                                       r.tasks.back().steps, true);
+    record.offset += race.overhead;
+    return record;
+  }
+
+  // The StageRun of an HF run along `hf_c` in `dir`: every source task until its threshold or
+  // hf.source_steps, the target until hf.target_steps in all.
+  StageRun hf_stage_run(const curriculum::Curriculum& hf_c, const fs::path& dir,
+                        const std::string& cname, std::uint64_t seed, const env::Space& obs_space,
+                        const env::Space& act_space) const {
     StageRun run;
     for (auto& r : env::curriculum_requests(hf_env_, hf_c.tasks, hf_opts_)) {
       const bool source = r.options.role == env::TaskRole::kSource;
@@ -316,9 +398,9 @@ class Experiment {
       run.tasks.push_back(std::move(t));
     }
     run.budget = hf_target_;
-    run.seed = rs.seed;
+    run.seed = seed;
     run.dir = dir.string();
-    run.extra = Json{{"condition", cname}, {"experiment_seed", rs.seed}};
+    run.extra = Json{{"condition", cname}, {"experiment_seed", seed}};
     run.needs_final_agent = false;  // only the result is used: an archived run needs no checkpoint
     if (hf_agent_.stop.on_evaluation()) {
       run.eval.every = hf_agent_.stop.eval_every;
@@ -329,9 +411,7 @@ class Experiment {
     }
     run.observation_space = obs_space;
     run.action_space = act_space;
-    const rl::TrainResult r = train_stage(hf_agent_, run).result;
-    return read_run_record(dir.string(), r, Json{{"condition", cname}, {"seed", rs.seed}},
-                           r.tasks.back().steps, true);
+    return run;
   }
 
   // 3. Metrics over seeds, in the config's order of conditions and seeds (rank 0): summary.json,
@@ -380,8 +460,8 @@ class Experiment {
       Json per_seed = Json::array();
       for (std::size_t s = 0; s < cfg_.seeds.size(); ++s) {
         const auto& m = metrics[c][s];
-        const auto& trainer_ttt =
-            by_key.at({names[c], cfg_.seeds[s]})->train_result.total_steps_to_threshold;
+        const RunRecord& record = *by_key.at({names[c], cfg_.seeds[s]});
+        const auto& trainer_ttt = record.train_result.total_steps_to_threshold;
         per_seed.push_back(
             Json{{"seed", cfg_.seeds[s]},
                  {"source_steps", m.offset},
@@ -393,6 +473,11 @@ class Experiment {
                  {"final_success", m.final_success},
                  {"final_greedy", m.final_greedy},
                  {"area", m.area}});
+        if (record.key.contains("race_winner")) {
+          // The winner's trainer counts its own steps; the race's charges come on top.
+          per_seed.back()["race_winner"] = record.key.at("race_winner");
+          per_seed.back()["race_overhead_steps"] = record.key.at("race_overhead");
+        }
       }
       runs_json[names[c]] = per_seed;
     }

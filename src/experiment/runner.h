@@ -5,7 +5,8 @@
 //   3. for each (condition, seed) an HF run along that condition's HF curriculum: scratch (the
 //      target alone), lf_curriculum (mapped exactly), lf_curriculum_noisy (mapped with the
 //      paper's noise, one draw per seed), handcrafted, random (random valid LF tasks, as many
-//      as the optimised curriculum has, mapped exactly);
+//      as the optimised curriculum has, mapped exactly), lf_raced (scratch and the search's best
+//      curricula raced in HF, experiment/race.h: the winner's run, the others' HF steps counted);
 //   4. metrics on the HF target task per run and over seeds; summary.json, summary.md and
 //      curves.csv (for tools/plot.py).
 // Every run is a directory; a finished one is never run again and a cut-off one resumes, so the
@@ -20,6 +21,8 @@
 //   lf/seed_S/search.log
 //   runs/CONDITION/seed_S/      an HF run directory (rl/train.h): config.json, curve.csv, ...
 //   runs/CONDITION/seed_S/hf_curriculum.json
+//   runs/lf_raced/seed_S/candidate_K/   each race candidate's HF run (K = 0: scratch)
+//   runs/lf_raced/seed_S/race.json      the race's rungs, winner and charges (experiment/race.h)
 //   summary.json  summary.md  curves.csv
 //   lfgen.lock    held by rank 0 while the experiment runs (base/folder_lock.h): a second
 //                 experiment on the folder is refused, naming the process that holds it

@@ -206,7 +206,7 @@ class Training {
     session_start_ = Clock::now();
     session_start_steps_ = st_.total_steps;
     while (st_.task < ntasks_) {
-      if (!train_task(tasks_[st_.task])) return cut_result();
+      if (paused() || !train_task(tasks_[st_.task])) return cut_result();
     }
     return final_result();
   }
@@ -249,6 +249,8 @@ class Training {
         throw Error("'" + ckpt_path_.string() + "' is damaged: its counters are out of range");
       }
       agent_.load_state(parts.agent);
+      // What a run paused here reports of its task before training any further (cut_result).
+      if (!st_.criterion.is_null()) tracker_.load_json(st_.criterion);
     }
     if (fs::exists(result_path_) && (fs::exists(ckpt_path_) || !run_.needs_final_agent)) {
       try {
@@ -338,7 +340,10 @@ class Training {
     while (!over_ && order.pop_any(&ep)) over_ = release(ep, tt, sps);
     agent_.end_segment();
     ++st_.segment;
-    if (!over_ && st_.task_steps < st_.task_budget) checkpoint();
+    if (!over_ && st_.task_steps < st_.task_budget) {
+      checkpoint();
+      if (paused()) return false;
+    }
     return true;
   }
 
@@ -455,8 +460,22 @@ class Training {
                     has_dir_ ? "; the last good checkpoint stays in " + ckpt_path_.string() : ""));
   }
 
+  // RunOptions::pause_at_total_steps reached (only a run with a directory can go on later).
+  bool paused() const {
+    return has_dir_ && run_.pause_at_total_steps > 0 &&
+           st_.total_steps >= run_.pause_at_total_steps;
+  }
+
   TrainResult cut_result() const {
     TrainResult cut;
+    if (st_.task < ntasks_ && st_.started) {
+      cut.current.task = tasks_[st_.task].name;
+      cut.current.steps = st_.task_steps;
+      cut.current.episodes = st_.task_episodes;
+      cut.current.steps_to_threshold = st_.reached;
+      cut.current.final_success_rate =
+          stop_.on_evaluation() ? st_.eval_success : tracker_.success_rate();
+    }
     cut.tasks = st_.done;
     cut.total_steps = st_.total_steps;
     cut.wall_seconds = wall();

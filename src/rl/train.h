@@ -126,6 +126,13 @@ struct RunOptions {
   // Test hook: stop (as if killed, writing nothing more) after this many updates in this call;
   // 0: never. The returned result has finished = false.
   long long stop_after_updates = 0;
+  // > 0: pause at the first segment's end (or task's end) where the run's total steps reach this
+  // many, its checkpoint written, and return with finished = false and TrainResult::current;
+  // train() again on the directory with a larger pause (or none) goes on from there, bit for bit
+  // as the run without the pause. A run already past it returns at once. An HF race pauses its
+  // candidates so (experiment/race.h); pauses fall on segment ends, so on multiples of
+  // checkpoint_every (rounded up to whole updates) within a task. Without a directory, ignored.
+  long long pause_at_total_steps = 0;
 };
 
 struct TaskResult {
@@ -148,7 +155,10 @@ struct TrainResult {
   std::optional<long long> total_steps_to_threshold;
   double final_success_rate = 0.0;  // the last task's
   double wall_seconds = 0.0;        // summed over the sessions of a resumed run
-  bool finished = false;            // false only when stop_after_updates cut the run
+  bool finished = false;  // false only when stop_after_updates cut or pause_at paused the run
+  // A run that is not finished: its unfinished task so far (task empty when the cut fell between
+  // tasks), its success rate as the stop criterion last saw it. Not part of to_json.
+  TaskResult current;
 
   Json to_json() const;
   static TrainResult from_json(const Json& j);

@@ -121,6 +121,49 @@ TEST(Train, KilledAndResumedEqualsUninterrupted) {
   }
 }
 
+// A run paused at growing totals (an HF race's rungs, experiment/race.h) stops at the first
+// segment end past each, reports its unfinished task, returns at once when asked for a pause it
+// is past, and ends as the uninterrupted run.
+TEST(Train, PausedAtGrowingTotalsEqualsUninterrupted) {
+  RunOptions run;
+  run.seed = 5;
+  run.checkpoint_every = 2048;
+  const auto full = fresh_dir("pause_full");
+  run.dir = full.string();
+  auto a = crafter_agent(small_ppo(), 4);
+  const TrainResult whole = train(*a, two_crafter_tasks(), StopCriterion{}, 15'000, run);
+  ASSERT_TRUE(whole.finished);
+  const long long t = whole.total_steps;
+  ASSERT_GT(t, 4 * 2560) << "room for three pauses a segment apart";
+
+  const auto paused = fresh_dir("pause_cut");
+  run.dir = paused.string();
+  long long last_total = 0;
+  for (long long at : {t / 4, t / 2, t / 2, t - 2 * 2560}) {
+    run.pause_at_total_steps = at;
+    auto b = crafter_agent(small_ppo(), 4);
+    const TrainResult r = train(*b, two_crafter_tasks(), StopCriterion{}, 15'000, run);
+    ASSERT_FALSE(r.finished) << at;
+    EXPECT_GE(r.total_steps, at);
+    EXPECT_LT(r.total_steps, at + 2048 + 1024) << "a segment end past the pause, not later";
+    EXPECT_GE(r.total_steps, last_total);
+    last_total = r.total_steps;
+    // The unfinished task: which, how far, and its success rate as the criterion saw it.
+    if (!r.current.task.empty()) {
+      EXPECT_EQ(r.current.task, two_crafter_tasks()[r.tasks.size()].name);
+      EXPECT_GT(r.current.steps, 0);
+      EXPECT_GE(r.current.final_success_rate, 0.0);
+    }
+  }
+  run.pause_at_total_steps = 0;
+  auto c = crafter_agent(small_ppo(), 4);
+  ASSERT_TRUE(train(*c, two_crafter_tasks(), StopCriterion{}, 15'000, run).finished);
+  EXPECT_EQ(result_without_wall(full / "result.json"), result_without_wall(paused / "result.json"));
+  EXPECT_EQ(curve_without_wall(full / "curve.csv"), curve_without_wall(paused / "curve.csv"));
+  fs::remove_all(full);
+  fs::remove_all(paused);
+}
+
 // What a resume finds damaged is named, never read as if whole: a cut curve.csv (its rows would
 // have a hole), a result.json that is not one. A deleted result.json is written again from the
 // final checkpoint, the same as before.
