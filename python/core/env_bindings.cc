@@ -195,10 +195,12 @@ class VecEnvCore {
     for (int i = 1; i < num_envs; ++i) envs.push_back(info.make(first.task, first.options));
     built_ = std::move(first);
     vec_ = std::make_unique<env::VecEnv>(std::move(envs), seed, /*record_episodes=*/true);
+    goal_conditioned_ = env::as_goal_env(vec_->env(0)) != nullptr;
     actions_.assign(std::size_t(num_envs) * vec_->action_dim(), 0.0F);
     done_.assign(num_envs, 0);
     success_.assign(num_envs, 0);
     success_mask_.assign(num_envs, 0);
+    steps_.assign(num_envs, 0);
     ep_success_.assign(num_envs, 0);
     ep_return_.assign(num_envs, 0.0);
     ep_length_.assign(num_envs, 0);
@@ -256,13 +258,15 @@ class VecEnvCore {
       vec_->step(actions_);
     }
     // The step info of the envs whose episode went on, as Gymnasium's vector envs batch it:
-    // an ended episode's is its final_info, and the env's row of `success` is left 0.
+    // an ended episode's is its final_info, and the env's rows of `success` and `steps_` are
+    // left 0.
     const auto successes = vec_->successes();
     const auto terminated = vec_->terminated();
     const auto truncated = vec_->truncated();
     for (std::size_t i = 0; i < success_.size(); ++i) {
       success_mask_[i] = !(terminated[i] || truncated[i]);
       success_[i] = success_mask_[i] && successes[i];
+      steps_[i] = success_mask_[i] ? vec_->env(static_cast<int>(i)).episode_steps() : 0;
     }
     const auto finished = vec_->finished();
     if (!finished.empty() || any_done_) {
@@ -287,6 +291,12 @@ class VecEnvCore {
   std::vector<std::uint8_t> done_, ep_success_;
   // Per env, the last step's success where its episode went on (success_mask_), else 0.
   std::vector<std::uint8_t> success_, success_mask_;
+  // Per env, the steps taken in its episode where it went on, else 0: a goal env's step info
+  // `episode_steps` (lfgen.GoalEnv's); an ended episode's is its length (ep_length_).
+  std::vector<std::int64_t> steps_;
+  // Whether the envs are goal-conditioned (lfgen.make builds a GoalEnv), whose step info
+  // carries episode_steps.
+  bool goal_conditioned_ = false;
   std::vector<double> ep_return_;
   std::vector<std::int64_t> ep_length_;
 
@@ -434,8 +444,10 @@ void bind_envs(py::module_& m) {
            [](py::object self) {
              auto& c = self.cast<VecEnvCore&>();
              const py::ssize_t n = c.vec().num_envs();
-             return py::make_tuple(view(c.success_.data(), n, 0, self, py::dtype("bool")),
-                                   view(c.success_mask_.data(), n, 0, self, py::dtype("bool")));
+             return py::make_tuple(
+                 view(c.success_.data(), n, 0, self, py::dtype("bool")),
+                 view(c.success_mask_.data(), n, 0, self, py::dtype("bool")),
+                 view(c.steps_.data(), n, 0, self, py::dtype::of<std::int64_t>()));
            })
       .def(
           "finished",
@@ -453,6 +465,8 @@ void bind_envs(py::module_& m) {
                              [](VecEnvCore& c) { return space_dict(c.vec().action_space()); })
       .def_property_readonly("info", [](const VecEnvCore& c) { return spec_env_dict(c.built()); })
       .def_property_readonly("num_envs", [](VecEnvCore& c) { return c.vec().num_envs(); })
+      .def_property_readonly("goal_conditioned",
+                             [](const VecEnvCore& c) { return c.goal_conditioned_; })
       .def_property_readonly("max_episode_steps",
                              [](VecEnvCore& c) { return c.vec().env(0).max_episode_steps(); })
       .def_property_readonly("total_steps", [](VecEnvCore& c) { return c.vec().total_steps(); });

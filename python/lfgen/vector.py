@@ -7,15 +7,19 @@ already resets it: row i of the returned observations is the first observation o
 episode and ``terminated[i]`` / ``truncated[i]`` say why the old one ended. No step is spent on
 a reset, and the next action goes to the new episode.
 
-Info, as Gymnasium's SyncVectorEnv in same-step mode batches lfgen.make envs' infos: every step
-``info["success"]`` (bool per env) with its mask ``info["_success"]``, True for the envs whose
-episode went on (an ended episode's step info is its final info; its row of ``success`` is
-False; where every episode ended, Gymnasium's info has no ``success`` at all, lfgen's an
-all-False mask). Where episodes ended (masks ``info["_final_obs"]``, ``info["_final_info"]``):
-``info["final_obs"]``, an object array holding the ended episode's last observation in those
-rows and None elsewhere, and ``info["final_info"]`` = ``{"success", "_success"}``. lfgen adds
-``info["episode"]`` = ``{"r", "l", "success"}`` (return, length, success; 0 elsewhere) with mask
-``info["_episode"]``, as Gymnasium's RecordEpisodeStatistics gives ``r`` and ``l``.
+Info, as Gymnasium's SyncVectorEnv in same-step mode batches lfgen.make envs' step infos
+(``VectorEnv._add_info``): every key of the single env's step info, each with its mask
+``_KEY``, True for the envs whose episode went on (an ended episode's step info is its final
+info; its rows are 0 / False). The keys are ``info["success"]`` (bool per env) and, for
+goal-conditioned envs (those lfgen.make builds as a GoalEnv: the pick-and-place envs),
+``info["episode_steps"]`` (int64 per env: steps taken in the episode). Where every episode
+ended, Gymnasium's info has none of these keys, lfgen's has them all-False masked. Where
+episodes ended (masks ``info["_final_obs"]``, ``info["_final_info"]``): ``info["final_obs"]``,
+an object array holding the ended episode's last observation in those rows and None elsewhere,
+and ``info["final_info"]``, the ended episodes' last step infos batched the same way
+(``{"success", "_success"}``, plus ``"episode_steps", "_episode_steps"`` for goal envs). lfgen
+adds ``info["episode"]`` = ``{"r", "l", "success"}`` (return, length, success; 0 elsewhere)
+with mask ``info["_episode"]``, as Gymnasium's RecordEpisodeStatistics gives ``r`` and ``l``.
 
 Seeding: env i's k-th episode is seeded derive_seed(derive_seed(seed, i), k), as the trainer's
 batches are; ``reset(seed=S)`` starts every env afresh from S (and seeds ``np_random``), and
@@ -27,7 +31,8 @@ the batch draws it from ``np_random``, i.e. from the OS's entropy.
 Where it differs from Gymnasium's SyncVectorEnv over the same envs: reset(seed=S) seeds env i
 with derive_seed(S, i), not S + i, and takes no list of seeds; reset(options=...) takes only
 None or {} (no ``reset_mask``); the infos of reset() and of envs autoreset in a step do not
-carry the single envs' reset info; observations are the flat rows for goal envs too (no dict
+carry the single envs' reset info (``episode_seed``, ``episode``: its ``episode`` would
+clash with lfgen's episode statistics); observations are the flat rows for goal envs too (no dict
 observations); there is no ``call``/``get_attr``/``set_attr``; and it is a context manager,
 which Gymnasium's vector envs are not.
 
@@ -109,9 +114,10 @@ class VectorEnv(_gymnasium.VectorEnv):
         """Read-only numpy views of the core's buffers (rebuilt with the core when unpickled)."""
         self._obs, self._rewards, self._terminated, self._truncated, self._final_obs = self._core.views()
         self._episode = self._core.episode_views()
-        self._success, self._success_mask = self._core.step_info_views()
+        self._success, self._success_mask, self._steps = self._core.step_info_views()
+        self._goal = self._core.goal_conditioned
         for a in (self._obs, self._rewards, self._terminated, self._truncated, self._final_obs,
-                  self._success, self._success_mask, *self._episode):
+                  self._success, self._success_mask, self._steps, *self._episode):
             a.flags.writeable = False
 
     def reset(self, *, seed=None, options=None):
@@ -140,6 +146,8 @@ class VectorEnv(_gymnasium.VectorEnv):
         c = self.copy
         keep = (lambda a: a.copy()) if c else (lambda a: a)  # noqa: E731
         info = {"success": keep(self._success), "_success": keep(self._success_mask)}
+        if self._goal:  # lfgen.GoalEnv's step info
+            info["episode_steps"], info["_episode_steps"] = keep(self._steps), keep(self._success_mask)
         if ended:
             done, r, l, s = self._episode
             final = np.full(self.num_envs, None, dtype=object)
@@ -148,6 +156,9 @@ class VectorEnv(_gymnasium.VectorEnv):
             info["final_obs"] = final
             info["_final_obs"] = keep(done)
             info["final_info"] = {"success": keep(s), "_success": keep(done)}
+            if self._goal:  # an ended episode's steps are its length
+                info["final_info"]["episode_steps"] = keep(l)
+                info["final_info"]["_episode_steps"] = keep(done)
             info["_final_info"] = keep(done)
             info["episode"] = {"r": keep(r), "l": keep(l), "success": keep(s)}
             info["_episode"] = keep(done)
@@ -171,7 +182,7 @@ class VectorEnv(_gymnasium.VectorEnv):
 
     # -- pickling and copying: rebuild the core, replay each env's current episode -----------
     _VIEWS = ("_obs", "_rewards", "_terminated", "_truncated", "_final_obs", "_episode",
-              "_success", "_success_mask")
+              "_success", "_success_mask", "_steps")
 
     def __getstate__(self):
         state = {k: v for k, v in self.__dict__.items() if k not in self._VIEWS}

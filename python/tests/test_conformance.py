@@ -365,10 +365,10 @@ def _add_info(n, infos, env_info, i):
 
 class SameStepReference:
     """gymnasium.vector.SyncVectorEnv.step in AutoresetMode.SAME_STEP over single lfgen envs,
-    env i seeded derive_seed(S, i) (lfgen's batch seeding), with what lfgen documents as
-    different: no reset info of autoreset envs, only the step info's success (a goal env's
-    episode_steps is not batched), success present (all masked) also when every episode ended,
-    and flat rows for goal envs' dict observations."""
+    env i seeded derive_seed(S, i) (lfgen's batch seeding), every key of their step infos
+    batched, with what lfgen documents as different: no reset info of autoreset envs, the step
+    info's keys present (all masked) also when every episode ended, and flat rows for goal envs'
+    dict observations."""
 
     def __init__(self, spec, fidelity, n, seed, **options):
         self.envs = [lfgen.make(spec, fidelity, **options) for _ in range(n)]
@@ -393,14 +393,16 @@ class SameStepReference:
         for i, env in enumerate(self.envs):
             obs, rewards[i], term[i], trunc[i], info = env.step(actions[i])
             self.obs[i] = self.row(obs)
-            info = {"success": info["success"]}
+            step_info = info
             if term[i] or trunc[i]:
                 infos = _add_info(self.n, infos, {"final_obs": self.obs[i].copy(), "final_info": info}, i)
                 self.obs[i] = self.row(env.reset()[0])
                 continue
             infos = _add_info(self.n, infos, info, i)
-        if "success" not in infos:  # every episode ended: lfgen still gives the key, all masked
-            infos["success"], infos["_success"] = np.zeros(self.n, dtype=bool), np.zeros(self.n, dtype=bool)
+        if np.all(term | trunc):  # every episode ended: lfgen still gives the keys, all masked
+            for key, value in step_info.items():
+                infos[key] = np.zeros_like(_add_info(self.n, {}, {key: value}, 0)[key])
+                infos[f"_{key}"] = np.zeros(self.n, dtype=bool)
         return self.obs.copy(), rewards, term, trunc, infos
 
 
@@ -475,6 +477,63 @@ def test_vector_env_conformance(spec, fidelity, name):
 
 
 
+def _small(goal, **objects):
+    return {"goal": goal, "objects": objects}
+
+
+_CRAFTER_EASY = _small("navigate", arena={"class": "wall", "width": 4, "height": 4},
+                       trees={"class": "tree", "count": 4}, rocks={"class": "rock", "count": 0},
+                       table={"class": "crafting_table", "count": 0},
+                       robot={"class": "agent", "wood": 0, "stone": 0})
+_CRAFTER_HF_EASY = dict(_CRAFTER_EASY, objects=dict(_CRAFTER_EASY["objects"],
+                                                    arena={"class": "wall", "width": 1, "height": 1}))
+_REACH_EASY = _small("reach", workspace={"class": "wall", "length": 2, "width": 2, "height": 2},
+                     cubes={"class": "object", "count": 1})
+# (domain, fidelity, task, max_steps): episodes that end at different steps of the batch (easy
+# goals reached by random actions) and all at once (the time limit).
+_INFO_CASES = [("crafter", "lf", _CRAFTER_EASY, 8), ("crafter", "lf", None, 5),
+               ("crafter", "hf", _CRAFTER_HF_EASY, 10), ("pick_place", "lf", _REACH_EASY, 6),
+               ("pick_place", "hf", None, 5)]
+
+
+@pytest.mark.parametrize("domain, fidelity, task, max_steps", _INFO_CASES,
+                         ids=[f"{d}-{f}-{'easy' if t else 'target'}" for d, f, t, _ in _INFO_CASES])
+def test_vector_env_infos_are_sync_vector_envs_key_for_key(domain, fidelity, task, max_steps):
+    """Every key of the single env's step info, with its mask, in VectorEnv's step infos and in
+    final_info (with final_obs) at autoreset, equal to SyncVectorEnv's over the same single envs
+    and seeds: pick-and-place's episode_steps included."""
+    spec = os.path.join(SRC, "src", "domains", domain, f"{domain}.yaml")
+    n, seed = 4, 17
+    single = lfgen.make(spec, fidelity, task=task, max_steps=max_steps)
+    single.reset(seed=0)
+    keys = set(single.step(single.action_space.sample())[4])
+    assert ("episode_steps" in keys) == (domain == "pick_place")
+    masked = keys | {f"_{k}" for k in keys}
+    vec = lfgen.VectorEnv(spec, fidelity, num_envs=n, task=task, seed=seed, max_steps=max_steps)
+    ref = SameStepReference(spec, fidelity, n, seed, task=task, max_steps=max_steps)
+    np.testing.assert_array_equal(vec.reset()[0], ref.obs)
+    vec.action_space.seed(5)
+    some, every = 0, 0
+    for t in range(40):
+        actions = vec.action_space.sample()
+        got, want = vec.step(actions), ref.step(actions)
+        for a, b in zip(got[:4], want[:4]):
+            assert data_equivalence(a, b, exact=True), t
+        info = got[4]
+        assert masked <= set(info), (t, sorted(info))
+        ended = got[2] | got[3]
+        if ended.any():
+            assert set(info["final_info"]) == masked, (t, sorted(info["final_info"]))
+            np.testing.assert_array_equal(info["final_info"]["_success"], ended)
+            some += int(not ended.all())
+            every += int(ended.all())
+        mine = {k: v for k, v in info.items() if k not in ("episode", "_episode")}  # lfgen's extra
+        assert data_equivalence(mine, want[4], exact=True), (t, mine, want[4])
+    assert some + every >= 2, (some, every)
+    if task is not None:
+        assert some >= 1  # episodes that ended while others went on
+
+
 def test_vector_env_equals_gymnasiums_sync_vector_env_where_gymnasium_is_installed():
     gym = pytest.importorskip("gymnasium")
     if not hasattr(gym.vector, "AutoresetMode"):
@@ -485,10 +544,6 @@ def test_vector_env_equals_gymnasiums_sync_vector_env_where_gymnasium_is_install
 
         def reset(self, **kwargs):
             return self.env.reset(**kwargs)[0], {}
-
-        def step(self, action):
-            obs, r, te, tr, info = self.env.step(action)
-            return obs, r, te, tr, {"success": info["success"]}
 
     spec, n, seed = os.path.join(SRC, "src", "domains", "crafter", "crafter.yaml"), 3, 5
     sync = gym.vector.SyncVectorEnv(
