@@ -11,6 +11,7 @@
 
 #include "base/parallel.h"
 #include "base/random.h"
+#include "base/run_folder.h"
 #include "experiment/inputs.h"
 #include "experiment/run_files.h"
 #include "rl/agent.h"
@@ -102,6 +103,8 @@ Campaign::Campaign(RunnerOptions options, Comm& comm) : options_(std::move(optio
 void Campaign::open(const Json& config, const Json& inputs, const std::string& what) {
   const std::string& dir = options_.out_dir;
   fs::create_directories(dir);
+  // Not another command's folder (the config tells an experiment's from a fidelity report's).
+  check_run_folder(dir, run_kind_of_config(config));
   lock_ = lock_folder_for_ranks(dir, comm_);
   // config.json first compared only: a folder of another config is refused before its inputs.
   check_folder_config(dir, config, what, false);

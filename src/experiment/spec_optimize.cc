@@ -10,6 +10,7 @@
 #include "base/files.h"
 #include "base/folder_lock.h"
 #include "base/random.h"
+#include "base/run_folder.h"
 #include "curriculum/baselines.h"
 #include "curriculum/beam_search.h"
 #include "experiment/curriculum_trainer.h"
@@ -79,6 +80,7 @@ SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeR
     if (a.log) a.log(line);
   };
   const fs::path out(a.out);
+  check_run_folder(a.out, RunKind::kSearch);  // not another command's folder
   prepare_output_dir(a.out);
   const FolderLock lock(a.out);  // one search per folder at a time
   check_inputs(a.out, search_inputs(spec, agent), "a search");

@@ -24,6 +24,7 @@
 #include "base/kill_point.h"
 #include "base/quote.h"
 #include "base/random.h"
+#include "base/run_folder.h"
 #include "env/vec_env.h"
 #include "rl/checkpoint.h"
 #include "rl/criterion.h"
@@ -212,15 +213,25 @@ class Training {
   }
 
  private:
+  // Whether the run directory holds a finished run: what the read-back below returns without
+  // writing (a config.json to compare, the result, the final checkpoint when it is needed).
+  bool finished_on_disk(const fs::path& config_path) const {
+    return fs::exists(config_path) && fs::exists(result_path_) &&
+           (fs::exists(ckpt_path_) || !run_.needs_final_agent);
+  }
+
   // Creates or checks the run directory and resumes from its checkpoint; the stored result
   // when the run had finished.
   std::optional<TrainResult> open_run_dir() {
     std::error_code ec;
     fs::create_directories(dir_, ec);
     if (ec) throw Error("cannot create run directory '" + run_.dir + "': " + ec.message());
-    lock_ = FolderLock(run_.dir);  // held until train() returns: one writer per run
+    check_run_folder(run_.dir, RunKind::kTraining);  // not another command's folder
     const Json config = config_json(agent_, tasks_, stop_, budget_, run_);
     const fs::path config_path = dir_ / "config.json";
+    // Held until train() returns: one writer per run. A finished run is only read back, so it
+    // takes no lock (which needs a writable folder): it reads back from a read-only disk too.
+    if (!finished_on_disk(config_path)) lock_ = FolderLock(run_.dir);
     if (fs::exists(config_path)) {
       if (const Json old = parse_json_file(config_path); old != config) {
         // A larger budget is not a continuation: PPO's learning-rate decay, the evaluations'
