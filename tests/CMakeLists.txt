@@ -8,6 +8,15 @@ if(TARGET cli_test)
   endif()
 endif()
 
+# Run folders at the command line: each command refuses another's folder; read-only read-back.
+if(LFGEN_WITH_TORCH)
+  lfgen_test(cli_run_folder_test cli/run_folder_cli_test.cc cli/run_cli.cc)
+  if(TARGET cli_run_folder_test)
+    target_compile_definitions(cli_run_folder_test PRIVATE LFGEN_CLI="$<TARGET_FILE:lfgen_cli>")
+    add_dependencies(cli_run_folder_test lfgen_cli)
+  endif()
+endif()
+
 # cmake --install into a temporary prefix, then build a consumer with find_package(lfgen).
 add_test(NAME install_and_find_package
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
