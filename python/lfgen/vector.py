@@ -31,8 +31,8 @@ the batch draws it from ``np_random``, i.e. from the OS's entropy.
 Where it differs from Gymnasium's SyncVectorEnv over the same envs: reset(seed=S) seeds env i
 with derive_seed(S, i), not S + i, and takes no list of seeds; reset(options=...) takes only
 None or {} (no ``reset_mask``); the infos of reset() and of envs autoreset in a step do not
-carry the single envs' reset info (``episode_seed``, ``episode``: its ``episode`` would
-clash with lfgen's episode statistics); observations are the flat rows for goal envs too (no dict
+carry the single envs' reset info (``episode_seed``, ``episode``: its ``episode`` would clash
+with lfgen's episode statistics); observations are the flat rows for goal envs too (no dict
 observations); there is no ``call``/``get_attr``/``set_attr``; and it is a context manager,
 which Gymnasium's vector envs are not.
 
@@ -147,7 +147,8 @@ class VectorEnv(_gymnasium.VectorEnv):
         keep = (lambda a: a.copy()) if c else (lambda a: a)  # noqa: E731
         info = {"success": keep(self._success), "_success": keep(self._success_mask)}
         if self._goal:  # lfgen.GoalEnv's step info
-            info["episode_steps"], info["_episode_steps"] = keep(self._steps), keep(self._success_mask)
+            info["episode_steps"] = keep(self._steps)
+            info["_episode_steps"] = keep(self._success_mask)
         if ended:
             done, r, l, s = self._episode
             final = np.full(self.num_envs, None, dtype=object)
