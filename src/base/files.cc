@@ -50,10 +50,27 @@ std::string read_file(const std::string& path, std::size_t max_bytes) {
   return bytes;
 }
 
-void prepare_output_dir(const std::string& dir) {
+bool folder_writable(const std::string& dir) {
+  return ::access(dir.c_str(), W_OK) == 0;
+}
+
+void write_file_if_changed(const std::string& path, const std::string& bytes) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_regular_file(path, ec) && fs::file_size(path, ec) == bytes.size() && !ec &&
+      read_file(path) == bytes) {
+    return;
+  }
+  write_file_atomic(path, bytes);
+}
+
+void prepare_output_dir(const std::string& dir, const std::string& finished) {
   namespace fs = std::filesystem;
   const std::string folder = "output folder " + quote(dir);
   std::error_code ec;
+  if (!finished.empty() && fs::exists(fs::path(dir) / finished, ec) && !folder_writable(dir)) {
+    return;  // a finished run, read back without writing
+  }
   fs::create_directories(dir, ec);
   if (ec) throw Error("cannot create " + folder + ": " + ec.message() + "; choose another --out");
   if (!fs::is_directory(dir, ec)) {

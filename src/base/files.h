@@ -23,10 +23,18 @@ std::string read_file(const std::string& path,
 // Makes `dir` (and its parents) if missing and checks that a file can be written in it; throws
 // lfgen::Error naming the folder, the reason and the remedy otherwise. Commands call it on
 // their output folder before any work, so that an unwritable --out fails at once, not hours in.
-void prepare_output_dir(const std::string& dir);
+// With `finished` (a file name), a folder that holds that file (a finished run's last output)
+// may be unwritable: reading a finished run back writes nothing (write_file_if_changed), so it
+// works on a read-only disk; whatever it would have to write fails naming the file.
+void prepare_output_dir(const std::string& dir, const std::string& finished = "");
+// Whether this process may create files in `dir` (access(2), W_OK).
+bool folder_writable(const std::string& dir);
 // Writes `bytes` to `path` atomically (PATH.tmp, then rename), creating missing parent
 // folders; throws lfgen::Error naming the file on failure. An existing file stays as it was
 // until the new one is complete.
 void write_file_atomic(const std::string& path, const std::string& bytes);
+// write_file_atomic, unless `path` already holds exactly `bytes`: a command that reads a finished
+// run back and finds its outputs as they were writes nothing.
+void write_file_if_changed(const std::string& path, const std::string& bytes);
 
 }  // namespace lfgen

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/files.h"
 #include "cli/command.h"
 #include "cli/plot_script.h"
 #include "experiment/runner.h"
@@ -46,7 +47,8 @@ void setup_experiment(CLI::App& app) {
     std::cout << "summary: " << r.summary_path << "\n";
     if (!a->no_plot) {
       const std::string png = (std::filesystem::path(a->out) / "curves.png").string();
-      draw_curves(a->out, png);
+      // A finished experiment on a read-only disk keeps the figure it has.
+      if (folder_writable(a->out) || !std::filesystem::exists(png)) draw_curves(a->out, png);
       std::cout << "plot: " << png << "\n";
     }
   });

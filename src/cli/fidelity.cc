@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "base/files.h"
 #include "cli/command.h"
 #include "cli/plot_script.h"
 #include "experiment/fidelity.h"
@@ -59,7 +60,10 @@ void setup_fidelity(CLI::App& app) {
     }
     if (!a->no_plot) {
       const std::string png = (std::filesystem::path(a->out) / "fidelity.png").string();
-      draw_fidelity_scatter(a->out, png);
+      // A finished report on a read-only disk keeps the figure it has.
+      if (folder_writable(a->out) || !std::filesystem::exists(png)) {
+        draw_fidelity_scatter(a->out, png);
+      }
       std::cout << "plot: " << png << "\n";
     }
   });

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "base/files.h"
 #include "base/parallel.h"
 #include "base/random.h"
 #include "base/run_folder.h"
@@ -107,7 +108,10 @@ void Campaign::open(const Json& config, const Json& inputs, const std::string& w
   fs::create_directories(dir);
   // Not another command's folder (the config tells an experiment's from a fidelity report's).
   check_run_folder(dir, run_kind_of_config(config));
-  lock_ = lock_folder_for_ranks(dir, comm_);
+  // A folder this process cannot write it cannot damage either: it is read back unlocked (a
+  // finished campaign writes nothing then), and whatever it would have to write fails naming the
+  // file (a run to go on with, its own lock).
+  if (folder_writable(dir)) lock_ = lock_folder_for_ranks(dir, comm_);
   // config.json first compared only: a folder of another config is refused before its inputs.
   check_folder_config(dir, config, what, false);
   check_inputs(dir, inputs, what, writer());

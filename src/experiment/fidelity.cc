@@ -64,7 +64,7 @@ FidelityResult run_fidelity(const std::string& spec_path, const FidelityConfig& 
       candidates.back()->prepare();
     }
   }
-  prepare_output_dir(options.out_dir);
+  prepare_output_dir(options.out_dir, "fidelity.json");
   FidelityResult result = main.run();
   if (!option) return result;
   // Each candidate's LF runs (its HF runs are the main report's, read back); the spec's own X
@@ -81,8 +81,8 @@ FidelityResult run_fidelity(const std::string& spec_path, const FidelityConfig& 
   if (comm.rank() != 0) return result;
   auto [doc, md] = calibration_report(fs::absolute(spec_path).lexically_normal().string(), spec,
                                       *option, scores);
-  write_file_atomic((out / "calibration.json").string(), doc.dump(2) + "\n");
-  write_file_atomic((out / "calibration.md").string(), md);
+  write_file_if_changed((out / "calibration.json").string(), doc.dump(2) + "\n");
+  write_file_if_changed((out / "calibration.md").string(), md);
   result.calibration = doc;
   result.calibration_markdown = md;
   return result;

@@ -157,9 +157,10 @@ FidelityResult FidelityReport::write_report(const std::vector<RunRecord>& record
       "\nQualification in wall-clock seconds (timing.json): {} of {} tasks ({}) reached the "
       "threshold sooner in LF.\n",
       static_cast<int>(std::lround(q_seconds * n)), n, number(q_seconds));
-  write_file_atomic((out_ / "fidelity.json").string(), report.dump(2) + "\n");
-  write_file_atomic((out_ / "timing.json").string(), timing.dump(2) + "\n");
-  write_file_atomic((out_ / "fidelity.md").string(), md);
+  // Only what changed: a finished report read back writes nothing (a read-only disk too).
+  write_file_if_changed((out_ / "fidelity.json").string(), report.dump(2) + "\n");
+  write_file_if_changed((out_ / "timing.json").string(), timing.dump(2) + "\n");
+  write_file_if_changed((out_ / "fidelity.md").string(), md);
   FidelityResult result;
   result.report = report;
   result.markdown = md;

@@ -49,7 +49,7 @@ FidelityResult FidelityReport::run() {
   }
   prepare();
   if (campaign_.writer()) {
-    write_file_atomic((out_ / "tasks.json").string(), tasks_json().dump(2) + "\n");
+    write_file_if_changed((out_ / "tasks.json").string(), tasks_json().dump(2) + "\n");
   }
   const std::vector<RunKey> keys = plan();
   const auto records = campaign_.run_all(

@@ -150,7 +150,7 @@ RaceResult run_race(const std::vector<int>& tasks, const RaceTrainer& train,
                     {"winner", out.winner},
                     {"charged", out.charged},
                     {"overhead", out.overhead}};
-  if (!state_path.empty()) write_file_atomic(state_path, out.record.dump(2) + "\n");
+  if (!state_path.empty()) write_file_if_changed(state_path, out.record.dump(2) + "\n");
   return out;
 }
 

@@ -35,8 +35,10 @@ namespace {
 std::string slurp(const fs::path& p) {
   return read_file(p.string());
 }
+// Every file the experiment writes is written only when it changes: a finished experiment read
+// back writes nothing, so it reads back from a read-only disk too.
 void write_atomic(const fs::path& p, const std::string& text) {
-  write_file_atomic(p.string(), text);
+  write_file_if_changed(p.string(), text);
 }
 
 constexpr const char* kRedoSearch =
@@ -541,7 +543,7 @@ ExperimentResult run_experiment_file(const std::string& config_path, const Runne
                                      Comm& comm) {
   const ExperimentConfig cfg = load_experiment_config(config_path);
   Experiment experiment(cfg, options, comm);  // every check before work, before the folder
-  prepare_output_dir(options.out_dir);
+  prepare_output_dir(options.out_dir, "summary.json");
   return experiment.run();
 }
 

@@ -168,5 +168,27 @@ TEST(CliRunFolderTest, AFinishedRunReadsBackFromAReadOnlyFolderWithoutTheLock) {
   EXPECT_TRUE(fs::exists(cut + "/result.json"));
 }
 
+// A finished experiment and a finished fidelity report read back from a read-only folder too:
+// every file they write is written only when it changes, and nothing changes.
+TEST(CliRunFolderTest, AFinishedExperimentAndReportReadBackFromAReadOnlyFolder) {
+  const std::string dir = temp_dir("read_only_campaigns");
+  const std::string cli = "cd '" + source_dir() + "' && '" + LFGEN_CLI + "' ";
+  for (const Command& c : commands(dir)) {
+    if (c.program != "lfgen experiment" && c.program != "lfgen fidelity") continue;
+    const std::string out = dir + "/" + c.program.substr(6);
+    ASSERT_EQ(run_cli(c.args + " --out " + out).status, 0) << c.program;
+    const auto back = run_cli(c.args + " --out " + out);  // the read-back on a writable folder
+    ASSERT_EQ(back.status, 0) << back.err;
+    const auto files = snapshot(out);
+    const int status =
+        read_only(out, cli + c.args + " --out " + out + " >'" + dir + "/out' 2>'" + dir + "/err'");
+    if (status == 98) GTEST_SKIP() << "no read-only folder can be made on this machine";
+    ASSERT_NE(status, 97) << "the folder was still writable";
+    EXPECT_EQ(status, 0) << c.program << ": " << slurp(dir + "/err");
+    EXPECT_EQ(slurp(dir + "/out"), back.out) << c.program;
+    EXPECT_EQ(snapshot(out), files) << c.program << " wrote in its finished folder";
+  }
+}
+
 }  // namespace
 }  // namespace lfgen::testing
