@@ -153,7 +153,7 @@ PY
     rc=$?
     set -e
     [ "$rc" -eq 2 ] || fail "a bad pick-place declaration exited $rc, not 2"
-    grep -q "pp_bad.yaml:[0-9]*: lf_dynamics.entities.on.floor_probability: must be a probability in \[0, 1\]" "$work/pp_bad.err" \
+    grep -q "pp_bad.yaml:[0-9]*: lf_dynamics.entities\[2\].on.floor_probability: must be a probability in \[0, 1\]" "$work/pp_bad.err" \
       || fail "bad pick-place declaration message: $(cat "$work/pp_bad.err")"
     ;;
   optimize_jobs)

@@ -15,7 +15,7 @@ namespace lfgen::cli {
 
 bool names_an_env(const EnvRequest& request) {
   return !request.spec_path.empty() || !request.fidelity.empty() || !request.task_path.empty() ||
-         !request.layout_path.empty();
+         !request.layout_path.empty() || !request.role.empty();
 }
 
 BuiltEnv build_env(const EnvRequest& request) {
@@ -30,6 +30,9 @@ BuiltEnv build_env(const EnvRequest& request) {
     r.overrides.layout = parse_json(read_file(request.layout_path, kMaxInputFileBytes),
                                     "layout file " + quote(request.layout_path));
   }
+  if (!request.role.empty()) {
+    r.role = request.role == "source" ? env::TaskRole::kSource : env::TaskRole::kTarget;
+  }
   return env::make_spec_env(spec, r);
 }
 
@@ -42,6 +45,11 @@ void add_env_request_options(CLI::App& cmd, EnvRequest& request, bool required) 
                  "task file (JSON); default: the target task of that fidelity");
   cmd.add_option("--layout", request.layout_path,
                  "fixed layout (JSON, the env's layout form) for every episode");
+  cmd.add_option("--role", request.role,
+                 "source or target: run the task as a curriculum's source task (its source-only "
+                 "event rewards given) or as the target; default: target for the fidelity's "
+                 "target task, else source")
+      ->check(CLI::IsMember({"source", "target"}));
 }
 
 }  // namespace lfgen::cli

@@ -21,11 +21,14 @@ struct EnvRequest {
   std::string fidelity;     // "lf" | "hf"
   std::string task_path;    // empty: the fidelity's target task
   std::string layout_path;  // empty: random placement
+  // "source" or "target": the task's role (a source task is rewarded its source-only events);
+  // empty: target for the fidelity's target task, else source.
+  std::string role;
 };
 
 using BuiltEnv = env::SpecEnv;
 
-// Whether any of --spec, --fidelity, --task and --layout was given: `render --policy` and
+// Whether any of --spec, --fidelity, --task, --layout and --role was given: `render --policy` and
 // `rollout --policy` take the run's own env and refuse them.
 bool names_an_env(const EnvRequest& request);
 
@@ -33,7 +36,7 @@ bool names_an_env(const EnvRequest& request);
 // layout, options; a task the env cannot build).
 BuiltEnv build_env(const EnvRequest& request);
 
-// Adds --spec, --fidelity, --task and --layout, filling `request`; `required`: --spec and
+// Adds --spec, --fidelity, --task, --layout and --role, filling `request`; `required`: --spec and
 // --fidelity must be given (render checks them itself: --policy needs neither).
 void add_env_request_options(CLI::App& cmd, EnvRequest& request, bool required = true);
 

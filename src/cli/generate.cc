@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.h"
+#include "env/spec_env.h"
 #include "lfgen/discretization_option.h"
 #include "lfgen/lf_gen.h"
 #include "oomdp/spec.h"
@@ -29,6 +30,7 @@ void setup_generate(CLI::App& app) {
                   "spec's lf_gen.discretization, e.g. the one lfgen fidelity --calibrate chose");
   cmd->callback([spec_path, out, x] {
     auto spec = oomdp::load_spec(*spec_path);
+    env::check_spec_env_options(spec);  // as rollout and optimize would, with the line
     if (!x->empty()) {
       const auto d = parse_discretization_option(*x, spec, "--discretization", 1);
       spec = with_discretization(spec, d.params, d.values.front());

@@ -1,5 +1,5 @@
 // lfgen rollout --spec SPEC --fidelity lf|hf [--task T.json] [--layout L.json] [--steps N]
-//               [--seed S] [--actions 0,3,4,...] [--trace]
+//               [--seed S] [--actions 0,3,4,...] [--trace] [--role source|target]
 // lfgen rollout --policy RUN_DIR [--stochastic] [--steps N] [--seed S] [--trace]
 // Steps the fidelity's env on a task, with a uniformly random policy or the given actions
 // (played in order, repeated if --steps asks for more), resetting when an episode ends (episode
@@ -9,8 +9,10 @@
 // bounds. --policy plays a trained run's policy (rl/run_policy.h) in the env of the run's last
 // task, greedy, or with --stochastic as it explored in training (its random stream seeded from
 // --seed), the episodes seeded as above, so `lfgen render --policy` shows the same episodes.
-// --trace prints one JSON line per step; the last line is always a JSON summary with
-// steps_per_second.
+// --trace prints one JSON line per step; the first step of each episode carries "reset": the
+// episode's seed, the task's role, layout_json() and state_json() at reset (a declared env's
+// counters), so that the episode can be rebuilt from the trace alone. The last line is always a
+// JSON summary with steps_per_second. --role source|target runs the task in that role.
 #include <algorithm>
 #include <chrono>
 #include <functional>
@@ -117,7 +119,7 @@ void run_rollout(const RolloutArgs& args) {
     if (names_an_env(args.request) || !args.actions.empty()) {
       throw Error(
           "rollout --policy plays the run's own task in its own env: leave out --spec, "
-          "--fidelity, --task, --layout and --actions");
+          "--fidelity, --task, --layout, --role and --actions");
     }
 #ifdef LFGEN_WITH_TORCH
     run = rl::load_run_policy(args.policy);
@@ -154,7 +156,20 @@ void run_rollout(const RolloutArgs& args) {
   std::vector<float> obs(env.observation_space().flat_size());
   Rng policy(derive_seed(args.seed, 0xA11CE));
   long long episode = 0;
-  env.reset(derive_seed(args.seed, episode), obs);
+  const std::string role = chosen.about.value("source_task", false) ? "source" : "target";
+  // What the trace's next step line carries of the reset before it.
+  Json reset_record;
+  const auto reset = [&] {
+    const std::uint64_t seed = derive_seed(args.seed, episode);
+    env.reset(seed, obs);
+    if (args.trace) {
+      reset_record = Json{{"seed", seed},
+                          {"role", role},
+                          {"layout", env.layout_json()},
+                          {"state", env.state_json()}};
+    }
+  };
+  reset();
   double ep_return = 0.0, sum_return = 0.0, sum_length = 0.0;
   long long finished = 0, successes = 0;
   const auto t0 = std::chrono::steady_clock::now();
@@ -181,9 +196,12 @@ void run_rollout(const RolloutArgs& args) {
                 {"truncated", r.truncated},
                 {"success", r.success}};
       const Json state = env.state_json();
-      for (const char* key : {"agent", "inventory", "effector", "object", "gripper", "held"}) {
+      for (const char* key :
+           {"agent", "inventory", "counters", "effector", "object", "gripper", "held"}) {
         if (state.contains(key)) line[key] = state[key];
       }
+      if (!reset_record.is_null()) line["reset"] = std::move(reset_record);
+      reset_record = Json();
       std::cout << line.dump() << "\n";
     }
     if (r.done()) {
@@ -192,7 +210,8 @@ void run_rollout(const RolloutArgs& args) {
       sum_return += ep_return;
       sum_length += env.episode_steps();
       ep_return = 0.0;
-      env.reset(derive_seed(args.seed, ++episode), obs);
+      ++episode;
+      reset();
     }
   }
   const double seconds =

@@ -3,6 +3,12 @@
 
 namespace lfgen::oomdp {
 
+std::vector<std::string> LfDynamics::option_names() const {
+  std::vector<std::string> out = {"max_steps", step_option, goal_option};
+  for (const auto& e : events) out.push_back(e.option);
+  return out;
+}
+
 int LfDynamics::entity_of(const std::string& cls) const {
   for (std::size_t i = 0; i < entities.size(); ++i) {
     if (entities[i].cls == cls) return static_cast<int>(i);

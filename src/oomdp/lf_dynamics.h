@@ -178,6 +178,9 @@ struct LfDynamics {
   int max_steps = 100;
   std::string source;  // the declaration as written, as JSON text (spec_content_json)
 
+  // The env options the declaration's env accepts: max_steps, the step and goal rewards' and
+  // one per rewarded event (docs/lf_dynamics.md, "rewards").
+  std::vector<std::string> option_names() const;
   // The first entity of class `cls`, -1 when none.
   int entity_of(const std::string& cls) const;
   // The entity named `name`, -1 when none.

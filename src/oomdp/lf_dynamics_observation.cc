@@ -16,85 +16,101 @@ void DynamicsReader::read_observation(const YAML::Node& obs) {
   const std::string k = "lf_dynamics.observation";
   if (!obs.IsSequence()) r_.fail(obs, k, "must be a list of blocks, e.g. [{beams: 8, ...}]");
   bool beams = false, counters = false;
-  for (const auto& b : obs) {
-    r_.require_map(b, k,
+  for (std::size_t index = 0; index < obs.size(); ++index) {
+    const YAML::Node b = obs[index];
+    // Keys under the list carry the block's index: lf_dynamics.observation[1].high.
+    const std::string bk = fmt::format("{}[{}]", k, index);
+    r_.require_map(b, bk,
                    "a block is {beams: N, range: R, classes: [...]}, {counters: [...]}, "
                    "{positions: [...]} or {flags: [...]}");
     if (b["beams"].IsDefined()) {
       d_.blocks.push_back({ObsBlockKind::kBeams, {}, {}});
-      r_.check_keys(b, k, {"beams", "range", "classes"});
-      if (beams) r_.fail(b, k, "one beams block at most");
+      r_.check_keys(b, bk, {"beams", "range", "classes"});
+      if (beams) r_.fail(b, bk, "one beams block at most");
       beams = true;
-      d_.beams = small_int(b["beams"], k + ".beams", 4, 8);
+      d_.beams = small_int(b["beams"], bk + ".beams", 4, 8);
       if (d_.beams != 4 && d_.beams != 8) {
-        r_.fail(b["beams"], k + ".beams", "must be 8 (45-degree steps) or 4 (90-degree steps)");
+        r_.fail(b["beams"], bk + ".beams", "must be 8 (45-degree steps) or 4 (90-degree steps)");
       }
-      if (d_.headings == 0) r_.fail(b, k + ".beams", "beams need a heading (agent.headings: 4)");
-      d_.beam_range = r_.number(r_.require(b, "range", k, "range: R (cells)"), k + ".range");
+      if (d_.headings == 0) r_.fail(b, bk + ".beams", "beams need a heading (agent.headings: 4)");
+      d_.beam_range = r_.number(r_.require(b, "range", bk, "range: R (cells)"), bk + ".range");
       if (!(d_.beam_range > 0) || d_.beam_range > 1000) {
-        r_.fail(b["range"], k + ".range", "must be a number of cells in (0, 1000]");
+        r_.fail(b["range"], bk + ".range", "must be a number of cells in (0, 1000]");
       }
-      const YAML::Node cl = r_.require(b, "classes", k, "list the classes the beams see");
+      const YAML::Node cl = r_.require(b, "classes", bk, "list the classes the beams see");
       if (!cl.IsSequence() || cl.size() == 0) {
-        r_.fail(cl, k + ".classes", "must list classes on the grid, one slot each");
+        r_.fail(cl, bk + ".classes", "must list classes on the grid, one slot each");
       }
       for (const auto& c : cl) {
-        const std::string name = known_class(c, k + ".classes").name;
+        const std::string name = known_class(c, bk + ".classes").name;
         const std::uint64_t kinds =
             name == d_.border ? (1ULL << kKindBorder) : d_.kinds_of_class(name);
         if (kinds == 0) {
-          r_.fail(c, k + ".classes",
+          r_.fail(c, bk + ".classes",
                   quote(name) +
                       " is never on the grid (neither grid.border nor an entity that occupies "
                       "a cell), so its slot would always be 0");
         }
         for (std::uint64_t seen : d_.beam_slots) {
-          if (seen == kinds) r_.fail(c, k + ".classes", quote(name) + " is listed twice");
+          if (seen == kinds) r_.fail(c, bk + ".classes", quote(name) + " is listed twice");
         }
         d_.beam_slots.push_back(kinds);
       }
     } else if (b["positions"].IsDefined()) {
-      r_.check_keys(b, k, {"positions"});
+      r_.check_keys(b, bk, {"positions"});
       const YAML::Node pl = b["positions"];
       if (!pl.IsSequence() || pl.size() == 0) {
-        r_.fail(pl, k + ".positions", "must list the agent or entities, e.g. [agent, cube]");
+        r_.fail(pl, bk + ".positions", "must list the agent or entities, e.g. [agent, cube]");
       }
       if (d_.cell_size == 0.0) {
-        r_.fail(b, k + ".positions",
+        r_.fail(b, bk + ".positions",
                 "positions are in metres: give grid.cell_size (metres per cell)");
       }
       ObsBlock block{ObsBlockKind::kPositions, {}, {}};
       for (const auto& n : pl) {
-        const std::string name = r_.string(n, k + ".positions");
-        block.bodies.push_back(name == "agent" ? -1 : earlier_token(n, k + ".positions", nullptr));
+        const std::string name = r_.string(n, bk + ".positions");
+        block.bodies.push_back(name == "agent" ? -1 : earlier_token(n, bk + ".positions", nullptr));
       }
       d_.blocks.push_back(std::move(block));
     } else if (b["flags"].IsDefined()) {
-      r_.check_keys(b, k, {"flags"});
+      r_.check_keys(b, bk, {"flags"});
       const YAML::Node fl = b["flags"];
       if (!fl.IsSequence() || fl.size() == 0) {
-        r_.fail(fl, k + ".flags", "must list expressions, e.g. [closed, \"held(cube)\"]");
+        r_.fail(fl, bk + ".flags", "must list expressions, e.g. [closed, \"held(cube)\"]");
       }
       ObsBlock block{ObsBlockKind::kFlags, {}, {}};
-      for (const auto& n : fl) block.flags.push_back(compile(n, k + ".flags", true));
+      for (const auto& n : fl) block.flags.push_back(compile(n, bk + ".flags", true));
       d_.blocks.push_back(std::move(block));
     } else if (b["counters"].IsDefined()) {
       d_.blocks.push_back({ObsBlockKind::kCounters, {}, {}});
-      r_.check_keys(b, k, {"counters", "high"});
-      if (counters) r_.fail(b, k, "one counters block at most");
+      r_.check_keys(b, bk, {"counters", "high"});
+      if (counters) r_.fail(b, bk, "one counters block at most");
       counters = true;
       const YAML::Node cl = b["counters"];
-      if (!cl.IsSequence()) r_.fail(cl, k + ".counters", "must list counters");
+      if (!cl.IsSequence()) r_.fail(cl, bk + ".counters", "must list counters");
       for (const auto& c : cl) {
         d_.observed_counters.push_back(
-            counter_named(r_.string(c, k + ".counters"), c, k + ".counters"));
+            counter_named(r_.string(c, bk + ".counters"), c, bk + ".counters"));
       }
       if (const YAML::Node h = b["high"]; h.IsDefined()) {
-        d_.counter_high = r_.number(h, k + ".high");
-        if (!(d_.counter_high > 0)) r_.fail(h, k + ".high", "must be > 0");
+        d_.counter_high = r_.number(h, bk + ".high");
+        if (!(d_.counter_high > 0)) r_.fail(h, bk + ".high", "must be > 0");
+      }
+      // Counters are held in [0, max] (the env clamps them), so the block's bounds [0, high]
+      // hold every value when no observed counter's max is above high.
+      for (std::size_t i = 0; i < d_.observed_counters.size(); ++i) {
+        const DeclaredCounter& c = d_.counters[d_.observed_counters[i]];
+        if (c.max > d_.counter_high) {
+          r_.fail(b["high"].IsDefined() ? b["high"] : cl[i], bk + ".high",
+                  fmt::format("counter {} may reach its max {}, above high {}, and the "
+                              "observation would leave its bounds [0, high]; give high: {} or "
+                              "more, or {}: {{max: {}}} or less under agent.counters",
+                              quote(c.name), c.max, d_.counter_high, c.max, escape(c.name),
+                              d_.counter_high));
+        }
       }
     } else {
-      r_.fail(b, k, "unknown block; valid blocks: beams, counters, positions, flags");
+      r_.fail(b, bk, "unknown block; valid blocks: beams, counters, positions, flags");
     }
   }
   if (d_.blocks.empty()) r_.fail(obs, k, "the observation is empty");

@@ -138,12 +138,16 @@ void DynamicsReader::read_grid(const YAML::Node& g) {
 }
 
 void DynamicsReader::read_entities(const YAML::Node& list) {
-  const std::string k = "lf_dynamics.entities";
+  const std::string list_key = "lf_dynamics.entities";
   if (!list.IsDefined()) return;
   if (!list.IsSequence()) {
-    r_.fail(list, k, "must be a list, e.g. [{class: tree, count: tree.count, layout: trees}]");
+    r_.fail(list, list_key,
+            "must be a list, e.g. [{class: tree, count: tree.count, layout: trees}]");
   }
-  for (const auto& e : list) {
+  for (std::size_t index = 0; index < list.size(); ++index) {
+    const YAML::Node e = list[index];
+    // Keys under the list carry the entity's index: lf_dynamics.entities[2].count.
+    const std::string k = fmt::format("{}[{}]", list_key, index);
     r_.require_map(e, k, "e.g. {class: tree, count: tree.count, layout: trees}");
     r_.check_keys(e, k,
                   {"class", "count", "max", "layout", "shape", "color", "name", "occupies", "on",

@@ -102,7 +102,7 @@ TEST(LfDynamics, RefusesUnknownKeys) {
   expect_refused("max_steps: 100", "max_step: 100",
                  {"lf_dynamics.max_step", "unknown key", "valid keys here: grid, entities"});
   expect_refused("layout: rocks,", "layuot: rocks,",
-                 {"lf_dynamics.entities.layuot", "valid keys here: class, count, max, layout"});
+                 {"lf_dynamics.entities[1].layuot", "valid keys here: class, count, max, layout"});
   expect_refused("attempts: 64", "tries: 64", {"lf_dynamics.placement.tries", "attempts"});
   expect_refused("{option: break_bonus, value: 50, source_tasks_only: true}",
                  "{option: break_bonus, value: 50, source_only: true}",
@@ -111,9 +111,9 @@ TEST(LfDynamics, RefusesUnknownKeys) {
 
 TEST(LfDynamics, RefusesClassesAndParametersThatDoNotExist) {
   expect_refused("- {class: rock,", "- {class: stone,",
-                 {"lf_dynamics.entities.class", "'stone' names no class", "tree, rock"});
+                 {"lf_dynamics.entities[1].class", "'stone' names no class", "tree, rock"});
   expect_refused("count: rock.count", "count: rock.size",
-                 {"lf_dynamics.entities.count", "'rock.size' names no parameter",
+                 {"lf_dynamics.entities[1].count", "'rock.size' names no parameter",
                   "the parameters of rock are: rock.count"});
   expect_refused("size: [wall.width, wall.height]", "size: [wall.width, wall.depth]",
                  {"lf_dynamics.grid.size", "'wall.depth' names no parameter", "wall.height"});
@@ -121,30 +121,31 @@ TEST(LfDynamics, RefusesClassesAndParametersThatDoNotExist) {
                  {"lf_dynamics.agent.counters.wood.init", "agent.wood, agent.stone"});
   expect_refused(
       "faced(crafting_table) and wood >= 2", "faced(crafting_table) and wod >= 2",
-      {"lf_dynamics.actions.craft.when", "'wod' names no counter", "wood, stone, stone_axe"});
+      {"lf_dynamics.actions.craft[0].when", "'wod' names no counter", "wood, stone, stone_axe"});
   expect_refused("classes: [wall, tree, rock, crafting_table]",
                  "classes: [wall, tree, rock, table]",
-                 {"lf_dynamics.observation.classes", "'table' names no class"});
+                 {"lf_dynamics.observation[0].classes", "'table' names no class"});
   expect_refused("counters: [wood, stone, stone_axe]", "counters: [wood, stone, axe]",
-                 {"lf_dynamics.observation.counters", "'axe' names no counter"});
+                 {"lf_dynamics.observation[1].counters", "'axe' names no counter"});
 }
 
 TEST(LfDynamics, RefusesRulesThatCanNeverFire) {
   // A class that is never on the grid.
   expect_refused("- when: faced(rock)", "- when: faced(agent)",
-                 {"lf_dynamics.actions.break.when", "class 'agent' is never on the grid",
+                 {"lf_dynamics.actions.break[1].when", "class 'agent' is never on the grid",
                   "on the grid are: wall, tree, rock, crafting_table, any"});
   // A condition that is always false.
   expect_refused("- when: faced(rock)", "- when: 1 > 2",
-                 {"lf_dynamics.actions.break.when", "always false", "can never fire"});
+                 {"lf_dynamics.actions.break[1].when", "always false", "can never fire"});
   // A rule after one that always fires.
   expect_refused("- when: faced(tree)", "- when: 1 < 2",
-                 {"lf_dynamics.actions.break", "can never fire", "the rule before it"}, false);
+                 {"lf_dynamics.actions.break[1]", "can never fire", "the rule before it"}, false);
   // An event that no rule raises, and an event raised without a reward.
   expect_refused("\"event useful_break if rocks_broken <= min(1, rock.count)\"",
                  "\"event useless_break if rocks_broken <= min(1, rock.count)\"",
-                 {"event 'useless_break' is raised but has no reward", "declared: useful_break"},
-                 false);
+                 {"lf_dynamics.actions.break[1].do[3]",
+                  "action 'break' raises event 'useless_break', which has no reward",
+                  "declared: useful_break"});
 }
 
 TEST(LfDynamics, RefusesGoalsThatAreNotInGoals) {
@@ -175,15 +176,15 @@ TEST(LfDynamics, RefusesMalformedExpressionsAndEffects) {
   expect_refused("craft: crafted >= 1", "craft: min(crafted) >= 1",
                  {"min takes two values: min(a, b)"});
   expect_refused("- do: [move forward]", "- do: [move backward]",
-                 {"lf_dynamics.actions.forward.do", "'move backward' is not an effect",
+                 {"lf_dynamics.actions.forward[0].do[0]", "'move backward' is not an effect",
                   "move forward, turn left"});
   expect_refused(
       "count: tree.count", "count: tree.count + wood",
-      {"lf_dynamics.entities.count", "'wood' is not class.parameter", "task parameters only"});
+      {"lf_dynamics.entities[0].count", "'wood' is not class.parameter", "task parameters only"});
   expect_refused("{spacing: no_shared_edge, connected: true, attempts: 64, fallback: packing}",
                  "{spacing: no_shared_edge, connected: true, attempts: 64}",
                  {"lf_dynamics.placement.fallback", "fallback: packing"});
-  expect_refused("beams: 8,", "beams: 6,", {"lf_dynamics.observation.beams", "must be 8"});
+  expect_refused("beams: 8,", "beams: 6,", {"lf_dynamics.observation[0].beams", "must be 8"});
   expect_refused("craft: crafted >= 1", "craft: " + std::string(5000, '(') + "1",
                  {"lf_dynamics.goals.craft", "nests deeper than 64 levels"});
   expect_refused("craft: crafted >= 1",
@@ -252,40 +253,41 @@ TEST(LfDynamics, RefusesBad3DGridsTokensAndPlacements) {
   expect_pick_place_refused("headings: 0", "headings: 4",
                             {"lf_dynamics.agent.headings", "3D grid has no heading"});
   expect_pick_place_refused("max: 1, on: floor,\n", "max: 1, on: ceiling,\n",
-                            {"lf_dynamics.entities.on", "'ceiling' is not a region",
+                            {"lf_dynamics.entities[0].on", "'ceiling' is not a region",
                              "any, floor, {floor_probability: P}"});
   expect_pick_place_refused("on: {floor_probability: 0.3}", "on: {floor_probability: 1.3}",
-                            {"lf_dynamics.entities.on.floor_probability", "[0, 1]"});
+                            {"lf_dynamics.entities[2].on.floor_probability", "[0, 1]"});
   expect_pick_place_refused("on: {floor_probability: 0.3}", "on: {floor_chance: 0.3}",
-                            {"lf_dynamics.entities.on.floor_chance", "floor_probability"});
+                            {"lf_dynamics.entities[2].on.floor_chance", "floor_probability"});
   expect_pick_place_refused("keeps_connected: true, optional: true",
                             "keeps_connected: true, optional: false",
-                            {"lf_dynamics.entities.keeps_connected", "optional: true"}, false);
+                            {"lf_dynamics.entities[0].keeps_connected", "optional: true"}, false);
   expect_pick_place_refused("occupies: false, on: floor, falls: true",
                             "occupies: false, on: floor, falls: true, optional: true",
-                            {"lf_dynamics.entities.optional", "only an entity that occupies"},
+                            {"lf_dynamics.entities[1].optional", "only an entity that occupies"},
                             false);
   expect_pick_place_refused("apart_from: [cube], otherwise: cube, shape",
                             "apart_from: [cub], otherwise: cube, shape",
-                            {"lf_dynamics.entities.apart_from", "'cub' names no entity",
+                            {"lf_dynamics.entities[2].apart_from", "'cub' names no entity",
                              "occupies: false listed before: cube"});
-  expect_pick_place_refused("apart_from: [cube], otherwise: cube, shape",
-                            "apart_from: [distractor], otherwise: cube, shape",
-                            {"lf_dynamics.entities.apart_from", "'distractor' occupies its cell"});
+  expect_pick_place_refused(
+      "apart_from: [cube], otherwise: cube, shape",
+      "apart_from: [distractor], otherwise: cube, shape",
+      {"lf_dynamics.entities[2].apart_from", "'distractor' occupies its cell"});
   expect_pick_place_refused("start: {apart_from: [cube], otherwise: cube}",
                             "start: {apart_from: [cube], otherwise: target, near: cube}",
                             {"lf_dynamics.agent.start.near", "apart_from, otherwise"});
   expect_pick_place_refused("name: cube, class: object, count: 1",
                             "name: distractor, class: object, count: 1",
-                            {"lf_dynamics.entities.name", "'distractor' is already an entity"});
+                            {"lf_dynamics.entities[1].name", "'distractor' is already an entity"});
   expect_pick_place_refused("name: target, count: 1", "nam: target, count: 1",
-                            {"lf_dynamics.entities.nam", "unknown key"});
+                            {"lf_dynamics.entities[2].nam", "unknown key"});
   expect_pick_place_refused("name: target, count: 1", "count: 1",
-                            {"lf_dynamics.entities.class", "missing", "name: target"}, false);
+                            {"lf_dynamics.entities[2].class", "missing", "name: target"}, false);
   // An occupying entity after a token.
   expect_pick_place_refused("name: target, count: 1, max: 1, occupies: false",
                             "name: target, count: 1, max: 1, occupies: true",
-                            {"lf_dynamics.entities.occupies", "list the entities that occupy"},
+                            {"lf_dynamics.entities[2].occupies", "list the entities that occupy"},
                             false);
   // Spacing and connectivity redraws are 2D.
   expect_pick_place_refused("agent:\n    headings: 0",
@@ -295,23 +297,23 @@ TEST(LfDynamics, RefusesBad3DGridsTokensAndPlacements) {
   // 2D grids have no floor, no z and no falling.
   expect_refused("- {class: rock, count: rock.count,",
                  "- {class: rock, on: floor, count: rock.count,",
-                 {"lf_dynamics.entities.on", "z = 0 layer of a 3D grid"});
+                 {"lf_dynamics.entities[1].on", "z = 0 layer of a 3D grid"});
 }
 
 TEST(LfDynamics, RefusesBadAxisMovesGraspsPositionsAndFlags) {
   expect_pick_place_refused("plus_x: [{do: [move +x]}]", "plus_x: [{do: [move +w]}]",
-                            {"lf_dynamics.actions.plus_x.do", "'move +w' is not an effect",
+                            {"lf_dynamics.actions.plus_x[0].do[0]", "'move +w' is not an effect",
                              "move +x (-x, +y, -y, +z, -z), grasp ENTITY, release"});
   expect_pick_place_refused("do: [closed = 1, grasp cube]", "do: [closed = 1, grasp distractor]",
-                            {"lf_dynamics.actions.toggle.do", "grasp distractor",
+                            {"lf_dynamics.actions.toggle[0].do[1]", "grasp distractor",
                              "it occupies its cell", "cube, target"});
   expect_pick_place_refused("do: [closed = 1, grasp cube]", "do: [closed = 1, grasp cubes]",
                             {"grasp cubes: no such entity"});
   expect_pick_place_refused("positions: [agent, cube, target]", "positions: [agent, cube, targets]",
-                            {"lf_dynamics.observation.positions", "'targets' names no entity"});
-  expect_pick_place_refused(
-      "flags: [closed, \"held(cube)\"]", "flags: [closed, \"held(cub)\"]",
-      {"lf_dynamics.observation.flags", "'cub' names no entity", "held(...) names cube, target"});
+                            {"lf_dynamics.observation[0].positions", "'targets' names no entity"});
+  expect_pick_place_refused("flags: [closed, \"held(cube)\"]", "flags: [closed, \"held(cub)\"]",
+                            {"lf_dynamics.observation[1].flags", "'cub' names no entity",
+                             "held(...) names cube, target"});
   expect_pick_place_refused("flags: [closed, \"held(cube)\"]",
                             "flags: [closed, \"held(distractor)\"]",
                             {"'distractor' occupies its cell"});
@@ -322,7 +324,7 @@ TEST(LfDynamics, RefusesBadAxisMovesGraspsPositionsAndFlags) {
       {"lf_dynamics.observation", "unknown block", "beams, counters, positions, flags"});
   // positions and goal vectors are in metres.
   expect_pick_place_refused("cell_size: 0.05", "border: wall",
-                            {"lf_dynamics.observation.positions", "grid.cell_size"}, false);
+                            {"lf_dynamics.observation[0].positions", "grid.cell_size"}, false);
   // A position along z in a 2D grid; a counter named like a function.
   expect_refused("craft: crafted >= 1", "craft: z(agent) >= 1",
                  {"lf_dynamics.goals.craft", "z(...) needs a 3D grid"});

@@ -74,8 +74,9 @@ Effect DynamicsReader::read_effect(const YAML::Node& n, const std::string& key) 
       r_.fail(n, key, "an event is 'event NAME' or 'event NAME if EXPR'");
     }
     e.index = event_index(name);
+    if (raised_at_.size() < raised_.size()) raised_at_.push_back({n, key, action_});
     if (if_at != std::string::npos) {
-      e.value = compile_expr(r_, n, key, ExprNames{&domain_, &d_, true}, rest.substr(if_at + 4));
+      e.value = compile_expr(r_, n, key, ExprNames{&domain_, &d_, true}, rest.substr(if_at + 4), s);
     }
     return e;
   }
@@ -89,9 +90,10 @@ Effect DynamicsReader::read_effect(const YAML::Node& n, const std::string& key) 
     while (!lhs.empty() && lhs.back() == ' ') lhs.pop_back();
     e.kind = kind;
     e.index = counter_named(lhs, n, key);
-    std::string rhs = words(at + std::string(tok).size());
-    if (std::string(tok) == "-=") rhs = "-(" + rhs + ")";
-    e.value = compile_expr(r_, n, key, ExprNames{&domain_, &d_, true}, rhs);
+    // Compiled as written (messages quote the effect `s`); -= negates the value.
+    const std::string rhs = words(at + std::string(tok).size());
+    e.value = compile_expr(r_, n, key, ExprNames{&domain_, &d_, true}, rhs, s);
+    if (std::string(tok) == "-=") e.value.code.push_back({ExprOp::kNeg});
     return e;
   }
   r_.fail(n, key,
@@ -122,26 +124,32 @@ void DynamicsReader::read_actions(const YAML::Node& acts) {
       r_.fail(kv.second, ak, "must be a non-empty list of rules {when: EXPR, do: [EFFECT, ...]}");
     }
     bool always_fired = false;
-    for (const auto& rule : kv.second) {
-      r_.require_map(rule, ak, "a rule is {when: EXPR, do: [EFFECT, ...]}");
-      r_.check_keys(rule, ak, {"when", "do"});
+    action_ = a.name;
+    for (std::size_t ri = 0; ri < kv.second.size(); ++ri) {
+      const YAML::Node rule = kv.second[ri];
+      // Keys under the list carry the rule's index: lf_dynamics.actions.craft[0].when.
+      const std::string rk = fmt::format("{}[{}]", ak, ri);
+      r_.require_map(rule, rk, "a rule is {when: EXPR, do: [EFFECT, ...]}");
+      r_.check_keys(rule, rk, {"when", "do"});
       if (always_fired) {
-        r_.fail(rule, ak,
+        r_.fail(rule, rk,
                 "this rule can never fire: the rule before it has no condition that can fail, "
                 "and an action fires its first rule that holds");
       }
       Rule out;
       if (const YAML::Node w = rule["when"]; w.IsDefined()) {
-        out.when = compile(w, ak + ".when", true);
+        out.when = compile(w, rk + ".when", true);
         if (const auto v = constant_value(out.when); v && *v == 0.0) {
-          r_.fail(w, ak + ".when",
+          r_.fail(w, rk + ".when",
                   quote(out.when.text) + " is always false: the rule can never fire");
         }
       }
       always_fired = constant_value(out.when).has_value();
-      const YAML::Node effects = r_.require(rule, "do", ak, "list the rule's effects");
-      if (!effects.IsSequence()) r_.fail(effects, ak + ".do", "must be a list of effects");
-      for (const auto& eff : effects) out.effects.push_back(read_effect(eff, ak + ".do"));
+      const YAML::Node effects = r_.require(rule, "do", rk, "list the rule's effects");
+      if (!effects.IsSequence()) r_.fail(effects, rk + ".do", "must be a list of effects");
+      for (std::size_t ei = 0; ei < effects.size(); ++ei) {
+        out.effects.push_back(read_effect(effects[ei], fmt::format("{}.do[{}]", rk, ei)));
+      }
       a.rules.push_back(std::move(out));
     }
     d_.actions.push_back(std::move(a));
@@ -208,10 +216,13 @@ void DynamicsReader::check_events() {
     if (to_declared[i] < 0) {
       std::vector<std::string> names;
       for (const auto& e : d_.events) names.push_back(e.name);
-      throw Error(fmt::format(
-          "{}: lf_dynamics.actions: event {} is raised but has no reward; declare it under "
-          "lf_dynamics.rewards.events (declared: {})",
-          escape(d_.file), quote(raised_[i]), names.empty() ? std::string("(none)") : join(names)));
+      const RaisedAt& at = raised_at_[i];
+      r_.fail(at.node, at.key,
+              fmt::format("action {} raises event {}, which has no reward; declare it under "
+                          "lf_dynamics.rewards.events, e.g. {}: {{option: {}, value: 1}} "
+                          "(declared: {})",
+                          quote(at.action), quote(raised_[i]), escape(raised_[i]),
+                          escape(raised_[i]), names.empty() ? std::string("(none)") : join(names)));
     }
   }
   for (std::size_t j = 0; j < d_.events.size(); ++j) {

@@ -68,6 +68,13 @@ class DynamicsReader {
   const Domain& domain_;
   LfDynamics d_;
   std::vector<std::string> raised_;  // events named by effects, in order of first mention
+  // Where each event of raised_ is first raised: the effect's node and key, and its action.
+  struct RaisedAt {
+    YAML::Node node;
+    std::string key, action;
+  };
+  std::vector<RaisedAt> raised_at_;
+  std::string action_;  // the action read_actions is reading
   std::vector<YAML::Node> event_nodes_;
   std::vector<std::string> options_;
   YAML::Node rewards_node_;

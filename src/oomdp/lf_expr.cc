@@ -41,8 +41,9 @@ namespace {
 // Compiles one expression; on a problem, fails at `node` with the expression quoted.
 class ExprCompiler {
  public:
-  ExprCompiler(const Reader& r, const YAML::Node& node, std::string key, const ExprNames& names)
-      : r_(r), node_(node), key_(std::move(key)), names_(names) {}
+  ExprCompiler(const Reader& r, const YAML::Node& node, std::string key, const ExprNames& names,
+               std::string shown)
+      : r_(r), node_(node), key_(std::move(key)), names_(names), shown_(std::move(shown)) {}
 
   Expr compile(const std::string& text) {
     text_ = text;
@@ -60,8 +61,19 @@ class ExprCompiler {
   }
 
  private:
+  // Quotes what the user wrote (shown_, else the expression), and, for an unquoted YAML text
+  // whose '(' outnumber its ')', says that YAML may have cut it at a comma (a flow list item
+  // such as [hp -= min(hp, 1)] is "hp -= min(hp" and "1)").
   [[noreturn]] void fail(const std::string& msg) const {
-    r_.fail(node_, key_, fmt::format("in {}: {}", quote(text_), msg));
+    const std::string& shown = shown_.empty() ? text_ : shown_;
+    std::string hint;
+    if (node_.IsDefined() && node_.Tag() == "?" &&
+        std::count(shown.begin(), shown.end(), '(') > std::count(shown.begin(), shown.end(), ')')) {
+      hint =
+          "; if it holds a comma, quote the whole text: YAML ends an unquoted item of a [...] "
+          "list or {...} mapping at a comma, e.g. \"hp -= min(hp, 1)\"";
+    }
+    r_.fail(node_, key_, fmt::format("in {}: {}{}", quote(shown), msg, hint));
   }
   void skip() {
     while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
@@ -200,10 +212,22 @@ class ExprCompiler {
       emit(e, {ExprOp::kConst, v}, 1);
       return;
     }
+    const std::size_t at = pos_;
     const std::string n = name();
     if (n.empty()) {
       fail(pos_ < text_.size() ? fmt::format("unexpected '{}'", text_.substr(pos_, 12))
                                : std::string("it ends where a value is expected"));
+    }
+    // A word where a value belongs: point at it, not at a counter it does not name.
+    if (n == "and" || n == "or") {
+      fail(fmt::format("a value is missing before {} (at '{}'); {} joins two conditions", quote(n),
+                       text_.substr(at, 12), quote(n)));
+    }
+    if (n == "not") {
+      fail(
+          fmt::format("'not' stands inside an operand (at '{}'); it negates a whole comparison "
+                      "('not n == 1' is 'not (n == 1)'): put it in parentheses, e.g. (not b)",
+                      text_.substr(at, 12)));
     }
     if (n == "true" || n == "false") {
       emit(e, {ExprOp::kConst, n == "true" ? 1.0 : 0.0}, 1);
@@ -390,6 +414,7 @@ class ExprCompiler {
   YAML::Node node_;
   std::string key_;
   ExprNames names_;
+  std::string shown_;
   std::string text_;
   std::size_t pos_ = 0;
   int depth_ = 0, max_depth_ = 0;
@@ -399,8 +424,8 @@ class ExprCompiler {
 }  // namespace
 
 Expr compile_expr(const Reader& r, const YAML::Node& node, const std::string& key,
-                  const ExprNames& names, const std::string& text) {
-  ExprCompiler c(r, node, key, names);
+                  const ExprNames& names, const std::string& text, const std::string& shown) {
+  ExprCompiler c(r, node, key, names, shown);
   return c.compile(text);
 }
 

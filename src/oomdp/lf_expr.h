@@ -131,10 +131,11 @@ struct ExprNames {
   bool counters_allowed = true;  // counter initial values and entity counts read parameters only
 };
 
-// Compiles `text`. Throws lfgen::Error through r.fail(node, key, ...) on a problem, with the
-// expression quoted: "FILE:LINE: KEY: in 'TEXT': what is wrong; what is valid".
+// Compiles `text`. Throws lfgen::Error through r.fail(node, key, ...) on a problem, with what
+// the user wrote quoted: "FILE:LINE: KEY: in 'SHOWN': what is wrong; what is valid". `shown` is
+// the whole text `text` was taken from (an effect such as "hp -= min(hp, 1)"; empty: `text`).
 Expr compile_expr(const Reader& r, const YAML::Node& node, const std::string& key,
-                  const ExprNames& names, const std::string& text);
+                  const ExprNames& names, const std::string& text, const std::string& shown = "");
 
 // An expression's value when it reads neither the state nor parameters (an empty expression:
 // 1, true); nullopt otherwise. What tells a rule or goal that can never hold.

@@ -104,6 +104,8 @@ struct Spec {
   CurriculumSpec curriculum;
   // Env options per fidelity ("lf", "hf"): name -> value. The env checks the names.
   std::map<std::string, std::map<std::string, double>> env_options;
+  // The line (1-based) of each option's key in `path`, for messages: fidelity -> name -> line.
+  std::map<std::string, std::map<std::string, int>> env_option_lines;
   // The declarative LF dynamics (`lf_dynamics:`, oomdp/lf_dynamics.h), null when the spec has
   // none; the declared_grid env runs it.
   std::shared_ptr<const LfDynamics> lf_dynamics;

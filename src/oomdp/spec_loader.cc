@@ -416,11 +416,29 @@ Spec read_spec(const Reader& r, const YAML::Node& root) {
         const std::string k = r.key(okv.first, "env." + fid);
         if (!seen.insert(k).second) r.fail(okv.first, "env." + fid + "." + k, "given twice");
         out[k] = r.number(okv.second, "env." + fid + "." + k);
+        spec.env_option_lines[fid][k] = okv.first.Mark().line + 1;
       }
     }
   }
   if (const YAML::Node d = root["lf_dynamics"]; d.IsDefined() && !d.IsNull()) {
     spec.lf_dynamics = read_lf_dynamics(r, d, spec.domain);
+    // The declaration names its env's options: refuse any other under env: lf: here, so that
+    // every command (generate first) refuses it with its line.
+    const auto lf = spec.domain.envs().find("lf");
+    const YAML::Node e = root["env"];
+    const YAML::Node opts = e.IsDefined() && e.IsMap() ? e["lf"] : YAML::Node();
+    if (lf != spec.domain.envs().end() && lf->second == "declared_grid" && opts.IsDefined() &&
+        opts.IsMap()) {
+      const std::vector<std::string> valid = spec.lf_dynamics->option_names();
+      for (const auto& okv : opts) {
+        const std::string k = okv.first.Scalar();
+        if (std::find(valid.begin(), valid.end(), k) == valid.end()) {
+          r.fail(okv.first, "env.lf." + k,
+                 fmt::format("declared_grid has no option {}; the declaration's options are: {}",
+                             quote(k), join(valid)));
+        }
+      }
+    }
   }
   return spec;
 }

@@ -220,6 +220,12 @@ void DeclaredEnv::reset(std::uint64_t seed, std::span<float> obs) {
   write_obs(obs);
 }
 
+// A counter's new value held in [0, its max] (docs/lf_dynamics.md, "Counters"); NaN gives 0.
+double DeclaredEnv::clamp_counter(int c, double v) const {
+  const double hi = prog_->counter_max[c];
+  return v > hi ? hi : (v > 0.0 ? v : 0.0);
+}
+
 int DeclaredEnv::front() const {
   const int edge[4] = {1, prog_->stride, -1, -prog_->stride};
   return bodies_[0].cell + edge[heading_];
@@ -375,10 +381,10 @@ env::StepResult DeclaredEnv::step(std::span<const float> action, std::span<float
           break;
         }
         case EffectKind::kSet:
-          counters_[e.index] = eval(e.value);
+          counters_[e.index] = clamp_counter(e.index, eval(e.value));
           break;
         case EffectKind::kAdd:
-          counters_[e.index] += eval(e.value);
+          counters_[e.index] = clamp_counter(e.index, counters_[e.index] + eval(e.value));
           break;
         case EffectKind::kEvent:
           if (e.applies && eval(e.value) != 0.0) r.reward = e.reward;

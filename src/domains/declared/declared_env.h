@@ -102,6 +102,7 @@ class DeclaredEnv final : public env::Env {
     }
   }
   int front() const;
+  double clamp_counter(int c, double v) const;
   void cast_beams();
   void write_obs(std::span<float> obs);
   void move_agent(int to, int axis, int delta);

@@ -192,6 +192,7 @@ std::shared_ptr<const DeclaredProgram> DeclaredProgram::compile(
                               kName, c.name, quote(c.init.text), v, c.max));
     }
     p.init.push_back(v);
+    p.counter_max.push_back(c.max);
   }
 
   // Capacity: the placement rules decide how many entities an arena holds.

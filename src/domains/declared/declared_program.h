@@ -104,6 +104,8 @@ struct DeclaredProgram {
   std::vector<int> body_entity;
   int items = 0, tokens = 0;  // occupying instances; token instances
   std::vector<double> init;   // per counter, its initial value
+  // Per counter, its `max`: every effect leaves the counter in [0, counter_max] (clamped).
+  std::vector<double> counter_max;
 
   // The bound program: the rules of action a are rules[action_rules[a], action_rules[a + 1]).
   std::vector<Instr> code;

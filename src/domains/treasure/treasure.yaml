@@ -41,9 +41,9 @@ lf_dynamics:
   agent:
     headings: 4
     counters:
-      keys: {init: agent.keys, max: 1}
+      keys: {init: agent.keys, max: 4}  # agent.keys + key.count at most; held in 0..4
       keys_found: {}
-      chests_opened: {}
+      chests_opened: {max: 16}          # within the observation's high: 16
   actions:                            # Discrete(5), in this order
     forward:
       - do: [move forward]
