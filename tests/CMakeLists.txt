@@ -1,5 +1,5 @@
 # Tests that exercise the installed artefacts: the CLI as a user runs it, and the CMake package.
-lfgen_test(cli_test cli/cli_test.cc cli/run_cli.cc LIBS lfgen_core)
+lfgen_test(cli_test cli/cli_test.cc cli/declared_cli_test.cc cli/run_cli.cc LIBS lfgen_core)
 if(TARGET cli_test)
   target_compile_definitions(cli_test PRIVATE LFGEN_CLI="$<TARGET_FILE:lfgen_cli>")
   add_dependencies(cli_test lfgen_cli)

@@ -14,6 +14,7 @@ void check_spec_env_options(const oomdp::Spec& spec) {
     if (env == spec.domain.envs().end() || !Registry::global().contains(env->second)) continue;
     if (env->second == "declared_grid" && spec.lf_dynamics) continue;
     const EnvInfo& info = Registry::global().get(env->second);
+    if (info.options.empty()) continue;  // declares none: the env's make reads what it is given
     for (const auto& [name, value] : values) {
       bool known = false;
       std::vector<std::string> valid;

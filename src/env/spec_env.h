@@ -43,8 +43,8 @@ SpecEnv make_spec_env(const oomdp::Spec& spec, const SpecEnvRequest& request);
 
 // Refuses an option under the spec's `env:` section that its registered env does not have:
 // "SPEC:LINE: env.FID.NAME: env 'E' has no option 'NAME'; valid options: ...". An env the
-// registry does not hold is left to the command that builds it; declared_grid's options come
-// from the declaration and are checked when the spec is loaded.
+// registry does not hold, or that declares no options, is left to its make; declared_grid's
+// options come from the declaration and are checked when the spec is loaded.
 void check_spec_env_options(const oomdp::Spec& spec);
 
 }  // namespace lfgen::env
