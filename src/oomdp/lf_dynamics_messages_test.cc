@@ -97,7 +97,7 @@ TEST(LfDynamicsMessages, AnUnquotedCommaIsQuotedAsWrittenWithAHint) {
 TEST(LfDynamicsMessages, AWordWhereAValueBelongsIsPointedAt) {
   const std::string text = treasure_with("faced(chest) and keys", "faced(chest) and and keys");
   const std::string msg = refusal(text, "and and", "lf_dynamics.actions.open[0].when");
-  expect_has(msg, {"a value is missing before 'and'", "(at 'and keys"});
+  expect_has(msg, {"a value is missing before 'and'", "(at 'and keys >= 1')"});
   EXPECT_EQ(msg.find("names no counter"), std::string::npos) << msg;
   const std::string no = refusal(treasure_with("faced(chest) and keys", "keys + not keys"),
                                  "keys + not", "lf_dynamics.actions.open[0].when");
@@ -110,6 +110,9 @@ TEST(LfDynamicsMessages, KeysUnderListsCarryTheirIndex) {
   refusal(treasure_with("range: 23", "range: 0"), "range: 0", "lf_dynamics.observation[0].range");
   refusal(treasure_with("- when: faced(key)", "- when: faced(door)"), "faced(door)",
           "lf_dynamics.actions.pick_up[0].when");
+  // An entity named by its class: the class's line and key.
+  refusal(treasure_with("{class: chest, count: chest.count", "{class: agent, count: chest.count"),
+          "{class: agent, count", "lf_dynamics.entities[1].class");
 }
 
 TEST(LfDynamicsMessages, AnObservedCounterWhoseMaxIsAboveHighIsRefused) {

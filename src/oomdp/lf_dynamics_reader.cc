@@ -172,7 +172,9 @@ void DynamicsReader::read_entities(const YAML::Node& list) {
                   "its own name");
     }
     if (ent.name == "agent" || ent.name == "any") {
-      r_.fail(e["name"], k + ".name", quote(ent.name) + " is a word of the expressions");
+      const bool named = e["name"].IsDefined();  // else the name is the class's
+      r_.fail(named ? e["name"] : e["class"], k + (named ? ".name" : ".class"),
+              quote(ent.name) + " is a word of the expressions; give the entity another name");
     }
     ent.count = compile(r_.require(e, "count", k, "e.g. count: tree.count"), k + ".count", false);
     if (const YAML::Node m = e["max"]; m.IsDefined()) {

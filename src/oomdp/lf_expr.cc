@@ -75,6 +75,12 @@ class ExprCompiler {
     }
     r_.fail(node_, key_, fmt::format("in {}: {}{}", quote(shown), msg, hint));
   }
+  // The text from `at`, at most 16 characters, trailing spaces left out: where a message points.
+  std::string excerpt(std::size_t at) const {
+    std::string e = text_.substr(at, 16);
+    while (!e.empty() && e.back() == ' ') e.pop_back();
+    return e;
+  }
   void skip() {
     while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
   }
@@ -221,13 +227,13 @@ class ExprCompiler {
     // A word where a value belongs: point at it, not at a counter it does not name.
     if (n == "and" || n == "or") {
       fail(fmt::format("a value is missing before {} (at '{}'); {} joins two conditions", quote(n),
-                       text_.substr(at, 12), quote(n)));
+                       excerpt(at), quote(n)));
     }
     if (n == "not") {
       fail(
           fmt::format("'not' stands inside an operand (at '{}'); it negates a whole comparison "
                       "('not n == 1' is 'not (n == 1)'): put it in parentheses, e.g. (not b)",
-                      text_.substr(at, 12)));
+                      excerpt(at)));
     }
     if (n == "true" || n == "false") {
       emit(e, {ExprOp::kConst, n == "true" ? 1.0 : 0.0}, 1);
