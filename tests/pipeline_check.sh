@@ -103,7 +103,7 @@ case "$check" in
     rc=$?
     set -e
     [ "$rc" -eq 2 ] || fail "a bad declaration exited $rc, not 2"
-    grep -q "bad.yaml:[0-9]*: lf_dynamics.observation.classes: 'chests' names no class" "$work/bad.err" \
+    grep -q "bad.yaml:[0-9]*: lf_dynamics.observation\[0\].classes: 'chests' names no class" "$work/bad.err" \
       || fail "bad declaration message: $(cat "$work/bad.err")"
     # crafter on its declaration (declared_grid) searches the same curriculum as on crafter_grid:
     # the same draws, the same LF training, the same scores.
