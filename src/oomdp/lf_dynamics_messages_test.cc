@@ -2,6 +2,7 @@
 // and the key, list indices in keys, the author's own text (not lfgen's rewrite of it), the token
 // that is wrong, events without reward, env options the declaration does not have, and
 // counters' bounds against the observation's. On treasure.yaml, a declared domain with no C++.
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -39,7 +40,7 @@ std::string refusal(const std::string& text, const std::string& at, const std::s
   try {
     parse_spec(text, "spec.yaml");
   } catch (const Error& e) {
-    const std::string msg = e.what();
+    std::string msg = e.what();
     const std::string head = "spec.yaml:" + std::to_string(line_in(text, at)) + ": " + key + ": ";
     EXPECT_EQ(msg.rfind(head, 0), 0U) << "not at " << head << ": " << msg;
     return msg;

@@ -2,7 +2,9 @@
 // findings: an env option the env does not have is refused by `generate` with file, line and
 // key; `rollout --trace` records each reset (seed, role, layout, state) so that an episode can
 // be rebuilt from the trace alone; `rollout --role` chooses the task's role.
+#include <algorithm>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
