@@ -87,6 +87,8 @@ class DeclaredEnv final : public env::Env {
 
  private:
   double eval(Prog p) const;
+  // A counter's new value held in [0, its max] (DeclaredProgram::counter_max).
+  double clamp_counter(int c, double v) const;
   double value(const Term& t) const {
     switch (t.op) {
       case oomdp::ExprOp::kPos:
@@ -102,7 +104,6 @@ class DeclaredEnv final : public env::Env {
     }
   }
   int front() const;
-  double clamp_counter(int c, double v) const;
   void cast_beams();
   void write_obs(std::span<float> obs);
   void move_agent(int to, int axis, int delta);
