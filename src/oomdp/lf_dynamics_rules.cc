@@ -118,37 +118,38 @@ void DynamicsReader::read_actions(const YAML::Node& acts) {
   for (const auto& kv : acts) {
     DeclaredAction a;
     a.name = r_.key(kv.first, k);
-    const std::string ak = k + "." + a.name;
-    if (!seen.insert(a.name).second) r_.fail(kv.first, ak, "given twice");
+    const std::string action_key = k + "." + a.name;
+    if (!seen.insert(a.name).second) r_.fail(kv.first, action_key, "given twice");
     if (!kv.second.IsSequence() || kv.second.size() == 0) {
-      r_.fail(kv.second, ak, "must be a non-empty list of rules {when: EXPR, do: [EFFECT, ...]}");
+      r_.fail(kv.second, action_key,
+              "must be a non-empty list of rules {when: EXPR, do: [EFFECT, ...]}");
     }
     bool always_fired = false;
     action_ = a.name;
     for (std::size_t ri = 0; ri < kv.second.size(); ++ri) {
       const YAML::Node rule = kv.second[ri];
       // Keys under the list carry the rule's index: lf_dynamics.actions.craft[0].when.
-      const std::string rk = fmt::format("{}[{}]", ak, ri);
-      r_.require_map(rule, rk, "a rule is {when: EXPR, do: [EFFECT, ...]}");
-      r_.check_keys(rule, rk, {"when", "do"});
+      const std::string ak = fmt::format("{}[{}]", action_key, ri);
+      r_.require_map(rule, ak, "a rule is {when: EXPR, do: [EFFECT, ...]}");
+      r_.check_keys(rule, ak, {"when", "do"});
       if (always_fired) {
-        r_.fail(rule, rk,
+        r_.fail(rule, ak,
                 "this rule can never fire: the rule before it has no condition that can fail, "
                 "and an action fires its first rule that holds");
       }
       Rule out;
       if (const YAML::Node w = rule["when"]; w.IsDefined()) {
-        out.when = compile(w, rk + ".when", true);
+        out.when = compile(w, ak + ".when", true);
         if (const auto v = constant_value(out.when); v && *v == 0.0) {
-          r_.fail(w, rk + ".when",
+          r_.fail(w, ak + ".when",
                   quote(out.when.text) + " is always false: the rule can never fire");
         }
       }
       always_fired = constant_value(out.when).has_value();
-      const YAML::Node effects = r_.require(rule, "do", rk, "list the rule's effects");
-      if (!effects.IsSequence()) r_.fail(effects, rk + ".do", "must be a list of effects");
+      const YAML::Node effects = r_.require(rule, "do", ak, "list the rule's effects");
+      if (!effects.IsSequence()) r_.fail(effects, ak + ".do", "must be a list of effects");
       for (std::size_t ei = 0; ei < effects.size(); ++ei) {
-        out.effects.push_back(read_effect(effects[ei], fmt::format("{}.do[{}]", rk, ei)));
+        out.effects.push_back(read_effect(effects[ei], fmt::format("{}.do[{}]", ak, ei)));
       }
       a.rules.push_back(std::move(out));
     }
