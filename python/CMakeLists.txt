@@ -14,11 +14,11 @@ find_package(pybind11 CONFIG REQUIRED)
 set(package_dir ${PROJECT_BINARY_DIR}/python/lfgen)
 set(core ${CMAKE_CURRENT_SOURCE_DIR}/core)
 pybind11_add_module(lfgen_python ${core}/module.cc ${core}/convert.cc ${core}/actions.cc
-                    ${core}/env_bindings.cc ${core}/value_bindings.cc)
+                    ${core}/env_bindings.cc ${core}/value_bindings.cc ${core}/py_env.cc)
 set_target_properties(lfgen_python PROPERTIES OUTPUT_NAME _lfgen LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 target_link_libraries(lfgen_python PRIVATE lfgen_domains lfgen_curriculum)
 pybind11_add_module(lfgen_python_rl ${core}/rl_module.cc ${core}/convert.cc
-                    ${core}/pipeline_bindings.cc)
+                    ${core}/pipeline_bindings.cc ${core}/py_env.cc)
 set_target_properties(lfgen_python_rl PROPERTIES OUTPUT_NAME _lfgen_rl
                       LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 # The top of the layers (lfgen::experiment and everything below it).

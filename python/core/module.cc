@@ -13,6 +13,7 @@
 #include "base/random.h"
 #include "bindings.h"
 #include "env/registry.h"
+#include "py_env.h"
 
 namespace py = pybind11;
 
@@ -42,4 +43,5 @@ PYBIND11_MODULE(_lfgen, m) {
       "The registered env names.");
   lfgen::python::bind_values(m);
   lfgen::python::bind_envs(m);
+  lfgen::python::bind_python_envs(m);
 }

@@ -6,6 +6,7 @@
 
 #include "base/error.h"
 #include "bindings.h"
+#include "py_env.h"
 
 namespace py = pybind11;
 
@@ -22,4 +23,5 @@ PYBIND11_MODULE(_lfgen_rl, m) {
     }
   });
   lfgen::python::bind_pipeline(m);
+  lfgen::python::bind_python_envs(m);
 }

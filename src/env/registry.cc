@@ -1,11 +1,23 @@
 #include "env/registry.h"
 
+#include <mutex>
+#include <shared_mutex>
 #include <utility>
 
 #include "base/error.h"
 #include "base/quote.h"
 
 namespace lfgen::env {
+namespace {
+
+// Guards every registry's map: entries are added while other threads may read (a Python env
+// registered while a run trains). One for all registries, so that the header stays as it was.
+std::shared_mutex& registry_mutex() {
+  static std::shared_mutex mu;
+  return mu;
+}
+
+}  // namespace
 
 Registry& Registry::global() {
   // Built on first use (thread-safe static initialisation), never torn down before its users.
@@ -16,7 +28,6 @@ Registry& Registry::global() {
 
 void Registry::add(EnvInfo info) {
   LFGEN_CHECK(info.make);
-  if (envs_.count(info.name)) throw Error("an env named '" + info.name + "' is already registered");
   if (!info.can_build) {
     info.can_build = [make = info.make](const oomdp::Task& task, const EnvOptions& options,
                                         std::string* why) {
@@ -30,12 +41,16 @@ void Registry::add(EnvInfo info) {
     };
   }
   std::string name = info.name;
+  std::unique_lock lock(registry_mutex());
+  if (envs_.count(name)) throw Error("an env named '" + name + "' is already registered");
   envs_.emplace(std::move(name), std::move(info));
 }
 
 const EnvInfo& Registry::get(const std::string& name) const {
+  std::shared_lock lock(registry_mutex());
   auto it = envs_.find(name);
   if (it == envs_.end()) {
+    lock.unlock();
     throw Error("unknown env " + quote(name) +
                 "; registered envs: " + join(names(), JoinNames::kRaw, "(none)"));
   }
@@ -43,11 +58,13 @@ const EnvInfo& Registry::get(const std::string& name) const {
 }
 
 bool Registry::contains(const std::string& name) const {
+  std::shared_lock lock(registry_mutex());
   return envs_.count(name) > 0;
 }
 
 std::vector<std::string> Registry::names() const {
   std::vector<std::string> out;
+  std::shared_lock lock(registry_mutex());
   for (const auto& kv : envs_) out.push_back(kv.first);
   return out;
 }

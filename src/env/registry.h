@@ -72,7 +72,9 @@ class Registry {
   // The process-wide registry, holding every built-in env.
   static Registry& global();
 
-  // Throws lfgen::Error when the name is taken.
+  // Throws lfgen::Error when the name is taken. Safe while other threads read the registry (a
+  // Python env, lfgen.register_env, may be added while a run trains); an entry, once added, stays
+  // where it is.
   void add(EnvInfo info);
   // Throws lfgen::Error naming the registered envs when `name` is unknown.
   const EnvInfo& get(const std::string& name) const;
