@@ -92,36 +92,34 @@ class TreasureArena:
         return self._observe(), {}
 
     def _cast(self, angles):
-        """Distance and kind of the first hit of each beam (exact: walls as lines, items by the
-        slab test)."""
-        dx, dy = np.cos(angles), np.sin(angles)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            tx = np.where(dx > 0, (self.width - self.pos[0]) / dx, np.where(dx < 0, -self.pos[0] / dx, np.inf))
-            ty = np.where(dy > 0, (self.height - self.pos[1]) / dy, np.where(dy < 0, -self.pos[1] / dy, np.inf))
-            dist = np.minimum(tx, ty)
-            kind = np.full(len(angles), WALL)
-            live = self.items[self.alive]
-            if len(live):
-                lo = live - HALF - self.pos  # (items, 2)
-                hi = live + HALF - self.pos
-                inv = np.stack([1.0 / dx, 1.0 / dy], axis=1)[:, None, :]  # (beams, 1, 2)
-                t1, t2 = lo[None] * inv, hi[None] * inv
-                near = np.nanmax(np.minimum(t1, t2), axis=2)
-                far = np.nanmin(np.maximum(t1, t2), axis=2)
-                hit = (far >= np.maximum(near, 0.0)) & (near >= 0.0)
-                t = np.where(hit, near, np.inf)
-                best = t.argmin(axis=1)
-                tb = t[np.arange(len(angles)), best]
-                closer = tb < dist
-                dist = np.where(closer, tb, dist)
-                kind = np.where(closer, self.kinds[self.alive][best], kind)
+        """Distance and kind of the first hit of each beam, exact: the arena's exit by the slab
+        test on its box, the items' squares by the slab test on each."""
+        d = np.stack([np.cos(angles), np.sin(angles)], axis=1)  # (beams, 2)
+        inv = 1.0 / np.where(np.abs(d) < 1e-12, 1e-12, d)
+        size = np.array([self.width, self.height])
+        exits = np.maximum(-self.pos * inv, (size - self.pos) * inv)  # per axis, leaving the box
+        dist = exits.min(axis=1)
+        kind = np.full(len(angles), WALL)
+        live = self.alive
+        if live.any():
+            t1 = (self.items[live] - HALF - self.pos)[None] * inv[:, None, :]  # (beams, items, 2)
+            t2 = (self.items[live] + HALF - self.pos)[None] * inv[:, None, :]
+            near = np.minimum(t1, t2).max(axis=2)
+            far = np.maximum(t1, t2).min(axis=2)
+            t = np.where((far >= near) & (near >= 0.0), near, np.inf)
+            best = t.argmin(axis=1)
+            tb = t[np.arange(len(angles)), best]
+            closer = tb < dist
+            dist = np.where(closer, tb, dist)
+            kind = np.where(closer, self.kinds[live][best], kind)
         return dist, kind
 
     def _observe(self):
-        dist, kind = self._cast(self.heading + self.beam_angles)
+        # Beam 0 (along the heading) is what a forward move checks: kept for the next step.
+        self.dist, self.kind = self._cast(self.heading + self.beam_angles)
         self.obs[:] = 0.0
-        seen = dist < MAX_RANGE
-        self.obs[np.arange(BEAMS)[seen] * 3 + kind[seen]] = 1.0 - dist[seen] / MAX_RANGE
+        seen = self.dist < MAX_RANGE
+        self.obs[np.arange(BEAMS)[seen] * 3 + self.kind[seen]] = 1.0 - self.dist[seen] / MAX_RANGE
         self.obs[-2:] = self.keys, self.opened
         return self.obs.copy()
 
@@ -144,10 +142,10 @@ class TreasureArena:
         reward = -1.0
         action = int(action)
         if action == 0:
-            dist, kind = self._cast(np.array([self.heading]))
-            if kind[0] == WALL and dist[0] < STEP:
+            dist, kind = self.dist[0], self.kind[0]
+            if kind == WALL and dist < STEP:
                 reward = self.wall_penalty
-            elif not (kind[0] != WALL and dist[0] <= STEP):
+            elif not (kind != WALL and dist <= STEP):
                 self.pos = self.pos + STEP * np.array([np.cos(self.heading), np.sin(self.heading)])
         elif action in (1, 2):
             self.heading = (self.heading + (TURN if action == 1 else -TURN)) % (2 * np.pi)
@@ -191,7 +189,7 @@ def write_inputs(out, tiny, seeds):
         hf = "  source_steps: 1000\n  target_steps: 3000\n  eval: {every: 1500, episodes: 2}\n"
     else:
         lf = "  beam: {candidates: 4, width: 2, depth: 2}\n  source_steps: 20000\n  target_steps: 40000\n"
-        hf = "  source_steps: 30000\n  target_steps: 120000\n  eval: {every: 30000, episodes: 8}\n"
+        hf = "  source_steps: 25000\n  target_steps: 100000\n  eval: {every: 25000, episodes: 8}\n"
     with open(os.path.join(out, "agent.yaml"), "w") as f:
         f.write("stop: {threshold: 0.5, min_episodes: 10}\n")
     config = os.path.join(out, "experiment.yaml")

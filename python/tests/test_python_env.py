@@ -135,3 +135,52 @@ def test_her_trains_on_a_python_goal_env(tmp_path):
                      "      gradient_steps: 2, hidden: [16]}\n")
     r = lfgen.train(spec, "hf", algo="her", steps=400, seed=1, config=str(agent))
     assert r["total_steps"] >= 400
+
+
+def _treasure_arena():
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("treasure_hf", os.path.join(SRC, "examples", "treasure_hf.py"))
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_treasure_arena_casts_exact_beams_and_opens_a_chest():
+    t = _treasure_arena()
+    task = {"goal": "open_chest", "objects": {"arena": {"class": "room", "width": 3.0, "height": 2.0},
+                                              "keys": {"class": "key", "count": 1},
+                                              "chests": {"class": "chest", "count": 1},
+                                              "robot": {"class": "agent", "keys": 0}}}
+    env = t.TreasureArena(task, 0, {"max_steps": 300, "wall_penalty": -10.0})
+    env.reset(seed=4)
+    # A hand-made layout: robot at (1, 1) facing +x, the key 0.4 m ahead, the chest behind it.
+    env.pos, env.heading = np.array([1.0, 1.0]), 0.0
+    env.items = np.array([[1.4, 1.0], [0.6, 1.0]])
+    obs = env._observe()
+    assert obs[0 * 3 + t.KEY] == pytest.approx(1 - 0.25 / 5.7)  # the key's near face, 0.25 m
+    assert obs[5 * 3 + t.WALL] == pytest.approx(1 - 1.0 / 5.7)  # beam 5: pi/2, the wall at y = 2
+    assert obs[10 * 3 + t.CHEST] == pytest.approx(1 - 0.25 / 5.7)  # beam 10: behind, the chest
+    _, reward, terminated, _, _ = env.step(3)  # pick up the key in front
+    assert (env.keys, env.keys_found, reward, terminated) == (1, 1, -1.0, False)
+    for _ in range(9):  # turn round: 9 x pi/9
+        env.step(1)
+    _, reward, terminated, _, info = env.step(4)  # open the chest now in front
+    assert terminated and info["is_success"] and reward == 999.0
+
+
+def test_the_treasure_example_runs_the_pipeline_from_python(tmp_path):
+    import subprocess
+    import sys
+    r = subprocess.run([sys.executable, os.path.join(SRC, "examples", "treasure_hf.py"), "--out",
+                        str(tmp_path), "--tiny"], capture_output=True, text=True, timeout=300,
+                       env=dict(os.environ))
+    assert r.returncode == 0, r.stderr
+    assert "| scratch | 1 |" in r.stdout and "| lf_curriculum | 1 |" in r.stdout
+    import json
+    with open(tmp_path / "experiment" / "summary.json") as f:
+        summary = json.load(f)
+    assert list(summary["conditions"]) == ["scratch", "lf_curriculum", "lf_curriculum_noisy", "random"]
+    configs = [os.path.join(d, "config.json") for d, _, files in os.walk(tmp_path / "experiment")
+               if "config.json" in files]
+    hf = [c for c in configs if '"treasure_hf"' in open(c).read()]
+    assert hf, "no HF run trained in the Python arena"
