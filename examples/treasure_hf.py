@@ -177,7 +177,7 @@ def register():
                            doc="treasure's HF arena in numpy (examples/treasure_hf.py)")
 
 
-def write_inputs(out, tiny, seeds):
+def write_inputs(out, tiny, seeds, hf_source_steps=50000, hf_target_steps=300000):
     """The spec (treasure.yaml, HF env named) and the experiment config, written into `out`."""
     os.makedirs(out, exist_ok=True)
     with open(TREASURE) as f:
@@ -188,8 +188,9 @@ def write_inputs(out, tiny, seeds):
         lf = "  beam: {candidates: 2, width: 1, depth: 1}\n  source_steps: 1000\n  target_steps: 2000\n"
         hf = "  source_steps: 1000\n  target_steps: 3000\n  eval: {every: 1500, episodes: 2}\n"
     else:
-        lf = "  beam: {candidates: 4, width: 2, depth: 2}\n  source_steps: 20000\n  target_steps: 40000\n"
-        hf = "  source_steps: 25000\n  target_steps: 100000\n  eval: {every: 25000, episodes: 8}\n"
+        lf = "  beam: {candidates: 4, width: 2, depth: 2}\n  source_steps: 50000\n  target_steps: 200000\n"
+        hf = (f"  source_steps: {hf_source_steps}\n  target_steps: {hf_target_steps}\n"
+              f"  eval: {{every: {hf_target_steps // 4}, episodes: 8}}\n")
     with open(os.path.join(out, "agent.yaml"), "w") as f:
         f.write("stop: {threshold: 0.5, min_episodes: 10}\n")
     config = os.path.join(out, "experiment.yaml")
@@ -206,10 +207,13 @@ def main():
     p.add_argument("--out", required=True)
     p.add_argument("--seeds", type=int, default=2)
     p.add_argument("--jobs", type=int, default=1)
+    p.add_argument("--hf-source-steps", type=int, default=50000, help="HF steps per source task, at most")
+    p.add_argument("--hf-target-steps", type=int, default=300000, help="HF steps of each run")
     p.add_argument("--tiny", action="store_true", help="a seconds-long run (the test's)")
     a = p.parse_args()
     register()
-    config = write_inputs(a.out, a.tiny, 1 if a.tiny else a.seeds)
+    config = write_inputs(a.out, a.tiny, 1 if a.tiny else a.seeds, a.hf_source_steps,
+                          a.hf_target_steps)
     summary = lfgen.experiment(config, os.path.join(a.out, "experiment"), jobs=a.jobs)
     with open(os.path.join(a.out, "experiment", "summary.md")) as f:
         print(f.read())

@@ -5,6 +5,9 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Union
 from ._lfgen import TaskLike
 
 def algorithms() -> List[Dict[str, Any]]: ...
+# The same registration into this module's env registry (lfgen.register_env calls both).
+def register_env(name: str, factory: Callable[[dict, int, dict], Any],
+                 options: Dict[str, float] = ..., doc: str = "") -> None: ...
 
 def train(spec: str, fidelity: str, *, task: Optional[TaskLike] = None,
           curriculum: Union[None, dict, Sequence[TaskLike]] = None, algo: str = "ppo",

@@ -172,7 +172,7 @@ def test_the_treasure_example_runs_the_pipeline_from_python(tmp_path):
     import subprocess
     import sys
     r = subprocess.run([sys.executable, os.path.join(SRC, "examples", "treasure_hf.py"), "--out",
-                        str(tmp_path), "--tiny"], capture_output=True, text=True, timeout=300,
+                        str(tmp_path), "--tiny", "--jobs", "2"], capture_output=True, text=True, timeout=300,
                        env=dict(os.environ))
     assert r.returncode == 0, r.stderr
     assert "| scratch | 1 |" in r.stdout and "| lf_curriculum | 1 |" in r.stdout
@@ -184,3 +184,13 @@ def test_the_treasure_example_runs_the_pipeline_from_python(tmp_path):
                if "config.json" in files]
     hf = [c for c in configs if '"treasure_hf"' in open(c).read()]
     assert hf, "no HF run trained in the Python arena"
+
+
+def test_the_bridge_bench_runs():
+    import subprocess
+    import sys
+    r = subprocess.run([sys.executable, os.path.join(SRC, "bench", "python_env_bench.py"), "--steps",
+                        "2000", "--repetitions", "1"], capture_output=True, text=True, timeout=120,
+                       env=dict(os.environ))
+    assert r.returncode == 0, r.stderr
+    assert "through the bridge" in r.stdout and "bridge cost" in r.stdout
