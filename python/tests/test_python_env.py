@@ -194,3 +194,13 @@ def test_the_bridge_bench_runs():
                        env=dict(os.environ))
     assert r.returncode == 0, r.stderr
     assert "through the bridge" in r.stdout and "bridge cost" in r.stdout
+
+
+def test_a_fidelity_report_runs_on_a_python_hf_env(tmp_path):
+    spec = spec_with_hf(tmp_path, "py_line")
+    config = tmp_path / "fidelity.yaml"
+    config.write_text("tasks: 2\nlf: {algo: reinforce, steps: 2048, source_steps: 1024}\n"
+                      "hf: {algo: reinforce, steps: 2048, source_steps: 1024}\n")
+    report = lfgen.fidelity(spec, str(tmp_path / "f"), config=str(config), jobs=2)
+    assert len(report["tasks"]) == 2
+    assert report == lfgen.fidelity(spec, str(tmp_path / "g"), config=str(config))
