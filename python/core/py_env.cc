@@ -432,10 +432,12 @@ void register_python_env(const std::string& name, const py::object& factory,
     options["source_task"] = o.role == env::TaskRole::kSource ? 1.0 : 0.0;
     const Json task_json = task;
     const std::uint64_t seed = fnv1a(task_json.dump() + options.dump());
-    auto core = std::make_unique<PyEnvCore>(name, call_python(name, "the factory", [&] {
-                                              return py::reinterpret_borrow<py::object>(fn)(
-                                                  to_py(task_json), seed, to_py(options));
-                                            }));
+    py::object object = call_python(name, "the factory", [&] {
+      return py::reinterpret_borrow<py::object>(fn)(to_py(task_json), seed, to_py(options));
+    });
+    // Reading the spaces calls into Python too (properties, numpy).
+    auto core = call_python(name, "reading its spaces",
+                            [&] { return std::make_unique<PyEnvCore>(name, std::move(object)); });
     if (core->goal) return std::make_unique<PyGoalEnv>(std::move(core));
     return std::make_unique<PyEnv>(std::move(core));
   };

@@ -80,3 +80,11 @@ class GoalLine:
         self.pos = float(np.clip(self.pos + float(action[0]), 0.0, 10.0))
         o = self._obs()
         return o, self.compute_reward(o["achieved_goal"], o["desired_goal"], {}), False, False, {}
+
+
+class BadSpaces(LineEnv):
+    """A Discrete observation space: refused when the env is built."""
+
+    def __init__(self, task, seed, options):
+        super().__init__(task, seed, options)
+        self.observation_space = spaces.discrete(3)

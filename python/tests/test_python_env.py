@@ -12,17 +12,23 @@ from conftest import SRC
 TREASURE = os.path.join(SRC, "src", "domains", "treasure", "treasure.yaml")
 WALL = {"wall_seconds", "steps_per_second"}
 
-lfgen.register_env("py_line", lambda task, seed, options: py_envs.LineEnv(task, seed, options),
-                   options={"target": 8.0})
-lfgen.register_env("py_line_box", lambda t, s, o: py_envs.LineEnv(t, s, o, box=True))
-lfgen.register_env("py_goal_line", py_envs.GoalLine)
-
 
 def _broken_factory(task, seed, options):
     return {}["no such key"]
 
 
-lfgen.register_env("py_broken_factory", _broken_factory)
+@pytest.fixture(autouse=True, scope="module")
+def python_envs():
+    """The test envs, registered when this module's tests start (not at import: the registry is
+    the process's, and test_conformance.py checks that every registered env is a shipped one)."""
+    if "py_line" in lfgen.env_names():
+        return
+    lfgen.register_env("py_line", lambda task, seed, options: py_envs.LineEnv(task, seed, options),
+                       options={"target": 8.0})
+    lfgen.register_env("py_line_box", lambda t, s, o: py_envs.LineEnv(t, s, o, box=True))
+    lfgen.register_env("py_goal_line", py_envs.GoalLine)
+    lfgen.register_env("py_broken_factory", _broken_factory)
+    lfgen.register_env("py_bad_spaces", py_envs.BadSpaces)
 
 
 def spec_with_hf(tmp_path, env):
@@ -84,6 +90,11 @@ def test_the_factorys_exception_is_an_lfgen_error_with_its_traceback(tmp_path):
     assert "python env 'py_broken_factory': the factory raised" in text
     assert "Traceback (most recent call last)" in text and "_broken_factory" in text
     assert "KeyError: 'no such key'" in text
+
+
+def test_spaces_that_are_not_lfgens_are_refused_when_the_env_is_built(tmp_path):
+    with pytest.raises(lfgen.Error, match="py_bad_spaces.*observation_space must be a Box"):
+        lfgen.make(spec_with_hf(tmp_path, "py_bad_spaces"), "hf")
 
 
 def test_spaces_that_the_agent_cannot_take_are_refused_before_training(tmp_path):
