@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <limits>
 #include <optional>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
@@ -29,7 +31,23 @@ struct Evaluated {
   bool policy_missing = false;  // loaded from disk without its policy (deleted: not in the beam)
 };
 
-// Trains `sources.back()` from `start`, then the target; fills steps, reached and score.
+// The node's predicted HF cost under the priced search's model (beam_search.h, "Priced search").
+double hf_cost(const TaskSpace& space, const BeamSearchConfig& cfg, const SearchNode& n) {
+  const CostModel& model = *cfg.cost_model;
+  const oomdp::Domain& lf = space.lf().lf_domain;
+  double total = 0.0;
+  for (std::size_t i = 0; i < n.sources.size(); ++i) {
+    const CostInput in{n.source_steps[i], n.source_steps[i] >= cfg.source_budget, i > 0};
+    double c = model.predict(n.sources[i], lf, in);
+    if (cfg.hf_source_budget > 0) c = std::min(c, static_cast<double>(cfg.hf_source_budget));
+    total += c;
+  }
+  return total +
+         model.predict(space.lf_target(), lf, {n.target_steps, !n.reached, !n.sources.empty()});
+}
+
+// Trains `sources.back()` from `start`, then the target; fills steps, reached and score (and,
+// priced, hf_cost).
 Evaluated evaluate(const TaskSpace& space, const Trainer& train, const BeamSearchConfig& cfg,
                    const PolicyBlob& start, long long prefix_steps, SearchNode node,
                    std::uint64_t seed) {
@@ -48,6 +66,7 @@ Evaluated evaluate(const TaskSpace& space, const Trainer& train, const BeamSearc
   node.reached = tgt.reached;
   node.target_success = tgt.success_rate;
   node.score = tgt.reached ? total : total + (cfg.target_budget - tgt.steps) + cfg.failure_penalty;
+  if (cfg.cost_model) node.hf_cost = hf_cost(space, cfg, node);
   e.node = std::move(node);
   return e;
 }
@@ -58,6 +77,19 @@ bool better(const SearchNode& a, const SearchNode& b) {
     return a.target_success > b.target_success;
   if (a.score != b.score) return a.score < b.score;
   return a.id < b.id;  // deterministic ties: the earlier node
+}
+
+// The priced order (beam_search.h): the root and the nodes that reached the LF target by
+// predicted HF cost, then the others by target success and predicted HF cost.
+bool priced_better(const SearchNode& a, const SearchNode& b) {
+  const bool ca = a.reached || a.depth == 0, cb = b.reached || b.depth == 0;
+  if (ca != cb) return ca;
+  if (!ca && a.target_success != b.target_success) return a.target_success > b.target_success;
+  const double inf = std::numeric_limits<double>::infinity();
+  if (a.hf_cost.value_or(inf) != b.hf_cost.value_or(inf)) {
+    return a.hf_cost.value_or(inf) < b.hf_cost.value_or(inf);
+  }
+  return a.id < b.id;
 }
 
 std::uint64_t node_seed(std::uint64_t seed, int id) {
@@ -81,6 +113,10 @@ class NodeStore {
     id["failure_penalty"] = cfg.failure_penalty;
     id["seed"] = cfg.seed;
     id["fingerprint"] = cfg.fingerprint;
+    if (cfg.cost_model) {  // only then: an unpriced search's search.json is as it was
+      id["cost_model"] = cost_model_json(*cfg.cost_model);
+      id["hf_source_budget"] = cfg.hf_source_budget;
+    }
     const fs::path p = dir_ / "search.json";
     if (fs::exists(p)) {
       Json old;
@@ -157,14 +193,19 @@ SearchResult beam_search(const TaskSpace& space, const Trainer& train,
   if (cfg.candidates < 1 || cfg.beam_width < 1 || cfg.depth < 0) {
     throw Error("beam search needs candidates >= 1, width >= 1 and depth >= 0");
   }
+  if (cfg.cost_model) check_cost_model_covers(*cfg.cost_model, space);
   const auto t0 = std::chrono::steady_clock::now();
   SearchResult result;
   auto log = [&](const SearchNode& n) {
     if (!cfg.log) return;
     std::string tasks;
     for (const auto& t : n.sources) tasks += " | " + t.describe();
-    cfg.log(fmt::format("node {:3d} depth {} parent {:3d} score {:>10d} {}{}", n.id, n.depth,
-                        n.parent, n.score, n.reached ? "reached" : "NOT reached", tasks));
+    const std::string hf = n.hf_cost ? fmt::format(" hf {:>10.0f}", *n.hf_cost) : std::string();
+    cfg.log(fmt::format("node {:3d} depth {} parent {:3d} score {:>10d}{} {}{}", n.id, n.depth,
+                        n.parent, n.score, hf, n.reached ? "reached" : "NOT reached", tasks));
+  };
+  auto ranks_before = [&](const SearchNode& a, const SearchNode& b) {
+    return cfg.cost_model ? priced_better(a, b) : better(a, b);
   };
 
   const NodeStore store(cfg);
@@ -239,7 +280,7 @@ SearchResult beam_search(const TaskSpace& space, const Trainer& train,
     std::vector<int> order(done.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
     std::sort(order.begin(), order.end(),
-              [&](int a, int b) { return better(done[a].node, done[b].node); });
+              [&](int a, int b) { return ranks_before(done[a].node, done[b].node); });
     std::vector<BeamEntry> next;
     for (int i = 0;
          i < static_cast<int>(order.size()) && static_cast<int>(next.size()) < cfg.beam_width;
@@ -262,7 +303,7 @@ SearchResult beam_search(const TaskSpace& space, const Trainer& train,
 
   result.best = result.history.front();
   for (const auto& n : result.history) {
-    if (better(n, result.best)) result.best = n;
+    if (ranks_before(n, result.best)) result.best = n;
   }
   for (const auto& n : result.history) {
     result.total_steps += n.target_steps;
@@ -296,6 +337,19 @@ SearchNode score_curriculum(const TaskSpace& space, const Trainer& train,
   return evaluate(space, train, cfg, policy, prefix, node, node_seed(seed, n)).node;
 }
 
+void check_cost_model_covers(const CostModel& model, const TaskSpace& space) {
+  std::vector<std::string> missing;
+  for (const auto& goal : space.lf().lf_domain.goals()) {
+    if (!model.has_goal(goal)) missing.push_back(goal);
+  }
+  if (!missing.empty()) {
+    throw Error(fmt::format(
+        "the cost model prices goals {} but the task space also draws {}: fit it on fidelity "
+        "evidence that covers every goal (the fidelity config's goals: leave it out for all)",
+        fmt::join(model.goals, ", "), fmt::join(missing, ", ")));
+  }
+}
+
 Json node_json(const SearchNode& n) {
   Json j = Json::object();
   j["id"] = n.id;
@@ -309,6 +363,7 @@ Json node_json(const SearchNode& n) {
   j["source_steps"] = n.source_steps;
   j["sources"] = Json::array();
   for (const auto& t : n.sources) j["sources"].push_back(t);
+  if (n.hf_cost) j["hf_cost"] = *n.hf_cost;  // priced only: an unpriced node's file is as it was
   return j;
 }
 
@@ -324,6 +379,7 @@ SearchNode node_from_json(const Json& j) {
   n.target_steps = j.at("target_steps").get<long long>();
   n.source_steps = j.at("source_steps").get<std::vector<long long>>();
   for (const auto& t : j.at("sources")) n.sources.push_back(oomdp::task_from_json(t));
+  if (j.contains("hf_cost")) n.hf_cost = j.at("hf_cost").get<double>();
   if (n.sources.size() != n.source_steps.size() || static_cast<int>(n.sources.size()) != n.depth) {
     throw Error("search node " + std::to_string(n.id) + ": sources, source_steps and depth differ");
   }
@@ -344,6 +400,10 @@ Json search_json(const SearchResult& r, const oomdp::Task& lf_target) {
   j["steps"] = steps;
   j["score"] = r.best.score;
   j["reached"] = r.best.reached;
+  if (r.best.hf_cost) {  // priced: the predicted HF steps, and whether it is the empty curriculum
+    j["hf_cost"] = *r.best.hf_cost;
+    j["no_curriculum"] = r.best.sources.empty();
+  }
   j["search"] = Json::object();
   j["search"]["total_steps"] = r.total_steps;
   j["search"]["nodes"] = Json::array();

@@ -22,10 +22,30 @@
 // same folder loads the nodes it finds instead of training them and ends as an uninterrupted
 // search would have. Policies of nodes that did not enter the beam are deleted once their depth
 // is done, and every policy once the search has finished.
+//
+// Priced search (issue 38; BeamSearchConfig::cost_model set): every node is scored by its
+// predicted HF cost (SearchNode::hf_cost, curriculum/cost_model.h): the sum over its source tasks
+// of each one's predicted HF steps (from its LF steps, censored when it used its whole LF
+// budget, after the sources before it; capped at hf_source_budget, which the HF run stops each
+// source at) plus the target's predicted HF steps after them (from its LF steps after them,
+// censored when it never reached the LF threshold). The priced order:
+//   1. the root (the target from scratch) and every node whose target reached the LF threshold,
+//      by predicted HF cost, fewest first. The root is always a candidate, so the result can be
+//      the empty curriculum ("no curriculum pays here"): HF can always train the target from
+//      scratch. Where LF never reached the target from scratch, its prediction starts from the
+//      LF budget, a lower bound (the model's lf_censored term prices that), so a curriculum must
+//      beat scratch's priced cost, not its cost in LF;
+//   2. then the other nodes, as the unpriced order ranks nodes that did not reach the target:
+//      highest target success first, then predicted HF cost.
+// Ties go to the earlier node. The beam at each depth keeps the best children in this order. An
+// unpriced search (no cost model) is exactly the search described above: its nodes, its node
+// files and its result do not change. A priced search's folder records the cost model (a folder
+// made with another model, or with none, is refused).
 #pragma once
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,6 +53,7 @@
 #include <nlohmann/json.hpp>  // BeamSearchConfig holds a Json
 
 #include "base/json.h"
+#include "curriculum/cost_model.h"
 #include "curriculum/task_space.h"
 #include "oomdp/task.h"
 
@@ -72,6 +93,10 @@ struct BeamSearchConfig {
   Json fingerprint = Json::object();
   // Called after each evaluated node (from the searching thread), for logs.
   std::function<void(const std::string& line)> log;
+  // The priced search (above): the HF cost model, and the HF budget of each source task (0: its
+  // predicted HF steps uncapped). Null: the unpriced search.
+  std::shared_ptr<const CostModel> cost_model;
+  long long hf_source_budget = 0;
 };
 
 // One evaluated node of the search.
@@ -86,6 +111,8 @@ struct SearchNode {
   double target_success = 0.0;  // the target's final success rate (ranks unreached nodes)
   long long score = 0;          // total LF steps (+ penalty when not reached)
   bool in_beam = false;         // kept in the beam for the next depth
+  // Predicted HF steps of the curriculum (sources + target; priced search only, else nullopt).
+  std::optional<double> hf_cost;
 };
 
 struct SearchResult {
@@ -95,8 +122,13 @@ struct SearchResult {
   double wall_seconds = 0.0;
 };
 
+// Throws lfgen::Error, before any training, when a priced search's cost model has no term for
+// a goal of the task space (the spec's LF goals).
 SearchResult beam_search(const TaskSpace& space, const Trainer& train,
                          const BeamSearchConfig& config);
+
+// Throws lfgen::Error naming the goals of `space` that `model` cannot price, and the way out.
+void check_cost_model_covers(const CostModel& model, const TaskSpace& space);
 
 // Scores a fixed curriculum (`sources`, then the target) the way beam_search scores a node: its
 // i-th source task and then the target are trained with the seeds beam_search gives a chain of
