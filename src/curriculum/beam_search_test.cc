@@ -5,6 +5,7 @@
 #include "base/error.h"
 
 #include <unistd.h>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -311,6 +312,115 @@ TEST(BeamSearchTest, ACutSearchResumesFromItsStoredNodes) {
   other.candidates = 5;
   EXPECT_THROW(beam_search(space, again.trainer(), other), Error);
   fs::remove_all(dir);
+}
+
+// A hand-made cost model: log HF steps = a[goal] + log LF steps + after * log(after_factor).
+std::shared_ptr<const CostModel> cost_model(double a, double b, double after_factor) {
+  auto m = std::make_shared<CostModel>();
+  m->goals = {"a", "b"};
+  m->intercepts = {std::log(a), std::log(b)};
+  m->features = {"after_curriculum", "log_lf_steps"};
+  m->slopes = {std::log(after_factor), 1.0};
+  return m;
+}
+
+TEST(BeamSearchTest, PricedSearchReturnsTheEmptyCurriculumWhenScratchIsCheapest) {
+  const auto spec = oomdp::parse_spec(kSpec);
+  const TaskSpace space(spec, lf_gen(spec));
+  Fake fake{space.lf_target()};
+  auto c = config(60, 36, 2);
+  // Sources of goal a cost 1000 HF steps per LF step, and the target after any curriculum costs
+  // twice its LF steps: no curriculum beats the target from scratch (5000).
+  c.cost_model = cost_model(1000.0, 1.0, 2.0);
+  const auto r = beam_search(space, fake.trainer(), c);
+  EXPECT_TRUE(r.best.sources.empty());
+  EXPECT_EQ(r.best.id, 0);
+  ASSERT_TRUE(r.best.hf_cost.has_value());
+  EXPECT_NEAR(*r.best.hf_cost, 5000.0, 1e-6);
+  const Json doc = search_json(r, space.lf_target());
+  EXPECT_TRUE(doc.at("no_curriculum").get<bool>());
+  EXPECT_EQ(doc.at("tasks").size(), 1U);  // the target alone
+  for (const auto& n : r.history) {
+    ASSERT_TRUE(n.hf_cost.has_value()) << n.id;
+    EXPECT_TRUE(node_json(n).contains("hf_cost"));
+    if (n.id > 0) EXPECT_GT(*n.hf_cost, 5000.0) << n.id;
+  }
+  // The unpriced search of the same config finds a curriculum (a2 then b3), and its nodes
+  // carry no price.
+  Fake plain{space.lf_target()};
+  c.cost_model = nullptr;
+  const auto u = beam_search(space, plain.trainer(), c);
+  EXPECT_EQ(u.best.sources.size(), 2U);
+  EXPECT_FALSE(u.best.hf_cost.has_value());
+  EXPECT_FALSE(node_json(u.best).contains("hf_cost"));
+  EXPECT_FALSE(search_json(u, space.lf_target()).contains("no_curriculum"));
+}
+
+TEST(BeamSearchTest, PricedSearchReturnsTheSourceThatIsCheapestInHf) {
+  const auto spec = oomdp::parse_spec(kSpec);
+  const TaskSpace space(spec, lf_gen(spec));
+  Fake fake{space.lf_target()};
+  auto c = config(60, 36, 1);
+  // Goal a's sources cost 100 HF steps per LF step: a1 (the LF search's best, 3400 LF steps)
+  // costs 10000 + 3300 in HF; b1 costs 100 + 4800 = 4900, less than scratch's 5000.
+  c.cost_model = cost_model(100.0, 1.0, 1.0);
+  const auto r = beam_search(space, fake.trainer(), c);
+  ASSERT_EQ(r.best.sources.size(), 1U);
+  EXPECT_EQ(key(r.best.sources[0]), "b1");
+  EXPECT_NEAR(*r.best.hf_cost, 4900.0, 1e-6);
+  EXPECT_FALSE(search_json(r, space.lf_target()).at("no_curriculum").get<bool>());
+  // The HF source budget caps a source's price: at 50 steps a1 costs 50 + 3300 and wins.
+  Fake capped{space.lf_target()};
+  c.hf_source_budget = 50;
+  const auto rc = beam_search(space, capped.trainer(), c);
+  ASSERT_EQ(rc.best.sources.size(), 1U);
+  EXPECT_EQ(key(rc.best.sources[0]), "a1");
+  EXPECT_NEAR(*rc.best.hf_cost, 3350.0, 1e-6);
+  // Unpriced, a1 wins in LF steps.
+  Fake plain{space.lf_target()};
+  c.cost_model = nullptr;
+  EXPECT_EQ(key(beam_search(space, plain.trainer(), c).best.sources.at(0)), "a1");
+}
+
+TEST(BeamSearchTest, PricedSearchRefusesAModelWithoutATermForAGoalOfTheSpace) {
+  const auto spec = oomdp::parse_spec(kSpec);
+  const TaskSpace space(spec, lf_gen(spec));
+  Fake fake{space.lf_target()};
+  auto c = config(4, 2, 1);
+  auto m = std::make_shared<CostModel>(*cost_model(1.0, 1.0, 1.0));
+  m->goals = {"b"};
+  m->intercepts = {0.0};
+  c.cost_model = m;
+  try {
+    beam_search(space, fake.trainer(), c);
+    FAIL() << "not refused";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("also draws a"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(fake.calls, 0);
+}
+
+TEST(BeamSearchTest, APricedSearchFolderIsNotAnUnpricedOnes) {
+  const auto spec = oomdp::parse_spec(kSpec);
+  const TaskSpace space(spec, lf_gen(spec));
+  const auto dir = fresh_dir("priced");
+  auto c = config(4, 2, 1);
+  c.dir = dir.string();
+  Fake a{space.lf_target()};
+  beam_search(space, a.trainer(), c);
+  Fake b{space.lf_target()};
+  c.cost_model = cost_model(1.0, 1.0, 1.0);
+  EXPECT_THROW(beam_search(space, b.trainer(), c), Error);
+  std::filesystem::remove_all(dir);
+  // A priced search resumes from its own folder: nodes read back with their price.
+  Fake whole{space.lf_target()};
+  const auto first = beam_search(space, whole.trainer(), c);
+  Fake again{space.lf_target()};
+  const auto second = beam_search(space, again.trainer(), c);
+  EXPECT_EQ(again.calls, 0);
+  EXPECT_EQ(search_json(first, space.lf_target()).dump(),
+            search_json(second, space.lf_target()).dump());
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
