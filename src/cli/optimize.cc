@@ -1,9 +1,10 @@
 // lfgen optimize --spec SPEC --out DIR [--seed S] [--jobs J] [--config AGENT.yaml] [--algo A]
 //                [--candidates N] [--width W] [--depth D] [--source-steps N] [--target-steps N]
-//                [--baselines]
+//                [--baselines] [--cost-model COST_MODEL.json [--hf-source-steps N]]
 // ACuTE beam search for an LF curriculum. Writes DIR/curriculum.json (the LF tasks in order,
 // their steps, the score, and every node of the search with its parent and score), DIR/search.log,
-// and with --baselines the scores of the none, random and handcrafted curricula.
+// and with --baselines the scores of the none, random and handcrafted curricula. With
+// --cost-model, the priced search (curriculum/beam_search.h): nodes ranked by predicted HF steps.
 #include <iostream>
 #include <optional>
 
@@ -18,11 +19,11 @@ namespace lfgen::cli {
 namespace {
 
 struct OptimizeArgs {
-  std::string spec, out, config, algo = "ppo", handcrafted;
+  std::string spec, out, config, algo = "ppo", handcrafted, cost_model;
   std::uint64_t seed = 0;
   int jobs = 1;
   std::optional<int> candidates, width, depth;
-  std::optional<long long> source_steps, target_steps;
+  std::optional<long long> source_steps, target_steps, hf_source_steps;
   bool baselines = false;
 };
 
@@ -41,6 +42,8 @@ void run_optimize(const OptimizeArgs& a) {
   r.target_steps = a.target_steps;
   r.baselines = a.baselines;
   r.handcrafted = a.handcrafted;
+  r.cost_model = a.cost_model;
+  r.hf_source_steps = a.hf_source_steps;
   r.log = [](const std::string& line) { std::cerr << line << "\n"; };
   std::cout << experiment::optimize_on_spec(oomdp::load_spec(a.spec), r).report;
 }
@@ -66,6 +69,12 @@ void setup_optimize(CLI::App& app) {
   cmd->add_flag("--baselines", a->baselines,
                 "also score the none, random and handcrafted curricula");
   cmd->add_option("--handcrafted", a->handcrafted, "handcrafted curriculum file (for --baselines)");
+  cmd->add_option("--cost-model", a->cost_model,
+                  "HF cost model (lfgen fidelity's cost_model.json): rank nodes by predicted HF "
+                  "steps, the empty curriculum included");
+  cmd->add_option("--hf-source-steps", a->hf_source_steps,
+                  "HF budget per source task, capping its predicted HF steps (with --cost-model)")
+      ->check(CLI::PositiveNumber);
   cmd->callback([a] { run_optimize(*a); });
 }
 

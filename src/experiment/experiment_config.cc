@@ -26,7 +26,7 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
   try {
     check_keys(path, root, "",
                {"spec", "seeds", "conditions", "lf_optimization", "handcrafted", "noise_scale",
-                "lf", "hf"});
+                "lf", "hf", "cost_model"});
     if (!root["spec"])
       throw Error(fmt::format("{}: spec: missing; name the spec file", escape(path)));
     c.spec = resolve(path, text(path, root["spec"], "spec"));
@@ -71,7 +71,9 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
       }
       if (c.conditions.empty()) fail(path, cs, "conditions", "list at least one condition");
     } else {
-      for (const auto& [cond, name] : kConditions.entries) c.conditions.push_back(cond);
+      for (const auto& [cond, name] : kConditions.entries) {
+        if (cond != Condition::kLfPriced || root["cost_model"]) c.conditions.push_back(cond);
+      }
     }
     if (const YAML::Node o = root["lf_optimization"]; o) {
       const auto v = text(path, o, "lf_optimization");
@@ -82,6 +84,9 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
     }
     if (root["handcrafted"]) {
       c.handcrafted = resolve(path, text(path, root["handcrafted"], "handcrafted"));
+    }
+    if (root["cost_model"]) {
+      c.cost_model = resolve(path, text(path, root["cost_model"], "cost_model"));
     }
     if (const YAML::Node ns = root["noise_scale"]; ns) {
       double v = 0;
@@ -102,6 +107,14 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
     throw Error(
         fmt::format("{}: handcrafted: missing; the handcrafted condition needs a curriculum file",
                     escape(path)));
+  }
+  const bool needs_cost_model = std::find(c.conditions.begin(), c.conditions.end(),
+                                          Condition::kLfPriced) != c.conditions.end();
+  if (needs_cost_model && c.cost_model.empty()) {
+    throw Error(fmt::format(
+        "{}: cost_model: missing; the lf_priced condition needs an HF cost model (the "
+        "cost_model.json that lfgen fidelity writes)",
+        escape(path)));
   }
   return c;
 }
@@ -124,6 +137,7 @@ Json ExperimentConfig::to_json() const {
   j["lf_optimization"] = optimize_once ? "once" : "per_seed";
   j["handcrafted"] = handcrafted;
   j["noise_scale"] = noise_scale;
+  if (!cost_model.empty()) j["cost_model"] = cost_model;  // only then: older folders match
   j["lf"] = lf.to_json();
   j["hf"] = hf.to_json();
   return j;

@@ -6,6 +6,10 @@
 //   conditions: [scratch, lf_curriculum, lf_curriculum_noisy, handcrafted, random]
 //   lf_optimization: per_seed     # or once (one search, seed = the first seed, for all)
 //   handcrafted: ../src/domains/crafter/handcrafted.json   # LF curriculum file
+//   cost_model: ../results/fidelity/cost_model.json     # HF cost model (lfgen fidelity's), for
+//                                 # lf_priced: its own LF search, priced in predicted HF steps
+//                                 # (curriculum/beam_search.h, "Priced search"), per seed as
+//                                 # lf_optimization says; an empty result trains from scratch
 //   noise_scale: 1.0              # multiplies the noisy mapping's sigma
 //   lf:                           # the curriculum search in LF
 //     algo: ppo                   # ppo | reinforce | her (her: Box actions and a goal env,
@@ -36,15 +40,24 @@
 
 namespace lfgen::experiment {
 
-enum class Condition { kScratch, kLfCurriculum, kLfCurriculumNoisy, kHandcrafted, kRandom };
-// Every condition, in the order a config without `conditions` runs them.
-inline constexpr EnumTable<Condition, 5> kConditions{
+enum class Condition {
+  kScratch,
+  kLfCurriculum,
+  kLfCurriculumNoisy,
+  kHandcrafted,
+  kRandom,
+  kLfPriced,
+};
+// Every condition, in the order a config without `conditions` runs them (lf_priced only when
+// the config names a cost_model).
+inline constexpr EnumTable<Condition, 6> kConditions{
     "condition",
     {{{Condition::kScratch, "scratch"},
       {Condition::kLfCurriculum, "lf_curriculum"},
       {Condition::kLfCurriculumNoisy, "lf_curriculum_noisy"},
       {Condition::kHandcrafted, "handcrafted"},
-      {Condition::kRandom, "random"}}}};
+      {Condition::kRandom, "random"},
+      {Condition::kLfPriced, "lf_priced"}}}};
 constexpr const auto& table_of(Condition) {
   return kConditions;
 }
@@ -63,6 +76,7 @@ struct ExperimentConfig {
   std::vector<Condition> conditions;
   bool optimize_once = false;
   std::string handcrafted;
+  std::string cost_model;  // the lf_priced condition's cost_model.json ("" when not given)
   double noise_scale = 1.0;
   StageConfig lf;  // algo, agent, beam, source_steps, target_steps (stage_config.h)
   StageConfig hf;  // algo, agent, source_steps, target_steps, stop_at_threshold, eval
@@ -75,7 +89,8 @@ inline constexpr int kMaxSeeds = 10000;
 
 // Reads and checks an experiment config. Throws lfgen::Error (file:line: key: problem; what is
 // valid): an unknown key, a value of the wrong type or out of its range (step budgets and the
-// beam within the spec's limits, oomdp/spec.h), a seed or condition listed twice.
+// beam within the spec's limits, oomdp/spec.h), a seed or condition listed twice, lf_priced
+// without a cost_model.
 ExperimentConfig load_experiment_config(const std::string& path);
 // The same from YAML text; `path` stands for the file in messages and is the folder relative
 // paths are resolved against. The fuzz target fuzz/experiment_config_fuzz.cc calls this.

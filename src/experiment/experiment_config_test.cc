@@ -155,5 +155,26 @@ TEST(ExperimentConfig, RefusesBadEvaluationKeys) {
             "(accepted)");
 }
 
+TEST(ExperimentConfig, LfPricedNeedsACostModelResolvedAgainstTheConfig) {
+  EXPECT_NE(refusal(with("lf_curriculum]", "lf_priced]"))
+                .find("cost_model: missing; the lf_priced condition needs an HF cost model"),
+            std::string::npos);
+  const auto c = parse_experiment_config(
+      with("lf_curriculum]", "lf_priced]\ncost_model: ../results/f/cost_model.json"),
+      "configs/x.yaml");
+  EXPECT_EQ(c.conditions.back(), Condition::kLfPriced);
+  EXPECT_EQ(c.cost_model, "results/f/cost_model.json");
+  EXPECT_EQ(c.to_json().at("cost_model"), "results/f/cost_model.json");
+  // Without a cost model the config's JSON is as it was (folders made before still match), and
+  // a config without conditions runs lf_priced only when it names a cost model.
+  EXPECT_FALSE(parse_experiment_config(kConfig, "configs/x.yaml").to_json().contains("cost_model"));
+  const std::string no_conditions = with("conditions: [scratch, lf_curriculum]\n", "handcrafted: h.json\n");
+  for (Condition k : parse_experiment_config(no_conditions, "configs/x.yaml").conditions) {
+    EXPECT_NE(k, Condition::kLfPriced);
+  }
+  const auto priced = parse_experiment_config(no_conditions + "cost_model: m.json\n", "configs/x.yaml");
+  EXPECT_EQ(priced.conditions.back(), Condition::kLfPriced);
+}
+
 }  // namespace
 }  // namespace lfgen::experiment

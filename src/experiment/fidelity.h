@@ -14,7 +14,11 @@
 //     order the curriculum search ranks one-task curricula by) against the HF gain of its HF
 //     twin (the experiment's time-to-threshold with the source's steps), their rank correlation
 //     with its interval, and how often the two fidelities agree that the source helps (see
-//     transfer_gain below).
+//     transfer_gain below);
+//   - the HF cost model (curriculum/cost_model.h) fitted on these runs, written to
+//     cost_model.json for `lfgen optimize --cost-model` and the experiment's lf_priced
+//     condition, with its leave-one-task-out accuracy (cost_model_report below); a fit from too
+//     little evidence is reported as refused, with what is missing, and writes no model.
 // Every run is a directory, kept; a finished one is read back, a cut-off one resumes, so the
 // same command after a kill finishes the report. Runs go to a thread pool (`jobs`) and over the
 // ranks of a Comm (MPI); rank 0 writes the report.
@@ -52,6 +56,7 @@
 //   runs/F/transfer_K/            task K, then the target (a transfer pair)
 //   fidelity.json  fidelity.md   the report (fidelity.json holds no wall-clock number: the same
 //                                inputs give the same bytes, resumed or not)
+//   cost_model.json              the HF cost model fitted on the runs (when the fit is not refused)
 //   timing.json                  wall-clock seconds per run and the qualification in seconds
 //   lfgen.lock                   held by rank 0 while the report is made (base/folder_lock.h)
 #pragma once
@@ -62,6 +67,7 @@
 #include <vector>
 
 #include "base/json.h"
+#include "curriculum/cost_model.h"
 #include "curriculum/task_space.h"
 #include "experiment/agreement.h"
 #include "experiment/campaign.h"
@@ -152,6 +158,22 @@ struct TransferAgreement {
 };
 TransferAgreement transfer_agreement(const std::vector<TransferGain>& lf,
                                      const std::vector<TransferGain>& hf, std::uint64_t seed);
+
+// The HF cost model's part of the report. Its evidence: each drawn task alone (LF and HF steps
+// to threshold, each its budget when censored), and with transfer pairs the target alone and the
+// target after each pair's source (after_curriculum), in the pair's source task's fold. json:
+// fidelity.json's "cost_model": {"fitted", "refused" (the fit's message, when refused), "model"
+// (cost_model.json's content), "loto": {"spearman", "ci95", "n" (Spearman's rho between the
+// held-out predictions and the HF steps, censored runs ranked last, with its bootstrap interval,
+// over the rows predicted), "median_abs_log_error" (over those that reached the threshold),
+// "refused_folds", "rows": [{"label", "predicted", "hf_steps", "censored"}]}}.
+struct CostModelReport {
+  Json json;
+  std::string markdown;
+  std::optional<curriculum::CostModel> model;  // nullopt when the fit was refused
+};
+CostModelReport cost_model_report(const std::vector<curriculum::CostEvidence>& evidence,
+                                  const oomdp::Domain& lf_domain, std::uint64_t seed);
 
 struct FidelityResult {
   Json report;           // fidelity.json's content (rank 0; empty elsewhere)

@@ -274,5 +274,51 @@ TEST(FidelityTest, ConfigRefusesUnknownKeysAndOutOfRangeValues) {
             std::string::npos);
 }
 
+// The cost model's part of the report on the known case of curriculum/cost_model_test.cc: one
+// goal, HF steps 100, 200, 400, 800 of one task: each held-out row is predicted by the geometric
+// mean of the others, so the predictions run against the steps (rho = -1).
+TEST(FidelityTest, CostModelReportGivesTheLeaveOneTaskOutAccuracy) {
+  const auto spec = oomdp::parse_spec(R"(domain: synthetic
+goals: [a]
+classes:
+  box: {size: {values: [1, 2, 3]}}
+target:
+  goal: a
+  objects: {thing: {class: box, size: 3}}
+lf_gen: {max_cardinality: 10}
+)");
+  const oomdp::Domain lf = lf_gen(spec).lf_domain;
+  std::vector<curriculum::CostEvidence> ev;
+  for (long long hf : {100LL, 200LL, 400LL, 800LL}) {
+    curriculum::CostEvidence e;
+    e.lf_task = spec.target;
+    e.lf = {1000, false, false};
+    e.hf_steps = hf;
+    e.fold = static_cast<int>(ev.size());
+    e.label = "task " + std::to_string(e.fold);
+    ev.push_back(e);
+  }
+  const CostModelReport r = cost_model_report(ev, lf, 1);
+  ASSERT_TRUE(r.model.has_value());
+  EXPECT_TRUE(r.json.at("fitted").get<bool>());
+  EXPECT_NEAR(r.json.at("model").at("goals").at("a").get<double>(), std::log(std::sqrt(100.0 * 800.0)),
+              1e-9);  // the mean log steps
+  const Json& loto = r.json.at("loto");
+  EXPECT_NEAR(loto.at("spearman").get<double>(), -1.0, 1e-12);
+  EXPECT_EQ(loto.at("n"), 4);
+  EXPECT_NEAR(loto.at("median_abs_log_error").get<double>(), 2.0 / 3.0 * std::log(4.0), 1e-9);
+  EXPECT_EQ(loto.at("rows").size(), 4U);
+  EXPECT_NEAR(loto.at("rows")[0].at("predicted").get<double>(), 400.0, 1e-6);
+  EXPECT_NE(r.markdown.find("Leave-one-task-out"), std::string::npos);
+  // Two rows: refused, with the fit's message, and no model.
+  ev.resize(2);
+  const CostModelReport refused = cost_model_report(ev, lf, 1);
+  EXPECT_FALSE(refused.model.has_value());
+  EXPECT_FALSE(refused.json.at("fitted").get<bool>());
+  EXPECT_NE(refused.json.at("refused").get<std::string>().find("too little HF evidence"),
+            std::string::npos);
+  EXPECT_NE(refused.markdown.find("Not fitted"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace lfgen::experiment

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 
@@ -97,7 +98,8 @@ class Experiment {
         space_(curriculum::TaskSpace::for_spec(spec_, lf_)),
         hf_source_(cfg.hf.source_steps.value_or(2'000'000)),
         hf_target_(cfg.hf.target_steps.value_or(5'000'000)),
-        handcrafted_(read_handcrafted()) {
+        handcrafted_(read_handcrafted()),
+        cost_model_(read_cost_model()) {
     check_eval_schedule();
     check_agents();
   }
@@ -144,6 +146,25 @@ class Experiment {
     });
   }
 
+  bool needs_priced() const {
+    return std::find(cfg_.conditions.begin(), cfg_.conditions.end(), Condition::kLfPriced) !=
+           cfg_.conditions.end();
+  }
+
+  // The lf_priced condition's cost model, read and checked against the task space's goals
+  // before any work.
+  std::shared_ptr<const curriculum::CostModel> read_cost_model() const {
+    if (!needs_priced()) return nullptr;
+    try {
+      auto m = std::make_shared<const curriculum::CostModel>(
+          curriculum::load_cost_model(cfg_.cost_model));
+      curriculum::check_cost_model_covers(*m, space_);
+      return m;
+    } catch (const Error& e) {
+      throw Error(fmt::format("{}: cost_model: {}", cfg_.path, e.what()));
+    }
+  }
+
   // The handcrafted condition's LF curriculum, read and checked before any work (not when its
   // first run comes, after the searches and earlier runs).
   std::optional<curriculum::Curriculum> read_handcrafted() const {
@@ -172,43 +193,49 @@ class Experiment {
         throw Error(fmt::format("{}: {}: {}", cfg_.path, stage, e.what()));
       }
     };
-    if (needs_search()) check(lf_agent_, oomdp::Fidelity::kLow, lf_.lf_target, "lf");
+    if (needs_search() || needs_priced()) {
+      check(lf_agent_, oomdp::Fidelity::kLow, lf_.lf_target, "lf");
+    }
     check(hf_agent_, oomdp::Fidelity::kHigh, spec_.target, "hf");
   }
 
-  // 1. The LF curriculum searches (one, or one per seed), each kept in lf/seed_S/; every rank
-  // ends with all of them in searches_.
+  // 1. The LF curriculum searches (one, or one per seed), each kept in lf/seed_S/, and with
+  // lf_priced the priced ones in lf_priced/seed_S/; every rank ends with all of them in
+  // searches_ and priced_searches_.
   void lf_searches() {
     const curriculum::BeamSearchConfig bcfg =
         beam_search_config(spec_,
                            {cfg_.lf.candidates, cfg_.lf.beam_width, cfg_.lf.depth,
                             cfg_.lf.source_steps, cfg_.lf.target_steps},
                            campaign_.options().jobs);
-    std::vector<std::uint64_t> search_seeds;
+    const std::vector<std::uint64_t> seeds =
+        cfg_.optimize_once ? std::vector<std::uint64_t>{cfg_.seeds.front()} : cfg_.seeds;
+    std::vector<std::pair<std::uint64_t, bool>> searches;  // seed, priced
     if (needs_search()) {
-      if (cfg_.optimize_once) {
-        search_seeds = {cfg_.seeds.front()};
-      } else {
-        search_seeds = cfg_.seeds;
-      }
+      for (std::uint64_t s : seeds) searches.emplace_back(s, false);
+    }
+    if (needs_priced()) {
+      for (std::uint64_t s : seeds) searches.emplace_back(s, true);
     }
     // One search at a time on each rank: a search spreads its own nodes over the jobs.
-    const auto gathered = campaign_.spread(static_cast<int>(search_seeds.size()), 1, [&](int i) {
-      return lf_search(search_seeds[i], bcfg).dump();
+    const auto gathered = campaign_.spread(static_cast<int>(searches.size()), 1, [&](int i) {
+      return lf_search(searches[i].first, bcfg, searches[i].second).dump();
     });
     for (const auto& s : gathered) {
       Json j = Json::parse(s);
-      searches_[j.at("seed").get<std::uint64_t>()] = j;
+      const bool priced = j.value("priced", false);
+      (priced ? priced_searches_ : searches_)[j.at("seed").get<std::uint64_t>()] = j;
     }
   }
 
   // One search (skipped when its curriculum.json exists): its curriculum.json with its seed and
-  // cost.
-  Json lf_search(std::uint64_t seed, const curriculum::BeamSearchConfig& bcfg) {
-    const fs::path dir = out_ / "lf" / fmt::format("seed_{}", seed);
+  // cost (and "priced": true for lf_priced's, priced by the cost model with the HF source budget).
+  Json lf_search(std::uint64_t seed, const curriculum::BeamSearchConfig& bcfg, bool priced) {
+    const fs::path dir = out_ / (priced ? "lf_priced" : "lf") / fmt::format("seed_{}", seed);
     if (!fs::exists(dir / "curriculum.json")) {
-      campaign_.say(fmt::format("LF curriculum search, seed {} ({} candidates, width {}, depth {})",
-                                seed, bcfg.candidates, bcfg.beam_width, bcfg.depth));
+      campaign_.say(fmt::format("LF curriculum search{}, seed {} ({} candidates, width {}, depth {})",
+                                priced ? " priced in HF steps" : "", seed, bcfg.candidates,
+                                bcfg.beam_width, bcfg.depth));
       auto trainer = make_curriculum_trainer(
           curriculum_trainer_config(spec_, oomdp::Fidelity::kLow, lf_agent_.agent, lf_agent_.stop));
       std::string log;
@@ -217,6 +244,10 @@ class Experiment {
       b.seed = seed;
       b.dir = (dir / "nodes").string();
       b.fingerprint = search_fingerprint(lf_agent_, cfg_.spec);
+      if (priced) {
+        b.cost_model = cost_model_;
+        b.hf_source_budget = hf_source_;
+      }
       b.log = [&](const std::string& line) {
         std::lock_guard<std::mutex> lock(log_mu);
         log += line + "\n";
@@ -238,13 +269,17 @@ class Experiment {
                               e.what(), kRedoSearch));
     }
     item["seed"] = seed;
+    if (priced) item["priced"] = true;
     item["cost"] = fs::exists(dir / "cost.json") ? search_file(dir / "cost.json") : Json(nullptr);
     return item;
   }
 
-  curriculum::Curriculum lf_curriculum_of(std::uint64_t seed) const {
-    const Json& j = searches_.at(cfg_.optimize_once ? cfg_.seeds.front() : seed);
-    return curriculum::curriculum_from_json(j);
+  // The searched curriculum of a seed (priced: lf_priced's search).
+  const Json& search_of(std::uint64_t seed, bool priced = false) const {
+    return (priced ? priced_searches_ : searches_).at(cfg_.optimize_once ? cfg_.seeds.front() : seed);
+  }
+  curriculum::Curriculum lf_curriculum_of(std::uint64_t seed, bool priced = false) const {
+    return curriculum::curriculum_from_json(search_of(seed, priced));
   }
 
   // 2. The HF runs, one per (condition, seed), spread over the ranks and the jobs: every
@@ -289,6 +324,8 @@ class Experiment {
         return curriculum::random_curriculum(
             space_, static_cast<int>(lf_curriculum_of(rs.seed).tasks.size()) - 1,
             derive_seed(rs.seed, 55));
+      case Condition::kLfPriced:  // the empty curriculum when no curriculum pays: from scratch
+        return lf_curriculum_of(rs.seed, true);
     }
     return {};
   }
@@ -319,6 +356,11 @@ class Experiment {
     run.seed = rs.seed;
     run.dir = dir.string();
     run.extra = Json{{"condition", cname}, {"experiment_seed", rs.seed}};
+    if (rs.condition == Condition::kLfPriced) {  // what the priced search chose, and why
+      const Json& j = search_of(rs.seed, true);
+      run.extra["priced"] = Json{{"predicted_hf_steps", j.value("hf_cost", 0.0)},
+                                 {"no_curriculum", j.value("no_curriculum", false)}};
+    }
     run.needs_final_agent = false;  // only the result is used: an archived run needs no checkpoint
     if (hf_agent_.stop.on_evaluation()) {
       run.eval.every = hf_agent_.stop.eval_every;
@@ -375,6 +417,25 @@ class Experiment {
       }
     }
     summary["lf_optimization"] = lf_cost;
+    if (!priced_searches_.empty()) {  // only with lf_priced: other summaries are as they were
+      Json priced = Json::object();
+      for (const auto& [seed, j] : priced_searches_) {
+        const long long steps = j.at("search").value("total_steps", 0LL);
+        lf_steps += steps;
+        priced[fmt::format("seed_{}", seed)] =
+            Json{{"score", j.value("score", 0LL)},
+                 {"lf_steps", steps},
+                 {"predicted_hf_steps", j.value("hf_cost", 0.0)},
+                 {"no_curriculum", j.value("no_curriculum", false)},
+                 {"tasks", j.at("tasks")}};
+        const Json cost = j.value("cost", Json(nullptr));
+        if (cost.is_object()) {
+          lf_wall += cost.value("wall_seconds", 0.0);
+          timing[fmt::format("lf_priced_search_seed_{}", seed)] = cost;
+        }
+      }
+      summary["lf_priced_optimization"] = priced;
+    }
     Json runs_json = Json::object();
     for (std::size_t c = 0; c < names.size(); ++c) {
       Json per_seed = Json::array();
@@ -404,7 +465,7 @@ class Experiment {
         "budgets: "
         "{} steps per source task (each until the threshold); every run covers {} HF steps, its "
         "source steps included ({}); {} seeds.\n",
-        searches_.size(), lf_steps, lf_wall,
+        searches_.size() + priced_searches_.size(), lf_steps, lf_wall,
         cfg_.optimize_once ? "once for all seeds" : "one per seed", hf_source_, hf_target_,
         cfg_.hf.stop_at_threshold ? "the target stops at the threshold"
                                   : "the target trains on after the threshold",
@@ -420,6 +481,17 @@ class Experiment {
           fmt::format("\nLF curriculum{}: {} (LF target {}, score {}).\n",
                       cfg_.optimize_once ? "" : fmt::format(" (seed {})", seed), tasks,
                       j.value("reached", false) ? "reached" : "not reached", j.value("score", 0LL));
+    }
+    for (const auto& [seed, j] : priced_searches_) {
+      const auto c = curriculum::curriculum_from_json(j);
+      std::string tasks;
+      for (const auto& t : c.sources()) tasks += t.describe() + " -> ";
+      md += fmt::format(
+          "\nLF priced curriculum{}: {} (predicted {:.0f} HF steps){}.\n",
+          cfg_.optimize_once ? "" : fmt::format(" (seed {})", seed), tasks + "target",
+          j.value("hf_cost", 0.0),
+          j.value("no_curriculum", false) ? "; no curriculum pays: lf_priced trains from scratch"
+                                          : "");
     }
     write_atomic(out_ / "summary.json", summary.dump(2) + "\n");
     write_atomic(out_ / "timing.json", timing.dump(2) + "\n");
@@ -442,7 +514,9 @@ class Experiment {
   const curriculum::TaskSpace space_;
   const long long hf_source_, hf_target_;
   const std::optional<curriculum::Curriculum> handcrafted_;  // with the handcrafted condition
+  const std::shared_ptr<const curriculum::CostModel> cost_model_;  // with lf_priced
   std::map<std::uint64_t, Json> searches_;  // by seed: curriculum.json, seed and cost
+  std::map<std::uint64_t, Json> priced_searches_;  // lf_priced's, likewise
 };
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "experiment/spec_optimize.h"
 
 #include <filesystem>
+#include <memory>
 #include <mutex>
 #include <optional>
 
@@ -68,6 +69,17 @@ SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeR
   if (!a.handcrafted.empty()) {
     handcrafted = curriculum::handcrafted_curriculum(space, a.handcrafted);
   }
+  if (a.hf_source_steps && a.cost_model.empty()) {
+    throw Error("an HF source budget caps the priced search's source prices only: give the cost "
+                "model too (--cost-model), or leave the HF source budget out");
+  }
+  if (!a.cost_model.empty()) {
+    auto model = std::make_shared<const curriculum::CostModel>(
+        curriculum::load_cost_model(a.cost_model));
+    curriculum::check_cost_model_covers(*model, space);
+    cfg.cost_model = std::move(model);
+    cfg.hf_source_budget = a.hf_source_steps.value_or(0);
+  }
   const auto trainer = make_curriculum_trainer(
       curriculum_trainer_config(spec, oomdp::Fidelity::kLow, agent.agent, agent.stop));
   cfg.seed = a.seed;
@@ -110,8 +122,14 @@ SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeR
   r.written = (out / "curriculum.json").string();
   write_file_atomic((out / "search.log").string(), log);
   write_file_atomic(r.written, doc.dump(2) + "\n");
-  r.report = fmt::format("best curriculum (score {} LF steps, {}):\n", result.best.score,
-                         result.best.reached ? "target reached" : "target NOT reached");
+  r.report = fmt::format("best curriculum (score {} LF steps, {}{}):\n", result.best.score,
+                         result.best.reached ? "target reached" : "target NOT reached",
+                         result.best.hf_cost
+                             ? fmt::format("; predicted {:.0f} HF steps{}", *result.best.hf_cost,
+                                           result.best.sources.empty()
+                                               ? ", no curriculum pays: train from scratch"
+                                               : "")
+                             : std::string());
   for (const auto& t : result.best.sources) r.report += "  " + t.describe() + "\n";
   r.report += "  " + lf.lf_target.describe() + "  (target)\n";
   r.report +=

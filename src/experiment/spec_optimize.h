@@ -32,6 +32,11 @@ struct SpecOptimizeRequest {
   std::optional<long long> source_steps, target_steps;
   bool baselines = false;
   std::string handcrafted;  // handcrafted curriculum file scored with the baselines (only)
+  // The priced search (curriculum/beam_search.h): an HF cost model file (lfgen fidelity's
+  // cost_model.json; empty: the unpriced search) and the HF budget per source task that caps a
+  // source's predicted HF steps (nullopt: uncapped).
+  std::string cost_model;
+  std::optional<long long> hf_source_steps;
   // Progress lines (the search's log); called from worker threads, one call at a time. Empty:
   // none.
   std::function<void(const std::string&)> log;
@@ -58,7 +63,9 @@ Json search_fingerprint(const rl::AgentFile& agent, const std::string& spec_path
 
 // Throws lfgen::Error, before the search, for bad settings, an agent file that cannot be used or
 // whose agent cannot learn in the LF env, a handcrafted file that is not an LF curriculum of the
-// task space (or is given without baselines), an output folder that cannot be used,
+// task space (or is given without baselines), a cost model that cannot be read or has no term
+// for a goal of the task space (or an HF source budget without one), an output folder that
+// cannot be used,
 // an output folder another search is writing (OUT/lfgen.lock, base/folder_lock.h), or one whose
 // search was made with another spec or agent (OUT/inputs.json, experiment/inputs.h).
 SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeRequest& request);
