@@ -159,14 +159,21 @@ struct TransferAgreement {
 TransferAgreement transfer_agreement(const std::vector<TransferGain>& lf,
                                      const std::vector<TransferGain>& hf, std::uint64_t seed);
 
-// The HF cost model's part of the report. Its evidence: each drawn task alone (LF and HF steps
-// to threshold, each its budget when censored), and with transfer pairs the target alone and the
-// target after each pair's source (after_curriculum), in the pair's source task's fold. json:
+// The HF cost model's evidence in a report (fidelity.json's content, as lfgen fidelity writes it;
+// `lf_target`: the spec's LF target, which the report does not hold): each drawn task alone (LF
+// and HF steps to threshold, each its budget when censored), and with transfer pairs the target
+// alone (its own fold) and the target after each pair's source (after_curriculum; in the source
+// task's fold). Throws lfgen::Error when the report lacks a field it reads.
+std::vector<curriculum::CostEvidence> cost_evidence(const Json& report,
+                                                    const oomdp::Task& lf_target);
+// The HF cost model's part of the report. json:
 // fidelity.json's "cost_model": {"fitted", "refused" (the fit's message, when refused), "model"
 // (cost_model.json's content), "loto": {"spearman", "ci95", "n" (Spearman's rho between the
 // held-out predictions and the HF steps, censored runs ranked last, with its bootstrap interval,
 // over the rows predicted), "median_abs_log_error" (over those that reached the threshold),
-// "refused_folds", "rows": [{"label", "predicted", "hf_steps", "censored"}]}}.
+// "refused_folds", "after_curriculum": {"spearman", "ci95", "n"} (the same over the rows of a
+// task after a curriculum: the target after each source, which a priced search ranks), "rows":
+// [{"label", "predicted", "hf_steps", "censored"}]}}.
 struct CostModelReport {
   Json json;
   std::string markdown;

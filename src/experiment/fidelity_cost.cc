@@ -39,7 +39,7 @@ CostModelReport cost_model_report(const std::vector<curriculum::CostEvidence>& e
   }
   const curriculum::CostModel& m = *r.model;
   const curriculum::LotoAccuracy acc = curriculum::loto_accuracy(evidence, lf_domain);
-  std::vector<Measured> predicted, actual;
+  std::vector<Measured> predicted, actual, predicted_after, actual_after;
   Json rows = Json::array();
   for (std::size_t i = 0; i < evidence.size(); ++i) {
     const auto& e = evidence[i];
@@ -50,8 +50,14 @@ CostModelReport cost_model_report(const std::vector<curriculum::CostEvidence>& e
     if (!acc.predicted[i]) continue;
     predicted.push_back(*acc.predicted[i]);
     actual.push_back(e.hf_censored ? Measured() : Measured(static_cast<double>(e.hf_steps)));
+    if (e.lf.after) {
+      predicted_after.push_back(predicted.back());
+      actual_after.push_back(actual.back());
+    }
   }
   const Correlation rho = spearman_with_interval(predicted, actual, seed);
+  // The rows a priced search decides by: the target after each source, against each other.
+  const Correlation after = spearman_with_interval(predicted_after, actual_after, seed);
   r.json["fitted"] = true;
   r.json["model"] = curriculum::cost_model_json(m);
   r.json["loto"] =
@@ -60,6 +66,10 @@ CostModelReport cost_model_report(const std::vector<curriculum::CostEvidence>& e
            {"n", rho.n},
            {"median_abs_log_error", finite_or_null(acc.median_abs_log_error)},
            {"refused_folds", acc.refused_folds},
+           {"after_curriculum",
+            Json{{"spearman", finite_or_null(after.rho)},
+                 {"ci95", Json::array({finite_or_null(after.ci_low), finite_or_null(after.ci_high)})},
+                 {"n", after.n}}},
            {"censored_ranked_last", true},
            {"rows", rows}};
   std::string terms;
@@ -76,54 +86,69 @@ CostModelReport cost_model_report(const std::vector<curriculum::CostEvidence>& e
       "Leave-one-task-out: Spearman's rho between the held-out predictions and the HF steps = "
       "{} (95% bootstrap interval [{}, {}], {} rows; censored runs ranked last); median absolute "
       "log error {} (a factor of {}); {} of {} folds refused (too little evidence without "
-      "them).\n",
+      "them). Among the rows of the target after a source (what a priced search ranks "
+      "curricula by): rho = {} ([{}, {}], {} rows).\n",
       m.rows, m.reached, m.tasks, terms, m.rms_log_error, shown(rho.rho, "{:.3f}"),
       shown(rho.ci_low, "{:.3f}"), shown(rho.ci_high, "{:.3f}"), rho.n,
       shown(acc.median_abs_log_error, "{:.3f}"), shown(std::exp(acc.median_abs_log_error), "{:.2f}"),
-      acc.refused_folds, m.tasks);
+      acc.refused_folds, m.tasks, shown(after.rho, "{:.3f}"), shown(after.ci_low, "{:.3f}"),
+      shown(after.ci_high, "{:.3f}"), after.n);
   return r;
 }
 
-void FidelityReport::add_cost_model(const std::vector<FidelityRun>& lf_runs,
-                                    const std::vector<FidelityRun>& hf_runs,
-                                    const FidelityRun& lf_target, const FidelityRun& hf_target,
-                                    const std::vector<FidelityRun>& lf_transfer,
-                                    const std::vector<FidelityRun>& hf_transfer, Json& report,
-                                    std::string& md) const {
-  auto steps = [](const FidelityRun& r) {
-    return r.metrics.censored ? r.budget : r.metrics.time_to_threshold;
-  };
+std::vector<curriculum::CostEvidence> cost_evidence(const Json& report,
+                                                    const oomdp::Task& lf_target) {
   std::vector<curriculum::CostEvidence> ev;
-  auto add = [&](const oomdp::Task& task, const FidelityRun& lf, const FidelityRun& hf,
-                 bool after, int fold, std::string label) {
+  auto add = [&](const oomdp::Task& task, const Json& lf, const Json& hf, const char* steps,
+                 const char* budget, bool after, int fold, std::string label) {
+    // A censored run's steps to threshold is its budget (RunMetrics): read it as the bound.
+    auto measured = [&](const Json& side) {
+      return side.at("censored").get<bool>() ? side.at(budget).get<long long>()
+                                             : side.at(steps).get<long long>();
+    };
     curriculum::CostEvidence e;
     e.lf_task = task;
-    e.lf = {steps(lf), lf.metrics.censored, after};
-    e.hf_steps = steps(hf);
-    e.hf_censored = hf.metrics.censored;
+    e.lf = {measured(lf), lf.at("censored").get<bool>(), after};
+    e.hf_steps = measured(hf);
+    e.hf_censored = hf.at("censored").get<bool>();
     e.fold = fold;
     e.label = std::move(label);
     ev.push_back(std::move(e));
   };
-  for (int i = 0; i < cfg_.tasks; ++i) {
-    add(lf_tasks_[i], lf_runs[i], hf_runs[i], false, i, fmt::format("task {}", i));
-  }
-  if (pairs_ > 0) {
-    add(lf_.lf_target, lf_target, hf_target, false, cfg_.tasks, "target");
-    for (int j = 0; j < pairs_; ++j) {
-      add(lf_.lf_target, lf_transfer[j], hf_transfer[j], true, source_task(j),
-          fmt::format("target after task {}", source_task(j)));
+  try {
+    const Json& tasks = report.at("tasks");
+    const int n = static_cast<int>(tasks.size());
+    for (int i = 0; i < n; ++i) {
+      const Json& t = tasks.at(i);
+      add(oomdp::task_from_json(t.at("lf_task")), t.at("lf"), t.at("hf"), "steps_to_threshold",
+          "budget", false, i, fmt::format("task {}", i));
     }
+    if (report.contains("transfer_agreement")) {
+      const Json& ta = report.at("transfer_agreement");
+      add(lf_target, ta.at("scratch").at("lf"), ta.at("scratch").at("hf"), "steps_to_threshold",
+          "budget", false, n, "target");
+      for (const Json& p : ta.at("pairs")) {
+        const int k = p.at("source").get<int>();
+        add(lf_target, p.at("lf"), p.at("hf"), "target_steps_to_threshold", "target_budget", true,
+            k, fmt::format("target after task {}", k));
+      }
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(fmt::format("not a fidelity report as lfgen fidelity writes it ({})", e.what()));
   }
-  const CostModelReport r = cost_model_report(ev, lf_.lf_domain, cfg_.seed);
+  return ev;
+}
+
+void FidelityReport::add_cost_model(Json& report, std::string& md) const {
+  const CostModelReport r = cost_model_report(cost_evidence(report, lf_.lf_target), lf_.lf_domain,
+                                              cfg_.seed);
+  Json part = r.json;
   if (r.model) {
     write_file_atomic((out_ / "cost_model.json").string(),
                       curriculum::cost_model_json(*r.model).dump(2) + "\n");
-    report["cost_model"] = r.json;
-    report["cost_model"]["file"] = "cost_model.json";
-  } else {
-    report["cost_model"] = r.json;
+    part["file"] = "cost_model.json";
   }
+  report["cost_model"] = part;
   md += r.markdown;
 }
 

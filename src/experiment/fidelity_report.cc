@@ -153,7 +153,7 @@ FidelityResult FidelityReport::write_report(const std::vector<RunRecord>& record
   if (pairs_ > 0) {
     add_transfer(lf_target, hf_target, lf_transfer, hf_transfer, report, md, timing);
   }
-  add_cost_model(lf_runs, hf_runs, lf_target, hf_target, lf_transfer, hf_transfer, report, md);
+  add_cost_model(report, md);
   md += fmt::format(
       "\nQualification in wall-clock seconds (timing.json): {} of {} tasks ({}) reached the "
       "threshold sooner in LF.\n",

@@ -87,13 +87,9 @@ class FidelityReport {
                     const std::vector<FidelityRun>& lf_transfer,
                     const std::vector<FidelityRun>& hf_transfer, Json& report, std::string& md,
                     Json& timing) const;
-  // The HF cost model fitted on the runs (fidelity.h, cost_model_report): its part of the
-  // report, and cost_model.json when the fit is not refused.
-  void add_cost_model(const std::vector<FidelityRun>& lf_runs,
-                      const std::vector<FidelityRun>& hf_runs, const FidelityRun& lf_target,
-                      const FidelityRun& hf_target, const std::vector<FidelityRun>& lf_transfer,
-                      const std::vector<FidelityRun>& hf_transfer, Json& report,
-                      std::string& md) const;
+  // The HF cost model fitted on the report's runs (fidelity.h, cost_evidence and
+  // cost_model_report): its part of the report, and cost_model.json when the fit is not refused.
+  void add_cost_model(Json& report, std::string& md) const;
 
   const std::string spec_path_;
   const FidelityConfig& cfg_;

@@ -1,12 +1,14 @@
 #include "experiment/fidelity.h"
 
 #include <cmath>
+#include <iostream>
 #include <map>
 #include <set>
 
 #include <gtest/gtest.h>
 
 #include "base/error.h"
+#include "base/files.h"
 #include "lfgen/lf_gen.h"
 #include "oomdp/spec.h"
 
@@ -318,6 +320,46 @@ lf_gen: {max_cardinality: 10}
   EXPECT_NE(refused.json.at("refused").get<std::string>().find("too little HF evidence"),
             std::string::npos);
   EXPECT_NE(refused.markdown.find("Not fitted"), std::string::npos);
+}
+
+// The evidence of the shipped crafter report (docs/fidelity/crafter: 30 tasks, 12 transfer pairs)
+// and the model it fits; its accuracy is printed (docs/fidelity.md quotes it).
+TEST(FidelityTest, CostModelOfTheShippedCrafterReport) {
+  const std::string dir = std::string(LFGEN_SOURCE_DIR) + "/docs/fidelity/crafter/";
+  const Json report = Json::parse(read_file(dir + "fidelity.json"));
+  const auto spec = oomdp::load_spec(std::string(LFGEN_SOURCE_DIR) +
+                                     "/src/domains/crafter/crafter.yaml");
+  const LfGenResult lf = lf_gen(spec);
+  const auto ev = cost_evidence(report, lf.lf_target);
+  ASSERT_EQ(ev.size(), 30U + 1U + 12U);
+  EXPECT_EQ(ev[30].label, "target");
+  EXPECT_EQ(ev[30].fold, 30);
+  EXPECT_TRUE(ev[30].lf.lf_censored);  // LF never learnt the craft target from scratch
+  EXPECT_FALSE(ev[30].hf_censored);
+  EXPECT_EQ(ev[30].hf_steps, 356032);
+  EXPECT_TRUE(ev[31].lf.after);
+  EXPECT_EQ(ev[31].fold, 0);  // pair 0's source is task 0
+  EXPECT_EQ(ev[31].hf_steps, 302656);
+  const CostModelReport r = cost_model_report(ev, lf.lf_domain, 0);
+  std::cout << r.markdown;
+  EXPECT_EQ(cost_model_report(ev, lf.lf_domain, 0).json.dump(), r.json.dump());  // deterministic
+  EXPECT_THROW(cost_evidence(Json{{"tasks", Json::array({Json::object()})}}, lf.lf_target), Error);
+}
+
+// Likewise the shipped pick-and-place report (docs/fidelity/pick_place).
+TEST(FidelityTest, CostModelOfTheShippedPickPlaceReport) {
+  const std::string dir = std::string(LFGEN_SOURCE_DIR) + "/docs/fidelity/pick_place/";
+  const Json report = Json::parse(read_file(dir + "fidelity.json"));
+  const auto spec = oomdp::load_spec(std::string(LFGEN_SOURCE_DIR) +
+                                     "/src/domains/pick_place/pick_place.yaml");
+  const LfGenResult lf = lf_gen(spec);
+  const auto ev = cost_evidence(report, lf.lf_target);
+  EXPECT_EQ(ev.size(), report.at("tasks").size() +
+                           (report.contains("transfer_agreement")
+                                ? 1 + report.at("transfer_agreement").at("pairs").size()
+                                : 0));
+  const CostModelReport r = cost_model_report(ev, lf.lf_domain, 0);
+  std::cout << r.markdown;
 }
 
 }  // namespace
