@@ -43,8 +43,9 @@ std::vector<double> solve_spd(std::vector<std::vector<double>> a, std::vector<do
     double d = a[j][j];
     for (std::size_t k = 0; k < j; ++k) d -= a[j][k] * a[j][k];
     if (!(d > 1e-300)) {
-      throw Error("cost model: the evidence does not determine the coefficients (its features "
-                  "are collinear): add tasks that differ in them");
+      throw Error(
+          "cost model: the evidence does not determine the coefficients (its features "
+          "are collinear): add tasks that differ in them");
     }
     a[j][j] = std::sqrt(d);
     for (std::size_t i = j + 1; i < n; ++i) {
@@ -250,7 +251,8 @@ LotoAccuracy loto_accuracy(const std::vector<CostEvidence>& evidence,
       if (e.fold != fold || !m->has_goal(e.lf_task.goal())) continue;
       acc.predicted[i] = m->predict(e.lf_task, lf_domain, e.lf);
       ++acc.predicted_rows;
-      if (!e.hf_censored) errors.push_back(std::abs(std::log(*acc.predicted[i]) - log_steps(e.hf_steps)));
+      if (!e.hf_censored)
+        errors.push_back(std::abs(std::log(*acc.predicted[i]) - log_steps(e.hf_steps)));
     }
   }
   if (errors.empty()) {
@@ -285,8 +287,9 @@ CostModel cost_model_from_json(const Json& j) {
     return v.get<double>();
   };
   if (!j.is_object() || j.value("model", "") != "log_linear") {
-    throw Error("cost model: not a cost model (expected {\"model\": \"log_linear\", ...}, as "
-                "lfgen fidelity writes cost_model.json)");
+    throw Error(
+        "cost model: not a cost model (expected {\"model\": \"log_linear\", ...}, as "
+        "lfgen fidelity writes cost_model.json)");
   }
   for (const char* key : {"goals", "slopes", "evidence"}) {
     if (!j.contains(key) || !j.at(key).is_object()) {

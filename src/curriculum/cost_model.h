@@ -83,8 +83,7 @@ struct CostModel {
 // Fits the model (see above). Throws lfgen::Error naming what is missing when the evidence is
 // too little: how many rows reached the HF threshold, over how many goals, against how many the
 // fit needs, and the goals with too few.
-CostModel fit_cost_model(const std::vector<CostEvidence>& evidence,
-                         const oomdp::Domain& lf_domain);
+CostModel fit_cost_model(const std::vector<CostEvidence>& evidence, const oomdp::Domain& lf_domain);
 
 // Leave-one-task-out: for each row, its prediction by the model fitted without its fold
 // (nullopt where that fit was refused), and the median |log predicted - log actual| over the rows

@@ -74,8 +74,8 @@ TEST(CostModelTest, FitOnSyntheticDataRecoversItsCoefficients) {
   const CostModel m = fit_cost_model(ev, domain());
   ASSERT_EQ(m.goals, (std::vector<std::string>{"a", "b"}));
   // Only the features the evidence varies: no lf_censored, no object count (always one box).
-  EXPECT_EQ(m.features, (std::vector<std::string>{"after_curriculum", "log_lf_steps",
-                                                  "position.box.size"}));
+  EXPECT_EQ(m.features,
+            (std::vector<std::string>{"after_curriculum", "log_lf_steps", "position.box.size"}));
   // Rounding HF steps to integers and the tiny ridge leave errors well under 1e-3.
   EXPECT_NEAR(m.intercepts[0], kA, 1e-3);
   EXPECT_NEAR(m.intercepts[1], kB, 1e-3);

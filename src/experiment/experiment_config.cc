@@ -111,10 +111,10 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
   const bool needs_cost_model = std::find(c.conditions.begin(), c.conditions.end(),
                                           Condition::kLfPriced) != c.conditions.end();
   if (needs_cost_model && c.cost_model.empty()) {
-    throw Error(fmt::format(
-        "{}: cost_model: missing; the lf_priced condition needs an HF cost model (the "
-        "cost_model.json that lfgen fidelity writes)",
-        escape(path)));
+    throw Error(
+        fmt::format("{}: cost_model: missing; the lf_priced condition needs an HF cost model (the "
+                    "cost_model.json that lfgen fidelity writes)",
+                    escape(path)));
   }
   return c;
 }

@@ -168,11 +168,13 @@ TEST(ExperimentConfig, LfPricedNeedsACostModelResolvedAgainstTheConfig) {
   // Without a cost model the config's JSON is as it was (folders made before still match), and
   // a config without conditions runs lf_priced only when it names a cost model.
   EXPECT_FALSE(parse_experiment_config(kConfig, "configs/x.yaml").to_json().contains("cost_model"));
-  const std::string no_conditions = with("conditions: [scratch, lf_curriculum]\n", "handcrafted: h.json\n");
+  const std::string no_conditions =
+      with("conditions: [scratch, lf_curriculum]\n", "handcrafted: h.json\n");
   for (Condition k : parse_experiment_config(no_conditions, "configs/x.yaml").conditions) {
     EXPECT_NE(k, Condition::kLfPriced);
   }
-  const auto priced = parse_experiment_config(no_conditions + "cost_model: m.json\n", "configs/x.yaml");
+  const auto priced =
+      parse_experiment_config(no_conditions + "cost_model: m.json\n", "configs/x.yaml");
   EXPECT_EQ(priced.conditions.back(), Condition::kLfPriced);
 }
 

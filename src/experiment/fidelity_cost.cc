@@ -60,18 +60,18 @@ CostModelReport cost_model_report(const std::vector<curriculum::CostEvidence>& e
   const Correlation after = spearman_with_interval(predicted_after, actual_after, seed);
   r.json["fitted"] = true;
   r.json["model"] = curriculum::cost_model_json(m);
-  r.json["loto"] =
-      Json{{"spearman", finite_or_null(rho.rho)},
-           {"ci95", Json::array({finite_or_null(rho.ci_low), finite_or_null(rho.ci_high)})},
-           {"n", rho.n},
-           {"median_abs_log_error", finite_or_null(acc.median_abs_log_error)},
-           {"refused_folds", acc.refused_folds},
-           {"after_curriculum",
-            Json{{"spearman", finite_or_null(after.rho)},
-                 {"ci95", Json::array({finite_or_null(after.ci_low), finite_or_null(after.ci_high)})},
-                 {"n", after.n}}},
-           {"censored_ranked_last", true},
-           {"rows", rows}};
+  r.json["loto"] = Json{
+      {"spearman", finite_or_null(rho.rho)},
+      {"ci95", Json::array({finite_or_null(rho.ci_low), finite_or_null(rho.ci_high)})},
+      {"n", rho.n},
+      {"median_abs_log_error", finite_or_null(acc.median_abs_log_error)},
+      {"refused_folds", acc.refused_folds},
+      {"after_curriculum",
+       Json{{"spearman", finite_or_null(after.rho)},
+            {"ci95", Json::array({finite_or_null(after.ci_low), finite_or_null(after.ci_high)})},
+            {"n", after.n}}},
+      {"censored_ranked_last", true},
+      {"rows", rows}};
   std::string terms;
   for (std::size_t g = 0; g < m.goals.size(); ++g) {
     terms += fmt::format("{}{}: {:.3f}", terms.empty() ? "" : ", ", m.goals[g], m.intercepts[g]);
@@ -90,9 +90,10 @@ CostModelReport cost_model_report(const std::vector<curriculum::CostEvidence>& e
       "curricula by): rho = {} ([{}, {}], {} rows).\n",
       m.rows, m.reached, m.tasks, terms, m.rms_log_error, shown(rho.rho, "{:.3f}"),
       shown(rho.ci_low, "{:.3f}"), shown(rho.ci_high, "{:.3f}"), rho.n,
-      shown(acc.median_abs_log_error, "{:.3f}"), shown(std::exp(acc.median_abs_log_error), "{:.2f}"),
-      acc.refused_folds, m.tasks, shown(after.rho, "{:.3f}"), shown(after.ci_low, "{:.3f}"),
-      shown(after.ci_high, "{:.3f}"), after.n);
+      shown(acc.median_abs_log_error, "{:.3f}"),
+      shown(std::exp(acc.median_abs_log_error), "{:.2f}"), acc.refused_folds, m.tasks,
+      shown(after.rho, "{:.3f}"), shown(after.ci_low, "{:.3f}"), shown(after.ci_high, "{:.3f}"),
+      after.n);
   return r;
 }
 
@@ -140,8 +141,8 @@ std::vector<curriculum::CostEvidence> cost_evidence(const Json& report,
 }
 
 void FidelityReport::add_cost_model(Json& report, std::string& md) const {
-  const CostModelReport r = cost_model_report(cost_evidence(report, lf_.lf_target), lf_.lf_domain,
-                                              cfg_.seed);
+  const CostModelReport r =
+      cost_model_report(cost_evidence(report, lf_.lf_target), lf_.lf_domain, cfg_.seed);
   Json part = r.json;
   if (r.model) {
     write_file_atomic((out_ / "cost_model.json").string(),

@@ -303,7 +303,8 @@ lf_gen: {max_cardinality: 10}
   const CostModelReport r = cost_model_report(ev, lf, 1);
   ASSERT_TRUE(r.model.has_value());
   EXPECT_TRUE(r.json.at("fitted").get<bool>());
-  EXPECT_NEAR(r.json.at("model").at("goals").at("a").get<double>(), std::log(std::sqrt(100.0 * 800.0)),
+  EXPECT_NEAR(r.json.at("model").at("goals").at("a").get<double>(),
+              std::log(std::sqrt(100.0 * 800.0)),
               1e-9);  // the mean log steps
   const Json& loto = r.json.at("loto");
   EXPECT_NEAR(loto.at("spearman").get<double>(), -1.0, 1e-12);
@@ -327,8 +328,8 @@ lf_gen: {max_cardinality: 10}
 TEST(FidelityTest, CostModelOfTheShippedCrafterReport) {
   const std::string dir = std::string(LFGEN_SOURCE_DIR) + "/docs/fidelity/crafter/";
   const Json report = Json::parse(read_file(dir + "fidelity.json"));
-  const auto spec = oomdp::load_spec(std::string(LFGEN_SOURCE_DIR) +
-                                     "/src/domains/crafter/crafter.yaml");
+  const auto spec =
+      oomdp::load_spec(std::string(LFGEN_SOURCE_DIR) + "/src/domains/crafter/crafter.yaml");
   const LfGenResult lf = lf_gen(spec);
   const auto ev = cost_evidence(report, lf.lf_target);
   ASSERT_EQ(ev.size(), 30U + 1U + 12U);
@@ -350,8 +351,8 @@ TEST(FidelityTest, CostModelOfTheShippedCrafterReport) {
 TEST(FidelityTest, CostModelOfTheShippedPickPlaceReport) {
   const std::string dir = std::string(LFGEN_SOURCE_DIR) + "/docs/fidelity/pick_place/";
   const Json report = Json::parse(read_file(dir + "fidelity.json"));
-  const auto spec = oomdp::load_spec(std::string(LFGEN_SOURCE_DIR) +
-                                     "/src/domains/pick_place/pick_place.yaml");
+  const auto spec =
+      oomdp::load_spec(std::string(LFGEN_SOURCE_DIR) + "/src/domains/pick_place/pick_place.yaml");
   const LfGenResult lf = lf_gen(spec);
   const auto ev = cost_evidence(report, lf.lf_target);
   EXPECT_EQ(ev.size(), report.at("tasks").size() +

@@ -233,9 +233,9 @@ class Experiment {
   Json lf_search(std::uint64_t seed, const curriculum::BeamSearchConfig& bcfg, bool priced) {
     const fs::path dir = out_ / (priced ? "lf_priced" : "lf") / fmt::format("seed_{}", seed);
     if (!fs::exists(dir / "curriculum.json")) {
-      campaign_.say(fmt::format("LF curriculum search{}, seed {} ({} candidates, width {}, depth {})",
-                                priced ? " priced in HF steps" : "", seed, bcfg.candidates,
-                                bcfg.beam_width, bcfg.depth));
+      campaign_.say(fmt::format(
+          "LF curriculum search{}, seed {} ({} candidates, width {}, depth {})",
+          priced ? " priced in HF steps" : "", seed, bcfg.candidates, bcfg.beam_width, bcfg.depth));
       auto trainer = make_curriculum_trainer(
           curriculum_trainer_config(spec_, oomdp::Fidelity::kLow, lf_agent_.agent, lf_agent_.stop));
       std::string log;
@@ -276,7 +276,8 @@ class Experiment {
 
   // The searched curriculum of a seed (priced: lf_priced's search).
   const Json& search_of(std::uint64_t seed, bool priced = false) const {
-    return (priced ? priced_searches_ : searches_).at(cfg_.optimize_once ? cfg_.seeds.front() : seed);
+    return (priced ? priced_searches_ : searches_)
+        .at(cfg_.optimize_once ? cfg_.seeds.front() : seed);
   }
   curriculum::Curriculum lf_curriculum_of(std::uint64_t seed, bool priced = false) const {
     return curriculum::curriculum_from_json(search_of(seed, priced));
@@ -486,12 +487,12 @@ class Experiment {
       const auto c = curriculum::curriculum_from_json(j);
       std::string tasks;
       for (const auto& t : c.sources()) tasks += t.describe() + " -> ";
-      md += fmt::format(
-          "\nLF priced curriculum{}: {} (predicted {:.0f} HF steps){}.\n",
-          cfg_.optimize_once ? "" : fmt::format(" (seed {})", seed), tasks + "target",
-          j.value("hf_cost", 0.0),
-          j.value("no_curriculum", false) ? "; no curriculum pays: lf_priced trains from scratch"
-                                          : "");
+      md += fmt::format("\nLF priced curriculum{}: {} (predicted {:.0f} HF steps){}.\n",
+                        cfg_.optimize_once ? "" : fmt::format(" (seed {})", seed), tasks + "target",
+                        j.value("hf_cost", 0.0),
+                        j.value("no_curriculum", false)
+                            ? "; no curriculum pays: lf_priced trains from scratch"
+                            : "");
     }
     write_atomic(out_ / "summary.json", summary.dump(2) + "\n");
     write_atomic(out_ / "timing.json", timing.dump(2) + "\n");
@@ -513,9 +514,9 @@ class Experiment {
   const env::EnvOptions hf_opts_;
   const curriculum::TaskSpace space_;
   const long long hf_source_, hf_target_;
-  const std::optional<curriculum::Curriculum> handcrafted_;  // with the handcrafted condition
+  const std::optional<curriculum::Curriculum> handcrafted_;        // with the handcrafted condition
   const std::shared_ptr<const curriculum::CostModel> cost_model_;  // with lf_priced
-  std::map<std::uint64_t, Json> searches_;  // by seed: curriculum.json, seed and cost
+  std::map<std::uint64_t, Json> searches_;         // by seed: curriculum.json, seed and cost
   std::map<std::uint64_t, Json> priced_searches_;  // lf_priced's, likewise
 };
 

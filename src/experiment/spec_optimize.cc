@@ -70,12 +70,13 @@ SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeR
     handcrafted = curriculum::handcrafted_curriculum(space, a.handcrafted);
   }
   if (a.hf_source_steps && a.cost_model.empty()) {
-    throw Error("an HF source budget caps the priced search's source prices only: give the cost "
-                "model too (--cost-model), or leave the HF source budget out");
+    throw Error(
+        "an HF source budget caps the priced search's source prices only: give the cost "
+        "model too (--cost-model), or leave the HF source budget out");
   }
   if (!a.cost_model.empty()) {
-    auto model = std::make_shared<const curriculum::CostModel>(
-        curriculum::load_cost_model(a.cost_model));
+    auto model =
+        std::make_shared<const curriculum::CostModel>(curriculum::load_cost_model(a.cost_model));
     curriculum::check_cost_model_covers(*model, space);
     cfg.cost_model = std::move(model);
     cfg.hf_source_budget = a.hf_source_steps.value_or(0);
@@ -122,14 +123,14 @@ SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeR
   r.written = (out / "curriculum.json").string();
   write_file_atomic((out / "search.log").string(), log);
   write_file_atomic(r.written, doc.dump(2) + "\n");
-  r.report = fmt::format("best curriculum (score {} LF steps, {}{}):\n", result.best.score,
-                         result.best.reached ? "target reached" : "target NOT reached",
-                         result.best.hf_cost
-                             ? fmt::format("; predicted {:.0f} HF steps{}", *result.best.hf_cost,
-                                           result.best.sources.empty()
-                                               ? ", no curriculum pays: train from scratch"
-                                               : "")
-                             : std::string());
+  r.report = fmt::format(
+      "best curriculum (score {} LF steps, {}{}):\n", result.best.score,
+      result.best.reached ? "target reached" : "target NOT reached",
+      result.best.hf_cost
+          ? fmt::format(
+                "; predicted {:.0f} HF steps{}", *result.best.hf_cost,
+                result.best.sources.empty() ? ", no curriculum pays: train from scratch" : "")
+          : std::string());
   for (const auto& t : result.best.sources) r.report += "  " + t.describe() + "\n";
   r.report += "  " + lf.lf_target.describe() + "  (target)\n";
   r.report +=
