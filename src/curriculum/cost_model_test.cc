@@ -14,13 +14,20 @@
 namespace lfgen::curriculum {
 namespace {
 
-const char* kSpec = R"(domain: synthetic
+// Goals a and b; a box of size 1..3 and a shelf the evidence never varies (its feature is left
+// out of the fit).
+const char* kSpec = R"(domain: synthetic_costs
 goals: [a, b]
 classes:
-  box: {size: {values: [1, 2, 3]}}
+  box:
+    size: {values: [1, 2, 3]}
+  shelf:
+    level: {values: [0, 1, 2]}
 target:
   goal: b
-  objects: {thing: {class: box, size: 3}}
+  objects:
+    thing: {class: box, size: 3}
+    rack: {class: shelf, level: 1}
 lf_gen: {max_cardinality: 10}
 )";
 
@@ -29,7 +36,8 @@ oomdp::Domain domain() {
 }
 
 oomdp::Task box(const std::string& goal, int size) {
-  return oomdp::Task(goal, {{"thing", "box", {{"size", static_cast<double>(size)}}}});
+  return oomdp::Task(goal, {{"thing", "box", {{"size", static_cast<double>(size)}}},
+                            {"rack", "shelf", {{"level", 1.0}}}});
 }
 
 // log HF = a[goal] + 0.8 log LF + 0.5 after + 0.3 position(size).
@@ -73,7 +81,8 @@ TEST(CostModelTest, FitOnSyntheticDataRecoversItsCoefficients) {
   const auto ev = synthetic();
   const CostModel m = fit_cost_model(ev, domain());
   ASSERT_EQ(m.goals, (std::vector<std::string>{"a", "b"}));
-  // Only the features the evidence varies: no lf_censored, no object count (always one box).
+  // Only the features the evidence varies: no lf_censored, no object counts (one box, one
+  // shelf) and no shelf level (always 1).
   EXPECT_EQ(m.features,
             (std::vector<std::string>{"after_curriculum", "log_lf_steps", "position.box.size"}));
   // Rounding HF steps to integers and the tiny ridge leave errors well under 1e-3.

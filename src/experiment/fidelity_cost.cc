@@ -48,7 +48,7 @@ CostModelReport cost_model_report(const std::vector<curriculum::CostEvidence>& e
                         {"hf_steps", e.hf_steps},
                         {"censored", e.hf_censored}});
     if (!acc.predicted[i]) continue;
-    predicted.push_back(*acc.predicted[i]);
+    predicted.emplace_back(*acc.predicted[i]);
     actual.push_back(e.hf_censored ? Measured() : Measured(static_cast<double>(e.hf_steps)));
     if (e.lf.after) {
       predicted_after.push_back(predicted.back());
