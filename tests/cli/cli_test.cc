@@ -1140,5 +1140,90 @@ TEST(CliExperimentTest, MissingConfigExitsTwo) {
 }
 #endif
 
+#ifdef LFGEN_WITH_TORCH
+// A cost model as lfgen fidelity writes it: HF steps = LF steps, twice that after a curriculum.
+std::string write_cost_model(const std::string& dir, const std::string& goals) {
+  const std::string path = dir + "/cost_model.json";
+  std::ofstream(path) << R"({"model": "log_linear", "goals": )" << goals
+                      << R"(, "slopes": {"log_lf_steps": 1.0, "after_curriculum": 0.7},
+    "evidence": {"rows": 0, "reached": 0, "tasks": 0, "rms_log_error": 0}})";
+  return path;
+}
+
+// The priced search: crafter's LF target is out of reach at these budgets, so no curriculum's
+// target reaches it and the empty curriculum, priced from scratch, is the answer.
+TEST(CliOptimizeTest, APricedSearchCanAnswerNoCurriculum) {
+  const std::string dir = temp_dir("optimize_priced");
+  const std::string model = write_cost_model(dir, R"({"navigate": 0, "break": 0, "craft": 0})");
+  const std::string optimize =
+      "optimize --spec src/domains/crafter/crafter.yaml --candidates 2 --width 1 --depth 1 "
+      "--source-steps 8192 --target-steps 8192 --out ";
+  auto r = run_cli(optimize + dir + "/search --cost-model " + model + " --hf-source-steps 5000");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("no curriculum pays: train from scratch"), std::string::npos) << r.out;
+  std::ifstream in(dir + "/search/curriculum.json");
+  const auto doc = nlohmann::json::parse(in);
+  EXPECT_TRUE(doc.at("no_curriculum").get<bool>());
+  EXPECT_EQ(doc.at("tasks").size(), 1U);
+  EXPECT_NEAR(doc.at("hf_cost").get<double>(), 8192.0, 1e-6);
+  for (const auto& n : doc.at("search").at("nodes")) EXPECT_TRUE(n.contains("hf_cost"));
+  // A model without a goal of the spec, and an HF source budget without a model: refused before
+  // the search, nothing written.
+  const std::string partial = write_cost_model(dir, R"({"navigate": 0, "break": 0})");
+  r = run_cli(optimize + dir + "/a --cost-model " + partial);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("the task space also draws craft"), std::string::npos) << r.err;
+  r = run_cli(optimize + dir + "/b --hf-source-steps 100");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("give the cost model too (--cost-model)"), std::string::npos) << r.err;
+  r = run_cli(optimize + dir + "/c --cost-model " + dir + "/none.json");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("make one with lfgen fidelity"), std::string::npos) << r.err;
+  for (const char* d : {"/a", "/b", "/c"}) EXPECT_FALSE(std::filesystem::exists(dir + d)) << d;
+}
+
+// lf_priced in an experiment: its own priced search; when the empty curriculum wins, its run is
+// the target from scratch (the same run as scratch's, recorded as such).
+TEST(CliExperimentTest, LfPricedTrainsFromScratchWhenNoCurriculumPays) {
+  const std::string dir = temp_dir("experiment_priced");
+  write_cost_model(dir, R"({"navigate": 0, "break": 0, "craft": 0})");
+  const std::string config = dir + "/exp.yaml";
+  std::ofstream(config) << "spec: " << source_dir()
+                        << "/src/domains/crafter/crafter.yaml\nseeds: 1\n"
+                           "conditions: [scratch, lf_priced]\ncost_model: cost_model.json\n"
+                           "lf:\n  beam: {candidates: 2, width: 1, depth: 1}\n"
+                           "  source_steps: 8192\n  target_steps: 8192\n"
+                           "hf:\n  source_steps: 8192\n  target_steps: 16384\n"
+                           "  eval: {every: 8192, episodes: 4}\n";
+  const auto r = run_cli("experiment " + config + " --quiet --no-plot --out " + dir + "/out");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(dir + "/out/summary.json");
+  const auto summary = nlohmann::json::parse(in);
+  const auto& priced = summary.at("lf_priced_optimization").at("seed_0");
+  EXPECT_TRUE(priced.at("no_curriculum").get<bool>());
+  EXPECT_EQ(priced.at("tasks").size(), 1U);
+  const auto& runs = summary.at("runs");
+  EXPECT_EQ(runs.at("lf_priced").at(0).at("source_steps"), 0);
+  EXPECT_EQ(runs.at("lf_priced").at(0).at("final_success"),
+            runs.at("scratch").at(0).at("final_success"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/out/lf_priced/seed_0/curriculum.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/lf"));  // no unpriced search was needed
+  // lf_priced without a cost model, or with one that is not there: refused before any work.
+  std::ofstream(dir + "/bad.yaml")
+      << "spec: " << source_dir() << "/src/domains/crafter/crafter.yaml\nconditions: [lf_priced]\n";
+  auto bad = run_cli("experiment " + dir + "/bad.yaml --quiet --out " + dir + "/bad");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("cost_model: missing"), std::string::npos) << bad.err;
+  std::ofstream(dir + "/gone.yaml") << "spec: " << source_dir()
+                                    << "/src/domains/crafter/crafter.yaml\nconditions: "
+                                       "[lf_priced]\ncost_model: gone.json\n";
+  bad = run_cli("experiment " + dir + "/gone.yaml --quiet --out " + dir + "/gone");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("cost_model:"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/bad"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/gone"));
+}
+#endif
+
 }  // namespace
 }  // namespace lfgen::testing
