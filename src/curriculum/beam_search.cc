@@ -92,6 +92,14 @@ bool priced_better(const SearchNode& a, const SearchNode& b) {
   return a.id < b.id;
 }
 
+}  // namespace
+
+bool ranks_before(const SearchNode& a, const SearchNode& b) {
+  return a.hf_cost && b.hf_cost ? priced_better(a, b) : better(a, b);
+}
+
+namespace {
+
 std::uint64_t node_seed(std::uint64_t seed, int id) {
   return derive_seed(seed, 1000003ULL * id + 17);
 }
@@ -203,9 +211,6 @@ SearchResult beam_search(const TaskSpace& space, const Trainer& train,
     const std::string hf = n.hf_cost ? fmt::format(" hf {:>10.0f}", *n.hf_cost) : std::string();
     cfg.log(fmt::format("node {:3d} depth {} parent {:3d} score {:>10d}{} {}{}", n.id, n.depth,
                         n.parent, n.score, hf, n.reached ? "reached" : "NOT reached", tasks));
-  };
-  auto ranks_before = [&](const SearchNode& a, const SearchNode& b) {
-    return cfg.cost_model ? priced_better(a, b) : better(a, b);
   };
 
   const NodeStore store(cfg);

@@ -11,6 +11,7 @@
 
 #include "base/parallel.h"
 #include "base/random.h"
+#include "base/run_folder.h"
 #include "experiment/inputs.h"
 #include "experiment/run_files.h"
 #include "rl/agent.h"
@@ -37,6 +38,8 @@ StageResult train_stage(const rl::AgentFile& file, const StageRun& run) {
   options.seed = derive_seed(run.seed, 2);
   options.dir = run.dir;
   if (file.checkpoint_every) options.checkpoint_every = *file.checkpoint_every;
+  if (run.checkpoint_every) options.checkpoint_every = *run.checkpoint_every;
+  options.pause_at_total_steps = run.pause_at_total_steps;
   options.progress = run.progress;
   options.extra = run.extra;
   options.eval = run.eval;
@@ -102,6 +105,8 @@ Campaign::Campaign(RunnerOptions options, Comm& comm) : options_(std::move(optio
 void Campaign::open(const Json& config, const Json& inputs, const std::string& what) {
   const std::string& dir = options_.out_dir;
   fs::create_directories(dir);
+  // Not another command's folder (the config tells an experiment's from a fidelity report's).
+  check_run_folder(dir, run_kind_of_config(config));
   lock_ = lock_folder_for_ranks(dir, comm_);
   // config.json first compared only: a folder of another config is refused before its inputs.
   check_folder_config(dir, config, what, false);

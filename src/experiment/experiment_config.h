@@ -18,6 +18,10 @@
 //     beam: {candidates: 15, width: 4, depth: 3}   # default: the spec's curriculum.beam
 //     source_steps: 200000        # budget per source task; default: the spec's
 //     target_steps: 1000000
+//   race: {candidates: 3, rung_steps: 50000, eta: 2}   # lf_raced (experiment/race.h): the LF
+//                                 # search's best `candidates` curricula and scratch raced in HF,
+//                                 # rungs of rung_steps * eta^i HF steps (a multiple of the HF
+//                                 # agent's batch), the best 1 / eta kept
 //   hf:                           # the HF runs, one per (condition, seed)
 //     algo: ppo
 //     agent: hf_agent.yaml
@@ -36,6 +40,7 @@
 
 #include "base/enum_table.h"
 #include "base/json.h"
+#include "experiment/race_config.h"
 #include "experiment/stage_config.h"
 
 namespace lfgen::experiment {
@@ -46,18 +51,21 @@ enum class Condition {
   kLfCurriculumNoisy,
   kHandcrafted,
   kRandom,
+  kLfRaced,
   kLfPriced,
 };
-// Every condition, in the order a config without `conditions` runs them (lf_priced only when
-// the config names a cost_model).
-inline constexpr EnumTable<Condition, 6> kConditions{
+// Every condition, in the order a config without `conditions` runs them (the paper's five).
+inline constexpr EnumTable<Condition, 7> kConditions{
     "condition",
     {{{Condition::kScratch, "scratch"},
       {Condition::kLfCurriculum, "lf_curriculum"},
       {Condition::kLfCurriculumNoisy, "lf_curriculum_noisy"},
       {Condition::kHandcrafted, "handcrafted"},
       {Condition::kRandom, "random"},
+      {Condition::kLfRaced, "lf_raced"},
       {Condition::kLfPriced, "lf_priced"}}}};
+// The conditions a config without `conditions` runs.
+inline constexpr int kPaperConditions = 5;
 constexpr const auto& table_of(Condition) {
   return kConditions;
 }
@@ -78,8 +86,11 @@ struct ExperimentConfig {
   std::string handcrafted;
   std::string cost_model;  // the lf_priced condition's cost_model.json ("" when not given)
   double noise_scale = 1.0;
-  StageConfig lf;  // algo, agent, beam, source_steps, target_steps (stage_config.h)
-  StageConfig hf;  // algo, agent, source_steps, target_steps, stop_at_threshold, eval
+  StageConfig lf;   // algo, agent, beam, source_steps, target_steps (stage_config.h)
+  StageConfig hf;   // algo, agent, source_steps, target_steps, stop_at_threshold, eval
+  RaceConfig race;  // the lf_raced condition's race (experiment/race.h)
+
+  bool has(Condition c) const;
 
   Json to_json() const;
 };
