@@ -43,6 +43,10 @@ enum class EffectKind : std::uint8_t {
                  // when that cell is empty (inside the bounds, no occupying entity)
   kGrasp,        // when nothing is held: holds an instance of entity `index` on the agent's cell
   kRelease,      // lets go of what is held; it falls (3D, DeclaredEntity::falls) to a support
+  // lf_dynamics_effects.cc: conditional effects and token removal.
+  kIf,           // when `value` does not hold, the next `amount` effects are skipped
+  kJump,         // the next `amount` effects are skipped (the end of an `if` with an `else`)
+  kRemoveToken,  // the first instance of token `index` on the agent's cell is removed
 };
 
 struct Effect {
@@ -62,6 +66,15 @@ struct Rule {
 struct DeclaredAction {
   std::string name;
   std::vector<Rule> rules;
+};
+
+// A failure ending (`fails:`): the step after which `when` holds ends the episode (terminated,
+// no success) with reward `reward` (env option `option`), whatever the goal.
+struct DeclaredFailure {
+  std::string name;
+  Expr when;
+  std::string option;
+  double reward = 0.0;
 };
 
 // Where an entity is drawn: any cell of the grid, the floor (the z = 0 layer of a 3D grid), or
@@ -91,6 +104,9 @@ struct DeclaredEntity {
   std::vector<int> apart_from;
   int otherwise = -1;
   bool falls = false;  // a token released in a 3D grid falls until a support is below it
+  // A fixed place (`at`): instance i lies on cell (at[0], at[1][, at[2]]), expressions of task
+  // parameters and `i`, and takes no draw; empty: drawn.
+  std::vector<Expr> at;
 };
 
 struct DeclaredCounter {
@@ -154,6 +170,15 @@ struct LfDynamics {
   int agent_otherwise = -1;
   std::vector<DeclaredCounter> counters;
   std::vector<DeclaredAction> actions;
+  // Triggers: after the action's effects, every trigger whose condition holds (checked in
+  // order, each after the effects of those before it) runs its effects.
+  std::vector<Rule> triggers;
+  // Failure endings, checked in order after the triggers; the first that holds ends the episode.
+  std::vector<DeclaredFailure> fails;
+  // The agent's fixed start (`agent.start.at`, expressions of task parameters; empty: drawn)
+  // and heading (-1: drawn).
+  std::vector<Expr> agent_at;
+  int agent_heading = -1;
   // Observation: its blocks in order, then the goal vectors (goal-conditioned declarations).
   // Beams: `beams` beams (0, 4 or 8) from the agent, beam 0 along the heading, then
   // counter-clockwise, one slot per class: slot s holds 1 - d / beam_range at the first occupied

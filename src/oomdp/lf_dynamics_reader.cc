@@ -43,7 +43,7 @@ std::shared_ptr<const LfDynamics> DynamicsReader::read(const YAML::Node& root) {
   r_.require_map(root, "lf_dynamics", "see docs/lf_dynamics.md");
   r_.check_keys(root, "lf_dynamics",
                 {"grid", "entities", "placement", "agent", "actions", "observation", "goals",
-                 "rewards", "max_steps", "terminates_on_goal"});
+                 "rewards", "max_steps", "terminates_on_goal", "triggers", "fails"});
   d_.file = r_.file();
   d_.source = yaml_json(root).dump();
   read_grid(r_.require(root, "grid", "lf_dynamics",
@@ -52,6 +52,7 @@ std::shared_ptr<const LfDynamics> DynamicsReader::read(const YAML::Node& root) {
   read_entities(root["entities"]);
   read_placement(root["placement"]);
   read_agent(root["agent"]);
+  check_fixed();
   read_actions(r_.require(root, "actions", "lf_dynamics",
                           "map each action to its rules, e.g. actions: {forward: [{do: [move "
                           "forward]}]}"));
@@ -60,6 +61,8 @@ std::shared_ptr<const LfDynamics> DynamicsReader::read(const YAML::Node& root) {
   read_goals(
       r_.require(root, "goals", "lf_dynamics", "give a predicate for each goal of the domain"));
   read_rewards(root["rewards"]);
+  read_triggers(root["triggers"]);
+  read_fails(root["fails"]);
   if (const YAML::Node m = root["max_steps"]; m.IsDefined()) {
     const long long v = r_.integer(m, "lf_dynamics.max_steps");
     if (v < 1 || v > 100000) r_.fail(m, "lf_dynamics.max_steps", "must be an integer in 1..100000");
@@ -69,6 +72,7 @@ std::shared_ptr<const LfDynamics> DynamicsReader::read(const YAML::Node& root) {
     d_.terminates_on_goal = r_.boolean(t, "lf_dynamics.terminates_on_goal");
   }
   check_events();
+  renumber_trigger_events();
   if (d_.goal_conditioned && !d_.events.empty()) {
     r_.fail(event_nodes_.front(), "lf_dynamics.rewards.events." + d_.events.front().name,
             "a goal-conditioned declaration (goal vectors) rewards only the goal and the step, "
@@ -147,7 +151,7 @@ void DynamicsReader::read_entities(const YAML::Node& list) {
     r_.require_map(e, k, "e.g. {class: tree, count: tree.count, layout: trees}");
     r_.check_keys(e, k,
                   {"class", "count", "max", "layout", "shape", "color", "name", "occupies", "on",
-                   "keeps_connected", "optional", "apart_from", "otherwise", "falls"});
+                   "keeps_connected", "optional", "apart_from", "otherwise", "falls", "at"});
     DeclaredEntity ent;
     if (const YAML::Node cn = e["class"]; cn.IsDefined()) {
       ent.cls = known_class(cn, k + ".class").name;
@@ -175,6 +179,7 @@ void DynamicsReader::read_entities(const YAML::Node& list) {
       ent.max = small_int(m, k + ".max", 0, kMaxDeclaredEntities);
     }
     read_entity_placement(e, k, ent);
+    read_fixed(e, k, ent);
     ent.layout = e["layout"].IsDefined() ? r_.string(e["layout"], k + ".layout") : ent.name;
     if (ent.layout == "agent") r_.fail(e["layout"], k + ".layout", "'agent' is the agent's key");
     for (const auto& other : d_.entities) {
@@ -356,7 +361,7 @@ void DynamicsReader::read_agent(const YAML::Node& a) {
   if (const YAML::Node st = a["start"]; st.IsDefined()) {
     const std::string sk = k + ".start";
     r_.require_map(st, sk, "e.g. start: {apart_from: [cube], otherwise: cube}");
-    r_.check_keys(st, sk, {"apart_from", "otherwise"});
+    r_.check_keys(st, sk, {"apart_from", "otherwise", "at", "heading"});
     if (const YAML::Node ap = st["apart_from"]; ap.IsDefined()) {
       if (!ap.IsSequence()) r_.fail(ap, sk + ".apart_from", "must list entities, e.g. [cube]");
       for (const auto& n : ap) {
@@ -366,6 +371,7 @@ void DynamicsReader::read_agent(const YAML::Node& a) {
     if (const YAML::Node o = st["otherwise"]; o.IsDefined()) {
       d_.agent_otherwise = earlier_token(o, sk + ".otherwise", nullptr);
     }
+    read_agent_start_at(st, sk);
   }
   const YAML::Node cs = a["counters"];
   if (!cs.IsDefined()) return;
@@ -378,7 +384,7 @@ void DynamicsReader::read_agent(const YAML::Node& a) {
     if (name == "faced" || name == "min" || name == "max" || name == "and" || name == "or" ||
         name == "not" || name == "true" || name == "false" || name == "any" || name == "held" ||
         name == "agent" || name == "x" || name == "y" || name == "z" || name == "x0" ||
-        name == "y0" || name == "z0") {
+        name == "y0" || name == "z0" || name == "on") {
       r_.fail(kv.first, ck, quote(name) + " is a word of the expressions; choose another name");
     }
     if (d_.counters.size() >= static_cast<std::size_t>(kMaxDeclaredCounters)) {

@@ -141,7 +141,7 @@ void DynamicsReader::read_actions(const YAML::Node& acts) {
       always_fired = constant_value(out.when).has_value();
       const YAML::Node effects = r_.require(rule, "do", ak, "list the rule's effects");
       if (!effects.IsSequence()) r_.fail(effects, ak + ".do", "must be a list of effects");
-      for (const auto& eff : effects) out.effects.push_back(read_effect(eff, ak + ".do"));
+      read_effects(effects, ak + ".do", out.effects, 0);
       a.rules.push_back(std::move(out));
     }
     d_.actions.push_back(std::move(a));

@@ -57,6 +57,24 @@ class DynamicsReader {
   // indices are renumbered into d_.events.
   void check_events();
 
+  // lf_dynamics_effects.cc: an effect list (plain effects, {if, do, else} and remove TOKEN),
+  // the triggers, and their events renumbered as check_events does the actions'.
+  void read_effects(const YAML::Node& list, const std::string& key, std::vector<Effect>& out,
+                    int depth);
+  void read_conditional(const YAML::Node& n, const std::string& key, std::vector<Effect>& out,
+                        int depth);
+  Effect read_remove(const YAML::Node& n, const std::string& key, const std::string& rest);
+  void read_triggers(const YAML::Node& list);
+  void renumber_trigger_events();
+  // lf_dynamics_fails.cc: the failure endings (after the rewards: their options).
+  void read_fails(const YAML::Node& f);
+  // lf_dynamics_fixed.cc: fixed cells, `at: [X, Y(, Z)]` (expressions of task parameters; an
+  // entity's may read `i`, its instance's index).
+  std::vector<Expr> read_at(const YAML::Node& n, const std::string& key, bool index_allowed);
+  void read_fixed(const YAML::Node& e, const std::string& k, DeclaredEntity& ent);
+  void read_agent_start_at(const YAML::Node& st, const std::string& sk);
+  void check_fixed();
+
   // lf_dynamics_observation.cc: the observation's blocks and the goals.
   void read_observation(const YAML::Node& obs);
   void read_goals(const YAML::Node& g);
@@ -71,6 +89,8 @@ class DynamicsReader {
   std::vector<YAML::Node> event_nodes_;
   std::vector<std::string> options_;
   YAML::Node rewards_node_;
+  std::vector<YAML::Node> first_at_;  // the first fixed cell read (check_fixed), and its key
+  std::string first_at_key_;
 };
 
 }  // namespace lfgen::oomdp

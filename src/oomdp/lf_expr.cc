@@ -32,7 +32,10 @@ bool Expr::reads_counters() const {
 
 bool Expr::reads_bodies() const {
   for (const auto& i : code) {
-    if (i.op == ExprOp::kPos || i.op == ExprOp::kStart || i.op == ExprOp::kHeld) return true;
+    if (i.op == ExprOp::kPos || i.op == ExprOp::kStart || i.op == ExprOp::kHeld ||
+        i.op == ExprOp::kOn) {
+      return true;
+    }
   }
   return false;
 }
@@ -222,8 +225,12 @@ class ExprCompiler {
       parse_faced(e);
       return;
     }
-    if (n == "held") {
-      parse_held(e);
+    if (n == "held" || n == "on") {
+      parse_held(e, n);
+      return;
+    }
+    if (n == "i" && names_.index_allowed) {
+      emit(e, {ExprOp::kIndex}, 1);
       return;
     }
     if (n == "x" || n == "y" || n == "z" || n == "x0" || n == "y0" || n == "z0") {
@@ -279,10 +286,11 @@ class ExprCompiler {
     emit(e, {op, 0.0, body, static_cast<std::uint64_t>(axis)}, 1);
   }
 
-  // held(E, ...) or held(any): whether the agent holds an instance of one of these tokens.
-  void parse_held(Expr& e) {
-    state_only("held");
-    if (!accept("(")) fail("held takes tokens: held(cube) or held(any)");
+  // held(E, ...) or held(any): whether the agent holds an instance of one of these tokens;
+  // on(E, ...) or on(any) (fn "on"): whether one lies on the agent's cell.
+  void parse_held(Expr& e, const std::string& fn = "held") {
+    state_only(fn);
+    if (!accept("(")) fail(fn + " takes tokens: " + fn + "(cube) or " + fn + "(any)");
     std::uint64_t mask = 0;
     do {
       skip();
@@ -292,11 +300,11 @@ class ExprCompiler {
         }
         continue;
       }
-      mask |= 1ULL << token(false, "held(...)");
+      mask |= 1ULL << token(false, fn + "(...)");
     } while (accept(","));
-    if (!accept(")")) fail("a ')' is missing after held(...");
-    if (mask == 0) fail("held(any) can never hold: no entity has occupies: false");
-    emit(e, {ExprOp::kHeld, 0.0, 0, mask}, 1);
+    if (!accept(")")) fail("a ')' is missing after " + fn + "(...");
+    if (mask == 0) fail(fn + "(any) can never hold: no entity has occupies: false");
+    emit(e, {fn == "on" ? ExprOp::kOn : ExprOp::kHeld, 0.0, 0, mask}, 1);
   }
 
   // faced(cls, ...) or faced(any): whether the cell in front of the agent holds one of them.
@@ -416,6 +424,11 @@ std::optional<double> constant_value(const Expr& e) {
       case ExprOp::kParam:
       case ExprOp::kCounter:
       case ExprOp::kFaced:
+      case ExprOp::kPos:
+      case ExprOp::kStart:
+      case ExprOp::kHeld:
+      case ExprOp::kOn:
+      case ExprOp::kIndex:
         return std::nullopt;
       default: {
         if (i.op == ExprOp::kNot || i.op == ExprOp::kNeg) {

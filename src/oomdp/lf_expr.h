@@ -12,7 +12,8 @@
 //   unary   := "-" unary | primary
 //   primary := "(" or ")" | NUMBER | "true" | "false" | "min(" or "," or ")" | "max(" ... ")"
 //            | "faced(" CLASS ("," CLASS)* ")" | "faced(any)" | "held(" TOKEN ("," ...)* ")"
-//            | "held(any)" | ("x" | "y" | "z" | "x0" | "y0" | "z0") "(" ("agent" | TOKEN) ")"
+//            | "held(any)" | "on(" TOKEN ("," TOKEN)* ")" | "on(any)"
+//            | ("x" | "y" | "z" | "x0" | "y0" | "z0") "(" ("agent" | TOKEN) ")"
 //            | CLASS "." PARAMETER | COUNTER
 // A NUMBER starts with a digit or '.' and is read by std::stod (so "1e3" is a number); names are
 // letters, digits and '_'; a word (or, and, not, ...) must not run on into a name ("order" is a
@@ -67,7 +68,10 @@ enum class ExprOp : std::uint8_t {
   kMin,
   kMax,  // pop 2, push 1
   kNot,
-  kNeg,  // pop 1, push 1
+  kNeg,    // pop 1, push 1
+  kOn,     // push 1 when an instance of an entity in `mask` (bit i: entity i) lies on the agent's
+           // cell (one the agent holds included; a removed one never), else 0
+  kIndex,  // push the instance's index i (an entity's `at` only; bound to a constant)
 };
 
 // The value of a two-operand op (kAdd .. kMax; 0 for any other): one definition for the env's
@@ -129,6 +133,7 @@ struct ExprNames {
   const Domain* domain = nullptr;
   LfDynamics* dyn = nullptr;
   bool counters_allowed = true;  // counter initial values and entity counts read parameters only
+  bool index_allowed = false;    // `i`, the instance's index (an entity's `at`)
 };
 
 // Compiles `text`. Throws lfgen::Error through r.fail(node, key, ...) on a problem, with the

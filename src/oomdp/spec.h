@@ -67,10 +67,12 @@ Range discretized_range(const Range& range, double x);
 double lf_cell(double hf_value, double x);
 
 // One minimum requirement of a goal: the sum of `ref` over the task's objects of that class is
-// at least `min` (in HF units).
+// at least `min` (in HF units). A relation between parameters ({key.count: door.count + 1}) also
+// names `of` (a non-empty class): the minimum is then the sum of `of` plus `min`.
 struct Requirement {
   ParamRef ref;
   double min = 0.0;
+  ParamRef of;
   bool operator==(const Requirement&) const = default;
 };
 

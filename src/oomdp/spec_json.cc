@@ -8,7 +8,9 @@ namespace lfgen::oomdp {
 namespace {
 
 Json requirement_json(const Requirement& r) {
-  return Json{{"ref", r.ref.str()}, {"min", r.min}};
+  Json j{{"ref", r.ref.str()}, {"min", r.min}};
+  if (!r.of.cls.empty()) j["of"] = r.of.str();  // a relation: at least of + min
+  return j;
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // Spec loading: YAML -> Spec, with every key checked. Each refusal names the file, the line, the
 // key and what would be valid, so that a user can mend the spec without reading lfgen's code.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -260,6 +261,59 @@ LfGenConfig read_lf_gen(const Reader& r, const YAML::Node& node, const Domain& d
   return cfg;
 }
 
+// `class.param: MIN` or a relation `class.param: other.param [+ N | - N]` (the total of
+// class.param at least that of other.param plus N).
+Requirement read_requirement(const Reader& r, const std::pair<YAML::Node, YAML::Node>& kv,
+                             const std::string& key, const Domain& domain) {
+  Requirement req{read_ref(r, kv.first, key, domain), 0.0, {}};
+  const YAML::Node& v = kv.second;
+  if (!v.IsScalar()) r.fail(v, key, "must be a number or class.parameter [+ N | - N]");
+  const std::string text = v.Scalar();
+  const std::size_t letter = text.find_first_not_of(" +-0123456789.eE");
+  if (letter == std::string::npos || std::isdigit(static_cast<unsigned char>(text[0])) != 0 ||
+      text[0] == '-' || text[0] == '.') {
+    req.min = r.number(v, key);
+    return req;
+  }
+  // class.param, then an optional offset.
+  const std::size_t end = text.find_first_of(" +-");
+  try {
+    req.of = read_ref(r, YAML::Node(text.substr(0, end)), key, domain);
+  } catch (const Error& e) {
+    // read_ref's message (on a node of no line), at this value's line.
+    const std::string msg = e.what();
+    const std::string prefix = fmt::format("{}: {}: ", escape(r.file()), escape(key));
+    r.fail(v, key, msg.rfind(prefix, 0) == 0 ? msg.substr(prefix.size()) : msg);
+  }
+  std::string rest = end == std::string::npos ? std::string() : text.substr(end);
+  rest.erase(0, rest.find_first_not_of(' '));
+  if (!rest.empty()) {
+    const char sign = rest[0];
+    std::string number = rest.substr(1);
+    number.erase(0, number.find_first_not_of(' '));
+    std::size_t used = 0;
+    double n = 0.0;
+    try {
+      n = std::stod(number, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if ((sign != '+' && sign != '-') || used == 0 || used != number.size() || !std::isfinite(n)) {
+      r.fail(v, key,
+             fmt::format("{} is not a relation; write class.parameter, class.parameter + N or "
+                         "class.parameter - N (N a number), e.g. door.count or door.count + 1",
+                         quote(text)));
+    }
+    req.min = sign == '-' ? -n : n;
+  }
+  if (req.of == req.ref) {
+    r.fail(v, key,
+           fmt::format("{} compares {} with itself, so it {}; relate it to another parameter",
+                       quote(text), req.ref.str(), req.min <= 0 ? "always holds" : "never holds"));
+  }
+  return req;
+}
+
 std::vector<Requirement> read_requirement_set(const Reader& r, const YAML::Node& node,
                                               const std::string& key, const Domain& domain) {
   if (!node.IsMap())
@@ -269,8 +323,7 @@ std::vector<Requirement> read_requirement_set(const Reader& r, const YAML::Node&
   for (const auto& kv : node) {
     const std::string k = r.key(kv.first, key);
     if (!seen.insert(k).second) r.fail(kv.first, key + "." + k, "given twice; give it once");
-    reqs.push_back(
-        {read_ref(r, kv.first, key + "." + k, domain), r.number(kv.second, key + "." + k)});
+    reqs.push_back(read_requirement(r, kv, key + "." + k, domain));
   }
   return reqs;
 }
@@ -434,7 +487,8 @@ bool CurriculumSpec::meets_requirements(const Task& task) const {
     bool ok = true;
     for (const auto& req : alt) {
       // A small tolerance so that values mapped from LF (k * v) meet bounds they sit on.
-      if (task.class_total(req.ref.cls, req.ref.param) < req.min - 1e-9) ok = false;
+      const double base = req.of.cls.empty() ? 0.0 : task.class_total(req.of.cls, req.of.param);
+      if (task.class_total(req.ref.cls, req.ref.param) < base + req.min - 1e-9) ok = false;
     }
     if (ok) return true;
   }

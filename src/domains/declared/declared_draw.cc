@@ -40,6 +40,7 @@ void DeclaredEnv::draw_3d(env::Canvas& canvas) const {
     if (grid_[b.cell] >= 2) box(b, 0.4, prog_->dyn->entities[grid_[b.cell] - 2]);
   }
   for (std::size_t i = 1; i < bodies_.size(); ++i) {
+    if (bodies_[i].cell < 0) continue;  // removed
     box(bodies_[i], i == static_cast<std::size_t>(held_) ? 0.3 : 0.35,
         prog_->dyn->entities[prog_->body_entity[i]]);
   }
@@ -78,6 +79,7 @@ void DeclaredEnv::draw(env::Canvas& canvas, bool beams) const {
     }
   }
   for (std::size_t i = 1; i < bodies_.size(); ++i) {
+    if (bodies_[i].cell < 0) continue;  // removed
     const oomdp::DeclaredEntity& e = prog_->dyn->entities[prog_->body_entity[i]];
     const env::Color c{e.color[0], e.color[1], e.color[2], 0.75};
     canvas.fill_circle(bodies_[i].p[0] + 1.5, bodies_[i].p[1] + 1.5, 0.3, c);

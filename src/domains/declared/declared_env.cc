@@ -31,6 +31,9 @@ std::vector<env::OptionInfo> DeclaredEnv::options_of(const oomdp::LfDynamics& d)
         {e.option, e.reward,
          "reward of event " + e.name + (e.source_tasks_only ? " (source tasks only)" : "")});
   }
+  for (const auto& f : d.fails) {
+    o.push_back({f.option, f.reward, "reward of the step that fails (" + f.name + ", terminates)"});
+  }
   return o;
 }
 
@@ -133,6 +136,9 @@ double DeclaredEnv::eval(Prog p) const {
         break;
       case ExprOp::kHeld:
         st[n++] = held_ >= 0 && ((i->mask >> prog_->body_entity[held_]) & 1ULL) ? 1.0 : 0.0;
+        break;
+      case ExprOp::kOn:
+        st[n++] = on(i->mask) ? 1.0 : 0.0;
         break;
       case ExprOp::kNot:
         st[n - 1] = st[n - 1] == 0.0 ? 1.0 : 0.0;
@@ -383,6 +389,15 @@ env::StepResult DeclaredEnv::step(std::span<const float> action, std::span<float
         case EffectKind::kEvent:
           if (e.applies && eval(e.value) != 0.0) r.reward = e.reward;
           break;
+        case EffectKind::kIf:
+          if (eval(e.value) == 0.0) ei += e.amount;
+          break;
+        case EffectKind::kJump:
+          ei += e.amount;
+          break;
+        case EffectKind::kRemoveToken:
+          remove_token(e.index);
+          break;
       }
     }
     break;
@@ -398,6 +413,15 @@ env::StepResult DeclaredEnv::step(std::span<const float> action, std::span<float
   if (r.success) {
     r.reward = prog_->goal_reward;
     r.terminated = prog_->dyn->terminates_on_goal;
+  }
+  // A failure ends the episode whatever the goal: its reward, and no success.
+  for (const BoundFail& f : prog_->fails) {
+    if (eval(f.when) != 0.0) {
+      r.reward = f.reward;
+      r.success = false;
+      r.terminated = true;
+      break;
+    }
   }
   r.truncated = !r.terminated && steps_ >= prog_->max_steps;
   done_ = r.terminated || r.truncated;

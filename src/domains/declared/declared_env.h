@@ -102,6 +102,10 @@ class DeclaredEnv final : public env::Env {
     }
   }
   int front() const;
+  // Whether an instance of an entity in `mask` lies on the agent's cell; removes the first
+  // instance of token `entity` there (declared_tokens.cc). A removed token's cell is -1.
+  bool on(std::uint64_t mask) const;
+  void remove_token(int entity);
   void cast_beams();
   void write_obs(std::span<float> obs);
   void move_agent(int to, int axis, int delta);
@@ -115,6 +119,9 @@ class DeclaredEnv final : public env::Env {
   int pick_cell(Rng& rng, int lo, int n, int excluded);
   int exclude_tokens(const std::vector<int>& entities, int placed_before, int at);
   bool reachable();
+  // Fixed cells (declared_fixed.cc): placed before any draw; appended to excluded_ from `at`.
+  void place_fixed();
+  int exclude_fixed(int at);
   // JSON (declared_json.cc) and drawing (declared_draw.cc).
   Json items_json(int kind) const;
   Json cell_json(const Body& b) const;

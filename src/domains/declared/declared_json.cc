@@ -147,7 +147,7 @@ Json DeclaredEnv::items_json(int kind) const {
   const int k = kind - 2;
   if (!prog_->dyn->entities[k].occupies) {
     for (int b = prog_->first_body[k], end = b + prog_->counts[k]; b < end; ++b) {
-      list.push_back(cell_json(bodies_[b]));
+      if (bodies_[b].cell >= 0) list.push_back(cell_json(bodies_[b]));  // -1: removed
     }
     return list;
   }

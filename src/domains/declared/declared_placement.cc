@@ -116,10 +116,12 @@ bool DeclaredEnv::place_token(Rng& rng, int k, int b) {
 bool DeclaredEnv::place_random(Rng& rng) {
   clear_interior();
   n_occupied_ = 0;
+  place_fixed();
   const oomdp::LfDynamics& d = *prog_->dyn;
   const int edge[4] = {1, prog_->stride, -1, -prog_->stride};
   for (std::size_t k = 0; k < prog_->counts.size(); ++k) {
     const oomdp::DeclaredEntity& ent = d.entities[k];
+    if (!prog_->at_cells[k].empty()) continue;  // placed by place_fixed, with no draw
     if (!ent.occupies) {
       for (int i = 0; i < prog_->counts[k]; ++i) {
         if (!place_token(rng, static_cast<int>(k), prog_->first_body[k] + i)) return false;
@@ -164,7 +166,7 @@ bool DeclaredEnv::place_random(Rng& rng) {
       } else {
         int lo = 0;
         const int region = region_of(rng, ent, &lo);
-        u = pick_cell(rng, lo, region, exclude_tokens({}, 0, 0));
+        u = pick_cell(rng, lo, region, exclude_fixed(exclude_tokens({}, 0, 0)));
       }
       if (u < 0) {
         if (ent.optional) break;
@@ -210,6 +212,13 @@ void DeclaredEnv::place_fallback(Rng& rng) {
 
 void DeclaredEnv::place_agent(Rng& rng) {
   const oomdp::LfDynamics& d = *prog_->dyn;
+  if (prog_->agent_at >= 0) {
+    bodies_[0] = prog_->body_at(prog_->agent_at);
+    heading_ = prog_->agent_heading >= 0 ? prog_->agent_heading
+               : d.headings              ? static_cast<int>(rng.below(4))
+                                         : 0;
+    return;
+  }
   const int u = pick_cell(rng, 0, prog_->cells, exclude_tokens(d.agent_apart_from, 1 << 30, 0));
   if (u >= 0) {
     bodies_[0] = prog_->body_at(u);
@@ -217,7 +226,9 @@ void DeclaredEnv::place_agent(Rng& rng) {
     LFGEN_CHECK(d.agent_otherwise >= 0);
     bodies_[0] = bodies_[prog_->first_body[d.agent_otherwise]];
   }
-  heading_ = d.headings ? static_cast<int>(rng.below(4)) : 0;
+  heading_ = prog_->agent_heading >= 0 ? prog_->agent_heading
+             : d.headings              ? static_cast<int>(rng.below(4))
+                                       : 0;
 }
 
 }  // namespace lfgen::domains::declared

@@ -223,26 +223,24 @@ std::shared_ptr<const DeclaredProgram> DeclaredProgram::compile(
       BoundRule rule;
       rule.when = p.bind(r.when, params);
       rule.begin = static_cast<std::int32_t>(p.effects.size());
-      for (const auto& e : r.effects) {
-        BoundEffect b{e.kind,
-                      static_cast<std::int16_t>(e.index),
-                      static_cast<std::int16_t>(e.amount),
-                      p.bind(e.value, params),
-                      0.0F,
-                      true};
-        if (e.kind == EffectKind::kEvent) {
-          const oomdp::DeclaredEvent& ev = d.events[e.index];
-          b.reward = static_cast<float>(options.at(ev.option));
-          b.applies = !ev.source_tasks_only || role == env::TaskRole::kSource;
-        }
-        p.effects.push_back(b);
-      }
+      p.bind_effects(r.effects, params, options, role);
+      p.bind_triggers(params, options, role);
+      rule.end = static_cast<std::int32_t>(p.effects.size());
+      p.rules.push_back(rule);
+    }
+    if (!d.triggers.empty()) {
+      // No rule of the action holds: the triggers run all the same.
+      BoundRule rule{Prog{}, static_cast<std::int32_t>(p.effects.size()), 0};
+      p.bind_triggers(params, options, role);
       rule.end = static_cast<std::int32_t>(p.effects.size());
       p.rules.push_back(rule);
     }
   }
   p.action_rules.push_back(static_cast<std::int32_t>(p.rules.size()));
   p.goal = p.bind(d.goals[g], params);
+  for (const auto& f : d.fails) {
+    p.fails.push_back({p.bind(f.when, params), static_cast<float>(options.at(f.option))});
+  }
 
   // Options.
   for (const auto& [k, v] : options) {
@@ -259,12 +257,48 @@ std::shared_ptr<const DeclaredProgram> DeclaredProgram::compile(
   p.step_reward = static_cast<float>(options.at(d.step_option));
   p.goal_reward = static_cast<float>(options.at(d.goal_option));
 
+  p.bind_fixed(params);
   p.bind_observation(params, g);
   if (!layout.is_null()) {
     p.read_layout(layout);
     p.fixed = true;
   }
   return out;
+}
+
+void DeclaredProgram::bind_effects(const std::vector<oomdp::Effect>& list,
+                                   const std::vector<double>& params,
+                                   const std::map<std::string, double>& options,
+                                   env::TaskRole role) {
+  for (const auto& e : list) {
+    BoundEffect b{e.kind,
+                  static_cast<std::int16_t>(e.index),
+                  static_cast<std::int16_t>(e.amount),
+                  bind(e.value, params),
+                  0.0F,
+                  true};
+    if (e.kind == EffectKind::kEvent) {
+      const oomdp::DeclaredEvent& ev = dyn->events[e.index];
+      b.reward = static_cast<float>(options.at(ev.option));
+      b.applies = !ev.source_tasks_only || role == env::TaskRole::kSource;
+    }
+    effects.push_back(b);
+  }
+}
+
+void DeclaredProgram::bind_triggers(const std::vector<double>& params,
+                                    const std::map<std::string, double>& options,
+                                    env::TaskRole role) {
+  for (const auto& t : dyn->triggers) {
+    if (!t.when.code.empty()) {
+      oomdp::Effect test;
+      test.kind = EffectKind::kIf;
+      test.amount = static_cast<int>(t.effects.size());
+      test.value = t.when;
+      bind_effects({test}, params, options, role);
+    }
+    bind_effects(t.effects, params, options, role);
+  }
 }
 
 // Every draw finds a cell: each entity's region holds it after those placed before it (all of

@@ -59,6 +59,11 @@ struct BoundRule {
   Prog when;
   std::int32_t begin, end;  // [begin, end) of DeclaredProgram::effects
 };
+// A failure ending (oomdp::DeclaredFailure) bound to the task: its condition and reward.
+struct BoundFail {
+  Prog when;
+  float reward;
+};
 // An occupying entity of a fixed layout: its kind and padded cell.
 struct Item {
   int kind, cell;
@@ -111,6 +116,10 @@ struct DeclaredProgram {
   std::vector<BoundRule> rules;
   std::vector<std::int32_t> action_rules;
   Prog goal;  // the task's goal predicate
+  // The failure endings, in order. The triggers are bound into every rule (after its own
+  // effects, each under a kIf of its condition), and each action of a declaration with triggers
+  // ends with a rule that always fires and runs the triggers alone.
+  std::vector<BoundFail> fails;
 
   // Observation: the blocks in order, then the goal vectors (achieved, desired).
   std::vector<Block> blocks;
@@ -135,6 +144,13 @@ struct DeclaredProgram {
   std::vector<Body> fixed_bodies;
   int fixed_heading = 0;
 
+  // Fixed cells (entities[].at, agent.start.at; declared_fixed.cc): per entity its instances'
+  // unpadded cells (empty: drawn), the agent's (-1: drawn) and its heading (-1: drawn).
+  std::vector<std::vector<std::int32_t>> at_cells;
+  int agent_at = -1;
+  int agent_heading = -1;
+  std::vector<std::int32_t> fixed_free;  // fixed tokens' and agent's cells: never occupied
+
   // Placement: the packing fallback's layout (null: the reference packing), and the cells an
   // optional keeps_connected entity may take when it is placed first (unpadded, ascending),
   // found once: the grid is empty then in every episode.
@@ -158,6 +174,13 @@ struct DeclaredProgram {
   void check_room();              // every draw finds a cell (compile's check)
   void bind_observation(const std::vector<double>& params, int goal);
   void read_layout(const Json& j);  // declared_json.cc
+  // Binds `effects` (events with their rewards in this role) to the end of `this->effects`.
+  void bind_effects(const std::vector<oomdp::Effect>& effects, const std::vector<double>& params,
+                    const std::map<std::string, double>& options, env::TaskRole role);
+  // The triggers, each under a kIf of its condition, to the end of `this->effects`.
+  void bind_triggers(const std::vector<double>& params,
+                     const std::map<std::string, double>& options, env::TaskRole role);
+  void bind_fixed(const std::vector<double>& params);  // declared_fixed.cc
 };
 
 // The task's value of each parameter the declaration names (totals over the class's objects).
