@@ -17,6 +17,14 @@ int LfDynamics::entity_named(const std::string& name) const {
   return -1;
 }
 
+std::vector<std::string> LfDynamics::token_names() const {
+  std::vector<std::string> names;
+  for (const auto& e : entities) {
+    if (!e.occupies) names.push_back(e.name);
+  }
+  return names;
+}
+
 std::uint64_t LfDynamics::kinds_of_class(const std::string& cls) const {
   std::uint64_t mask = 0;
   for (std::size_t i = 0; i < entities.size(); ++i) {

@@ -168,6 +168,7 @@ struct LfDynamics {
   // the first instance of `agent_otherwise` (-1: none).
   std::vector<int> agent_apart_from;
   int agent_otherwise = -1;
+  int agent_heading = -1;  // agent.start.heading (-1: drawn)
   std::vector<DeclaredCounter> counters;
   std::vector<DeclaredAction> actions;
   // Triggers: after the action's effects, every trigger whose condition holds (checked in
@@ -178,7 +179,6 @@ struct LfDynamics {
   // The agent's fixed start (`agent.start.at`, expressions of task parameters; empty: drawn)
   // and heading (-1: drawn).
   std::vector<Expr> agent_at;
-  int agent_heading = -1;
   // Observation: its blocks in order, then the goal vectors (goal-conditioned declarations).
   // Beams: `beams` beams (0, 4 or 8) from the agent, beam 0 along the heading, then
   // counter-clockwise, one slot per class: slot s holds 1 - d / beam_range at the first occupied
@@ -207,6 +207,8 @@ struct LfDynamics {
   int entity_of(const std::string& cls) const;
   // The entity named `name`, -1 when none.
   int entity_named(const std::string& name) const;
+  // The names of the tokens (entities with occupies: false), in order.
+  std::vector<std::string> token_names() const;
   // The cell kinds of the occupying entities of class `cls` (bit 2 + i), 0 when none.
   std::uint64_t kinds_of_class(const std::string& cls) const;
 };

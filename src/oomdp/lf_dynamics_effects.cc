@@ -85,10 +85,7 @@ Effect DynamicsReader::read_remove(const YAML::Node& n, const std::string& key,
   const std::string name = b == std::string::npos ? std::string() : rest.substr(b);
   const int t = d_.entity_named(name);
   if (t < 0 || d_.entities[t].occupies) {
-    std::vector<std::string> tokens;
-    for (const auto& ent : d_.entities) {
-      if (!ent.occupies) tokens.push_back(ent.name);
-    }
+    const std::vector<std::string> tokens = d_.token_names();
     r_.fail(n, key,
             fmt::format("remove {}: {}; remove takes a token (an entity with occupies: false) "
                         "that lies on the agent's cell: {}, or 'remove faced' for the faced "
