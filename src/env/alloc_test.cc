@@ -103,5 +103,26 @@ TEST(Allocation, VecEnvStepAllocatesNothing) {
   }
 }
 
+// The declared format's endings and map features (fails, triggers, conditional effects, token
+// removal, fixed cells: src/domains/declared/testdata/dungeon.yaml) allocate nothing either.
+TEST(Allocation, TheDungeonTestDeclarationAllocatesNothing) {
+  const oomdp::Spec spec = oomdp::load_spec(std::string(LFGEN_SOURCE_DIR) +
+                                            "/src/domains/declared/testdata/dungeon.yaml");
+  const oomdp::Task task = spec.target.with_value("keys", "count", 2);
+  auto env = make_env("declared_grid", task, spec_env_options(spec, oomdp::Fidelity::kLow));
+  std::vector<float> obs(env->observation_space().flat_size());
+  std::vector<float> action(1);
+  Rng rng(1);
+  env->reset(0, obs);
+  const long long before = g_allocations.load();
+  std::uint64_t episode = 0;
+  for (int t = 0; t < 20000; ++t) {
+    random_action(env->action_space(), rng, action);
+    if (env->step(action, obs).done()) env->reset(++episode, obs);
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_GT(episode, 0u);
+}
+
 }  // namespace
 }  // namespace lfgen::env

@@ -212,14 +212,9 @@ void DeclaredEnv::place_fallback(Rng& rng) {
 
 void DeclaredEnv::place_agent(Rng& rng) {
   const oomdp::LfDynamics& d = *prog_->dyn;
-  if (prog_->agent_at >= 0) {
-    bodies_[0] = prog_->body_at(prog_->agent_at);
-    heading_ = prog_->agent_heading >= 0 ? prog_->agent_heading
-               : d.headings              ? static_cast<int>(rng.below(4))
-                                         : 0;
-    return;
-  }
-  const int u = pick_cell(rng, 0, prog_->cells, exclude_tokens(d.agent_apart_from, 1 << 30, 0));
+  const int u = prog_->agent_at >= 0 ? prog_->agent_at  // fixed: no draw
+                                     : pick_cell(rng, 0, prog_->cells,
+                                                 exclude_tokens(d.agent_apart_from, 1 << 30, 0));
   if (u >= 0) {
     bodies_[0] = prog_->body_at(u);
   } else {
