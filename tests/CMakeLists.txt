@@ -1,10 +1,19 @@
 # Tests that exercise the installed artefacts: the CLI as a user runs it, and the CMake package.
-lfgen_test(cli_test cli/cli_test.cc cli/run_cli.cc LIBS lfgen_core)
+lfgen_test(cli_test cli/cli_test.cc cli/declared_cli_test.cc cli/run_cli.cc LIBS lfgen_core)
 if(TARGET cli_test)
   target_compile_definitions(cli_test PRIVATE LFGEN_CLI="$<TARGET_FILE:lfgen_cli>")
   add_dependencies(cli_test lfgen_cli)
   if(LFGEN_WITH_TORCH)
     target_compile_definitions(cli_test PRIVATE LFGEN_WITH_TORCH=1)
+  endif()
+endif()
+
+# Run folders at the command line: each command refuses another's folder; read-only read-back.
+if(LFGEN_WITH_TORCH)
+  lfgen_test(cli_run_folder_test cli/run_folder_cli_test.cc cli/run_cli.cc)
+  if(TARGET cli_run_folder_test)
+    target_compile_definitions(cli_run_folder_test PRIVATE LFGEN_CLI="$<TARGET_FILE:lfgen_cli>")
+    add_dependencies(cli_run_folder_test lfgen_cli)
   endif()
 endif()
 
@@ -20,7 +29,7 @@ set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600 RUN_SERIAL 
 # and resuming after a kill.
 if(LFGEN_WITH_TORCH)
   foreach(check optimize_jobs train_resume optimize_resume experiment_mpi experiment_jobs
-                experiment_resume experiment_evaluation fidelity_resume fidelity_calibrate
+                experiment_resume experiment_race experiment_evaluation fidelity_resume fidelity_calibrate
                 concurrent_writers declared_domain)
     add_test(NAME pipeline_${check}
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/pipeline_check.sh $<TARGET_FILE:lfgen_cli>

@@ -9,8 +9,10 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "base/files.h"
 #include "base/parallel.h"
 #include "base/random.h"
+#include "base/run_folder.h"
 #include "experiment/inputs.h"
 #include "experiment/run_files.h"
 #include "rl/agent.h"
@@ -37,6 +39,8 @@ StageResult train_stage(const rl::AgentFile& file, const StageRun& run) {
   options.seed = derive_seed(run.seed, 2);
   options.dir = run.dir;
   if (file.checkpoint_every) options.checkpoint_every = *file.checkpoint_every;
+  if (run.checkpoint_every) options.checkpoint_every = *run.checkpoint_every;
+  options.pause_at_total_steps = run.pause_at_total_steps;
   options.progress = run.progress;
   options.extra = run.extra;
   options.eval = run.eval;
@@ -102,7 +106,12 @@ Campaign::Campaign(RunnerOptions options, Comm& comm) : options_(std::move(optio
 void Campaign::open(const Json& config, const Json& inputs, const std::string& what) {
   const std::string& dir = options_.out_dir;
   fs::create_directories(dir);
-  lock_ = lock_folder_for_ranks(dir, comm_);
+  // Not another command's folder (the config tells an experiment's from a fidelity report's).
+  check_run_folder(dir, run_kind_of_config(config));
+  // A folder this process cannot write it cannot damage either: it is read back unlocked (a
+  // finished campaign writes nothing then), and whatever it would have to write fails naming the
+  // file (a run to go on with, its own lock).
+  if (folder_writable(dir)) lock_ = lock_folder_for_ranks(dir, comm_);
   // config.json first compared only: a folder of another config is refused before its inputs.
   check_folder_config(dir, config, what, false);
   check_inputs(dir, inputs, what, writer());

@@ -20,20 +20,23 @@ constexpr std::size_t kMaxRuleEffects = 4096;
 void DynamicsReader::read_effects(const YAML::Node& list, const std::string& key,
                                   std::vector<Effect>& out, int depth) {
   if (!list.IsSequence()) r_.fail(list, key, "must be a list of effects");
-  for (const auto& n : list) {
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node n = list[i];
+    // Keys under the list carry the effect's index: lf_dynamics.actions.open[0].do[1].
+    const std::string k = fmt::format("{}[{}]", key, i);
     if (out.size() >= kMaxRuleEffects) {
-      r_.fail(n, key, fmt::format("a rule has at most {} effects", kMaxRuleEffects));
+      r_.fail(n, k, fmt::format("a rule has at most {} effects", kMaxRuleEffects));
     }
     if (n.IsMap()) {
-      read_conditional(n, key, out, depth);
+      read_conditional(n, k, out, depth);
       continue;
     }
     const std::string s = n.IsScalar() ? n.Scalar() : std::string();
     if (s.rfind("remove ", 0) == 0 && s != "remove faced") {
-      out.push_back(read_remove(n, key, s.substr(7)));
+      out.push_back(read_remove(n, k, s.substr(7)));
       continue;
     }
-    out.push_back(read_effect(n, key));
+    out.push_back(read_effect(n, k));
   }
 }
 
@@ -105,19 +108,22 @@ void DynamicsReader::read_triggers(const YAML::Node& list) {
   if (!list.IsSequence()) {
     r_.fail(list, k, "must be a list of rules, e.g. [{when: on(coin), do: [remove coin]}]");
   }
-  for (const auto& rule : list) {
-    r_.require_map(rule, k, "a trigger is {when: EXPR, do: [EFFECT, ...]}");
-    r_.check_keys(rule, k, {"when", "do"});
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node rule = list[i];
+    const std::string tk = fmt::format("{}[{}]", k, i);
+    action_ = fmt::format("triggers[{}]", i);  // what raises its events, for check_events
+    r_.require_map(rule, tk, "a trigger is {when: EXPR, do: [EFFECT, ...]}");
+    r_.check_keys(rule, tk, {"when", "do"});
     Rule out;
     if (const YAML::Node w = rule["when"]; w.IsDefined()) {
-      out.when = compile(w, k + ".when", true);
+      out.when = compile(w, tk + ".when", true);
       if (const auto v = constant_value(out.when); v && *v == 0.0) {
-        r_.fail(w, k + ".when", quote(out.when.text) + " is always false: it can never fire");
+        r_.fail(w, tk + ".when", quote(out.when.text) + " is always false: it can never fire");
       }
     }
-    read_effects(r_.require(rule, "do", k, "list the trigger's effects"), k + ".do", out.effects,
+    read_effects(r_.require(rule, "do", tk, "list the trigger's effects"), tk + ".do", out.effects,
                  0);
-    if (out.effects.empty()) r_.fail(rule["do"], k + ".do", "list at least one effect");
+    if (out.effects.empty()) r_.fail(rule["do"], tk + ".do", "list at least one effect");
     d_.triggers.push_back(std::move(out));
   }
 }

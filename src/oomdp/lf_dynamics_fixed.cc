@@ -34,7 +34,7 @@ void DynamicsReader::read_fixed(const YAML::Node& e, const std::string& k, Decla
   ent.at = read_at(at, k + ".at", true);
   if (first_at_.empty()) {
     first_at_.push_back(at);
-    first_at_key_ = "entities.at";
+    first_at_key_ = fmt::format("entities[{}].at", d_.entities.size());  // this entity's
   }
   const char* other = ent.keeps_connected          ? "keeps_connected"
                       : ent.optional               ? "optional"

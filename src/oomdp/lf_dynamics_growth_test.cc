@@ -169,58 +169,62 @@ TEST(LfDynamicsGrowth, RefusesFailuresInAGoalConditionedDeclaration) {
 TEST(LfDynamicsGrowth, RefusesBadConditionalEffects) {
   const std::string c = "          - if: keys >= 1\n";
   expect_refused(c, "          - if: true\n",
-                 {"lf_dynamics.actions.open.do.if", "always true", "without the if"});
-  expect_refused(c, "          - if: 2 < 1\n", {"lf_dynamics.actions.open.do.if", "always false"});
+                 {"lf_dynamics.actions.open[0].do[0].if", "always true", "without the if"});
+  expect_refused(c, "          - if: 2 < 1\n",
+                 {"lf_dynamics.actions.open[0].do[0].if", "always false"});
   expect_refused(c, "          - if: keys >=\n",
-                 {"lf_dynamics.actions.open.do.if", "it ends where a value is expected"});
+                 {"lf_dynamics.actions.open[0].do[0].if", "it ends where a value is expected"});
   expect_refused(c, "          - when: keys >= 1\n",
-                 {"lf_dynamics.actions.open.do.when", "unknown key", "if, do, else"});
+                 {"lf_dynamics.actions.open[0].do[0].when", "unknown key", "if, do, else"});
   expect_refused("            else: [bumps += 1]", "            else: []",
-                 {"lf_dynamics.actions.open.do.else", "list at least one effect"});
+                 {"lf_dynamics.actions.open[0].do[0].else", "list at least one effect"});
   expect_refused("            do: [remove faced, keys -= 1, event opened]", "            do: []",
-                 {"lf_dynamics.actions.open.do.do", "list at least one effect"});
-  expect_refused("            else: [bumps += 1]", "            else: [bumps += ]",
-                 {"lf_dynamics.actions.open.do.else", "in '': the expression is empty"});
+                 {"lf_dynamics.actions.open[0].do[0].do", "list at least one effect"});
+  expect_refused(
+      "            else: [bumps += 1]", "            else: [bumps += ]",
+      {"lf_dynamics.actions.open[0].do[0].else", "in 'bumps +=': the expression is empty"});
   // Nested deeper than 8.
   std::string deep = "[move forward]";
   for (int i = 0; i < 9; ++i) deep = "[{if: keys >= 1, do: " + deep + "}]";
   expect_refused("      - do: [move forward]", "      - do: " + deep,
-                 {"lf_dynamics.actions.forward.do", "nest at most 8 deep"});
+                 {"lf_dynamics.actions.forward[0].do[0]", "nest at most 8 deep"});
 }
 
 TEST(LfDynamicsGrowth, RefusesBadRemovalsTriggersAndOn) {
   const std::string t = "      do: [remove key, keys += 1, found += 1, event key_found]";
   expect_refused(
       t, "      do: [remove pillar, keys += 1, found += 1, event key_found]",
-      {"lf_dynamics.triggers.do", "remove 'pillar': it occupies its cell", "remove faced"});
-  expect_refused(t, "      do: [remove ghost, keys += 1, found += 1, event key_found]",
-                 {"lf_dynamics.triggers.do", "remove 'ghost': no such entity", "exit, lava, key"});
+      {"lf_dynamics.triggers[0].do[0]", "remove 'pillar': it occupies its cell", "remove faced"});
+  expect_refused(
+      t, "      do: [remove ghost, keys += 1, found += 1, event key_found]",
+      {"lf_dynamics.triggers[0].do[0]", "remove 'ghost': no such entity", "exit, lava, key"});
   expect_refused("    - when: on(key)", "    - when: on(pillar)",
-                 {"lf_dynamics.triggers.when", "'pillar' occupies its cell", "on(...)"});
+                 {"lf_dynamics.triggers[0].when", "'pillar' occupies its cell", "on(...)"});
   expect_refused("    - when: on(key)", "    - when: 1 == 2",
-                 {"lf_dynamics.triggers.when", "always false: it can never fire"});
+                 {"lf_dynamics.triggers[0].when", "always false: it can never fire"});
   expect_refused("    - when: on(key)", "    - if: on(key)",
-                 {"lf_dynamics.triggers.if", "unknown key", "when, do"});
-  expect_refused(t, "      do: []", {"lf_dynamics.triggers.do", "list at least one effect"});
+                 {"lf_dynamics.triggers[0].if", "unknown key", "when, do"});
+  expect_refused(t, "      do: []", {"lf_dynamics.triggers[0].do", "list at least one effect"});
   expect_refused("  triggers:\n    - when: on(key)\n" + t + "\n", "  triggers: {when: on(key)}\n",
                  {"lf_dynamics.triggers", "must be a list of rules"});
   expect_refused("      bumps: {max: 100}", "      bumps: {max: 100}\n      on: {}",
                  {"lf_dynamics.agent.counters.on", "is a word of the expressions"}, "      on: {}");
   // on() reads the state: not in an entity's count.
   expect_refused("count: key.count, max: 2", "count: on(key), max: 2",
-                 {"lf_dynamics.entities.count", "on(...) reads the episode's state"});
+                 {"lf_dynamics.entities[4].count", "on(...) reads the episode's state"});
 }
 
 TEST(LfDynamicsGrowth, RefusesBadFixedCells) {
   expect_refused("at: [1, i]}", "at: [1]}",
-                 {"lf_dynamics.entities.at", "must be a cell [X, Y]", "i (the instance's index"},
+                 {"lf_dynamics.entities[3].at", "must be a cell [X, Y]", "i (the instance's index"},
                  "- {class: lava");
   expect_refused("at: [1, i]}", "at: [keys, i]}",
-                 {"lf_dynamics.entities.at", "'keys' is not class.parameter"}, "- {class: lava");
+                 {"lf_dynamics.entities[3].at", "'keys' is not class.parameter"}, "- {class: lava");
   expect_refused("at: [1, i]}", "at: [x(agent), i]}",
-                 {"lf_dynamics.entities.at", "x(...) reads the episode's state"}, "- {class: lava");
+                 {"lf_dynamics.entities[3].at", "x(...) reads the episode's state"},
+                 "- {class: lava");
   expect_refused("apart_from: [exit, lava, key]}", "apart_from: [exit, lava, key], at: [0, 1]}",
-                 {"lf_dynamics.entities.at", "apart_from has no meaning"}, "- {class: key");
+                 {"lf_dynamics.entities[4].at", "apart_from has no meaning"}, "- {class: key");
   expect_refused("start: {at: [0, 0], heading: 0}", "start: {at: [i, 0], heading: 0}",
                  {"lf_dynamics.agent.start.at", "'i' is not class.parameter"});
   expect_refused("start: {at: [0, 0], heading: 0}", "start: {at: [0, 0], heading: 4}",
@@ -230,7 +234,8 @@ TEST(LfDynamicsGrowth, RefusesBadFixedCells) {
   expect_refused("grid: {size: [room.width, room.height], limits: [3, 6], border: room}",
                  "grid: {size: [room.width, room.height], limits: [3, 6], border: room}\n"
                  "  placement: {spacing: no_shared_edge, fallback: packing}",
-                 {"lf_dynamics.entities.at", "not kept by placement's spacing"}, "- {name: pillar");
+                 {"lf_dynamics.entities[0].at", "not kept by placement's spacing"},
+                 "- {name: pillar");
   expect_refused("    headings: 4", "    headings: 0",
                  {"lf_dynamics.agent.start.heading", "no heading"}, "start: {at:");
 }
