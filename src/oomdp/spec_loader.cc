@@ -1,7 +1,6 @@
 // Spec loading: YAML -> Spec, with every key checked. Each refusal names the file, the line, the
 // key and what would be valid, so that a user can mend the spec without reading lfgen's code.
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -15,6 +14,7 @@
 #include "base/yaml_reader.h"
 #include "oomdp/lf_dynamics_reader.h"
 #include "oomdp/spec.h"
+#include "oomdp/spec_relations.h"
 
 namespace lfgen::oomdp {
 
@@ -261,59 +261,6 @@ LfGenConfig read_lf_gen(const Reader& r, const YAML::Node& node, const Domain& d
   return cfg;
 }
 
-// `class.param: MIN` or a relation `class.param: other.param [+ N | - N]` (the total of
-// class.param at least that of other.param plus N).
-Requirement read_requirement(const Reader& r, const std::pair<YAML::Node, YAML::Node>& kv,
-                             const std::string& key, const Domain& domain) {
-  Requirement req{read_ref(r, kv.first, key, domain), 0.0, {}};
-  const YAML::Node& v = kv.second;
-  if (!v.IsScalar()) r.fail(v, key, "must be a number or class.parameter [+ N | - N]");
-  const std::string text = v.Scalar();
-  const std::size_t letter = text.find_first_not_of(" +-0123456789.eE");
-  if (letter == std::string::npos || std::isdigit(static_cast<unsigned char>(text[0])) != 0 ||
-      text[0] == '-' || text[0] == '.') {
-    req.min = r.number(v, key);
-    return req;
-  }
-  // class.param, then an optional offset.
-  const std::size_t end = text.find_first_of(" +-");
-  try {
-    req.of = read_ref(r, YAML::Node(text.substr(0, end)), key, domain);
-  } catch (const Error& e) {
-    // read_ref's message (on a node of no line), at this value's line.
-    const std::string msg = e.what();
-    const std::string prefix = fmt::format("{}: {}: ", escape(r.file()), escape(key));
-    r.fail(v, key, msg.rfind(prefix, 0) == 0 ? msg.substr(prefix.size()) : msg);
-  }
-  std::string rest = end == std::string::npos ? std::string() : text.substr(end);
-  rest.erase(0, rest.find_first_not_of(' '));
-  if (!rest.empty()) {
-    const char sign = rest[0];
-    std::string number = rest.substr(1);
-    number.erase(0, number.find_first_not_of(' '));
-    std::size_t used = 0;
-    double n = 0.0;
-    try {
-      n = std::stod(number, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if ((sign != '+' && sign != '-') || used == 0 || used != number.size() || !std::isfinite(n)) {
-      r.fail(v, key,
-             fmt::format("{} is not a relation; write class.parameter, class.parameter + N or "
-                         "class.parameter - N (N a number), e.g. door.count or door.count + 1",
-                         quote(text)));
-    }
-    req.min = sign == '-' ? -n : n;
-  }
-  if (req.of == req.ref) {
-    r.fail(v, key,
-           fmt::format("{} compares {} with itself, so it {}; relate it to another parameter",
-                       quote(text), req.ref.str(), req.min <= 0 ? "always holds" : "never holds"));
-  }
-  return req;
-}
-
 std::vector<Requirement> read_requirement_set(const Reader& r, const YAML::Node& node,
                                               const std::string& key, const Domain& domain) {
   if (!node.IsMap())
@@ -323,7 +270,10 @@ std::vector<Requirement> read_requirement_set(const Reader& r, const YAML::Node&
   for (const auto& kv : node) {
     const std::string k = r.key(kv.first, key);
     if (!seen.insert(k).second) r.fail(kv.first, key + "." + k, "given twice; give it once");
-    reqs.push_back(read_requirement(r, kv, key + "." + k, domain));
+    const std::string rk = key + "." + k;
+    reqs.push_back(
+        read_requirement(r, read_ref(r, kv.first, rk, domain), kv.second, rk,
+                         [&](const YAML::Node& n) { return read_ref(r, n, rk, domain); }));
   }
   return reqs;
 }
