@@ -204,6 +204,8 @@ TEST(LfDynamicsGrowth, RefusesBadRemovalsTriggersAndOn) {
                  {"lf_dynamics.triggers[0].when", "always false: it can never fire"});
   expect_refused("    - when: on(key)", "    - if: on(key)",
                  {"lf_dynamics.triggers[0].if", "unknown key", "when, do"});
+  expect_refused(t, "      do: [remove key, keys += 1, found += 1, event key_lost]",
+                 {"lf_dynamics.triggers[0].do[3]", "'key_lost', which has no reward"});
   expect_refused(t, "      do: []", {"lf_dynamics.triggers[0].do", "list at least one effect"});
   expect_refused("  triggers:\n    - when: on(key)\n" + t + "\n", "  triggers: {when: on(key)}\n",
                  {"lf_dynamics.triggers", "must be a list of rules"});
