@@ -14,6 +14,7 @@
 #include "base/yaml_reader.h"
 #include "oomdp/lf_dynamics_reader.h"
 #include "oomdp/spec.h"
+#include "oomdp/spec_relations.h"
 
 namespace lfgen::oomdp {
 
@@ -269,8 +270,10 @@ std::vector<Requirement> read_requirement_set(const Reader& r, const YAML::Node&
   for (const auto& kv : node) {
     const std::string k = r.key(kv.first, key);
     if (!seen.insert(k).second) r.fail(kv.first, key + "." + k, "given twice; give it once");
+    const std::string rk = key + "." + k;
     reqs.push_back(
-        {read_ref(r, kv.first, key + "." + k, domain), r.number(kv.second, key + "." + k)});
+        read_requirement(r, read_ref(r, kv.first, rk, domain), kv.second, rk,
+                         [&](const YAML::Node& n) { return read_ref(r, n, rk, domain); }));
   }
   return reqs;
 }
@@ -452,7 +455,8 @@ bool CurriculumSpec::meets_requirements(const Task& task) const {
     bool ok = true;
     for (const auto& req : alt) {
       // A small tolerance so that values mapped from LF (k * v) meet bounds they sit on.
-      if (task.class_total(req.ref.cls, req.ref.param) < req.min - 1e-9) ok = false;
+      const double base = req.of.cls.empty() ? 0.0 : task.class_total(req.of.cls, req.of.param);
+      if (task.class_total(req.ref.cls, req.ref.param) < base + req.min - 1e-9) ok = false;
     }
     if (ok) return true;
   }
