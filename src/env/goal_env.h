@@ -38,6 +38,12 @@ class GoalEnv : public Env {
   // every transition. True (pick_place_grid): a transition whose goals hold, real or relabelled,
   // is the episode's last under that goal, and a hindsight agent's target stops there.
   virtual bool terminates_on_success() const { return false; }
+
+  // An env that plays several tasks in turn (the HF teacher's, rl/teacher_env.h) says which of
+  // them its last ended episode played, and whose rewards relabel that task's transitions: a
+  // hindsight agent stores the index with the episode. An env of one task: 0, and itself.
+  virtual int ended_episode_task() const { return 0; }
+  virtual const GoalEnv& task_goal_env(int /*task*/) const { return *this; }
 };
 
 inline GoalEnv* as_goal_env(Env& env) {

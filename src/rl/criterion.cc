@@ -25,9 +25,9 @@ void EpisodeOrder::begin_batch(int num_envs, long long step) {
 }
 
 void EpisodeOrder::finish(int env, long long end_step, bool success, double episode_return,
-                          int length) {
+                          int length, int task) {
   LFGEN_CHECK(env >= 0 && env < static_cast<int>(running_start_.size()));
-  pending_.push_back({running_start_[env], end_step, env, success, episode_return, length});
+  pending_.push_back({running_start_[env], end_step, env, success, episode_return, length, task});
   running_start_[env] = end_step;
   std::push_heap(pending_.begin(), pending_.end(), later);
 }

@@ -31,6 +31,10 @@ struct FinishedEpisode {
   bool success = false;
   double episode_return = 0.0;
   int length = 0;
+  // The task it played in a batch of mixed tasks (the HF teacher's, rl/teacher.h); 0 otherwise.
+  // Every task's episodes take their place in the order; the trainer shows the criterion the
+  // target's alone.
+  int task = 0;
 };
 
 // Puts a batch's finished episodes into the criterion's order (see above). Allocation-free once
@@ -41,7 +45,8 @@ class EpisodeOrder {
   // pending (call release_all() first).
   void begin_batch(int num_envs, long long step);
   // The running episode of env `env` ended at `end_step`; the env's next one starts there.
-  void finish(int env, long long end_step, bool success, double episode_return, int length);
+  void finish(int env, long long end_step, bool success, double episode_return, int length,
+              int task = 0);
   // The next episode the criterion may see, if any: the earliest (start, env) pending one that
   // started before every running episode.
   bool pop_released(FinishedEpisode* out);

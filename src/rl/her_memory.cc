@@ -81,7 +81,8 @@ bool HerMemory::after_step(env::VecEnv& envs, Rng& rng) {
     note_reward(c_.reward_scale == 1.0 ? rewards[i] : c_.reward_scale * rewards[i]);
     ++stage_len_[i];
     if (term[i] || trunc[i]) {
-      commit(i, envs.final_observations().data() + static_cast<std::size_t>(i) * obs_dim_, rng);
+      commit(i, envs.final_observations().data() + static_cast<std::size_t>(i) * obs_dim_,
+             env::as_goal_env(envs.env(i))->ended_episode_task(), rng);
     } else if (stage_len_[i] >= max_steps_) {
       throw Error(
           fmt::format("her: an episode ran past the env's max_episode_steps ({})", max_steps_));
@@ -93,11 +94,11 @@ bool HerMemory::after_step(env::VecEnv& envs, Rng& rng) {
   return true;
 }
 
-void HerMemory::commit(int i, const float* final_obs, Rng& rng) {
+void HerMemory::commit(int i, const float* final_obs, int task, Rng& rng) {
   const int len = stage_len_[i];
   std::memcpy(stage_obs_[i].data() + static_cast<std::size_t>(len) * obs_dim_, final_obs,
               sizeof(float) * obs_dim_);
-  const int slot = replay_.store(stage_obs_[i], stage_act_[i], len);
+  const int slot = replay_.store(stage_obs_[i], stage_act_[i], len, task);
   stage_len_[i] = 0;
   const std::size_t m = static_cast<std::size_t>(max_steps_);
   replay_.sample(rng, future_p_, *goal_env_,

@@ -95,7 +95,8 @@ class HerMemory {
     r_max_ = std::max(r_max_, r);
   }
   // Env i's episode ended with observation `final_obs`.
-  void commit(int i, const float* final_obs, Rng& rng);
+  // `task`: the task of a mixed batch the episode played (GoalEnv::ended_episode_task).
+  void commit(int i, const float* final_obs, int task, Rng& rng);
 
   const HerConfig& c_;
   int obs_dim_, act_dim_, n_;

@@ -49,6 +49,7 @@ void EpisodeReplay::allocate(int max_steps) {
   obs_.assign(static_cast<std::size_t>(capacity_) * obs_stride(), 0.0F);
   actions_.assign(static_cast<std::size_t>(capacity_) * act_stride(), 0.0F);
   length_.assign(capacity_, 0);
+  task_.assign(capacity_, 0);
   clear();
 }
 
@@ -57,10 +58,12 @@ void EpisodeReplay::clear() {
   head_ = 0;
   transitions_ = 0;
   std::fill(length_.begin(), length_.end(), 0);
+  std::fill(task_.begin(), task_.end(), 0);
 }
 
-int EpisodeReplay::store(std::span<const float> obs, std::span<const float> actions, int length) {
-  LFGEN_CHECK(allocated() && length >= 1 && length <= max_steps_);
+int EpisodeReplay::store(std::span<const float> obs, std::span<const float> actions, int length,
+                         int task) {
+  LFGEN_CHECK(allocated() && length >= 1 && length <= max_steps_ && task >= 0);
   LFGEN_CHECK(obs.size() >= static_cast<std::size_t>(length + 1) * obs_dim_ &&
               actions.size() >= static_cast<std::size_t>(length) * act_dim_);
   const int slot = head_;
@@ -70,6 +73,7 @@ int EpisodeReplay::store(std::span<const float> obs, std::span<const float> acti
   std::memcpy(actions_.data() + slot * act_stride(), actions.data(),
               sizeof(float) * static_cast<std::size_t>(length) * act_dim_);
   length_[slot] = length;
+  task_[slot] = task;
   head_ = (head_ + 1) % capacity_;
   size_ = std::min(size_ + 1, capacity_);
   return slot;
@@ -99,6 +103,7 @@ void EpisodeReplay::sample(Rng& rng, double future_p, const env::GoalEnv& reward
   for (std::size_t b = 0; b < batch; ++b) {
     const int e = episode >= 0 ? episode : static_cast<int>(rng.below(size_));
     const int len = length_[e];
+    const env::GoalEnv& r = rewards.task_goal_env(task_[e]);
     const int t = static_cast<int>(rng.below(len));
     float* o = out.obs.data() + b * obs_dim_;
     float* o2 = out.next_obs.data() + b * obs_dim_;
@@ -114,15 +119,18 @@ void EpisodeReplay::sample(Rng& rng, double future_p, const env::GoalEnv& reward
     }
     const std::span<const float> achieved(o2 + goals_.achieved_offset, g),
         desired(o2 + goals_.desired_offset, g);
-    out.rewards[b] = rewards.compute_reward(achieved, desired);
+    out.rewards[b] = r.compute_reward(achieved, desired);
     if (!out.terminals.empty()) {
-      out.terminals[b] = terminal && rewards.is_success(achieved, desired) ? 1.0F : 0.0F;
+      out.terminals[b] = terminal && r.is_success(achieved, desired) ? 1.0F : 0.0F;
     }
     if (info != nullptr) (*info)[b] = {e, t, future};
   }
 }
 
 namespace {
+
+// Marks the optional trailer of the episodes' tasks.
+constexpr std::int64_t kTaskTrailer = 0x7A5C5;
 
 template <class T>
 void put(std::string& s, const T& v) {
@@ -156,6 +164,10 @@ std::string EpisodeReplay::to_bytes(bool episodes) const {
     s.append(reinterpret_cast<const char*>(actions_.data() + e * act_stride()),
              sizeof(float) * n * act_dim_);
   }
+  if (std::any_of(task_.begin(), task_.begin() + size, [](int t) { return t != 0; })) {
+    put(s, kTaskTrailer);
+    for (int e = 0; e < size; ++e) put(s, static_cast<std::int64_t>(task_[e]));
+  }
   return s;
 }
 
@@ -187,6 +199,16 @@ void EpisodeReplay::from_bytes(std::string_view s) {
     s.remove_prefix(ob + ab);
     length_[e] = static_cast<int>(len);
     transitions_ += len;
+  }
+  std::int64_t mark = 0;
+  if (s.size() >= sizeof(mark)) std::memcpy(&mark, s.data(), sizeof(mark));
+  if (mark == kTaskTrailer) {
+    s.remove_prefix(sizeof(mark));
+    for (int e = 0; e < size; ++e) {
+      const auto t = take<std::int64_t>(s);
+      if (t < 0 || t > (1 << 20)) throw Error("replay state is damaged");
+      task_[e] = static_cast<int>(t);
+    }
   }
   if (!s.empty()) throw Error("replay state has extra bytes");
   size_ = static_cast<int>(size);

@@ -68,10 +68,13 @@ class EpisodeReplay {
   void clear();
 
   // Stores an episode: `obs` holds length + 1 observations, `actions` length actions; 1 <=
-  // length <= max_steps(). Returns the slot it went to.
-  int store(std::span<const float> obs, std::span<const float> actions, int length);
+  // length <= max_steps(). `task`: which task of a mixed batch played it (the HF teacher's,
+  // GoalEnv::ended_episode_task); its transitions are rewarded by that task's GoalEnv
+  // (GoalEnv::task_goal_env). Returns the slot it went to.
+  int store(std::span<const float> obs, std::span<const float> actions, int length, int task = 0);
 
-  // Fills `out` with batch = out.rewards.size() transitions. episode >= 0: from that slot only.
+  // Fills `out` with batch = out.rewards.size() transitions, each rewarded by
+  // rewards.task_goal_env(its episode's task). episode >= 0: from that slot only.
   // `info`, when given, receives batch indices. Draws from `rng` only. Needs a stored episode.
   void sample(Rng& rng, double future_p, const env::GoalEnv& rewards, const TransitionBatch& out,
               int episode = -1, std::vector<SampleIndex>* info = nullptr) const;
@@ -80,11 +83,14 @@ class EpisodeReplay {
   std::span<const float> observation(int episode, int t) const;
   std::span<const float> action(int episode, int t) const;
   int length(int episode) const { return length_[episode]; }
+  int task(int episode) const { return task_[episode]; }
 
   // The stored episodes and the write position, as bytes (for checkpoints), and back into a
   // replay made with the same dims and capacity (else lfgen::Error).
   // episodes = false: the header alone (dims, capacity, no episode), which from_bytes reads as
-  // an empty replay: what a finished run's checkpoint keeps (Agent::save_final_state).
+  // an empty replay: what a finished run's checkpoint keeps (Agent::save_final_state). The
+  // episodes' tasks follow the episodes only when one is not 0 (a replay of one task has the
+  // bytes it always had).
   std::string to_bytes(bool episodes = true) const;
   void from_bytes(std::string_view bytes);
 
@@ -102,6 +108,7 @@ class EpisodeReplay {
   long long transitions_ = 0;
   std::vector<float> obs_, actions_;
   std::vector<int> length_;
+  std::vector<int> task_;  // per slot: the task of a mixed batch that played it
 };
 
 }  // namespace lfgen::rl

@@ -28,6 +28,7 @@
 #include "rl/checkpoint.h"
 #include "rl/criterion.h"
 #include "rl/row_file.h"
+#include "rl/train_mix.h"
 #include "rl/train_progress.h"
 #include "rl/train_state.h"
 
@@ -123,6 +124,11 @@ Json config_json(const Agent& agent, const std::vector<TrainTask>& tasks, const 
     e["budget"] = t.budget;
     e["until_total_steps"] = t.until_total_steps;
     e["stop_at_threshold"] = t.stop_at_threshold;
+    if (t.mix) {  // only then: config.json without a teacher has the fields it always had
+      Json sources = Json::array();
+      for (const auto& m : t.mix->sources) sources.push_back(m.record);
+      e["teacher"] = Json{{"config", t.mix->teacher.to_json()}, {"sources", sources}};
+    }
     ts.push_back(std::move(e));
   }
   j["tasks"] = std::move(ts);
@@ -139,18 +145,27 @@ const char* kEvalHeader =
     "task,task_step,global_step,success_rate,mean_return,mean_length,greedy_success_rate,"
     "greedy_mean_return,greedy_mean_length\n";
 
-std::unique_ptr<env::VecEnv> make_batch(const TrainTask& t, const Agent& agent,
-                                        std::uint64_t seed) {
+// A batch of task t's training envs; with a teacher (`mix`), of its slot envs.
+std::unique_ptr<env::VecEnv> make_batch(const TrainTask& t, const Agent& agent, std::uint64_t seed,
+                                        training::TeacherRun* mix) {
   std::vector<std::unique_ptr<env::Env>> envs;
   envs.reserve(agent.num_envs());
   // Training envs only get the agent's exploration aid (Algorithm::prepare_training_env: HER's
   // held starts); evaluations make
   // their own envs from t.make_env and see the task as defined.
-  for (int i = 0; i < agent.num_envs(); ++i) {
-    envs.push_back(t.make_env());
+  const auto ready = [&agent](const TrainTask& task, env::Env& e) {
     const Algorithm& algorithm = agent.config().algorithm();
     if (algorithm.prepare_training_env != nullptr) {
-      algorithm.prepare_training_env(agent.config(), *envs.back(), t.env);
+      algorithm.prepare_training_env(agent.config(), e, task.env);
+    }
+  };
+  if (mix != nullptr) mix->begin_batch();
+  for (int i = 0; i < agent.num_envs(); ++i) {
+    if (mix != nullptr) {
+      envs.push_back(mix->make_slot(ready));
+    } else {
+      envs.push_back(t.make_env());
+      ready(t, *envs.back());
     }
   }
   auto batch = std::make_unique<env::VecEnv>(std::move(envs), seed);
@@ -271,6 +286,7 @@ class Training {
   bool train_task(const TrainTask& tt) {
     eval_ = task_eval(st_.task);
     evaluated_ = eval_.every > 0;
+    if (tt.mix) mix_ = std::make_unique<training::TeacherRun>(tt, run_.seed, st_.teacher);
     if (!st_.started) {
       st_.reset_task();
       st_.task_budget = tt.until_total_steps > 0
@@ -301,7 +317,7 @@ class Training {
     const std::uint64_t seed =
         derive_seed(derive_seed(run_.seed, static_cast<std::uint64_t>(st_.task)),
                     static_cast<std::uint64_t>(st_.segment));
-    auto envs = make_batch(tt, agent_, seed);
+    auto envs = make_batch(tt, agent_, seed, mix_.get());
     const int n = envs->num_envs();
     long long segment_steps = 0;
     EpisodeOrder order;
@@ -316,7 +332,8 @@ class Training {
       if (updated && !agent_.last_update().finite) throw_diverged();
       sps = session_sps();
       for (const auto& f : envs->finished()) {
-        order.finish(f.env_index, st_.task_steps, f.success, f.episode_return, f.length);
+        order.finish(f.env_index, st_.task_steps, f.success, f.episode_return, f.length,
+                     mix_ ? mix_->ended_task(f.env_index) : 0);
       }
       while (!over_ && order.pop_released(&ep)) over_ = release(ep, tt, sps);
       progress_.tick(st_, ntasks_, st_.task_budget, sps, tracker_.success_rate(), false);
@@ -336,6 +353,7 @@ class Training {
     }
     // The batch goes: its running episodes are dropped, its finished ones all released.
     while (!over_ && order.pop_any(&ep)) over_ = release(ep, tt, sps);
+    if (mix_) mix_->drop_running();
     agent_.end_segment();
     ++st_.segment;
     if (!over_ && st_.task_steps < st_.task_budget) checkpoint();
@@ -345,6 +363,7 @@ class Training {
   // The criterion sees an episode: a curve.csv row, the tracker, maybe the threshold. True:
   // the task is over.
   bool release(const FinishedEpisode& ep, const TrainTask& tt, double sps) {
+    if (mix_ && ep.task != mix_->target()) return false;  // the teacher's other tasks
     ++st_.task_episodes;
     const long long task_start = st_.total_steps - st_.task_steps;
     EpisodeRecord rec;
@@ -419,6 +438,10 @@ class Training {
     State saved = st_;
     saved.wall_before = wall();
     saved.criterion = tracker_.to_json();
+    if (mix_) {
+      saved.teacher = mix_->teacher().to_json();
+      write_atomic(dir_ / "teacher.json", mix_->report().dump(2) + "\n");
+    }
     const bool finished = st_.task == ntasks_;
     write_atomic(ckpt_path_,
                  encode_checkpoint(saved.to_json().dump(),
@@ -508,6 +531,7 @@ class Training {
   bool evaluated_ = false;  // the current task is evaluated (eval_.every > 0)
   bool over_ = false;       // the current task's criterion held and it stops there
   std::string row_;         // curve.csv row buffer, reused
+  std::unique_ptr<training::TeacherRun> mix_;  // the current task's teacher, if it has one
 };
 
 }  // namespace
@@ -515,7 +539,10 @@ class Training {
 TrainResult train(Agent& agent, const std::vector<TrainTask>& tasks, const StopCriterion& stop,
                   long long budget, const RunOptions& run) {
   if (tasks.empty()) throw Error("train: no tasks to train on");
-  for (const auto& t : tasks) LFGEN_CHECK(t.make_env);
+  for (const auto& t : tasks) {
+    LFGEN_CHECK(t.make_env);
+    if (t.mix && &t != &tasks.back()) throw Error("train: only the last task may have a teacher");
+  }
   if (budget <= 0) throw Error("train: the step budget must be positive");
   if (run.checkpoint_every <= 0) throw Error("train: checkpoint_every must be positive");
   if (run.eval.every < 0 || (run.eval.every > 0 && run.eval.episodes < 1)) {

@@ -24,6 +24,8 @@
 // criterion's schedule (stop.eval_every, stop.eval_episodes; RunOptions::eval may only repeat
 // it), and a task's steps to threshold is the step of its first passing evaluation.
 //
+// The HF teacher (TrainTask::mix, below): the last task's episodes draw their task from a set.
+//
 // A run directory holds:
 //   config.json   what the run was made with (agent config, stop criterion, budget, seed,
 //                 tasks, evaluation, and the caller's extra fields); a different config in a
@@ -41,6 +43,7 @@
 //   checkpoint.bin  the agent and the trainer's counters, written atomically (temp + rename)
 //                 at each segment's end and each task's end
 //   result.json   written last, when the run has finished (TrainResult::to_json)
+//   teacher.json  with the HF teacher only: its draws and HF steps per task (TaskMix)
 //   lfgen.lock    held (base/folder_lock.h) while train() writes the directory: a second
 //                 train() on it, in this process or another, is refused naming the holder
 // train() on a finished directory trains nothing: it loads the final agent and returns the
@@ -54,6 +57,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -64,8 +68,11 @@
 #include "rl/agent.h"
 #include "rl/config.h"
 #include "rl/evaluate.h"
+#include "rl/teacher.h"
 
 namespace lfgen::rl {
+
+struct TaskMix;
 
 // One task of a sequence: what makes its envs, and how it is named and recorded. The trainer
 // knows nothing else of a task (train_task() below makes one for a registered env).
@@ -82,6 +89,25 @@ struct TrainTask {
   long long until_total_steps = 0;
   // false: the task goes on after the criterion holds, until its budget is spent.
   bool stop_at_threshold = true;
+  // The HF teacher (rl/teacher.h): set on the last task alone, its training episodes draw their
+  // task from mix->sources and this one (see TaskMix). Null: every episode plays this task.
+  std::shared_ptr<const TaskMix> mix;
+};
+
+// A task trained with the HF teacher: each env slot of the batch holds an env of every task of
+// the set (the sources, then the target: the TrainTask that holds the mix), built once per
+// segment, and at each episode's reset plays the task the teacher draws (TSCL-style learning
+// progress with an exploration floor and a cap on each source's HF steps; the seed is
+// derive_seed(RunOptions::seed, 0x7EAC)). The task's steps are the steps of every task (all HF
+// steps of the run), so its steps to threshold counts them all; its budget, evaluations
+// (make_env: the target's) and stop criterion are the target's, and curve.csv and the criterion
+// see the target's episodes alone (in their place in the start order of all episodes).
+// teacher.json in the run directory reports the draws, episodes, successes and HF steps per
+// task (TaskTeacher::report), rewritten at each checkpoint; checkpoints hold the teacher's state.
+// The sources' budget and until_total_steps are not read.
+struct TaskMix {
+  std::vector<TrainTask> sources;
+  TeacherConfig teacher;  // its seed is set by train()
 };
 
 // One finished episode, as a curve.csv row.

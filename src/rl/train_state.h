@@ -31,6 +31,7 @@ struct State {
   std::uintmax_t curve_bytes = 0;
   std::uintmax_t eval_bytes = 0;
   Json criterion = Json(nullptr);  // CriterionTracker::to_json at the checkpoint
+  Json teacher = Json(nullptr);    // TaskTeacher::to_json (a task with a mix); else null
 
   // Clears the counters of the task being trained (at its start and after it ends).
   void reset_task() {
@@ -65,6 +66,7 @@ struct State {
     j["curve_bytes"] = curve_bytes;
     j["eval_bytes"] = eval_bytes;
     j["criterion"] = criterion;
+    if (!teacher.is_null()) j["teacher"] = teacher;  // absent without one: the bytes as before
     return j;
   }
 
@@ -94,6 +96,7 @@ struct State {
     s.curve_bytes = j.at("curve_bytes").get<std::uintmax_t>();
     s.eval_bytes = j.at("eval_bytes").get<std::uintmax_t>();
     s.criterion = j.at("criterion");
+    s.teacher = j.value("teacher", Json(nullptr));
     return s;
   }
 };
