@@ -20,7 +20,8 @@ set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600 RUN_SERIAL 
 # and resuming after a kill.
 if(LFGEN_WITH_TORCH)
   foreach(check optimize_jobs train_resume optimize_resume experiment_mpi experiment_jobs
-                experiment_resume experiment_evaluation fidelity_resume fidelity_calibrate
+                experiment_resume experiment_teacher experiment_evaluation fidelity_resume
+                fidelity_calibrate
                 concurrent_writers declared_domain)
     add_test(NAME pipeline_${check}
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/pipeline_check.sh $<TARGET_FILE:lfgen_cli>

@@ -15,6 +15,10 @@
 #                     summary; its per-run time-to-threshold is the trainer's; an archive of
 #                     it (tools/archive_experiment.sh: no checkpoints) is read back, only its
 #                     unfinished run trained again, to the same summary
+#   experiment_teacher a tiny experiment with the HF teacher (teacher_lf, teacher_uniform) and
+#                     scratch: each teacher run reports its draws and HF steps per task, its
+#                     sources' steps within the cap, its time-to-threshold the trainer's; killed
+#                     inside an HF run and run again it ends with the same summary
 #   experiment_evaluation  a tiny experiment whose LF and HF agents stop on evaluations
 #                     (stop.source: evaluation): every task is evaluated, a target stops at its
 #                     threshold, and each run's time-to-threshold in summary.json is the
@@ -210,6 +214,40 @@ PY
     "$lfgen" experiment "$work/duo.yaml" --out "$work/j1" --jobs 1 --quiet --no-plot > /dev/null
     "$lfgen" experiment "$work/duo.yaml" --out "$work/j2" --jobs 2 --quiet --no-plot > /dev/null
     cmp "$work/j1/summary.json" "$work/j2/summary.json" || fail "summary.json differs between 1 and 2 jobs"
+    ;;
+  experiment_teacher)
+    sed -e 's/^conditions: .*/conditions: [scratch, teacher_lf, teacher_uniform]/' \
+        -e 's/^seeds: 2/seeds: 1/' -e 's/target_steps: 150000/target_steps: 90000/' \
+        "$work/tiny.yaml" > "$work/teacher.yaml"
+    echo "teacher: {sources: 2, window: 10, epsilon: 0.2, cap: 20000}" >> "$work/teacher.yaml"
+    "$lfgen" experiment "$work/teacher.yaml" --out "$work/full" --quiet --no-plot > /dev/null
+    check_trainer_threshold "$work/full/summary.json"
+    /usr/bin/python3 - "$work/full/summary.json" <<'PY' || fail "the teacher's report"
+import json, sys
+runs = json.load(open(sys.argv[1]))["runs"]
+assert "teacher" not in runs["scratch"][0], runs["scratch"][0]
+for cond in ("teacher_lf", "teacher_uniform"):
+    r = runs[cond][0]
+    tasks = r["teacher"]["tasks"]
+    assert len(tasks) == 3 and tasks[-1]["target"], tasks
+    assert all(t["draws"] > 0 for t in tasks), tasks
+    assert all(t["steps"] <= 20000 for t in tasks[:-1]), tasks
+    assert r["source_steps_hf"] == sum(t["steps"] for t in tasks[:-1]), r
+    assert r["source_steps"] == 0, r
+assert runs["teacher_lf"][0]["teacher"]["tasks"][0]["prior"] == 2, runs["teacher_lf"]
+PY
+    grep -q "^teacher_lf seed 0: .*target: [0-9]* draws" "$work/full/summary.md" ||
+      fail "summary.md lists no teacher draws"
+    # Killed every 60 updates (in the LF search, then in the HF runs) until a session ends it.
+    kills=0
+    until LFGEN_KILL_AT=train_update:60 "$lfgen" experiment "$work/teacher.yaml" \
+        --out "$work/cut" --quiet --no-plot > /dev/null 2>&1; do
+      kills=$((kills + 1))
+      [ "$kills" -lt 200 ] || fail "the killed experiment never ended"
+    done
+    [ "$kills" -gt 2 ] || fail "the experiment was killed only $kills times"
+    "$lfgen" experiment "$work/teacher.yaml" --out "$work/cut" --quiet --no-plot > /dev/null
+    cmp "$work/full/summary.json" "$work/cut/summary.json" || fail "resumed teacher experiment differs"
     ;;
   experiment_resume)
     "$lfgen" experiment "$work/tiny.yaml" --out "$work/full" --quiet --no-plot > /dev/null

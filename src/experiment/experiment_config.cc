@@ -19,6 +19,39 @@ namespace lfgen::experiment {
 
 using namespace config_yaml;
 
+namespace {
+
+// The `teacher:` section (`n` undefined: every default).
+TeacherKeys read_teacher(const std::string& path, const YAML::Node& n) {
+  TeacherKeys t;
+  if (!n) return t;
+  if (!n.IsMap()) fail(path, n, "teacher", "must be a mapping of sources, window, epsilon, cap");
+  check_keys(path, n, "teacher", {"sources", "window", "epsilon", "cap"});
+  if (n["sources"])
+    t.sources = static_cast<int>(integer(path, n["sources"], "teacher.sources", 1, 1000));
+  if (n["window"])
+    t.window = static_cast<int>(integer(path, n["window"], "teacher.window", 2, 100000));
+  if (const YAML::Node e = n["epsilon"]; e) {
+    double v = 0;
+    if (!e.IsScalar() || !YAML::convert<double>::decode(e, v) || !std::isfinite(v) || v < 0 ||
+        v > 1) {
+      fail(path, e, "teacher.epsilon", "must be a share in [0, 1] (of uniform draws)");
+    }
+    t.epsilon = v;
+  }
+  if (n["cap"]) t.cap = integer(path, n["cap"], "teacher.cap", 0, 1'000'000'000'000LL);
+  return t;
+}
+
+}  // namespace
+
+Json TeacherKeys::to_json() const {
+  return Json{{"sources", sources},
+              {"window", window},
+              {"epsilon", epsilon},
+              {"cap", cap ? Json(*cap) : Json(nullptr)}};
+}
+
 ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std::string& path) {
   const YAML::Node root = load_root(yaml_text, path, "an experiment config");
   ExperimentConfig c;
@@ -26,7 +59,7 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
   try {
     check_keys(path, root, "",
                {"spec", "seeds", "conditions", "lf_optimization", "handcrafted", "noise_scale",
-                "lf", "hf"});
+                "lf", "hf", "teacher"});
     if (!root["spec"])
       throw Error(fmt::format("{}: spec: missing; name the spec file", escape(path)));
     c.spec = resolve(path, text(path, root["spec"], "spec"));
@@ -71,7 +104,9 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
       }
       if (c.conditions.empty()) fail(path, cs, "conditions", "list at least one condition");
     } else {
-      for (const auto& [cond, name] : kConditions.entries) c.conditions.push_back(cond);
+      for (int i = 0; i < kDefaultConditions; ++i) {
+        c.conditions.push_back(kConditions.entries[static_cast<std::size_t>(i)].first);
+      }
     }
     if (const YAML::Node o = root["lf_optimization"]; o) {
       const auto v = text(path, o, "lf_optimization");
@@ -93,6 +128,9 @@ ExperimentConfig parse_experiment_config(const std::string& yaml_text, const std
     }
     c.lf = read_stage(path, root["lf"], "lf", {.target_steps = true, .beam = true});
     c.hf = read_stage(path, root["hf"], "hf", {.target_steps = true, .eval = true});
+    if (root["teacher"] || std::any_of(c.conditions.begin(), c.conditions.end(), is_teacher)) {
+      c.teacher = read_teacher(path, root["teacher"]);
+    }
   } catch (const YAML::Exception& e) {
     throw Error(fmt::format("{}:{}: {}", escape(path), e.mark.line + 1, escape(e.msg)));
   }
@@ -126,6 +164,7 @@ Json ExperimentConfig::to_json() const {
   j["noise_scale"] = noise_scale;
   j["lf"] = lf.to_json();
   j["hf"] = hf.to_json();
+  if (teacher) j["teacher"] = teacher->to_json();  // only then: other configs' form unchanged
   return j;
 }
 

@@ -4,6 +4,9 @@
 //   spec: ../src/domains/crafter/crafter.yaml
 //   seeds: 3                      # a count (seeds 0..N-1) or a list [0, 5, 9]
 //   conditions: [scratch, lf_curriculum, lf_curriculum_noisy, handcrafted, random]
+//                                 # (the default); also teacher_lf, teacher_uniform: one HF run
+//                                 # whose episodes draw their task (the search's top sources
+//                                 # and the target) by learning progress (rl/teacher.h)
 //   lf_optimization: per_seed     # or once (one search, seed = the first seed, for all)
 //   handcrafted: ../src/domains/crafter/handcrafted.json   # LF curriculum file
 //   noise_scale: 1.0              # multiplies the noisy mapping's sigma
@@ -23,6 +26,12 @@
 //     stop_at_threshold: false    # true: the target stops when the criterion holds
 //     eval: {every: 125000, episodes: 32}   # evaluations of the target's policy (default:
 //                                 # 40 over target_steps, 32 episodes per mode)
+//   teacher:                      # the teacher conditions (experiment/teacher_plan.h)
+//     sources: 3                  # m: the LF search's top m source tasks, drawn with the target
+//     window: 40                  # episodes per task in its learning-progress slope
+//     epsilon: 0.2                # share of uniform draws (the exploration floor)
+//     cap: 1000000                # most HF steps of any source task (0: none); default:
+//                                 # hf.source_steps (2M when unset)
 #pragma once
 
 #include <cstdint>
@@ -36,15 +45,31 @@
 
 namespace lfgen::experiment {
 
-enum class Condition { kScratch, kLfCurriculum, kLfCurriculumNoisy, kHandcrafted, kRandom };
-// Every condition, in the order a config without `conditions` runs them.
-inline constexpr EnumTable<Condition, 5> kConditions{
+enum class Condition {
+  kScratch,
+  kLfCurriculum,
+  kLfCurriculumNoisy,
+  kHandcrafted,
+  kRandom,
+  kTeacherLf,
+  kTeacherUniform
+};
+// Every condition; a config without `conditions` runs the first kDefaultConditions, in order.
+inline constexpr EnumTable<Condition, 7> kConditions{
     "condition",
     {{{Condition::kScratch, "scratch"},
       {Condition::kLfCurriculum, "lf_curriculum"},
       {Condition::kLfCurriculumNoisy, "lf_curriculum_noisy"},
       {Condition::kHandcrafted, "handcrafted"},
-      {Condition::kRandom, "random"}}}};
+      {Condition::kRandom, "random"},
+      {Condition::kTeacherLf, "teacher_lf"},
+      {Condition::kTeacherUniform, "teacher_uniform"}}}};
+// The paper's conditions: what a config without `conditions` runs.
+inline constexpr int kDefaultConditions = 5;
+// Whether a condition is an HF teacher run (one run over the search's top sources and the target).
+inline bool is_teacher(Condition c) {
+  return c == Condition::kTeacherLf || c == Condition::kTeacherUniform;
+}
 constexpr const auto& table_of(Condition) {
   return kConditions;
 }
@@ -56,6 +81,16 @@ inline Condition parse_condition(const std::string& s) {
   return kConditions.parse(s);
 }
 
+// The teacher conditions' keys (`teacher:`, see above).
+struct TeacherKeys {
+  int sources = 3;               // m
+  int window = 40;               // episodes
+  double epsilon = 0.2;          // share of uniform draws
+  std::optional<long long> cap;  // HF steps per source task; unset: hf.source_steps or 2M
+
+  Json to_json() const;
+};
+
 struct ExperimentConfig {
   std::string path;  // the config file
   std::string spec;  // resolved against the config's folder
@@ -66,6 +101,9 @@ struct ExperimentConfig {
   double noise_scale = 1.0;
   StageConfig lf;  // algo, agent, beam, source_steps, target_steps (stage_config.h)
   StageConfig hf;  // algo, agent, source_steps, target_steps, stop_at_threshold, eval
+  // Set when the config lists a teacher condition or has a `teacher:` section (config.json
+  // holds it only then).
+  std::optional<TeacherKeys> teacher;
 
   Json to_json() const;
 };

@@ -155,5 +155,38 @@ TEST(ExperimentConfig, RefusesBadEvaluationKeys) {
             "(accepted)");
 }
 
+TEST(ExperimentConfig, TeacherKeysAndConditions) {
+  // Without a teacher condition or section, config.json has no teacher key (its form as before);
+  // a config without `conditions` runs the paper's five.
+  const auto plain = parse_experiment_config(kConfig, "configs/x.yaml");
+  EXPECT_FALSE(plain.teacher.has_value());
+  EXPECT_FALSE(plain.to_json().contains("teacher"));
+  std::string no_conditions = kConfig;
+  no_conditions.erase(no_conditions.find("conditions:"),
+                      std::string("conditions: [scratch, lf_curriculum]\n").size());
+  EXPECT_EQ(parse_experiment_config(no_conditions, "configs/x.yaml").conditions.size(), 5U);
+  // A teacher condition brings the defaults; the section sets them.
+  const auto d = parse_experiment_config(with("[scratch, lf_curriculum]", "[scratch, teacher_lf]"),
+                                         "configs/x.yaml");
+  ASSERT_TRUE(d.teacher.has_value());
+  EXPECT_EQ(d.teacher->sources, 3);
+  EXPECT_FALSE(d.teacher->cap.has_value());
+  EXPECT_EQ(d.to_json().at("teacher").at("window"), 40);
+  const auto c =
+      parse_experiment_config(with("[scratch, lf_curriculum]", "[teacher_lf, teacher_uniform]") +
+                                  "teacher: {sources: 2, window: 10, epsilon: 0.5, cap: 30000}\n",
+                              "configs/x.yaml");
+  EXPECT_EQ(c.conditions.back(), Condition::kTeacherUniform);
+  EXPECT_EQ(c.teacher->sources, 2);
+  EXPECT_EQ(c.teacher->window, 10);
+  EXPECT_EQ(c.teacher->epsilon, 0.5);
+  EXPECT_EQ(c.teacher->cap, 30000);
+  for (const char* bad : {"teacher: {sources: 0}", "teacher: {window: 1}", "teacher: {epsilon: 2}",
+                          "teacher: {cap: -1}", "teacher: {m: 3}", "teacher: 3"}) {
+    const std::string m = refusal(std::string(kConfig) + bad + "\n");
+    EXPECT_NE(m.find("teacher"), std::string::npos) << bad << ": " << m;
+  }
+}
+
 }  // namespace
 }  // namespace lfgen::experiment

@@ -22,6 +22,7 @@
 #include "experiment/curriculum_trainer.h"
 #include "experiment/inputs.h"
 #include "experiment/spec_optimize.h"
+#include "experiment/teacher_plan.h"
 #include "lfgen/lf_gen.h"
 #include "rl/config.h"
 
@@ -140,7 +141,7 @@ class Experiment {
   bool needs_search() const {
     return std::any_of(cfg_.conditions.begin(), cfg_.conditions.end(), [](Condition c) {
       return c == Condition::kLfCurriculum || c == Condition::kLfCurriculumNoisy ||
-             c == Condition::kRandom;
+             c == Condition::kRandom || is_teacher(c);
     });
   }
 
@@ -242,9 +243,11 @@ class Experiment {
     return item;
   }
 
+  const Json& search_of(std::uint64_t seed) const {
+    return searches_.at(cfg_.optimize_once ? cfg_.seeds.front() : seed);
+  }
   curriculum::Curriculum lf_curriculum_of(std::uint64_t seed) const {
-    const Json& j = searches_.at(cfg_.optimize_once ? cfg_.seeds.front() : seed);
-    return curriculum::curriculum_from_json(j);
+    return curriculum::curriculum_from_json(search_of(seed));
   }
 
   // 2. The HF runs, one per (condition, seed), spread over the ranks and the jobs: every
@@ -289,6 +292,13 @@ class Experiment {
         return curriculum::random_curriculum(
             space_, static_cast<int>(lf_curriculum_of(rs.seed).tasks.size()) - 1,
             derive_seed(rs.seed, 55));
+      case Condition::kTeacherLf:
+      case Condition::kTeacherUniform: {
+        // The teacher's set (experiment/teacher_plan.h): the top sources, then the target.
+        curriculum::Curriculum c{"lf", top_source_tasks(search_of(rs.seed), cfg_.teacher->sources)};
+        c.tasks.push_back(lf_.lf_target);
+        return c;
+      }
     }
     return {};
   }
@@ -302,7 +312,7 @@ class Experiment {
     const auto hf_c = curriculum::transfer(lf_c, spec_, lf_, noise, [&](const oomdp::Task& t) {
       return env::can_build(hf_env_, t, hf_opts_);
     });
-    const fs::path dir = out_ / "runs" / cname / fmt::format("seed_{}", rs.seed);
+    const fs::path dir = run_dir(cname, rs.seed);
     write_atomic(dir / "hf_curriculum.json", curriculum::curriculum_json(hf_c).dump(2) + "\n");
     StageRun run;
     for (auto& r : env::curriculum_requests(hf_env_, hf_c.tasks, hf_opts_)) {
@@ -314,6 +324,17 @@ class Experiment {
         t.stop_at_threshold = cfg_.hf.stop_at_threshold;
       }
       run.tasks.push_back(std::move(t));
+    }
+    if (is_teacher(rs.condition)) {
+      // One run: the target's episodes draw their task from the sources and the target.
+      auto mix = std::make_shared<rl::TaskMix>();
+      mix->sources.assign(std::make_move_iterator(run.tasks.begin()),
+                          std::make_move_iterator(run.tasks.end() - 1));
+      mix->teacher = teacher_config(*cfg_.teacher, rs.condition,
+                                    static_cast<int>(mix->sources.size()), hf_source_);
+      rl::TrainTask target = std::move(run.tasks.back());
+      target.mix = std::move(mix);
+      run.tasks = {std::move(target)};
     }
     run.budget = hf_target_;
     run.seed = rs.seed;
@@ -332,6 +353,10 @@ class Experiment {
     const rl::TrainResult r = train_stage(hf_agent_, run).result;
     return read_run_record(dir.string(), r, Json{{"condition", cname}, {"seed", rs.seed}},
                            r.tasks.back().steps, true);
+  }
+
+  fs::path run_dir(const std::string& condition, std::uint64_t seed) const {
+    return out_ / "runs" / condition / fmt::format("seed_{}", seed);
   }
 
   // 3. Metrics over seeds, in the config's order of conditions and seeds (rank 0): summary.json,
@@ -376,6 +401,7 @@ class Experiment {
     }
     summary["lf_optimization"] = lf_cost;
     Json runs_json = Json::object();
+    std::string teacher_md;  // summary.md's teacher lines, when a condition is a teacher
     for (std::size_t c = 0; c < names.size(); ++c) {
       Json per_seed = Json::array();
       for (std::size_t s = 0; s < cfg_.seeds.size(); ++s) {
@@ -393,10 +419,27 @@ class Experiment {
                  {"final_success", m.final_success},
                  {"final_greedy", m.final_greedy},
                  {"area", m.area}});
+        if (const fs::path t = run_dir(names[c], cfg_.seeds[s]) / "teacher.json"; fs::exists(t)) {
+          const Json report = parse_json(slurp(t), quote(t.string()));
+          long long source_steps = 0;
+          for (const auto& task : report.at("tasks")) {
+            if (!task.at("target").get<bool>()) source_steps += task.at("steps").get<long long>();
+          }
+          per_seed.back()["source_steps_hf"] = source_steps;
+          per_seed.back()["teacher"] = report;
+          teacher_md +=
+              fmt::format("\n{} seed {}: {}.", names[c], cfg_.seeds[s], teacher_line(report));
+        }
       }
       runs_json[names[c]] = per_seed;
     }
     summary["runs"] = runs_json;
+    if (!teacher_md.empty()) {
+      teacher_md =
+          "\nHF teacher (draws and HF steps per task; every step counts in its time to "
+          "threshold):" +
+          teacher_md + "\n";
+    }
     std::string md =
         "# lfgen experiment: " + spec_.domain.name() + "\n\n" + summary_markdown(summaries, mcfg);
     md += fmt::format(
@@ -421,6 +464,7 @@ class Experiment {
                       cfg_.optimize_once ? "" : fmt::format(" (seed {})", seed), tasks,
                       j.value("reached", false) ? "reached" : "not reached", j.value("score", 0LL));
     }
+    md += teacher_md;
     write_atomic(out_ / "summary.json", summary.dump(2) + "\n");
     write_atomic(out_ / "timing.json", timing.dump(2) + "\n");
     write_atomic(out_ / "summary.md", md);

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "base/error.h"
@@ -39,7 +40,17 @@ class TeacherEnvOf : public Base, public TeacherSlot {
   TeacherEnvOf(std::vector<std::unique_ptr<env::Env>> envs, TaskTeacher* teacher)
       : envs_(std::move(envs)), teacher_(teacher) {
     LFGEN_CHECK(teacher_ != nullptr && static_cast<int>(envs_.size()) == teacher_->num_tasks());
-    for (const auto& e : envs_) limit_ = std::max(limit_, e->max_episode_steps());
+    for (const auto& e : envs_) {
+      limit_ = std::max(limit_, e->max_episode_steps());
+      if (!(e->observation_space() == envs_[0]->observation_space()) ||
+          !(e->action_space() == envs_[0]->action_space())) {
+        throw Error("the teacher's tasks have envs of other spaces (" +
+                    e->observation_space().describe() + " / " + e->action_space().describe() +
+                    " against " + envs_[0]->observation_space().describe() + " / " +
+                    envs_[0]->action_space().describe() +
+                    "): a policy carries only between tasks of one fidelity");
+      }
+    }
   }
 
   int current_task() const override { return running_ ? current_ : -1; }
