@@ -217,9 +217,12 @@ PY
     ;;
   experiment_teacher)
     sed -e 's/^conditions: .*/conditions: [scratch, teacher_lf, teacher_uniform]/' \
-        -e 's/^seeds: 2/seeds: 1/' -e 's/target_steps: 150000/target_steps: 90000/' \
+        -e 's/^seeds: 2/seeds: 1/' \
+        -e "s|agent: hf_agent.yaml|agent: $work/teacher_agent.yaml|" \
         "$work/tiny.yaml" > "$work/teacher.yaml"
     echo "teacher: {sources: 2, window: 10, epsilon: 0.2, cap: 20000}" >> "$work/teacher.yaml"
+    printf 'stop: {threshold: 0.1, min_episodes: 20}\ncheckpoint_every: 30000\n' \
+      > "$work/teacher_agent.yaml"
     "$lfgen" experiment "$work/teacher.yaml" --out "$work/full" --quiet --no-plot > /dev/null
     check_trainer_threshold "$work/full/summary.json"
     /usr/bin/python3 - "$work/full/summary.json" <<'PY' || fail "the teacher's report"
@@ -238,14 +241,17 @@ assert runs["teacher_lf"][0]["teacher"]["tasks"][0]["prior"] == 2, runs["teacher
 PY
     grep -q "^teacher_lf seed 0: .*target: [0-9]* draws" "$work/full/summary.md" ||
       fail "summary.md lists no teacher draws"
-    # Killed every 60 updates (in the LF search, then in the HF runs) until a session ends it.
+    # Killed after the 2nd node of the LF search, then every 20, 30, 40, ... updates (the HF runs
+    # checkpoint every 30000 steps, so each session gets further) until a session ends it.
+    LFGEN_KILL_AT=search_node:2 "$lfgen" experiment "$work/teacher.yaml" --out "$work/cut" \
+      --quiet --no-plot > /dev/null 2>&1 && fail "the run was not killed at search_node:2"
     kills=0
-    until LFGEN_KILL_AT=train_update:60 "$lfgen" experiment "$work/teacher.yaml" \
-        --out "$work/cut" --quiet --no-plot > /dev/null 2>&1; do
+    until LFGEN_KILL_AT=train_update:$((20 + 10 * kills)) "$lfgen" experiment \
+        "$work/teacher.yaml" --out "$work/cut" --quiet --no-plot > /dev/null 2>&1; do
       kills=$((kills + 1))
-      [ "$kills" -lt 200 ] || fail "the killed experiment never ended"
+      [ "$kills" -lt 50 ] || fail "the killed experiment never ended"
     done
-    [ "$kills" -gt 2 ] || fail "the experiment was killed only $kills times"
+    [ "$kills" -gt 1 ] || fail "the experiment was killed only $kills times in its HF runs"
     "$lfgen" experiment "$work/teacher.yaml" --out "$work/cut" --quiet --no-plot > /dev/null
     cmp "$work/full/summary.json" "$work/cut/summary.json" || fail "resumed teacher experiment differs"
     ;;

@@ -164,7 +164,10 @@ TEST(ExperimentConfig, TeacherKeysAndConditions) {
   std::string no_conditions = kConfig;
   no_conditions.erase(no_conditions.find("conditions:"),
                       std::string("conditions: [scratch, lf_curriculum]\n").size());
-  EXPECT_EQ(parse_experiment_config(no_conditions, "configs/x.yaml").conditions.size(), 5U);
+  no_conditions += "handcrafted: ../src/domains/crafter/handcrafted.json\n";
+  const auto paper = parse_experiment_config(no_conditions, "configs/x.yaml");
+  EXPECT_EQ(paper.conditions.size(), 5U);
+  EXPECT_FALSE(paper.teacher.has_value());
   // A teacher condition brings the defaults; the section sets them.
   const auto d = parse_experiment_config(with("[scratch, lf_curriculum]", "[scratch, teacher_lf]"),
                                          "configs/x.yaml");

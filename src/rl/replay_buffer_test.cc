@@ -63,6 +63,86 @@ struct Batch {
   std::vector<float> obs, next, act, rew;
 };
 
+// Two tasks in one replay (the HF teacher's mixed batch): task 1's rewards are task 0's
+// negated, and the batch env hands out each task's (GoalEnv::task_goal_env).
+class TwoTaskGoalEnv final : public env::GoalEnv {
+ public:
+  const env::Space& observation_space() const override { return a_.observation_space(); }
+  const env::Space& action_space() const override { return a_.action_space(); }
+  void reset(std::uint64_t, std::span<float>) override {}
+  env::StepResult step(std::span<const float>, std::span<float>) override { return {}; }
+  int episode_steps() const override { return 0; }
+  int max_episode_steps() const override { return 10; }
+  Json state_json() const override { return Json::object(); }
+  Json layout_json() const override { return nullptr; }
+  void draw(env::Canvas&, bool) const override {}
+  env::GoalLayout goal_layout() const override { return a_.goal_layout(); }
+  float compute_reward(std::span<const float> a, std::span<const float> d) const override {
+    return a_.compute_reward(a, d);
+  }
+  bool is_success(std::span<const float> a, std::span<const float> d) const override {
+    return a_.is_success(a, d);
+  }
+  const env::GoalEnv& task_goal_env(int task) const override {
+    return task == 0 ? static_cast<const env::GoalEnv&>(a_) : b_;
+  }
+
+ private:
+  class Negated final : public env::GoalEnv {
+   public:
+    const env::Space& observation_space() const override { return c_.observation_space(); }
+    const env::Space& action_space() const override { return c_.action_space(); }
+    void reset(std::uint64_t, std::span<float>) override {}
+    env::StepResult step(std::span<const float>, std::span<float>) override { return {}; }
+    int episode_steps() const override { return 0; }
+    int max_episode_steps() const override { return 10; }
+    Json state_json() const override { return Json::object(); }
+    Json layout_json() const override { return nullptr; }
+    void draw(env::Canvas&, bool) const override {}
+    env::GoalLayout goal_layout() const override { return c_.goal_layout(); }
+    float compute_reward(std::span<const float> a, std::span<const float> d) const override {
+      return -c_.compute_reward(a, d);
+    }
+    bool is_success(std::span<const float> a, std::span<const float> d) const override {
+      return !c_.is_success(a, d);
+    }
+
+   private:
+    CountingGoalEnv c_;
+  };
+  CountingGoalEnv a_;
+  Negated b_;
+};
+
+TEST(EpisodeReplay, EachEpisodeIsRewardedByItsOwnTaskAndItsTaskRoundTrips) {
+  TwoTaskGoalEnv env;
+  EpisodeReplay r(3, 1, 1000);
+  r.set_goals(env.goal_layout());
+  r.allocate(10);
+  std::vector<float> obs, act;
+  for (int t = 0; t <= 4; ++t) obs.insert(obs.end(), {float(t), float(t), float(t)});
+  for (int t = 0; t < 4; ++t) act.push_back(float(t));
+  r.store(obs, act, 4, 0);
+  r.store(obs, act, 4, 1);
+  Rng rng(1);
+  Batch b(64, 3, 1);
+  for (int slot = 0; slot < 2; ++slot) {
+    r.sample(rng, 0.0, env, b.view(), slot);  // unrelabelled: achieved = desired
+    for (float v : b.rew) ASSERT_EQ(v, slot == 0 ? 1.0F : -1.0F) << slot;
+  }
+  EpisodeReplay back(3, 1, 1000);
+  back.from_bytes(r.to_bytes());
+  EXPECT_EQ(back.task(0), 0);
+  EXPECT_EQ(back.task(1), 1);
+  EXPECT_EQ(back.to_bytes(), r.to_bytes());
+  // A replay of one task has the bytes it always had: no trailer.
+  EpisodeReplay one(3, 1, 1000);
+  one.set_goals(env.goal_layout());
+  one.allocate(10);
+  one.store(obs, act, 4);
+  EXPECT_EQ(one.to_bytes().size(), 6 * 8 + 8 + sizeof(float) * (5 * 3 + 4));
+}
+
 TEST(EpisodeReplay, FutureGoalsComeFromLaterStepsOfTheSameEpisode) {
   CountingGoalEnv env;
   EpisodeReplay r(3, 1, 1000);
