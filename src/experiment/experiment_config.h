@@ -17,6 +17,10 @@
 //     beam: {candidates: 15, width: 4, depth: 3}   # default: the spec's curriculum.beam
 //     source_steps: 200000        # budget per source task; default: the spec's
 //     target_steps: 1000000
+//   race: {candidates: 3, rung_steps: 50000, eta: 2}   # lf_raced (experiment/race.h): the LF
+//                                 # search's best `candidates` curricula and scratch raced in HF,
+//                                 # rungs of rung_steps * eta^i HF steps (a multiple of the HF
+//                                 # agent's batch), the best 1 / eta kept
 //   hf:                           # the HF runs, one per (condition, seed)
 //     algo: ppo
 //     agent: hf_agent.yaml
@@ -41,6 +45,7 @@
 
 #include "base/enum_table.h"
 #include "base/json.h"
+#include "experiment/race_config.h"
 #include "experiment/stage_config.h"
 
 namespace lfgen::experiment {
@@ -51,21 +56,23 @@ enum class Condition {
   kLfCurriculumNoisy,
   kHandcrafted,
   kRandom,
+  kLfRaced,
   kTeacherLf,
-  kTeacherUniform
+  kTeacherUniform,
 };
-// Every condition; a config without `conditions` runs the first kDefaultConditions, in order.
-inline constexpr EnumTable<Condition, 7> kConditions{
+// Every condition, in the order a config without `conditions` runs them (the paper's five).
+inline constexpr EnumTable<Condition, 8> kConditions{
     "condition",
     {{{Condition::kScratch, "scratch"},
       {Condition::kLfCurriculum, "lf_curriculum"},
       {Condition::kLfCurriculumNoisy, "lf_curriculum_noisy"},
       {Condition::kHandcrafted, "handcrafted"},
       {Condition::kRandom, "random"},
+      {Condition::kLfRaced, "lf_raced"},
       {Condition::kTeacherLf, "teacher_lf"},
       {Condition::kTeacherUniform, "teacher_uniform"}}}};
-// The paper's conditions: what a config without `conditions` runs.
-inline constexpr int kDefaultConditions = 5;
+// The conditions a config without `conditions` runs.
+inline constexpr int kPaperConditions = 5;
 // Whether a condition is an HF teacher run (one run over the search's top sources and the target).
 inline bool is_teacher(Condition c) {
   return c == Condition::kTeacherLf || c == Condition::kTeacherUniform;
@@ -99,11 +106,14 @@ struct ExperimentConfig {
   bool optimize_once = false;
   std::string handcrafted;
   double noise_scale = 1.0;
-  StageConfig lf;  // algo, agent, beam, source_steps, target_steps (stage_config.h)
-  StageConfig hf;  // algo, agent, source_steps, target_steps, stop_at_threshold, eval
+  StageConfig lf;   // algo, agent, beam, source_steps, target_steps (stage_config.h)
+  StageConfig hf;   // algo, agent, source_steps, target_steps, stop_at_threshold, eval
+  RaceConfig race;  // the lf_raced condition's race (experiment/race.h)
   // Set when the config lists a teacher condition or has a `teacher:` section (config.json
   // holds it only then).
   std::optional<TeacherKeys> teacher;
+
+  bool has(Condition c) const;
 
   Json to_json() const;
 };

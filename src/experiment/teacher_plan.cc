@@ -23,16 +23,7 @@ std::vector<oomdp::Task> top_source_tasks(const Json& search, int m) {
     throw Error(std::string("a search's curriculum.json has no readable search.nodes (") +
                 e.what() + "): delete it to redo that seed's search");
   }
-  // The search's order (curriculum/beam_search.h): reached, fewer steps, higher success, earlier.
-  std::stable_sort(nodes.begin(), nodes.end(),
-                   [](const curriculum::SearchNode& a, const curriculum::SearchNode& b) {
-                     if (a.reached != b.reached) return a.reached;
-                     if (a.score != b.score) return a.score < b.score;
-                     if (a.target_success != b.target_success) {
-                       return a.target_success > b.target_success;
-                     }
-                     return a.id < b.id;
-                   });
+  std::stable_sort(nodes.begin(), nodes.end(), curriculum::ranks_before);
   std::vector<oomdp::Task> out;
   for (const auto& n : nodes) {
     if (static_cast<int>(out.size()) >= m) break;

@@ -5,8 +5,8 @@
 // task (rl/train.h, TrainTask::mix; rl/teacher.h).
 //
 // Ranking: every node of the search with at least one source contributes its last source task
-// (the one the search tried at that node); nodes rank as the search ranks them (reached the LF
-// target first, then fewer LF steps, then a higher target success, then the earlier node), and a
+// (the one the search tried at that node); nodes rank as the search ranks them
+// (curriculum::ranks_before: the order that picks its beam and the HF race's candidates), and a
 // task takes the rank of its best node. The top m distinct tasks are the teacher's sources (fewer
 // when the search tried fewer). teacher_lf's prior weights are m - r for the source of rank r
 // (0 the best) and 1 for the target; teacher_uniform's are all 1.

@@ -24,6 +24,7 @@
 #include "base/kill_point.h"
 #include "base/quote.h"
 #include "base/random.h"
+#include "base/run_folder.h"
 #include "env/vec_env.h"
 #include "rl/checkpoint.h"
 #include "rl/criterion.h"
@@ -124,11 +125,7 @@ Json config_json(const Agent& agent, const std::vector<TrainTask>& tasks, const 
     e["budget"] = t.budget;
     e["until_total_steps"] = t.until_total_steps;
     e["stop_at_threshold"] = t.stop_at_threshold;
-    if (t.mix) {  // only then: config.json without a teacher has the fields it always had
-      Json sources = Json::array();
-      for (const auto& m : t.mix->sources) sources.push_back(m.record);
-      e["teacher"] = Json{{"config", t.mix->teacher.to_json()}, {"sources", sources}};
-    }
+    if (t.mix) e["teacher"] = training::mix_record(*t.mix);  // absent without: as it always was
     ts.push_back(std::move(e));
   }
   j["tasks"] = std::move(ts);
@@ -221,21 +218,31 @@ class Training {
     session_start_ = Clock::now();
     session_start_steps_ = st_.total_steps;
     while (st_.task < ntasks_) {
-      if (!train_task(tasks_[st_.task])) return cut_result();
+      if (paused() || !train_task(tasks_[st_.task])) return cut_result();
     }
     return final_result();
   }
 
  private:
+  // Whether the run directory holds a finished run: what the read-back below returns without
+  // writing (a config.json to compare, the result, the final checkpoint when it is needed).
+  bool finished_on_disk(const fs::path& config_path) const {
+    return fs::exists(config_path) && fs::exists(result_path_) &&
+           (fs::exists(ckpt_path_) || !run_.needs_final_agent);
+  }
+
   // Creates or checks the run directory and resumes from its checkpoint; the stored result
   // when the run had finished.
   std::optional<TrainResult> open_run_dir() {
     std::error_code ec;
     fs::create_directories(dir_, ec);
     if (ec) throw Error("cannot create run directory '" + run_.dir + "': " + ec.message());
-    lock_ = FolderLock(run_.dir);  // held until train() returns: one writer per run
+    check_run_folder(run_.dir, RunKind::kTraining);  // not another command's folder
     const Json config = config_json(agent_, tasks_, stop_, budget_, run_);
     const fs::path config_path = dir_ / "config.json";
+    // Held until train() returns: one writer per run. A finished run is only read back, so it
+    // takes no lock (which needs a writable folder): it reads back from a read-only disk too.
+    if (!finished_on_disk(config_path)) lock_ = FolderLock(run_.dir);
     if (fs::exists(config_path)) {
       if (const Json old = parse_json_file(config_path); old != config) {
         // A larger budget is not a continuation: PPO's learning-rate decay, the evaluations'
@@ -264,6 +271,8 @@ class Training {
         throw Error("'" + ckpt_path_.string() + "' is damaged: its counters are out of range");
       }
       agent_.load_state(parts.agent);
+      // What a run paused here reports of its task before training any further (cut_result).
+      if (!st_.criterion.is_null()) tracker_.load_json(st_.criterion);
     }
     if (fs::exists(result_path_) && (fs::exists(ckpt_path_) || !run_.needs_final_agent)) {
       try {
@@ -356,7 +365,10 @@ class Training {
     if (mix_) mix_->drop_running();
     agent_.end_segment();
     ++st_.segment;
-    if (!over_ && st_.task_steps < st_.task_budget) checkpoint();
+    if (!over_ && st_.task_steps < st_.task_budget) {
+      checkpoint();
+      if (paused()) return false;
+    }
     return true;
   }
 
@@ -478,8 +490,22 @@ class Training {
                     has_dir_ ? "; the last good checkpoint stays in " + ckpt_path_.string() : ""));
   }
 
+  // RunOptions::pause_at_total_steps reached (only a run with a directory can go on later).
+  bool paused() const {
+    return has_dir_ && run_.pause_at_total_steps > 0 &&
+           st_.total_steps >= run_.pause_at_total_steps;
+  }
+
   TrainResult cut_result() const {
     TrainResult cut;
+    if (st_.task < ntasks_ && st_.started) {
+      cut.current.task = tasks_[st_.task].name;
+      cut.current.steps = st_.task_steps;
+      cut.current.episodes = st_.task_episodes;
+      cut.current.steps_to_threshold = st_.reached;
+      cut.current.final_success_rate =
+          stop_.on_evaluation() ? st_.eval_success : tracker_.success_rate();
+    }
     cut.tasks = st_.done;
     cut.total_steps = st_.total_steps;
     cut.wall_seconds = wall();

@@ -14,6 +14,13 @@
 
 namespace lfgen::rl::training {
 
+// config.json's record of a task's teacher: its config and its sources' records.
+inline Json mix_record(const TaskMix& mix) {
+  Json sources = Json::array();
+  for (const auto& m : mix.sources) sources.push_back(m.record);
+  return Json{{"config", mix.teacher.to_json()}, {"sources", sources}};
+}
+
 class TeacherRun {
  public:
   // The teacher of `target` (whose mix is set), from `state` (TaskTeacher::to_json; null: new).
