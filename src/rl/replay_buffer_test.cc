@@ -19,12 +19,17 @@ namespace {
 // step t is 1000 e + t, so a goal names the episode and the step it came from. Reward +1 when
 // |achieved - desired| < 0.5, else -1. Only compute_reward, is_success, goal_layout and
 // terminates_on_success (`ends_at_goal`) are used here.
+// With `sign` -1 its rewards are negated; with `other`, it plays two tasks (the HF teacher's
+// mixed batch) and task 1's rewards are other's (GoalEnv::task_goal_env).
 class CountingGoalEnv final : public env::GoalEnv {
  public:
-  explicit CountingGoalEnv(bool ends_at_goal = false)
+  explicit CountingGoalEnv(bool ends_at_goal = false, float sign = 1.0F,
+                           const env::GoalEnv* other = nullptr)
       : obs_(env::Space::box({3}, -1e9F, 1e9F)),
         act_(env::Space::box({1}, -1, 1)),
-        ends_at_goal_(ends_at_goal) {}
+        ends_at_goal_(ends_at_goal),
+        sign_(sign),
+        other_(other) {}
   const env::Space& observation_space() const override { return obs_; }
   const env::Space& action_space() const override { return act_; }
   void reset(std::uint64_t, std::span<float>) override {}
@@ -36,16 +41,21 @@ class CountingGoalEnv final : public env::GoalEnv {
   void draw(env::Canvas&, bool) const override {}
   env::GoalLayout goal_layout() const override { return {0, 1, 1}; }
   float compute_reward(std::span<const float> a, std::span<const float> d) const override {
-    return std::abs(a[0] - d[0]) < 0.5F ? 1.0F : -1.0F;
+    return sign_ * (std::abs(a[0] - d[0]) < 0.5F ? 1.0F : -1.0F);
   }
   bool is_success(std::span<const float> a, std::span<const float> d) const override {
     return compute_reward(a, d) > 0;
   }
   bool terminates_on_success() const override { return ends_at_goal_; }
+  const env::GoalEnv& task_goal_env(int task) const override {
+    return task == 1 && other_ != nullptr ? *other_ : *this;
+  }
 
  private:
   env::Space obs_, act_;
   bool ends_at_goal_;
+  float sign_;
+  const env::GoalEnv* other_;
 };
 
 // Episode e of `len` steps: observations [1000 e + t, -7, t], actions t.
@@ -63,59 +73,9 @@ struct Batch {
   std::vector<float> obs, next, act, rew;
 };
 
-// Two tasks in one replay (the HF teacher's mixed batch): task 1's rewards are task 0's
-// negated, and the batch env hands out each task's (GoalEnv::task_goal_env).
-class TwoTaskGoalEnv final : public env::GoalEnv {
- public:
-  const env::Space& observation_space() const override { return a_.observation_space(); }
-  const env::Space& action_space() const override { return a_.action_space(); }
-  void reset(std::uint64_t, std::span<float>) override {}
-  env::StepResult step(std::span<const float>, std::span<float>) override { return {}; }
-  int episode_steps() const override { return 0; }
-  int max_episode_steps() const override { return 10; }
-  Json state_json() const override { return Json::object(); }
-  Json layout_json() const override { return nullptr; }
-  void draw(env::Canvas&, bool) const override {}
-  env::GoalLayout goal_layout() const override { return a_.goal_layout(); }
-  float compute_reward(std::span<const float> a, std::span<const float> d) const override {
-    return a_.compute_reward(a, d);
-  }
-  bool is_success(std::span<const float> a, std::span<const float> d) const override {
-    return a_.is_success(a, d);
-  }
-  const env::GoalEnv& task_goal_env(int task) const override {
-    return task == 0 ? static_cast<const env::GoalEnv&>(a_) : b_;
-  }
-
- private:
-  class Negated final : public env::GoalEnv {
-   public:
-    const env::Space& observation_space() const override { return c_.observation_space(); }
-    const env::Space& action_space() const override { return c_.action_space(); }
-    void reset(std::uint64_t, std::span<float>) override {}
-    env::StepResult step(std::span<const float>, std::span<float>) override { return {}; }
-    int episode_steps() const override { return 0; }
-    int max_episode_steps() const override { return 10; }
-    Json state_json() const override { return Json::object(); }
-    Json layout_json() const override { return nullptr; }
-    void draw(env::Canvas&, bool) const override {}
-    env::GoalLayout goal_layout() const override { return c_.goal_layout(); }
-    float compute_reward(std::span<const float> a, std::span<const float> d) const override {
-      return -c_.compute_reward(a, d);
-    }
-    bool is_success(std::span<const float> a, std::span<const float> d) const override {
-      return !c_.is_success(a, d);
-    }
-
-   private:
-    CountingGoalEnv c_;
-  };
-  CountingGoalEnv a_;
-  Negated b_;
-};
-
 TEST(EpisodeReplay, EachEpisodeIsRewardedByItsOwnTaskAndItsTaskRoundTrips) {
-  TwoTaskGoalEnv env;
+  const CountingGoalEnv negated(false, -1.0F);
+  const CountingGoalEnv env(false, 1.0F, &negated);
   EpisodeReplay r(3, 1, 1000);
   r.set_goals(env.goal_layout());
   r.allocate(10);

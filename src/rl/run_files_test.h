@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace lfgen::rl::run_files {
 
 // An empty path under the temp folder, named for the test and the process.
@@ -27,6 +29,13 @@ inline std::string read(const std::filesystem::path& p) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+// result.json without its wall-clock field.
+inline nlohmann::json result_without_wall(const std::filesystem::path& p) {
+  nlohmann::json j = nlohmann::json::parse(read(p));
+  j.erase("wall_seconds");
+  return j;
 }
 
 // curve.csv without its wall-clock columns (wall_seconds, steps_per_second).

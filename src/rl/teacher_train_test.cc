@@ -24,12 +24,7 @@ namespace fs = std::filesystem;
 using run_files::curve_without_wall;
 using run_files::fresh_dir;
 using run_files::read;
-
-Json result_without_wall(const fs::path& p) {
-  Json j = Json::parse(read(p));
-  j.erase("wall_seconds");
-  return j;
-}
+using run_files::result_without_wall;
 
 // The target (7 x 7 arena) drawn with one source (the 6 x 6 one), the source capped.
 std::vector<TrainTask> crafter_mix(long long cap) {
