@@ -4,43 +4,18 @@
 // env and of a VecEnv of 64. An env that steps a physics engine may call it: what the engine
 // allocates with malloc is counted by that domain's own tests (for MuJoCo,
 // src/domains/pick_place/panda_env_test.cc counts mju_malloc).
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
 #include <gtest/gtest.h>
+
+#include "base/allocation_count_test.h"
 
 #include "base/random.h"
 #include "env/suite_cases.h"
 #include "env/vec_env.h"
 
-namespace {
-std::atomic<long long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  return operator new(n);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-
 namespace lfgen::env {
 namespace {
+
+using lfgen::testing::g_allocations;
 
 TEST(Allocation, CounterSeesAllocations) {
   const long long before = g_allocations.load();

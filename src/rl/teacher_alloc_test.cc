@@ -1,11 +1,9 @@
 // The HF teacher's batch steps without allocating: its slot envs switch task at each reset
 // (TaskTeacher::draw) with nothing built or allocated. The global operator new of the rl test
 // binary counts allocations here (it always forwards to malloc: the other tests are unaffected).
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
 #include <gtest/gtest.h>
+
+#include "base/allocation_count_test.h"
 
 #include "base/random.h"
 #include "env/registry.h"
@@ -13,33 +11,10 @@
 #include "rl/teacher_env.h"
 #include "rl/test_envs_test.h"
 
-namespace {
-std::atomic<long long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  return operator new(n);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-
 namespace lfgen::rl {
 namespace {
+
+using lfgen::testing::g_allocations;
 
 TEST(TeacherEnv, ABatchOfMixedTasksStepsWithoutAllocating) {
   const auto a = testing::small_navigate_task();
