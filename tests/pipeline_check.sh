@@ -111,7 +111,7 @@ case "$check" in
     rc=$?
     set -e
     [ "$rc" -eq 2 ] || fail "a bad declaration exited $rc, not 2"
-    grep -q "bad.yaml:[0-9]*: lf_dynamics.observation.classes: 'chests' names no class" "$work/bad.err" \
+    grep -q "bad.yaml:[0-9]*: lf_dynamics.observation\[0\].classes: 'chests' names no class" "$work/bad.err" \
       || fail "bad declaration message: $(cat "$work/bad.err")"
     # crafter on its declaration (declared_grid) searches the same curriculum as on crafter_grid:
     # the same draws, the same LF training, the same scores.
@@ -161,7 +161,7 @@ PY
     rc=$?
     set -e
     [ "$rc" -eq 2 ] || fail "a bad pick-place declaration exited $rc, not 2"
-    grep -q "pp_bad.yaml:[0-9]*: lf_dynamics.entities.on.floor_probability: must be a probability in \[0, 1\]" "$work/pp_bad.err" \
+    grep -q "pp_bad.yaml:[0-9]*: lf_dynamics.entities\[2\].on.floor_probability: must be a probability in \[0, 1\]" "$work/pp_bad.err" \
       || fail "bad pick-place declaration message: $(cat "$work/pp_bad.err")"
     ;;
   optimize_jobs)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 
@@ -21,6 +22,7 @@
 #include "experiment/campaign.h"
 #include "experiment/curriculum_trainer.h"
 #include "experiment/inputs.h"
+#include "experiment/lf_priced.h"
 #include "experiment/race.h"
 #include "experiment/spec_optimize.h"
 #include "experiment/teacher_plan.h"
@@ -36,8 +38,10 @@ namespace {
 std::string slurp(const fs::path& p) {
   return read_file(p.string());
 }
+// Every file the experiment writes is written only when it changes: a finished experiment read
+// back writes nothing, so it reads back from a read-only disk too.
 void write_atomic(const fs::path& p, const std::string& text) {
-  write_file_atomic(p.string(), text);
+  write_file_if_changed(p.string(), text);
 }
 
 constexpr const char* kRedoSearch =
@@ -99,7 +103,8 @@ class Experiment {
         space_(curriculum::TaskSpace::for_spec(spec_, lf_)),
         hf_source_(cfg.hf.source_steps.value_or(2'000'000)),
         hf_target_(cfg.hf.target_steps.value_or(5'000'000)),
-        handcrafted_(read_handcrafted()) {
+        handcrafted_(read_handcrafted()),
+        cost_model_(load_priced_cost_model(cfg, space_)) {
     check_eval_schedule();
     check_agents();
   }
@@ -146,6 +151,8 @@ class Experiment {
     });
   }
 
+  bool needs_priced() const { return cfg_.has(Condition::kLfPriced); }
+
   // The handcrafted condition's LF curriculum, read and checked before any work (not when its
   // first run comes, after the searches and earlier runs).
   std::optional<curriculum::Curriculum> read_handcrafted() const {
@@ -174,43 +181,49 @@ class Experiment {
         throw Error(fmt::format("{}: {}: {}", cfg_.path, stage, e.what()));
       }
     };
-    if (needs_search()) check(lf_agent_, oomdp::Fidelity::kLow, lf_.lf_target, "lf");
+    if (needs_search() || needs_priced()) {
+      check(lf_agent_, oomdp::Fidelity::kLow, lf_.lf_target, "lf");
+    }
     check(hf_agent_, oomdp::Fidelity::kHigh, spec_.target, "hf");
   }
 
-  // 1. The LF curriculum searches (one, or one per seed), each kept in lf/seed_S/; every rank
-  // ends with all of them in searches_.
+  // 1. The LF curriculum searches (one, or one per seed), each kept in lf/seed_S/, and with
+  // lf_priced the priced ones in lf_priced/seed_S/; every rank ends with all of them in
+  // searches_ and priced_searches_.
   void lf_searches() {
     const curriculum::BeamSearchConfig bcfg =
         beam_search_config(spec_,
                            {cfg_.lf.candidates, cfg_.lf.beam_width, cfg_.lf.depth,
                             cfg_.lf.source_steps, cfg_.lf.target_steps},
                            campaign_.options().jobs);
-    std::vector<std::uint64_t> search_seeds;
+    const std::vector<std::uint64_t> seeds =
+        cfg_.optimize_once ? std::vector<std::uint64_t>{cfg_.seeds.front()} : cfg_.seeds;
+    std::vector<std::pair<std::uint64_t, bool>> searches;  // seed, priced
     if (needs_search()) {
-      if (cfg_.optimize_once) {
-        search_seeds = {cfg_.seeds.front()};
-      } else {
-        search_seeds = cfg_.seeds;
-      }
+      for (std::uint64_t s : seeds) searches.emplace_back(s, false);
+    }
+    if (needs_priced()) {
+      for (std::uint64_t s : seeds) searches.emplace_back(s, true);
     }
     // One search at a time on each rank: a search spreads its own nodes over the jobs.
-    const auto gathered = campaign_.spread(static_cast<int>(search_seeds.size()), 1, [&](int i) {
-      return lf_search(search_seeds[i], bcfg).dump();
+    const auto gathered = campaign_.spread(static_cast<int>(searches.size()), 1, [&](int i) {
+      return lf_search(searches[i].first, bcfg, searches[i].second).dump();
     });
     for (const auto& s : gathered) {
       Json j = Json::parse(s);
-      searches_[j.at("seed").get<std::uint64_t>()] = j;
+      const bool priced = j.value("priced", false);
+      (priced ? priced_searches_ : searches_)[j.at("seed").get<std::uint64_t>()] = j;
     }
   }
 
   // One search (skipped when its curriculum.json exists): its curriculum.json with its seed and
-  // cost.
-  Json lf_search(std::uint64_t seed, const curriculum::BeamSearchConfig& bcfg) {
-    const fs::path dir = out_ / "lf" / fmt::format("seed_{}", seed);
+  // cost (and "priced": true for lf_priced's, priced by the cost model with the HF source budget).
+  Json lf_search(std::uint64_t seed, const curriculum::BeamSearchConfig& bcfg, bool priced) {
+    const fs::path dir = out_ / (priced ? "lf_priced" : "lf") / fmt::format("seed_{}", seed);
     if (!fs::exists(dir / "curriculum.json")) {
-      campaign_.say(fmt::format("LF curriculum search, seed {} ({} candidates, width {}, depth {})",
-                                seed, bcfg.candidates, bcfg.beam_width, bcfg.depth));
+      campaign_.say(fmt::format(
+          "LF curriculum search{}, seed {} ({} candidates, width {}, depth {})",
+          priced ? " priced in HF steps" : "", seed, bcfg.candidates, bcfg.beam_width, bcfg.depth));
       auto trainer = make_curriculum_trainer(
           curriculum_trainer_config(spec_, oomdp::Fidelity::kLow, lf_agent_.agent, lf_agent_.stop));
       std::string log;
@@ -219,6 +232,10 @@ class Experiment {
       b.seed = seed;
       b.dir = (dir / "nodes").string();
       b.fingerprint = search_fingerprint(lf_agent_, cfg_.spec);
+      if (priced) {
+        b.cost_model = cost_model_;
+        b.hf_source_budget = hf_source_;
+      }
       b.log = [&](const std::string& line) {
         std::lock_guard<std::mutex> lock(log_mu);
         log += line + "\n";
@@ -240,15 +257,18 @@ class Experiment {
                               e.what(), kRedoSearch));
     }
     item["seed"] = seed;
+    if (priced) item["priced"] = true;
     item["cost"] = fs::exists(dir / "cost.json") ? search_file(dir / "cost.json") : Json(nullptr);
     return item;
   }
 
-  const Json& search_of(std::uint64_t seed) const {
-    return searches_.at(cfg_.optimize_once ? cfg_.seeds.front() : seed);
+  // The searched curriculum of a seed (priced: lf_priced's search).
+  const Json& search_of(std::uint64_t seed, bool priced = false) const {
+    return (priced ? priced_searches_ : searches_)
+        .at(cfg_.optimize_once ? cfg_.seeds.front() : seed);
   }
-  curriculum::Curriculum lf_curriculum_of(std::uint64_t seed) const {
-    return curriculum::curriculum_from_json(search_of(seed));
+  curriculum::Curriculum lf_curriculum_of(std::uint64_t seed, bool priced = false) const {
+    return curriculum::curriculum_from_json(search_of(seed, priced));
   }
 
   // 2. The HF runs, one per (condition, seed), spread over the ranks and the jobs: every
@@ -294,14 +314,12 @@ class Experiment {
             space_, static_cast<int>(lf_curriculum_of(rs.seed).tasks.size()) - 1,
             derive_seed(rs.seed, 55));
       case Condition::kLfRaced:
-        break;  // its candidates: race_candidates
+        break;                    // its candidates: race_candidates
+      case Condition::kLfPriced:  // the empty curriculum when no curriculum pays: from scratch
+        return lf_curriculum_of(rs.seed, true);
       case Condition::kTeacherLf:
-      case Condition::kTeacherUniform: {
-        // The teacher's set (experiment/teacher_plan.h): the top sources, then the target.
-        curriculum::Curriculum c{"lf", top_source_tasks(search_of(rs.seed), cfg_.teacher->sources)};
-        c.tasks.push_back(lf_.lf_target);
-        return c;
-      }
+      case Condition::kTeacherUniform:  // the teacher's tasks (experiment/teacher_plan.h)
+        return teacher_tasks(search_of(rs.seed), cfg_.teacher->sources, lf_.lf_target);
     }
     return {};
   }
@@ -327,17 +345,12 @@ class Experiment {
     const fs::path dir = run_dir(cname, rs.seed);
     const auto hf_c = hf_curriculum(lf_c, noise, dir);
     StageRun run = hf_stage_run(hf_c, dir, cname, rs.seed, obs_space, act_space);
-    if (is_teacher(rs.condition)) {
-      // One run: the target's episodes draw their task from the sources and the target.
-      auto mix = std::make_shared<rl::TaskMix>();
-      mix->sources.assign(std::make_move_iterator(run.tasks.begin()),
-                          std::make_move_iterator(run.tasks.end() - 1));
-      mix->teacher = teacher_config(*cfg_.teacher, rs.condition,
-                                    static_cast<int>(mix->sources.size()), hf_source_);
-      rl::TrainTask target = std::move(run.tasks.back());
-      target.mix = std::move(mix);
-      run.tasks = {std::move(target)};
+    if (rs.condition == Condition::kLfPriced) {  // what the priced search chose, and why
+      const Json& j = search_of(rs.seed, true);
+      run.extra["priced"] = Json{{"predicted_hf_steps", j.value("hf_cost", 0.0)},
+                                 {"no_curriculum", j.value("no_curriculum", false)}};
     }
+    if (is_teacher(rs.condition)) make_teacher_run(run, *cfg_.teacher, rs.condition, hf_source_);
     const rl::TrainResult r = train_stage(hf_agent_, run).result;
     return read_run_record(dir.string(), r, Json{{"condition", cname}, {"seed", rs.seed}},
                            r.tasks.back().steps, true);
@@ -480,6 +493,10 @@ class Experiment {
       }
     }
     summary["lf_optimization"] = lf_cost;
+    if (!priced_searches_.empty()) {  // only with lf_priced: other summaries are as they were
+      summary["lf_priced_optimization"] =
+          priced_searches_json(priced_searches_, timing, lf_steps, lf_wall);
+    }
     Json runs_json = Json::object();
     std::string teacher_md;  // summary.md's teacher lines, when a condition is a teacher
     for (std::size_t c = 0; c < names.size(); ++c) {
@@ -504,27 +521,13 @@ class Experiment {
           per_seed.back()["race_winner"] = record.key.at("race_winner");
           per_seed.back()["race_overhead_steps"] = record.key.at("race_overhead");
         }
-        if (const fs::path t = run_dir(names[c], cfg_.seeds[s]) / "teacher.json"; fs::exists(t)) {
-          const Json report = parse_json(slurp(t), quote(t.string()));
-          long long source_steps = 0;
-          for (const auto& task : report.at("tasks")) {
-            if (!task.at("target").get<bool>()) source_steps += task.at("steps").get<long long>();
-          }
-          per_seed.back()["source_steps_hf"] = source_steps;
-          per_seed.back()["teacher"] = report;
-          teacher_md +=
-              fmt::format("\n{} seed {}: {}.", names[c], cfg_.seeds[s], teacher_line(report));
-        }
+        add_teacher_report(run_dir(names[c], cfg_.seeds[s]).string(),
+                           fmt::format("{} seed {}", names[c], cfg_.seeds[s]), per_seed.back(),
+                           teacher_md);
       }
       runs_json[names[c]] = per_seed;
     }
     summary["runs"] = runs_json;
-    if (!teacher_md.empty()) {
-      teacher_md =
-          "\nHF teacher (draws and HF steps per task; every step counts in its time to "
-          "threshold):" +
-          teacher_md + "\n";
-    }
     std::string md =
         "# lfgen experiment: " + spec_.domain.name() + "\n\n" + summary_markdown(summaries, mcfg);
     md += fmt::format(
@@ -532,7 +535,7 @@ class Experiment {
         "budgets: "
         "{} steps per source task (each until the threshold); every run covers {} HF steps, its "
         "source steps included ({}); {} seeds.\n",
-        searches_.size(), lf_steps, lf_wall,
+        searches_.size() + priced_searches_.size(), lf_steps, lf_wall,
         cfg_.optimize_once ? "once for all seeds" : "one per seed", hf_source_, hf_target_,
         cfg_.hf.stop_at_threshold ? "the target stops at the threshold"
                                   : "the target trains on after the threshold",
@@ -549,7 +552,8 @@ class Experiment {
                       cfg_.optimize_once ? "" : fmt::format(" (seed {})", seed), tasks,
                       j.value("reached", false) ? "reached" : "not reached", j.value("score", 0LL));
     }
-    md += teacher_md;
+    md += priced_searches_markdown(priced_searches_, cfg_.optimize_once);
+    md += teacher_md.empty() ? "" : teacher_md + "\n";
     write_atomic(out_ / "summary.json", summary.dump(2) + "\n");
     write_atomic(out_ / "timing.json", timing.dump(2) + "\n");
     write_atomic(out_ / "summary.md", md);
@@ -570,8 +574,10 @@ class Experiment {
   const env::EnvOptions hf_opts_;
   const curriculum::TaskSpace space_;
   const long long hf_source_, hf_target_;
-  const std::optional<curriculum::Curriculum> handcrafted_;  // with the handcrafted condition
-  std::map<std::uint64_t, Json> searches_;  // by seed: curriculum.json, seed and cost
+  const std::optional<curriculum::Curriculum> handcrafted_;        // with the handcrafted condition
+  const std::shared_ptr<const curriculum::CostModel> cost_model_;  // with lf_priced
+  std::map<std::uint64_t, Json> searches_;         // by seed: curriculum.json, seed and cost
+  std::map<std::uint64_t, Json> priced_searches_;  // lf_priced's, likewise
 };
 
 }  // namespace
@@ -585,7 +591,7 @@ ExperimentResult run_experiment_file(const std::string& config_path, const Runne
                                      Comm& comm) {
   const ExperimentConfig cfg = load_experiment_config(config_path);
   Experiment experiment(cfg, options, comm);  // every check before work, before the folder
-  prepare_output_dir(options.out_dir);
+  prepare_output_dir(options.out_dir, "summary.json");
   return experiment.run();
 }
 

@@ -2,12 +2,17 @@
 #include "experiment/teacher_plan.h"
 
 #include <algorithm>
+#include <filesystem>
+#include <memory>
 #include <string>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/files.h"
+#include "base/json_parse.h"
+#include "base/quote.h"
 #include "curriculum/beam_search.h"
 
 namespace lfgen::experiment {
@@ -33,6 +38,12 @@ std::vector<oomdp::Task> top_source_tasks(const Json& search, int m) {
   return out;
 }
 
+curriculum::Curriculum teacher_tasks(const Json& search, int m, const oomdp::Task& lf_target) {
+  curriculum::Curriculum c{"lf", top_source_tasks(search, m)};
+  c.tasks.push_back(lf_target);
+  return c;
+}
+
 rl::TeacherConfig teacher_config(const TeacherKeys& keys, Condition condition, int sources,
                                  long long default_cap) {
   rl::TeacherConfig c;
@@ -46,15 +57,38 @@ rl::TeacherConfig teacher_config(const TeacherKeys& keys, Condition condition, i
   return c;
 }
 
-std::string teacher_line(const Json& report) {
+void make_teacher_run(StageRun& run, const TeacherKeys& keys, Condition condition,
+                      long long default_cap) {
+  auto mix = std::make_shared<rl::TaskMix>();
+  mix->sources.assign(std::make_move_iterator(run.tasks.begin()),
+                      std::make_move_iterator(run.tasks.end() - 1));
+  mix->teacher =
+      teacher_config(keys, condition, static_cast<int>(mix->sources.size()), default_cap);
+  rl::TrainTask target = std::move(run.tasks.back());
+  target.mix = std::move(mix);
+  run.tasks = {std::move(target)};
+}
+
+void add_teacher_report(const std::string& run_dir, const std::string& label, Json& entry,
+                        std::string& md) {
+  const std::filesystem::path file = std::filesystem::path(run_dir) / "teacher.json";
+  if (!std::filesystem::exists(file)) return;
+  const Json report = parse_json(read_file(file.string()), quote(file.string()));
+  long long source_steps = 0;
   std::string line;
   for (const auto& t : report.at("tasks")) {
-    line += fmt::format(
-        "{}{}: {} draws, {} HF steps", line.empty() ? "" : "; ",
-        t.at("target").get<bool>() ? std::string("target") : t.at("task").get<std::string>(),
-        t.at("draws").get<long long>(), t.at("steps").get<long long>());
+    const bool target = t.at("target").get<bool>();
+    if (!target) source_steps += t.at("steps").get<long long>();
+    line += fmt::format("{}{}: {} draws, {} HF steps", line.empty() ? "" : "; ",
+                        target ? std::string("target") : t.at("task").get<std::string>(),
+                        t.at("draws").get<long long>(), t.at("steps").get<long long>());
   }
-  return line;
+  entry["source_steps_hf"] = source_steps;
+  entry["teacher"] = report;
+  if (md.empty()) {
+    md = "\nHF teacher (draws and HF steps per task; every step counts in its time to threshold):";
+  }
+  md += fmt::format("\n{}: {}.", label, line);
 }
 
 }  // namespace lfgen::experiment

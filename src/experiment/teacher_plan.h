@@ -18,9 +18,12 @@
 // episodes, successes and HF steps per task) and source_steps_hf (the HF steps on source tasks).
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "base/json.h"
+#include "curriculum/curriculum.h"
+#include "experiment/campaign.h"
 #include "experiment/experiment_config.h"
 #include "oomdp/task.h"
 #include "rl/teacher.h"
@@ -31,12 +34,23 @@ namespace lfgen::experiment {
 // Throws lfgen::Error for a damaged file.
 std::vector<oomdp::Task> top_source_tasks(const Json& search, int m);
 
+// The teacher's tasks as an LF curriculum: the top `m` sources of `search`, then `lf_target`.
+curriculum::Curriculum teacher_tasks(const Json& search, int m, const oomdp::Task& lf_target);
+
 // The teacher's config for `condition` with `sources` source tasks; `default_cap`: the cap when
 // the keys leave it unset.
 rl::TeacherConfig teacher_config(const TeacherKeys& keys, Condition condition, int sources,
                                  long long default_cap);
 
-// summary.md's line for one teacher run: the draws and HF steps per task, from its teacher.json.
-std::string teacher_line(const Json& report);
+// Makes `run` (a curriculum's HF run: sources, then the target) the teacher's run of `condition`:
+// one task, the target, whose mix holds the sources; `default_cap` as in teacher_config.
+void make_teacher_run(StageRun& run, const TeacherKeys& keys, Condition condition,
+                      long long default_cap);
+
+// A teacher run's report, when `run_dir` holds its teacher.json: `entry` (its summary.json
+// record) gets "teacher" (the file) and "source_steps_hf", and `md` a line "LABEL: TASK: N draws,
+// S HF steps; ...; target: ..." (after a heading, for the first).
+void add_teacher_report(const std::string& run_dir, const std::string& label, Json& entry,
+                        std::string& md);
 
 }  // namespace lfgen::experiment

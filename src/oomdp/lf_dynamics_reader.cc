@@ -138,12 +138,16 @@ void DynamicsReader::read_grid(const YAML::Node& g) {
 }
 
 void DynamicsReader::read_entities(const YAML::Node& list) {
-  const std::string k = "lf_dynamics.entities";
+  const std::string list_key = "lf_dynamics.entities";
   if (!list.IsDefined()) return;
   if (!list.IsSequence()) {
-    r_.fail(list, k, "must be a list, e.g. [{class: tree, count: tree.count, layout: trees}]");
+    r_.fail(list, list_key,
+            "must be a list, e.g. [{class: tree, count: tree.count, layout: trees}]");
   }
-  for (const auto& e : list) {
+  for (std::size_t index = 0; index < list.size(); ++index) {
+    const YAML::Node e = list[index];
+    // Keys under the list carry the entity's index: lf_dynamics.entities[2].count.
+    const std::string k = fmt::format("{}[{}]", list_key, index);
     r_.require_map(e, k, "e.g. {class: tree, count: tree.count, layout: trees}");
     r_.check_keys(e, k,
                   {"class", "count", "max", "layout", "shape", "color", "name", "occupies", "on",
@@ -168,7 +172,9 @@ void DynamicsReader::read_entities(const YAML::Node& list) {
                   "its own name");
     }
     if (ent.name == "agent" || ent.name == "any") {
-      r_.fail(e["name"], k + ".name", quote(ent.name) + " is a word of the expressions");
+      const bool named = e["name"].IsDefined();  // else the name is the class's
+      r_.fail(named ? e["name"] : e["class"], k + (named ? ".name" : ".class"),
+              quote(ent.name) + " is a word of the expressions; give the entity another name");
     }
     ent.count = compile(r_.require(e, "count", k, "e.g. count: tree.count"), k + ".count", false);
     if (const YAML::Node m = e["max"]; m.IsDefined()) {
