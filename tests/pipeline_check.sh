@@ -18,6 +18,10 @@
 #   experiment_race   a tiny experiment with lf_raced (experiment/race.h): race.json's winner
 #                     and charges are the summary's, its time-to-threshold is the winner's
 #                     trainer's plus the charges, and a race killed inside a run ends the same
+#   experiment_teacher a tiny experiment with the HF teacher (teacher_lf, teacher_uniform) and
+#                     scratch: each teacher run reports its draws and HF steps per task, its
+#                     sources' steps within the cap, its time-to-threshold the trainer's; killed
+#                     inside an HF run and run again it ends with the same summary
 #   experiment_evaluation  a tiny experiment whose LF and HF agents stop on evaluations
 #                     (stop.source: evaluation): every task is evaluated, a target stops at its
 #                     threshold, and each run's time-to-threshold in summary.json is the
@@ -214,6 +218,46 @@ PY
     "$lfgen" experiment "$work/duo.yaml" --out "$work/j1" --jobs 1 --quiet --no-plot > /dev/null
     "$lfgen" experiment "$work/duo.yaml" --out "$work/j2" --jobs 2 --quiet --no-plot > /dev/null
     cmp "$work/j1/summary.json" "$work/j2/summary.json" || fail "summary.json differs between 1 and 2 jobs"
+    ;;
+  experiment_teacher)
+    sed -e 's/^conditions: .*/conditions: [scratch, teacher_lf, teacher_uniform]/' \
+        -e 's/^seeds: 2/seeds: 1/' \
+        -e "s|agent: hf_agent.yaml|agent: $work/teacher_agent.yaml|" \
+        "$work/tiny.yaml" > "$work/teacher.yaml"
+    echo "teacher: {sources: 2, window: 10, epsilon: 0.2, cap: 20000}" >> "$work/teacher.yaml"
+    printf 'stop: {threshold: 0.1, min_episodes: 20}\ncheckpoint_every: 30000\n' \
+      > "$work/teacher_agent.yaml"
+    "$lfgen" experiment "$work/teacher.yaml" --out "$work/full" --quiet --no-plot > /dev/null
+    check_trainer_threshold "$work/full/summary.json"
+    /usr/bin/python3 - "$work/full/summary.json" <<'PY' || fail "the teacher's report"
+import json, sys
+runs = json.load(open(sys.argv[1]))["runs"]
+assert "teacher" not in runs["scratch"][0], runs["scratch"][0]
+for cond in ("teacher_lf", "teacher_uniform"):
+    r = runs[cond][0]
+    tasks = r["teacher"]["tasks"]
+    assert len(tasks) == 3 and tasks[-1]["target"], tasks
+    assert all(t["draws"] > 0 for t in tasks), tasks
+    assert all(t["steps"] <= 20000 for t in tasks[:-1]), tasks
+    assert r["source_steps_hf"] == sum(t["steps"] for t in tasks[:-1]), r
+    assert r["source_steps"] == 0, r
+assert runs["teacher_lf"][0]["teacher"]["tasks"][0]["prior"] == 2, runs["teacher_lf"]
+PY
+    grep -q "^teacher_lf seed 0: .*target: [0-9]* draws" "$work/full/summary.md" ||
+      fail "summary.md lists no teacher draws"
+    # Killed after the 2nd node of the LF search, then every 20, 30, 40, ... updates (the HF runs
+    # checkpoint every 30000 steps, so each session gets further) until a session ends it.
+    LFGEN_KILL_AT=search_node:2 "$lfgen" experiment "$work/teacher.yaml" --out "$work/cut" \
+      --quiet --no-plot > /dev/null 2>&1 && fail "the run was not killed at search_node:2"
+    kills=0
+    until LFGEN_KILL_AT=train_update:$((20 + 10 * kills)) "$lfgen" experiment \
+        "$work/teacher.yaml" --out "$work/cut" --quiet --no-plot > /dev/null 2>&1; do
+      kills=$((kills + 1))
+      [ "$kills" -lt 50 ] || fail "the killed experiment never ended"
+    done
+    [ "$kills" -gt 1 ] || fail "the experiment was killed only $kills times in its HF runs"
+    "$lfgen" experiment "$work/teacher.yaml" --out "$work/cut" --quiet --no-plot > /dev/null
+    cmp "$work/full/summary.json" "$work/cut/summary.json" || fail "resumed teacher experiment differs"
     ;;
   experiment_resume)
     "$lfgen" experiment "$work/tiny.yaml" --out "$work/full" --quiet --no-plot > /dev/null

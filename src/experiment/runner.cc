@@ -25,6 +25,7 @@
 #include "experiment/lf_priced.h"
 #include "experiment/race.h"
 #include "experiment/spec_optimize.h"
+#include "experiment/teacher_plan.h"
 #include "lfgen/lf_gen.h"
 #include "rl/config.h"
 
@@ -146,7 +147,7 @@ class Experiment {
   bool needs_search() const {
     return std::any_of(cfg_.conditions.begin(), cfg_.conditions.end(), [](Condition c) {
       return c == Condition::kLfCurriculum || c == Condition::kLfCurriculumNoisy ||
-             c == Condition::kRandom || c == Condition::kLfRaced;
+             c == Condition::kRandom || c == Condition::kLfRaced || is_teacher(c);
     });
   }
 
@@ -316,6 +317,9 @@ class Experiment {
         break;                    // its candidates: race_candidates
       case Condition::kLfPriced:  // the empty curriculum when no curriculum pays: from scratch
         return lf_curriculum_of(rs.seed, true);
+      case Condition::kTeacherLf:
+      case Condition::kTeacherUniform:  // the teacher's tasks (experiment/teacher_plan.h)
+        return teacher_tasks(search_of(rs.seed), cfg_.teacher->sources, lf_.lf_target);
     }
     return {};
   }
@@ -338,7 +342,7 @@ class Experiment {
     const std::string cname = condition_name(rs.condition);
     curriculum::NoiseConfig noise;
     const curriculum::Curriculum lf_c = lf_curriculum_for(rs, &noise);
-    const fs::path dir = out_ / "runs" / cname / fmt::format("seed_{}", rs.seed);
+    const fs::path dir = run_dir(cname, rs.seed);
     const auto hf_c = hf_curriculum(lf_c, noise, dir);
     StageRun run = hf_stage_run(hf_c, dir, cname, rs.seed, obs_space, act_space);
     if (rs.condition == Condition::kLfPriced) {  // what the priced search chose, and why
@@ -346,6 +350,7 @@ class Experiment {
       run.extra["priced"] = Json{{"predicted_hf_steps", j.value("hf_cost", 0.0)},
                                  {"no_curriculum", j.value("no_curriculum", false)}};
     }
+    if (is_teacher(rs.condition)) make_teacher_run(run, *cfg_.teacher, rs.condition, hf_source_);
     const rl::TrainResult r = train_stage(hf_agent_, run).result;
     return read_run_record(dir.string(), r, Json{{"condition", cname}, {"seed", rs.seed}},
                            r.tasks.back().steps, true);
@@ -443,6 +448,10 @@ class Experiment {
     return run;
   }
 
+  fs::path run_dir(const std::string& condition, std::uint64_t seed) const {
+    return out_ / "runs" / condition / fmt::format("seed_{}", seed);
+  }
+
   // 3. Metrics over seeds, in the config's order of conditions and seeds (rank 0): summary.json,
   // summary.md, timing.json, curves.csv.
   ExperimentResult write_summary(const std::vector<RunRecord>& records) {
@@ -489,6 +498,7 @@ class Experiment {
           priced_searches_json(priced_searches_, timing, lf_steps, lf_wall);
     }
     Json runs_json = Json::object();
+    std::string teacher_md;  // summary.md's teacher lines, when a condition is a teacher
     for (std::size_t c = 0; c < names.size(); ++c) {
       Json per_seed = Json::array();
       for (std::size_t s = 0; s < cfg_.seeds.size(); ++s) {
@@ -511,6 +521,9 @@ class Experiment {
           per_seed.back()["race_winner"] = record.key.at("race_winner");
           per_seed.back()["race_overhead_steps"] = record.key.at("race_overhead");
         }
+        add_teacher_report(run_dir(names[c], cfg_.seeds[s]).string(),
+                           fmt::format("{} seed {}", names[c], cfg_.seeds[s]), per_seed.back(),
+                           teacher_md);
       }
       runs_json[names[c]] = per_seed;
     }
@@ -540,6 +553,7 @@ class Experiment {
                       j.value("reached", false) ? "reached" : "not reached", j.value("score", 0LL));
     }
     md += priced_searches_markdown(priced_searches_, cfg_.optimize_once);
+    md += teacher_md.empty() ? "" : teacher_md + "\n";
     write_atomic(out_ / "summary.json", summary.dump(2) + "\n");
     write_atomic(out_ / "timing.json", timing.dump(2) + "\n");
     write_atomic(out_ / "summary.md", md);

@@ -19,12 +19,17 @@ namespace {
 // step t is 1000 e + t, so a goal names the episode and the step it came from. Reward +1 when
 // |achieved - desired| < 0.5, else -1. Only compute_reward, is_success, goal_layout and
 // terminates_on_success (`ends_at_goal`) are used here.
+// With `sign` -1 its rewards are negated; with `other`, it plays two tasks (the HF teacher's
+// mixed batch) and task 1's rewards are other's (GoalEnv::task_goal_env).
 class CountingGoalEnv final : public env::GoalEnv {
  public:
-  explicit CountingGoalEnv(bool ends_at_goal = false)
+  explicit CountingGoalEnv(bool ends_at_goal = false, float sign = 1.0F,
+                           const env::GoalEnv* other = nullptr)
       : obs_(env::Space::box({3}, -1e9F, 1e9F)),
         act_(env::Space::box({1}, -1, 1)),
-        ends_at_goal_(ends_at_goal) {}
+        ends_at_goal_(ends_at_goal),
+        sign_(sign),
+        other_(other) {}
   const env::Space& observation_space() const override { return obs_; }
   const env::Space& action_space() const override { return act_; }
   void reset(std::uint64_t, std::span<float>) override {}
@@ -36,16 +41,21 @@ class CountingGoalEnv final : public env::GoalEnv {
   void draw(env::Canvas&, bool) const override {}
   env::GoalLayout goal_layout() const override { return {0, 1, 1}; }
   float compute_reward(std::span<const float> a, std::span<const float> d) const override {
-    return std::abs(a[0] - d[0]) < 0.5F ? 1.0F : -1.0F;
+    return sign_ * (std::abs(a[0] - d[0]) < 0.5F ? 1.0F : -1.0F);
   }
   bool is_success(std::span<const float> a, std::span<const float> d) const override {
     return compute_reward(a, d) > 0;
   }
   bool terminates_on_success() const override { return ends_at_goal_; }
+  const env::GoalEnv& task_goal_env(int task) const override {
+    return task == 1 && other_ != nullptr ? *other_ : *this;
+  }
 
  private:
   env::Space obs_, act_;
   bool ends_at_goal_;
+  float sign_;
+  const env::GoalEnv* other_;
 };
 
 // Episode e of `len` steps: observations [1000 e + t, -7, t], actions t.
@@ -62,6 +72,36 @@ struct Batch {
   TransitionBatch view() { return {obs, act, rew, next}; }
   std::vector<float> obs, next, act, rew;
 };
+
+TEST(EpisodeReplay, EachEpisodeIsRewardedByItsOwnTaskAndItsTaskRoundTrips) {
+  const CountingGoalEnv negated(false, -1.0F);
+  const CountingGoalEnv env(false, 1.0F, &negated);
+  EpisodeReplay r(3, 1, 1000);
+  r.set_goals(env.goal_layout());
+  r.allocate(10);
+  std::vector<float> obs, act;
+  for (int t = 0; t <= 4; ++t) obs.insert(obs.end(), {float(t), float(t), float(t)});
+  for (int t = 0; t < 4; ++t) act.push_back(float(t));
+  r.store(obs, act, 4, 0);
+  r.store(obs, act, 4, 1);
+  Rng rng(1);
+  Batch b(64, 3, 1);
+  for (int slot = 0; slot < 2; ++slot) {
+    r.sample(rng, 0.0, env, b.view(), slot);  // unrelabelled: achieved = desired
+    for (float v : b.rew) ASSERT_EQ(v, slot == 0 ? 1.0F : -1.0F) << slot;
+  }
+  EpisodeReplay back(3, 1, 1000);
+  back.from_bytes(r.to_bytes());
+  EXPECT_EQ(back.task(0), 0);
+  EXPECT_EQ(back.task(1), 1);
+  EXPECT_EQ(back.to_bytes(), r.to_bytes());
+  // A replay of one task has the bytes it always had: no trailer.
+  EpisodeReplay one(3, 1, 1000);
+  one.set_goals(env.goal_layout());
+  one.allocate(10);
+  one.store(obs, act, 4);
+  EXPECT_EQ(one.to_bytes().size(), 6 * 8 + 8 + sizeof(float) * (5 * 3 + 4));
+}
 
 TEST(EpisodeReplay, FutureGoalsComeFromLaterStepsOfTheSameEpisode) {
   CountingGoalEnv env;
