@@ -201,7 +201,8 @@ foreach(folder ${lfgen_installed_layers})
           FILES_MATCHING PATTERN "*.h" PATTERN "*_test*" EXCLUDE PATTERN "test_util.h" EXCLUDE
           PATTERN "suite_cases.h" EXCLUDE PATTERN "nets.h" EXCLUDE PATTERN "config_yaml.h" EXCLUDE
           PATTERN "yaml_reader.h" EXCLUDE PATTERN "lf_dynamics_reader.h" EXCLUDE
-          PATTERN "lf_dynamics_sections.h" EXCLUDE PATTERN "config_fields.h" EXCLUDE)
+          PATTERN "lf_dynamics_sections.h" EXCLUDE PATTERN "config_fields.h" EXCLUDE
+          PATTERN "spec_relations.h" EXCLUDE)
 endforeach()
 install(DIRECTORY src/domains/ DESTINATION ${CMAKE_INSTALL_DATADIR}/lfgen/specs
         FILES_MATCHING PATTERN "*.yaml" PATTERN "*.xml")

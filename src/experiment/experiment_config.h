@@ -9,7 +9,8 @@
 //                                 # and the target) by learning progress (rl/teacher.h)
 //   lf_optimization: per_seed     # or once (one search, seed = the first seed, for all)
 //   handcrafted: ../src/domains/crafter/handcrafted.json   # LF curriculum file
-//   cost_model: ../results/fidelity/cost_model.json     # HF cost model (lfgen fidelity's), for
+//   cost_model: ../results/fidelity/cost_model.json     # HF cost model (lfgen fidelity's
+//                                 # cost_model.json, or a fidelity.json it is fitted from), for
 //                                 # lf_priced: its own LF search, priced in predicted HF steps
 //                                 # (curriculum/beam_search.h, "Priced search"), per seed as
 //                                 # lf_optimization says; an empty result trains from scratch

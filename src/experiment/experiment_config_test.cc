@@ -1,6 +1,8 @@
 // The experiment config's refusals: every key checked, limits named, input quoted safely.
 #include "experiment/experiment_config.h"
 
+#include <filesystem>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -86,6 +88,24 @@ TEST(ExperimentConfig, TheLfHeldConfigIsPickPlaceWithHeldStartsInLf) {
   y["her"].erase("held_start");
   EXPECT_EQ(x, y);
   EXPECT_EQ(Json(lf.stop), Json(lf_held.stop));
+}
+
+// configs/crafter_hf_aware.yaml is make run's experiment (configs/crafter.yaml) with 10 seeds and
+// the HF-aware conditions beside the paper's: the same LF and HF stages.
+TEST(ExperimentConfig, TheHfAwareConfigIsMakeRunsWithTheNewConditions) {
+  const std::string dir = std::string(LFGEN_SOURCE_DIR) + "/configs/";
+  const auto run = load_experiment_config(dir + "crafter.yaml");
+  const auto aware = load_experiment_config(dir + "crafter_hf_aware.yaml");
+  EXPECT_EQ(aware.seeds.size(), 10U);
+  for (Condition c : {Condition::kScratch, Condition::kLfCurriculum, Condition::kLfPriced,
+                      Condition::kLfRaced, Condition::kTeacherLf, Condition::kTeacherUniform,
+                      Condition::kRandom, Condition::kHandcrafted}) {
+    EXPECT_TRUE(aware.has(c)) << condition_name(c);
+  }
+  EXPECT_EQ(aware.lf.to_json(), run.lf.to_json());
+  EXPECT_EQ(aware.hf.to_json(), run.hf.to_json());
+  EXPECT_EQ(aware.handcrafted, run.handcrafted);
+  EXPECT_TRUE(std::filesystem::exists(aware.cost_model)) << aware.cost_model;
 }
 
 TEST(ExperimentConfig, RefusesPastItsLimits) {

@@ -9,6 +9,8 @@
 
 #include "base/error.h"
 #include "base/files.h"
+#include "curriculum/task_space.h"
+#include "experiment/lf_priced.h"
 #include "lfgen/lf_gen.h"
 #include "oomdp/spec.h"
 
@@ -345,6 +347,33 @@ TEST(FidelityTest, CostModelOfTheShippedCrafterReport) {
   std::cout << r.markdown;
   EXPECT_EQ(cost_model_report(ev, lf.lf_domain, 0).json.dump(), r.json.dump());  // deterministic
   EXPECT_THROW(cost_evidence(Json{{"tasks", Json::array({Json::object()})}}, lf.lf_target), Error);
+}
+
+// An experiment's lf_priced prices with a cost_model.json or with a fidelity report's
+// fidelity.json, fitted on load: the same model as the fit of the report's evidence.
+TEST(FidelityTest, AnExperimentsCostModelMayBeAFidelityReport) {
+  const std::string report = std::string(LFGEN_SOURCE_DIR) + "/docs/fidelity/crafter/fidelity.json";
+  const auto spec =
+      oomdp::load_spec(std::string(LFGEN_SOURCE_DIR) + "/src/domains/crafter/crafter.yaml");
+  const LfGenResult lf = lf_gen(spec);
+  const auto space = curriculum::TaskSpace::for_spec(spec, lf);
+  ExperimentConfig cfg;
+  cfg.path = "x.yaml";
+  cfg.conditions = {Condition::kScratch, Condition::kLfPriced};
+  cfg.cost_model = report;
+  const auto from_report = load_priced_cost_model(cfg, space);
+  ASSERT_NE(from_report, nullptr);
+  const auto fitted = curriculum::fit_cost_model(
+      cost_evidence(Json::parse(read_file(report)), lf.lf_target), lf.lf_domain);
+  EXPECT_EQ(curriculum::cost_model_json(*from_report).dump(),
+            curriculum::cost_model_json(fitted).dump());
+  cfg.cost_model = std::string(LFGEN_SOURCE_DIR) + "/docs/fidelity/pick_place/fidelity.json";
+  try {
+    load_priced_cost_model(cfg, space);
+    ADD_FAILURE() << "a report too small to fit was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("x.yaml: cost_model: "), std::string::npos) << e.what();
+  }
 }
 
 // Likewise the shipped pick-and-place report (docs/fidelity/pick_place).

@@ -4,8 +4,12 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/files.h"
+#include "base/json_parse.h"
+#include "base/quote.h"
 #include "curriculum/beam_search.h"
 #include "curriculum/curriculum.h"
+#include "experiment/fidelity.h"
 
 namespace lfgen::experiment {
 
@@ -13,8 +17,12 @@ std::shared_ptr<const curriculum::CostModel> load_priced_cost_model(
     const ExperimentConfig& cfg, const curriculum::TaskSpace& space) {
   if (!cfg.has(Condition::kLfPriced)) return nullptr;
   try {
-    auto m =
-        std::make_shared<const curriculum::CostModel>(curriculum::load_cost_model(cfg.cost_model));
+    // A fidelity report (fidelity.json: its "tasks") is fitted here, as lfgen fidelity would.
+    const Json j = parse_json(read_file(cfg.cost_model, kMaxInputFileBytes), quote(cfg.cost_model));
+    auto m = std::make_shared<const curriculum::CostModel>(
+        j.is_object() && j.contains("tasks")
+            ? curriculum::fit_cost_model(cost_evidence(j, space.lf_target()), space.lf().lf_domain)
+            : curriculum::load_cost_model(cfg.cost_model));
     curriculum::check_cost_model_covers(*m, space);
     return m;
   } catch (const Error& e) {

@@ -16,9 +16,11 @@
 
 namespace lfgen::experiment {
 
-// The config's cost_model (null without the lf_priced condition). Throws lfgen::Error naming the
-// config and the problem: a file that cannot be read, is not a cost model, or has no term for a
-// goal of `space`.
+// The config's cost_model (null without the lf_priced condition): a cost_model.json, or a fidelity
+// report's fidelity.json, fitted here (curriculum::fit_cost_model on its cost_evidence), so that
+// an archived report prices a search without its runs. Throws lfgen::Error naming the config and
+// the problem: a file that cannot be read, is not a cost model or a report, a fit refused, or
+// no term for a goal of `space`.
 std::shared_ptr<const curriculum::CostModel> load_priced_cost_model(
     const ExperimentConfig& cfg, const curriculum::TaskSpace& space);
 
