@@ -94,8 +94,11 @@ SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeR
   };
   const fs::path out(a.out);
   check_run_folder(a.out, RunKind::kSearch);  // not another command's folder
-  prepare_output_dir(a.out);
-  const FolderLock lock(a.out);  // one search per folder at a time
+  prepare_output_dir(a.out, "curriculum.json");
+  // One search per folder at a time. A folder this process cannot write it cannot damage: a
+  // finished search is read back from it unlocked and writes nothing (below).
+  std::optional<FolderLock> lock;
+  if (folder_writable(a.out)) lock.emplace(a.out);
   check_inputs(a.out, search_inputs(spec, agent), "a search");
   cfg.dir = (out / "nodes").string();
   cfg.fingerprint = search_fingerprint(agent, a.spec_path);
@@ -123,8 +126,14 @@ SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeR
   }
   SpecOptimizeResult r;
   r.written = (out / "curriculum.json").string();
-  write_file_atomic((out / "search.log").string(), log);
-  write_file_atomic(r.written, doc.dump(2) + "\n");
+  // A search read back whole finds its curriculum.json as it was: its log (whose wall-clock line
+  // would differ) stays as the search wrote it, and nothing is written.
+  const std::string text = doc.dump(2) + "\n";
+  const bool same = fs::exists(r.written) && read_file(r.written) == text;
+  if (!same) {
+    write_file_atomic((out / "search.log").string(), log);
+    write_file_atomic(r.written, text);
+  }
   r.report = fmt::format(
       "best curriculum (score {} LF steps, {}{}):\n", result.best.score,
       result.best.reached ? "target reached" : "target NOT reached",

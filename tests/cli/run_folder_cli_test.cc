@@ -168,13 +168,13 @@ TEST(CliRunFolderTest, AFinishedRunReadsBackFromAReadOnlyFolderWithoutTheLock) {
   EXPECT_TRUE(fs::exists(cut + "/result.json"));
 }
 
-// A finished experiment and a finished fidelity report read back from a read-only folder too:
+// A finished search, experiment and fidelity report read back from a read-only folder too:
 // every file they write is written only when it changes, and nothing changes.
-TEST(CliRunFolderTest, AFinishedExperimentAndReportReadBackFromAReadOnlyFolder) {
+TEST(CliRunFolderTest, AFinishedSearchExperimentAndReportReadBackFromAReadOnlyFolder) {
   const std::string dir = temp_dir("read_only_campaigns");
   const std::string cli = "cd '" + source_dir() + "' && '" + LFGEN_CLI + "' ";
   for (const Command& c : commands(dir)) {
-    if (c.program != "lfgen experiment" && c.program != "lfgen fidelity") continue;
+    if (c.program == "lfgen train") continue;  // the test above
     const std::string out = dir + "/" + c.program.substr(6);
     ASSERT_EQ(run_cli(c.args + " --out " + out).status, 0) << c.program;
     const auto back = run_cli(c.args + " --out " + out);  // the read-back on a writable folder
