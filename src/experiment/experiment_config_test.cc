@@ -108,6 +108,30 @@ TEST(ExperimentConfig, TheHfAwareConfigIsMakeRunsWithTheNewConditions) {
   EXPECT_TRUE(std::filesystem::exists(aware.cost_model)) << aware.cost_model;
 }
 
+// configs/pick_place_hf_aware.yaml is configs/pick_place_lf_held.yaml's experiment (held starts
+// in LF as in HF) with 6 seeds, a search per seed and the HF-aware conditions: the same LF and HF
+// stages, so seeds 0-2 of scratch, handcrafted and random are configs/pick_place.yaml's runs.
+// Its cost model is the arm's cost report (configs/pick_place_fidelity_cost.yaml).
+TEST(ExperimentConfig, TheArmsHfAwareConfigIsTheHeldStartExperimentWithTheNewConditions) {
+  const std::string dir = std::string(LFGEN_SOURCE_DIR) + "/configs/";
+  const auto held = load_experiment_config(dir + "pick_place_lf_held.yaml");
+  const auto pp = load_experiment_config(dir + "pick_place.yaml");
+  const auto aware = load_experiment_config(dir + "pick_place_hf_aware.yaml");
+  EXPECT_EQ(aware.seeds.size(), 6U);
+  EXPECT_FALSE(aware.optimize_once);
+  for (Condition c : {Condition::kScratch, Condition::kLfCurriculum, Condition::kLfPriced,
+                      Condition::kLfRaced, Condition::kTeacherLf, Condition::kTeacherUniform,
+                      Condition::kRandom, Condition::kHandcrafted}) {
+    EXPECT_TRUE(aware.has(c)) << condition_name(c);
+  }
+  EXPECT_EQ(aware.lf.to_json(), held.lf.to_json());
+  EXPECT_EQ(aware.hf.to_json(), held.hf.to_json());
+  EXPECT_EQ(aware.hf.to_json(), pp.hf.to_json());
+  EXPECT_EQ(aware.handcrafted, pp.handcrafted);
+  EXPECT_NE(aware.cost_model.find("docs/fidelity/pick_place_cost/fidelity.json"), std::string::npos)
+      << aware.cost_model;
+}
+
 TEST(ExperimentConfig, RefusesPastItsLimits) {
   EXPECT_NE(refusal(with("seeds: 3", "seeds: 1000000000000"))
                 .find("seeds: must be an integer in 1..10000"),
