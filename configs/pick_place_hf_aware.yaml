@@ -2,7 +2,7 @@
 # HF), 6 seeds, every LF search per seed, the paper's conditions beside the HF-aware ones:
 #   lf_priced        the LF search priced in predicted HF steps, "no curriculum" a possible answer;
 #                    its cost model is fitted on load from the arm's cost report
-#                    (configs/pick_place_fidelity_cost.yaml: 16 tasks and 5 transfer pairs drawn
+#                    (configs/pick_place_fidelity_cost.yaml: 15 tasks and 6 transfer pairs drawn
 #                    by the report's own seed, apart from this experiment's searches)
 #   lf_raced         scratch and the search's best 3 curricula raced in HF (experiment/race.h),
 #                    rungs of 100k, 200k, 400k, ... HF steps (scratch needs ~500k)
