@@ -124,7 +124,8 @@ py::object optimize(const std::string& spec_path, const std::string& out, std::u
                     std::optional<int> candidates, std::optional<int> width,
                     std::optional<int> depth, std::optional<long long> source_steps,
                     std::optional<long long> target_steps, bool baselines,
-                    const std::string& handcrafted, const py::object& log) {
+                    const std::string& handcrafted, const std::string& cost_model,
+                    std::optional<long long> hf_source_steps, const py::object& log) {
   experiment::SpecOptimizeRequest r;
   r.spec_path = spec_path;
   r.out = out;
@@ -139,6 +140,8 @@ py::object optimize(const std::string& spec_path, const std::string& out, std::u
   r.target_steps = target_steps;
   r.baselines = baselines;
   r.handcrafted = handcrafted;
+  r.cost_model = cost_model;
+  r.hf_source_steps = hf_source_steps;
   r.log = log_sink(log);
   Json doc;
   {
@@ -189,7 +192,7 @@ py::object train(const std::string&, const std::string&, const py::object&, cons
 py::object optimize(const std::string&, const std::string&, std::uint64_t, int, const std::string&,
                     const std::string&, std::optional<int>, std::optional<int>, std::optional<int>,
                     std::optional<long long>, std::optional<long long>, bool, const std::string&,
-                    const py::object&) {
+                    const std::string&, std::optional<long long>, const py::object&) {
   no_torch();
 }
 py::object run_experiment(const std::string&, const std::string&, int, bool) {
@@ -247,14 +250,19 @@ The GIL is released while training; Ctrl-C (on the main thread) stops the run wi
         py::arg("candidates") = py::none(), py::arg("width") = py::none(),
         py::arg("depth") = py::none(), py::arg("source_steps") = py::none(),
         py::arg("target_steps") = py::none(), py::arg("baselines") = false,
-        py::arg("handcrafted") = "", py::arg("log") = false,
+        py::arg("handcrafted") = "", py::arg("cost_model") = "",
+        py::arg("hf_source_steps") = py::none(), py::arg("log") = false,
         R"(The LF curriculum search (ACuTE beam search) as `lfgen optimize` runs it.
 
 Writes out/curriculum.json and out/search.log and returns curriculum.json's document (the best
 LF curriculum under "tasks", its score, every node of the search) as a dict.
 candidates, width, depth, source_steps, target_steps: override the spec's curriculum section.
 jobs: candidates trained in parallel. baselines: also score the none, random and (with
-handcrafted, a curriculum file) handcrafted curricula. log: False, True (stderr) or a callable
+handcrafted, a curriculum file) handcrafted curricula. cost_model: an HF cost model (the
+cost_model.json that `lfgen fidelity` writes), as --cost-model: the priced search, whose answer
+may be no curriculum (curriculum.json's "no_curriculum"); hf_source_steps: the HF budget per
+source task that caps a source's predicted HF steps (needs cost_model), as --hf-source-steps.
+log: False, True (stderr) or a callable
 taking each line. The GIL is released while the search runs.)");
   m.def("experiment", &run_experiment, py::arg("config"), py::arg("out"), py::kw_only(),
         py::arg("jobs") = 1, py::arg("quiet") = true,

@@ -125,6 +125,35 @@ def test_a_tiny_search_equals_the_cli_search(tmp_path):
         lfgen.optimize(CRAFTER, str(tmp_path / "bad"), candidates=10**6)
 
 
+def test_a_priced_search_equals_the_cli_one_and_can_answer_no_curriculum(tmp_path):
+    # HF steps = LF steps (twice that after a curriculum): crafter's LF target is out of reach at
+    # these budgets, so no curriculum reaches it and the empty curriculum, priced from scratch,
+    # is the answer (as the CLI's CliOptimizeTest.APricedSearchCanAnswerNoCurriculum).
+    model = tmp_path / "cost_model.json"
+    model.write_text(json.dumps({
+        "model": "log_linear", "goals": {"navigate": 0, "break": 0, "craft": 0},
+        "slopes": {"log_lf_steps": 1.0, "after_curriculum": 0.7},
+        "evidence": {"rows": 0, "reached": 0, "tasks": 0, "rms_log_error": 0}}))
+    args = dict(candidates=2, width=1, depth=1, source_steps=8192, target_steps=8192)
+    doc = lfgen.optimize(CRAFTER, str(tmp_path / "py"), cost_model=str(model), hf_source_steps=5000,
+                         **args)
+    assert doc["no_curriculum"] is True
+    assert len(doc["tasks"]) == 1
+    assert doc["hf_cost"] == pytest.approx(8192.0)
+    assert all("hf_cost" in n for n in doc["search"]["nodes"])
+    run_cli("optimize", "--spec", CRAFTER, "--out", tmp_path / "cli", "--candidates", 2, "--width", 1,
+            "--depth", 1, "--source-steps", 8192, "--target-steps", 8192, "--cost-model", model,
+            "--hf-source-steps", 5000)
+    with open(tmp_path / "cli" / "curriculum.json") as f:
+        assert without_wall(doc) == without_wall(json.load(f))
+    # The unpriced search of the same settings has no price on any node.
+    plain = lfgen.optimize(CRAFTER, str(tmp_path / "plain"), **args)
+    assert "hf_cost" not in plain and all("hf_cost" not in n for n in plain["search"]["nodes"])
+    with pytest.raises(lfgen.Error, match="give the cost model too"):
+        lfgen.optimize(CRAFTER, str(tmp_path / "bad"), hf_source_steps=100, **args)
+    assert not (tmp_path / "bad").exists()
+
+
 def test_a_tiny_experiment_equals_the_cli_summary(tmp_path):
     src = os.path.dirname(os.path.dirname(CRAFTER))
     (tmp_path / "agent.yaml").write_text("stop: {threshold: 0.1, min_episodes: 5}\n")
