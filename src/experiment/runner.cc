@@ -389,9 +389,9 @@ class Experiment {
     for (const auto& lf_c : race_candidates(rs.seed)) {
       const fs::path cdir = dir / fmt::format("candidate_{}", runs.size());
       const auto hf_c = hf_curriculum(lf_c, {}, cdir);
+      // The segments of every other HF run (rl/train.h): a rung's pause ends a segment at the
+      // first update past it, so the candidates are measured as the other conditions are.
       StageRun run = hf_stage_run(hf_c, cdir, cname, rs.seed, obs_space, act_space);
-      // Segments of a quarter rung: a pause falls at most that far past its rung's budget.
-      run.checkpoint_every = std::max<long long>(1, cfg_.race.rung_steps / 4);
       run.extra["race_candidate"] = runs.size();
       tasks.push_back(static_cast<int>(hf_c.tasks.size()));
       runs.push_back(std::move(run));

@@ -358,7 +358,10 @@ class Training {
         }
       }
       if (over_ || st_.task_steps >= st_.task_budget) break;
-      if (updated && segment_steps >= run_.checkpoint_every) break;
+      // A pause ends its segment at the first update past it, not at the next multiple of
+      // checkpoint_every: each segment end drops the running episodes (longer ones, more often
+      // failures), so a run cut into short segments would meet its criterion sooner.
+      if (updated && (segment_steps >= run_.checkpoint_every || paused())) break;
     }
     // The batch goes: its running episodes are dropped, its finished ones all released.
     while (!over_ && order.pop_any(&ep)) over_ = release(ep, tt, sps);

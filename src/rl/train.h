@@ -15,7 +15,11 @@
 // episodes still running are dropped and every finished one is released. That is what makes a
 // run resumable bit for bit: a checkpoint is taken at a segment's end, where nothing but the
 // agent and the counters needs saving. A run with a directory and one without make the same
-// learning.
+// learning. A segment also ends at a pause (RunOptions::pause_at_total_steps). Dropping the
+// running episodes is not neutral for a criterion on training episodes (the dropped ones are the
+// longer ones, more often failures): measured on crafter's HF target, scratch cut into 12.5k-step
+// segments met its criterion at 0.84x the steps of the same seeds in one segment (8 seeds), so
+// runs that are compared keep the same checkpoint_every, and a pause adds only one segment end.
 //
 // Evaluation (RunOptions::eval): the last task of the sequence (the target) is evaluated at its
 // step 0, every eval.every steps (at the first batch step at or past each multiple) and at its
@@ -152,12 +156,13 @@ struct RunOptions {
   // Test hook: stop (as if killed, writing nothing more) after this many updates in this call;
   // 0: never. The returned result has finished = false.
   long long stop_after_updates = 0;
-  // > 0: pause at the first segment's end (or task's end) where the run's total steps reach this
-  // many, its checkpoint written, and return with finished = false and TrainResult::current;
-  // train() again on the directory with a larger pause (or none) goes on from there, bit for bit
-  // as the run without the pause. A run already past it returns at once. An HF race pauses its
-  // candidates so (experiment/race.h); pauses fall on segment ends, so on multiples of
-  // checkpoint_every (rounded up to whole updates) within a task. Without a directory, ignored.
+  // > 0: pause at the first update (or task's end) where the run's total steps reach this many,
+  // ending the segment there (see Segments above), its checkpoint written, and return with
+  // finished = false and TrainResult::current; train() again on the directory with a larger
+  // pause (or none) goes on from there, as the run with a segment end at the pause would: bit for
+  // bit the run without the pause when the pause falls on one of its segment ends, and the same
+  // bytes for the same pauses, killed and resumed or not. A run already past it returns at once.
+  // An HF race pauses its candidates so (experiment/race.h). Without a directory, ignored.
   long long pause_at_total_steps = 0;
 };
 

@@ -124,44 +124,62 @@ TEST(Train, KilledAndResumedEqualsUninterrupted) {
 // A run paused at growing totals (an HF race's rungs, experiment/race.h) stops at the first
 // segment end past each, reports its unfinished task, returns at once when asked for a pause it
 // is past, and ends as the uninterrupted run.
-TEST(Train, PausedAtGrowingTotalsEqualsUninterrupted) {
+// A pause ends its segment at the first update past it (a race's rung ends there, not up to a
+// segment later), and a paused run goes on deterministically: the same pauses give the same
+// bytes, and pauses on the uninterrupted run's segment ends give that run bit for bit.
+TEST(Train, PausesEndTheirSegmentAndResumeDeterministically) {
   RunOptions run;
   run.seed = 5;
-  run.checkpoint_every = 2048;
+  run.checkpoint_every = 2048;  // a multiple of the update (8 envs x 64 steps)
+  const long long update = 8 * 64;
   const auto full = fresh_dir("pause_full");
   run.dir = full.string();
   auto a = crafter_agent(small_ppo(), 4);
   const TrainResult whole = train(*a, two_crafter_tasks(), StopCriterion{}, 15'000, run);
   ASSERT_TRUE(whole.finished);
   const long long t = whole.total_steps;
-  ASSERT_GT(t, 4 * 2560) << "room for three pauses a segment apart";
+  ASSERT_GT(whole.tasks[0].steps, 2 * 2048) << "two segment ends inside the first task";
+  ASSERT_GT(t, 4 * 2560) << "room for three pauses apart";
 
-  const auto paused = fresh_dir("pause_cut");
-  run.dir = paused.string();
-  long long last_total = 0;
-  for (long long at : {t / 4, t / 2, t / 2, t - 2 * 2560}) {
-    run.pause_at_total_steps = at;
-    auto b = crafter_agent(small_ppo(), 4);
-    const TrainResult r = train(*b, two_crafter_tasks(), StopCriterion{}, 15'000, run);
-    ASSERT_FALSE(r.finished) << at;
-    EXPECT_GE(r.total_steps, at);
-    EXPECT_LT(r.total_steps, at + 2048 + 1024) << "a segment end past the pause, not later";
-    EXPECT_GE(r.total_steps, last_total);
-    last_total = r.total_steps;
-    // The unfinished task: which, how far, and its success rate as the criterion saw it.
-    if (!r.current.task.empty()) {
-      EXPECT_EQ(r.current.task, two_crafter_tasks()[r.tasks.size()].name);
-      EXPECT_GT(r.current.steps, 0);
-      EXPECT_GE(r.current.final_success_rate, 0.0);
+  // Pauses at, then resumed to the end.
+  auto paused_run = [&](const std::string& name, const std::vector<long long>& pauses) {
+    const auto dir = fresh_dir(name);
+    run.dir = dir.string();
+    long long last_total = 0;
+    for (long long at : pauses) {
+      run.pause_at_total_steps = at;
+      auto b = crafter_agent(small_ppo(), 4);
+      const TrainResult r = train(*b, two_crafter_tasks(), StopCriterion{}, 15'000, run);
+      EXPECT_FALSE(r.finished) << at;
+      EXPECT_GE(r.total_steps, std::max(at, last_total)) << at;
+      if (r.total_steps > last_total) {
+        EXPECT_LE(r.total_steps, at + update) << "the first update past the pause, not later";
+      }
+      last_total = r.total_steps;
+      // The unfinished task: which, how far, and its success rate as the criterion saw it.
+      if (!r.current.task.empty()) {
+        EXPECT_EQ(r.current.task, two_crafter_tasks()[r.tasks.size()].name);
+        EXPECT_GT(r.current.steps, 0);
+        EXPECT_GE(r.current.final_success_rate, 0.0);
+      }
     }
-  }
-  run.pause_at_total_steps = 0;
-  auto c = crafter_agent(small_ppo(), 4);
-  ASSERT_TRUE(train(*c, two_crafter_tasks(), StopCriterion{}, 15'000, run).finished);
-  EXPECT_EQ(result_without_wall(full / "result.json"), result_without_wall(paused / "result.json"));
-  EXPECT_EQ(curve_without_wall(full / "curve.csv"), curve_without_wall(paused / "curve.csv"));
-  fs::remove_all(full);
-  fs::remove_all(paused);
+    run.pause_at_total_steps = 0;
+    auto c = crafter_agent(small_ppo(), 4);
+    EXPECT_TRUE(train(*c, two_crafter_tasks(), StopCriterion{}, 15'000, run).finished);
+    return dir;
+  };
+  // On the uninterrupted run's segment ends (steps 2048 and 4096 of the first task): that run.
+  const auto aligned = paused_run("pause_aligned", {2048, 4096, 4096});
+  EXPECT_EQ(result_without_wall(full / "result.json"),
+            result_without_wall(aligned / "result.json"));
+  EXPECT_EQ(curve_without_wall(full / "curve.csv"), curve_without_wall(aligned / "curve.csv"));
+  // Between them: the same bytes twice.
+  const std::vector<long long> between = {t / 4 + 100, t / 2, t / 2, t - 2 * 2560};
+  const auto one = paused_run("pause_between_1", between);
+  const auto two = paused_run("pause_between_2", between);
+  EXPECT_EQ(result_without_wall(one / "result.json"), result_without_wall(two / "result.json"));
+  EXPECT_EQ(curve_without_wall(one / "curve.csv"), curve_without_wall(two / "curve.csv"));
+  for (const auto& d : {full, aligned, one, two}) fs::remove_all(d);
 }
 
 // What a resume finds damaged is named, never read as if whole: a cut curve.csv (its rows would
