@@ -233,7 +233,7 @@ std::vector<ConditionSummary> summarize(const std::vector<std::string>& names,
 }
 
 std::vector<Claim> claims(const std::vector<ConditionSummary>& summaries) {
-  static constexpr std::array<std::array<const char*, 3>, 12> kClaims = {{
+  static constexpr std::array<std::array<const char*, 3>, 14> kClaims = {{
       {"searched_vs_scratch", "lf_curriculum", "scratch"},
       {"noisy_vs_scratch", "lf_curriculum_noisy", "scratch"},
       {"searched_vs_random", "lf_curriculum", "random"},
@@ -246,6 +246,9 @@ std::vector<Claim> claims(const std::vector<ConditionSummary>& summaries) {
       {"teacher_vs_scratch", "teacher_lf", "scratch"},
       {"teacher_vs_random", "teacher_lf", "random"},
       {"teacher_vs_searched", "teacher_lf", "lf_curriculum"},
+      // Whether LF's ranking adds to the teacher, and the teacher of LF's tasks without it.
+      {"teacher_vs_uniform", "teacher_lf", "teacher_uniform"},
+      {"uniform_vs_scratch", "teacher_uniform", "scratch"},
   }};
   auto find = [&](const std::string& name) -> const ConditionSummary* {
     for (const auto& s : summaries) {

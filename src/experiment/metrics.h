@@ -142,7 +142,9 @@ std::vector<ConditionSummary> summarize(const std::vector<std::string>& names,
 //   noisy_vs_scratch     lf_curriculum_noisy / scratch  (it helps through a noisy mapping)
 //   searched_vs_random   lf_curriculum / random         (the search beats random curricula)
 // and, for each of lf_priced (priced_), lf_raced (raced_) and teacher_lf (teacher_), the same
-// against scratch, random and lf_curriculum (X_vs_scratch, X_vs_random, X_vs_searched).
+// against scratch, random and lf_curriculum (X_vs_scratch, X_vs_random, X_vs_searched), and
+//   teacher_vs_uniform   teacher_lf / teacher_uniform  (LF's ranking helps the teacher)
+//   uniform_vs_scratch   teacher_uniform / scratch     (LF's tasks, drawn without its ranking)
 // A claim is "supported" when the interval lies below 1 and p < kClaimAlpha, "contradicted"
 // when it lies above 1 and p < kClaimAlpha, "not resolved" otherwise (so at run counts whose
 // smallest possible p is kClaimAlpha or more, 3 against 3 say, no claim is ever decided), and

@@ -299,6 +299,18 @@ TEST(MetricsTest, ClaimsCompareTheSearchedCurriculumWithScratchAndRandom) {
                                                    "priced_vs_scratch", "priced_vs_random",
                                                    "priced_vs_searched", "teacher_vs_scratch",
                                                    "teacher_vs_random", "teacher_vs_searched"}));
+  // With teacher_uniform too: teacher_lf against it, and it against scratch.
+  std::vector<std::vector<RunMetrics>> six = {runs[0], runs[1], runs[3], runs[1], runs[0], runs[3]};
+  const auto both = claims(summarize(
+      {"scratch", "lf_curriculum", "random", "lf_priced", "teacher_lf", "teacher_uniform"}, six,
+      "scratch"));
+  ASSERT_EQ(both.size(), 10U);
+  EXPECT_EQ(both[8].name, "teacher_vs_uniform");
+  EXPECT_EQ(both[8].numerator, "teacher_lf");
+  EXPECT_EQ(both[8].denominator, "teacher_uniform");
+  EXPECT_EQ(both[9].name, "uniform_vs_scratch");
+  EXPECT_EQ(both[9].numerator, "teacher_uniform");
+  EXPECT_EQ(both[9].denominator, "scratch");
 
   // A claim whose conditions are not both there is left out.
   std::vector<std::vector<RunMetrics>> two = {runs[0], runs[1]};
