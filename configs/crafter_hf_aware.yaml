@@ -7,7 +7,9 @@
 #                    evidence a user pays once for the domain)
 #   lf_raced         scratch and the search's best 3 curricula raced in HF (experiment/race.h)
 #   teacher_lf/_uniform  one HF run drawing its tasks by learning progress (rl/teacher.h)
-# Not run yet: size it from make run's rates first (docs/results.md).
+# `lfgen experiment configs/crafter_hf_aware.yaml --out runs/crafter_hf_aware --jobs 2`: 56 min
+# here beside other runs (2026-12-25; the 20 LF searches 35 min, the 80 HF runs 21 min);
+# results/crafter_hf_aware/ and docs/results.md ("Curricula that HF chooses") have what it shows.
 spec: ../src/domains/crafter/crafter.yaml
 seeds: 10
 conditions: [scratch, lf_curriculum, lf_priced, lf_raced, teacher_lf, teacher_uniform, random,
