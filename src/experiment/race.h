@@ -4,7 +4,10 @@
 // 2018): rung i lets every surviving candidate run to rung_steps * eta^i HF steps in all (its
 // sources included), then keeps the best ceil(n / eta) of them by the progress order below.
 // Survivors go on from their own checkpoint (rl::RunOptions::pause_at_total_steps), so no step
-// is trained twice. The race ends when a candidate's target reaches its threshold, or when one
+// is trained twice. A pause ends the candidate's segment at the first update past the rung's
+// budget (rl/train.h, Segments), so a candidate's run differs from the same run unraced only by
+// one segment end per rung; its segments are otherwise those of every other HF run, so that its
+// time to threshold is measured as theirs is. The race ends when a candidate's target reaches its threshold, or when one
 // candidate is left, which then trains to its end like any run.
 //
 // Progress order (a rung's ranking; earlier is better):
