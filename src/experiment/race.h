@@ -7,8 +7,8 @@
 // is trained twice. A pause ends the candidate's segment at the first update past the rung's
 // budget (rl/train.h, Segments), so a candidate's run differs from the same run unraced only by
 // one segment end per rung; its segments are otherwise those of every other HF run, so that its
-// time to threshold is measured as theirs is. The race ends when a candidate's target reaches its threshold, or when one
-// candidate is left, which then trains to its end like any run.
+// time to threshold is measured as theirs is. The race ends when a candidate's target reaches its
+// threshold, or when one candidate is left, which then trains to its end like any run.
 //
 // Progress order (a rung's ranking; earlier is better):
 //   1. reached the target's threshold, at fewer HF steps in all;

@@ -121,12 +121,10 @@ TEST(Train, KilledAndResumedEqualsUninterrupted) {
   }
 }
 
-// A run paused at growing totals (an HF race's rungs, experiment/race.h) stops at the first
-// segment end past each, reports its unfinished task, returns at once when asked for a pause it
-// is past, and ends as the uninterrupted run.
-// A pause ends its segment at the first update past it (a race's rung ends there, not up to a
-// segment later), and a paused run goes on deterministically: the same pauses give the same
-// bytes, and pauses on the uninterrupted run's segment ends give that run bit for bit.
+// A run paused at growing totals (an HF race's rungs, experiment/race.h) ends its segment at the
+// first update past each (not up to a segment later), reports its unfinished task, returns at
+// once when asked for a pause it is past, and goes on deterministically: the same pauses give
+// the same bytes, and pauses on the uninterrupted run's segment ends give that run bit for bit.
 TEST(Train, PausesEndTheirSegmentAndResumeDeterministically) {
   RunOptions run;
   run.seed = 5;
