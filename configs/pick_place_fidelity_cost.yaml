@@ -14,7 +14,8 @@
 # 460k-600k HF steps, results/pick_place).
 # Sized from measured rates (results/pick_place/runs: ~650 HF steps/s a run, two at a time): a
 # reach ~20k HF steps, a pick 300k-700k, a pick_and_place 60k-700k, the target ~550k, a pair
-# ~500k: ~7.7M HF steps, ~3.3 core-hours (~1.7 h with --jobs 2); LF ~20 core-minutes.
+# ~500k: ~7.7M HF steps, ~3.3 core-hours (~1.7 h with --jobs 2); LF ~20 core-minutes. Measured
+# (docs/fidelity/pick_place_cost): 7.51M HF steps, 5.8 HF core-hours (timing.json), 1.47M LF steps.
 tasks: 15
 seed: 0
 transfer: 6

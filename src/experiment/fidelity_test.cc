@@ -392,5 +392,27 @@ TEST(FidelityTest, CostModelOfTheShippedPickPlaceReport) {
   std::cout << r.markdown;
 }
 
+// The arm's cost report (configs/pick_place_fidelity_cost.yaml, docs/fidelity/pick_place_cost):
+// every goal of the task space has a term, so configs/pick_place_hf_aware.yaml's lf_priced can
+// price its search; the 8-task report above cannot.
+TEST(FidelityTest, TheArmsCostReportFitsAModelForEveryGoal) {
+  const std::string src = std::string(LFGEN_SOURCE_DIR);
+  const Json report = Json::parse(read_file(src + "/docs/fidelity/pick_place_cost/fidelity.json"));
+  const auto spec = oomdp::load_spec(src + "/src/domains/pick_place/pick_place.yaml");
+  const LfGenResult lf = lf_gen(spec);
+  const auto ev = cost_evidence(report, lf.lf_target);
+  ASSERT_EQ(ev.size(), 15U + 1U + 6U);
+  const auto model = curriculum::fit_cost_model(ev, lf.lf_domain);
+  for (const char* goal : {"reach", "pick", "pick_and_place"}) {
+    EXPECT_TRUE(model.has_goal(goal)) << goal;
+  }
+  const auto cfg = load_experiment_config(src + "/configs/pick_place_hf_aware.yaml");
+  const auto space = curriculum::TaskSpace::for_spec(spec, lf);
+  const auto loaded = load_priced_cost_model(cfg, space);
+  ASSERT_NE(loaded, nullptr);
+  EXPECT_EQ(curriculum::cost_model_json(*loaded).dump(), curriculum::cost_model_json(model).dump());
+  std::cout << cost_model_report(ev, lf.lf_domain, 0).markdown;
+}
+
 }  // namespace
 }  // namespace lfgen::experiment
