@@ -104,6 +104,61 @@ std::uint64_t node_seed(std::uint64_t seed, int id) {
   return derive_seed(seed, 1000003ULL * id + 17);
 }
 
+// What a search folder's nodes depend on (its search.json): the config's settings, and with
+// `pricing` the cost model and the HF source budget of a priced search.
+Json search_id(const BeamSearchConfig& cfg, bool pricing) {
+  Json id = Json::object();
+  id["candidates"] = cfg.candidates;
+  id["beam_width"] = cfg.beam_width;
+  id["depth"] = cfg.depth;
+  id["source_budget"] = cfg.source_budget;
+  id["target_budget"] = cfg.target_budget;
+  id["failure_penalty"] = cfg.failure_penalty;
+  id["seed"] = cfg.seed;
+  id["fingerprint"] = cfg.fingerprint;
+  if (pricing && cfg.cost_model) {  // only then: an unpriced search's search.json is as it was
+    id["cost_model"] = cost_model_json(*cfg.cost_model);
+    id["hf_source_budget"] = cfg.hf_source_budget;
+  }
+  return id;
+}
+
+fs::path node_json_path(const fs::path& dir, int id) {
+  return dir / fmt::format("node_{:05d}.json", id);
+}
+fs::path node_policy_path(const fs::path& dir, int id) {
+  return dir / fmt::format("node_{:05d}.policy", id);
+}
+
+// Node `id` of the folder `dir`, if it was stored there, with its policy when that is kept.
+std::optional<Evaluated> read_node(const fs::path& dir, int id) {
+  const fs::path j = node_json_path(dir, id);
+  if (!fs::exists(j)) return std::nullopt;
+  Evaluated e;
+  try {
+    e.node = node_from_json(parse_json(read_file(j.string()), quote(j.string())));
+  } catch (const std::exception& ex) {  // not JSON (lfgen::Error), or not a node's (nlohmann's)
+    throw Error("search node file '" + j.string() + "' is damaged (" + ex.what() +
+                "): delete it and run again to redo that node");
+  }
+  if (e.node.id != id) {
+    throw Error("search node file '" + j.string() + "' holds node " + std::to_string(e.node.id) +
+                ": delete it and run again to redo that node");
+  }
+  if (e.node.depth > 0) {
+    const fs::path p = node_policy_path(dir, id);
+    e.policy_missing = !fs::exists(p);
+    if (!e.policy_missing) {
+      try {  // a policy may be deleted while it is read (another search's, still running)
+        e.policy = read_file(p.string());
+      } catch (const Error&) {
+        e.policy_missing = true;
+      }
+    }
+  }
+  return e;
+}
+
 // The folder of finished nodes (BeamSearchConfig::dir); inactive when dir is empty.
 class NodeStore {
  public:
@@ -112,19 +167,7 @@ class NodeStore {
     std::error_code ec;
     fs::create_directories(dir_, ec);
     if (ec) throw Error("cannot create search folder '" + dir_.string() + "': " + ec.message());
-    Json id = Json::object();
-    id["candidates"] = cfg.candidates;
-    id["beam_width"] = cfg.beam_width;
-    id["depth"] = cfg.depth;
-    id["source_budget"] = cfg.source_budget;
-    id["target_budget"] = cfg.target_budget;
-    id["failure_penalty"] = cfg.failure_penalty;
-    id["seed"] = cfg.seed;
-    id["fingerprint"] = cfg.fingerprint;
-    if (cfg.cost_model) {  // only then: an unpriced search's search.json is as it was
-      id["cost_model"] = cost_model_json(*cfg.cost_model);
-      id["hf_source_budget"] = cfg.hf_source_budget;
-    }
+    const Json id = search_id(cfg, true);
     const fs::path p = dir_ / "search.json";
     if (fs::exists(p)) {
       Json old;
@@ -150,48 +193,72 @@ class NodeStore {
   // The node with this id, if it was stored.
   std::optional<Evaluated> load(int id) const {
     if (!active()) return std::nullopt;
-    const fs::path j = json_path(id);
-    if (!fs::exists(j)) return std::nullopt;
-    Evaluated e;
-    try {
-      e.node = node_from_json(parse_json(read_file(j.string()), quote(j.string())));
-    } catch (const std::exception& ex) {  // not JSON (lfgen::Error), or not a node's (nlohmann's)
-      throw Error("search node file '" + j.string() + "' is damaged (" + ex.what() +
-                  "): delete it and run again to redo that node");
-    }
-    if (e.node.id != id) {
-      throw Error("search node file '" + j.string() + "' holds node " + std::to_string(e.node.id) +
-                  ": delete it and run again to redo that node");
-    }
-    if (e.node.depth > 0) {
-      const fs::path p = policy_path(id);
-      if (fs::exists(p)) {
-        e.policy = read_file(p.string());
-      } else {
-        e.policy_missing = true;
-      }
-    }
-    return e;
+    return read_node(dir_, id);
   }
 
-  // Stores a finished node: its policy first, then its JSON (which marks it finished).
+  // Stores a finished node: its policy first (when it has one: a node taken from a shared
+  // search may not), then its JSON (which marks it finished).
   void store(const Evaluated& e) const {
     if (!active()) return;
-    if (e.node.depth > 0) write_file_atomic(policy_path(e.node.id).string(), e.policy);
-    write_file_atomic(json_path(e.node.id).string(), node_json(e.node).dump() + "\n");
+    if (e.node.depth > 0 && !e.policy_missing) {
+      write_file_atomic(node_policy_path(dir_, e.node.id).string(), e.policy);
+    }
+    write_file_atomic(node_json_path(dir_, e.node.id).string(), node_json(e.node).dump() + "\n");
     kill_point("search_node");
   }
 
   void drop_policy(int id) const {
     if (!active()) return;
     std::error_code ec;
-    fs::remove(policy_path(id), ec);
+    fs::remove(node_policy_path(dir_, id), ec);
   }
 
  private:
-  fs::path json_path(int id) const { return dir_ / fmt::format("node_{:05d}.json", id); }
-  fs::path policy_path(int id) const { return dir_ / fmt::format("node_{:05d}.policy", id); }
   fs::path dir_;
+};
+
+// The nodes of another search (BeamSearchConfig::shared_dir), read only. Active when that
+// folder's search.json equals this search's but for the pricing: then a node of the same id,
+// parent and sources, whose parent equals the other search's too, was trained exactly as this
+// search would train it (the same seeds, from the same policy), and is taken instead.
+class SharedNodes {
+ public:
+  explicit SharedNodes(const BeamSearchConfig& cfg) : dir_(cfg.shared_dir) {
+    if (dir_.empty()) return;
+    const fs::path p = dir_ / "search.json";
+    try {
+      active_ = fs::exists(p) &&
+                parse_json(read_file(p.string()), quote(p.string())) == search_id(cfg, false);
+    } catch (const Error&) {
+      active_ = false;  // a damaged search.json: nothing is shared
+    }
+  }
+
+  bool active() const { return active_; }
+
+  // The other search's node that `pending` would be (its policy may be missing).
+  std::optional<Evaluated> take(const SearchNode& pending) const {
+    if (!active_) return std::nullopt;
+    auto e = read_node(dir_, pending.id);
+    if (!e || e->node.parent != pending.parent || e->node.sources != pending.sources) {
+      return std::nullopt;
+    }
+    e->node.in_beam = false;
+    e->node.hf_cost.reset();
+    return e;
+  }
+
+  // Whether `n` (a node of this search) is the other search's node of the same id.
+  bool same(const SearchNode& n) const {
+    const auto e = take(n);
+    return e && e->node.source_steps == n.source_steps && e->node.target_steps == n.target_steps &&
+           e->node.reached == n.reached && e->node.target_success == n.target_success &&
+           e->node.score == n.score;
+  }
+
+ private:
+  fs::path dir_;
+  bool active_ = false;
 };
 
 }  // namespace
@@ -204,16 +271,22 @@ SearchResult beam_search(const TaskSpace& space, const Trainer& train,
   if (cfg.cost_model) check_cost_model_covers(*cfg.cost_model, space);
   const auto t0 = std::chrono::steady_clock::now();
   SearchResult result;
-  auto log = [&](const SearchNode& n) {
+  const NodeStore store(cfg);
+  const SharedNodes shared(cfg);
+  auto log = [&](const SearchNode& n, bool from_shared) {
     if (!cfg.log) return;
     std::string tasks;
     for (const auto& t : n.sources) tasks += " | " + t.describe();
     const std::string hf = n.hf_cost ? fmt::format(" hf {:>10.0f}", *n.hf_cost) : std::string();
-    cfg.log(fmt::format("node {:3d} depth {} parent {:3d} score {:>10d}{} {}{}", n.id, n.depth,
-                        n.parent, n.score, hf, n.reached ? "reached" : "NOT reached", tasks));
+    cfg.log(fmt::format("node {:3d} depth {} parent {:3d} score {:>10d}{} {}{}{}", n.id, n.depth,
+                        n.parent, n.score, hf, n.reached ? "reached" : "NOT reached", tasks,
+                        from_shared ? " (shared)" : ""));
   };
-
-  const NodeStore store(cfg);
+  // A node taken from the shared search, counted and priced as this search prices its own.
+  auto count_shared = [&](const SearchNode& n) {
+    ++result.shared_nodes;
+    result.shared_steps += n.target_steps + (n.source_steps.empty() ? 0 : n.source_steps.back());
+  };
 
   // Depth 0: the target alone, from a fresh policy.
   SearchNode root;
@@ -221,20 +294,27 @@ SearchResult beam_search(const TaskSpace& space, const Trainer& train,
   Evaluated root_eval;
   if (auto loaded = store.load(0)) {
     root_eval = std::move(*loaded);
+  } else if (auto taken = shared.take(root)) {
+    root_eval = std::move(*taken);
+    if (cfg.cost_model) root_eval.node.hf_cost = hf_cost(space, cfg, root_eval.node);
+    store.store(root_eval);
   } else {
     root_eval = evaluate(space, train, cfg, {}, 0, root, node_seed(cfg.seed, 0));
     store.store(root_eval);
   }
+  const bool root_shared = shared.same(root_eval.node);
+  if (root_shared) count_shared(root_eval.node);
   result.history.push_back(root_eval.node);
-  log(root_eval.node);
+  log(root_eval.node, root_shared);
 
   struct BeamEntry {
     SearchNode node;
     PolicyBlob policy;
     long long prefix_steps = 0;
     bool policy_missing = false;
+    bool shared = false;  // the shared search's node of the same id (SharedNodes)
   };
-  std::vector<BeamEntry> beam{{root_eval.node, {}, 0, false}};
+  std::vector<BeamEntry> beam{{root_eval.node, {}, 0, false, root_shared}};
   beam.front().node.source_steps.clear();
   int next_id = 1;
 
@@ -261,16 +341,24 @@ SearchResult beam_search(const TaskSpace& space, const Trainer& train,
     }
     if (pending.empty()) break;
     std::vector<Evaluated> done(pending.size());
+    std::vector<char> from_shared(pending.size(), 0);  // equals the shared search's node
+    std::vector<char> taken(pending.size(), 0);        // taken from it now, not yet stored
     std::vector<int> to_train;
     for (std::size_t i = 0; i < pending.size(); ++i) {
+      const BeamEntry& parent = beam[parent_index[i]];
       if (auto loaded = store.load(pending[i].id)) {
         done[i] = std::move(*loaded);
+        from_shared[i] = parent.shared && shared.same(done[i].node);
+      } else if (auto t = parent.shared ? shared.take(pending[i]) : std::nullopt) {
+        done[i] = std::move(*t);
+        if (cfg.cost_model) done[i].node.hf_cost = hf_cost(space, cfg, done[i].node);
+        from_shared[i] = taken[i] = 1;
       } else {
-        if (beam[parent_index[i]].policy_missing) {
+        if (parent.policy_missing) {
           throw Error(
               fmt::format("search folder '{}': node {} must be trained but the policy of "
                           "its parent, node {}, is gone: delete the folder to start again",
-                          cfg.dir, pending[i].id, beam[parent_index[i]].node.id));
+                          cfg.dir, pending[i].id, parent.node.id));
         }
         to_train.push_back(static_cast<int>(i));
       }
@@ -286,20 +374,50 @@ SearchResult beam_search(const TaskSpace& space, const Trainer& train,
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
     std::sort(order.begin(), order.end(),
               [&](int a, int b) { return ranks_before(done[a].node, done[b].node); });
-    std::vector<BeamEntry> next;
-    for (int i = 0;
-         i < static_cast<int>(order.size()) && static_cast<int>(next.size()) < cfg.beam_width;
-         ++i) {
-      Evaluated& e = done[order[i]];
-      e.node.in_beam = true;
-      long long prefix = 0;
-      for (long long s : e.node.source_steps) prefix += s;
-      next.push_back({e.node, e.policy, prefix, e.policy_missing});
+    const int kept = std::min(static_cast<int>(order.size()), cfg.beam_width);
+    for (int r = 0; r < kept; ++r) done[order[r]].node.in_beam = true;
+    // A taken node that enters the beam without its policy (the shared search deleted it) and
+    // has children to come: its last source task is trained again, from its parent's policy
+    // with its own seed, which gives the same policy (checked by its steps).
+    std::vector<int> retrain;
+    for (int r = 0; r < kept; ++r) {
+      const int i = order[r];
+      if (taken[i] && done[i].policy_missing && d < cfg.depth) retrain.push_back(i);
     }
-    for (auto& e : done) {
+    parallel_for(static_cast<int>(retrain.size()), cfg.jobs, [&](int k) {
+      Evaluated& e = done[retrain[k]];
+      const BeamEntry& parent = beam[parent_index[retrain[k]]];
+      TrainOutcome src = train(parent.policy, e.node.sources.back(), cfg.source_budget,
+                               derive_seed(node_seed(cfg.seed, e.node.id), 0));
+      if (src.steps != e.node.source_steps.back()) {
+        throw Error(fmt::format(
+            "shared search folder '{}': node {}'s source task took {} steps again where it "
+            "took {} there: the two searches do not train alike (another build or agent?); "
+            "search without it",
+            cfg.shared_dir, e.node.id, src.steps, e.node.source_steps.back()));
+      }
+      e.policy = std::move(src.policy);
+      e.policy_missing = false;
+    });
+    std::vector<BeamEntry> next;
+    for (int r = 0; r < kept; ++r) {
+      const int i = order[r];
+      Evaluated& e = done[i];
+      long long prefix = 0;
+      for (long long st : e.node.source_steps) prefix += st;
+      next.push_back({e.node, e.policy, prefix, e.policy_missing, from_shared[i] != 0});
+    }
+    for (std::size_t i = 0; i < done.size(); ++i) {
+      Evaluated& e = done[i];
+      if (taken[i]) {
+        SearchNode stored = e.node;  // as a trained node is stored: before the beam was chosen
+        stored.in_beam = false;
+        store.store({stored, e.policy, e.policy_missing});
+      }
       if (!e.node.in_beam) store.drop_policy(e.node.id);
+      if (from_shared[i]) count_shared(e.node);
       result.history.push_back(e.node);
-      log(e.node);
+      log(e.node, from_shared[i] != 0);
     }
     for (const auto& parent : beam) store.drop_policy(parent.node.id);  // its children are done
     beam = std::move(next);

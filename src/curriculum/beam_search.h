@@ -41,6 +41,16 @@
 // unpriced search (no cost model) is exactly the search described above: its nodes, its node
 // files and its result do not change. A priced search's folder records the cost model (a folder
 // made with another model, or with none, is refused).
+//
+// Shared nodes (BeamSearchConfig::shared_dir): a priced search and an unpriced one of the same
+// seed and settings draw the same root and depth-1 nodes, and the same deeper ones wherever
+// their beams agree. Given the other search's folder, a search takes each node found there with
+// the same id, parent and sources, under a parent that is itself the other search's, instead of
+// training it (and prices it with its own model). Such a node that enters the beam without its
+// policy (deleted there once its depth was done) has its last source task trained again from
+// its parent's policy with its own seed, which must take the same steps. The result is the one
+// the search would reach alone, bit for bit; only the training is saved. The other folder is
+// used only when its search.json equals this search's but for the pricing, and is never written.
 #pragma once
 
 #include <cstdint>
@@ -97,6 +107,9 @@ struct BeamSearchConfig {
   // predicted HF steps uncapped). Null: the unpriced search.
   std::shared_ptr<const CostModel> cost_model;
   long long hf_source_budget = 0;
+  // Another search's folder (its `dir`) whose nodes this one takes (Shared nodes, above); empty:
+  // none. Not part of search.json: the nodes are the same with it or without.
+  std::string shared_dir;
 };
 
 // One evaluated node of the search.
@@ -120,6 +133,11 @@ struct SearchResult {
   std::vector<SearchNode> history;  // every evaluated node, in evaluation order (root first)
   long long total_steps = 0;        // LF steps the whole search used
   double wall_seconds = 0.0;
+  // Nodes of history that are the shared search's (shared_dir), and their LF steps (source and
+  // target; counted in total_steps, as a search alone would train them): what sharing saved,
+  // but for the beam's source tasks trained again.
+  int shared_nodes = 0;
+  long long shared_steps = 0;
 };
 
 // Throws lfgen::Error, before any training, when a priced search's cost model has no term for

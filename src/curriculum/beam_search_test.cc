@@ -70,7 +70,7 @@ struct Fake {
   std::mutex mu;
   int calls = 0;
   int fail_after = -1;  // >= 0: the call after this many throws (a run cut part-way)
-  bool seeded = false;  // the target's cost also depends on the seed
+  bool seeded = false;  // the costs also depend on the seed (the target's, a source task's)
   Trainer trainer() {
     return [this](const PolicyBlob& start, const oomdp::Task& task, long long budget,
                   std::uint64_t seed) {
@@ -88,7 +88,8 @@ struct Fake {
         o.success_rate = start.find("a3") != std::string::npos ? 0.5 : 0.1;
         o.policy = start;
       } else {
-        o.steps = 100 * static_cast<long long>(task.value("thing", "size"));
+        o.steps = 100 * static_cast<long long>(task.value("thing", "size")) +
+                  (seeded ? static_cast<long long>(seed % 7) : 0);
         o.reached = true;
         o.policy = start + key(task) + "\n";
       }
@@ -421,6 +422,119 @@ TEST(BeamSearchTest, APricedSearchFolderIsNotAnUnpricedOnes) {
   EXPECT_EQ(search_json(first, space.lf_target()).dump(),
             search_json(second, space.lf_target()).dump());
   std::filesystem::remove_all(dir);
+}
+
+// A priced search given the unpriced search's folder (BeamSearchConfig::shared_dir) takes the
+// nodes both draw instead of training them, and ends as it would alone, resumed or not; a
+// folder of other settings is not used, and one whose nodes this trainer would not reproduce is
+// refused.
+TEST(BeamSearchTest, APricedSearchTakesTheUnpricedSearchsNodesAndEndsAsAlone) {
+  namespace fs = std::filesystem;
+  const auto spec = oomdp::parse_spec(kSpec);
+  const TaskSpace space(spec, lf_gen(spec));
+  auto c = config(4, 2, 3);
+  const auto unpriced_dir = fresh_dir("shared_u");
+  const auto priced_dir = fresh_dir("shared_p");
+  c.dir = unpriced_dir.string();
+  Fake u{space.lf_target()};
+  u.seeded = true;  // a node trained with another node's seed would differ
+  beam_search(space, u.trainer(), c);
+  std::map<std::string, fs::file_time_type> before;
+  for (const auto& e : fs::directory_iterator(unpriced_dir)) {
+    before[e.path().filename().string()] = fs::last_write_time(e.path());
+  }
+
+  c.dir.clear();
+  c.cost_model = cost_model(100.0, 1.0, 1.0);  // goal a's sources are dear in HF
+  Fake alone{space.lf_target()};
+  alone.seeded = true;
+  const auto solo = beam_search(space, alone.trainer(), c);
+  const std::string expected = search_json(solo, space.lf_target()).dump();
+  EXPECT_EQ(solo.shared_nodes, 0);
+
+  c.dir = priced_dir.string();
+  c.shared_dir = unpriced_dir.string();
+  std::vector<std::string> lines;
+  c.log = [&](const std::string& l) { lines.push_back(l); };
+  Fake with{space.lf_target()};
+  with.seeded = true;
+  const auto r = beam_search(space, with.trainer(), c);
+  EXPECT_EQ(search_json(r, space.lf_target()).dump(), expected);
+  EXPECT_GE(r.shared_nodes, 1 + 4);  // the root and depth 1 at least
+  EXPECT_LT(with.calls, alone.calls);
+  EXPECT_GT(r.shared_steps, 0);
+  int shared_lines = 0;
+  for (const auto& l : lines) shared_lines += l.find("(shared)") != std::string::npos;
+  EXPECT_EQ(shared_lines, r.shared_nodes);
+  c.log = nullptr;
+  // Every node is kept as its own; the shared folder was not written.
+  std::map<std::string, fs::file_time_type> after;
+  for (const auto& e : fs::directory_iterator(unpriced_dir)) {
+    after[e.path().filename().string()] = fs::last_write_time(e.path());
+  }
+  EXPECT_EQ(before, after);
+  Fake again{space.lf_target()};
+  again.seeded = true;
+  c.shared_dir.clear();
+  const auto reread = beam_search(space, again.trainer(), c);
+  EXPECT_EQ(again.calls, 0);
+  EXPECT_EQ(search_json(reread, space.lf_target()).dump(), expected);
+  c.shared_dir = unpriced_dir.string();
+
+  // Cut part-way, it resumes to the same result.
+  for (int cut_at : {1, 3, 6}) {
+    fs::remove_all(priced_dir);
+    Fake cut{space.lf_target()};
+    cut.seeded = true;
+    cut.fail_after = cut_at;
+    EXPECT_THROW(beam_search(space, cut.trainer(), c), std::runtime_error);
+    Fake rest{space.lf_target()};
+    rest.seeded = true;
+    EXPECT_EQ(search_json(beam_search(space, rest.trainer(), c), space.lf_target()).dump(),
+              expected)
+        << cut_at;
+  }
+
+  // A shared folder of other settings gives nothing.
+  fs::remove_all(priced_dir);
+  auto other = c;
+  other.target_budget = 90000;
+  Fake o1{space.lf_target()}, o2{space.lf_target()};
+  o1.seeded = o2.seeded = true;
+  const auto o_alone = beam_search(space, o1.trainer(), [&] {
+    auto a = other;
+    a.dir.clear();
+    a.shared_dir.clear();
+    return a;
+  }());
+  const auto o_with = beam_search(space, o2.trainer(), other);
+  EXPECT_EQ(o_with.shared_nodes, 0);
+  EXPECT_EQ(o2.calls, o1.calls);
+  EXPECT_EQ(search_json(o_with, space.lf_target()).dump(),
+            search_json(o_alone, space.lf_target()).dump());
+
+  // A trainer that would not train the shared nodes alike is refused when it must retrain one.
+  fs::remove_all(priced_dir);
+  struct Shifted : Fake {
+    Trainer shifted() {
+      Trainer base = trainer();
+      return [this, base](const PolicyBlob& start, const oomdp::Task& task, long long budget,
+                          std::uint64_t seed) {
+        TrainOutcome o = base(start, task, budget, seed);
+        if (budget == source_budget) ++o.steps;
+        return o;
+      };
+    }
+  } shifted{{space.lf_target()}};
+  shifted.seeded = true;
+  try {
+    beam_search(space, shifted.shifted(), c);
+    ADD_FAILURE() << "not refused";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("do not train alike"), std::string::npos) << e.what();
+  }
+  fs::remove_all(priced_dir);
+  fs::remove_all(unpriced_dir);
 }
 
 }  // namespace

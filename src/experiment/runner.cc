@@ -235,6 +235,9 @@ class Experiment {
       if (priced) {
         b.cost_model = cost_model_;
         b.hf_source_budget = hf_source_;
+        // The unpriced search of the seed, done first, trained the nodes both draw.
+        if (needs_search())
+          b.shared_dir = (out_ / "lf" / fmt::format("seed_{}", seed) / "nodes").string();
       }
       b.log = [&](const std::string& line) {
         std::lock_guard<std::mutex> lock(log_mu);
@@ -242,8 +245,11 @@ class Experiment {
         campaign_.say(line);
       };
       const auto result = curriculum::beam_search(space_, trainer, b);
-      const Json cost =
-          Json{{"lf_steps", result.total_steps}, {"wall_seconds", result.wall_seconds}};
+      Json cost = Json{{"lf_steps", result.total_steps}, {"wall_seconds", result.wall_seconds}};
+      if (!b.shared_dir.empty()) {  // only then: other searches' cost.json stays as it was
+        cost["shared_nodes"] = result.shared_nodes;
+        cost["shared_lf_steps"] = result.shared_steps;
+      }
       write_atomic(dir / "search.log", log);
       write_atomic(dir / "cost.json", cost.dump(2) + "\n");
       write_atomic(dir / "curriculum.json",

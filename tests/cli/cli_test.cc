@@ -1208,6 +1208,27 @@ TEST(CliExperimentTest, LfPricedTrainsFromScratchWhenNoCurriculumPays) {
             runs.at("scratch").at(0).at("final_success"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/out/lf_priced/seed_0/curriculum.json"));
   EXPECT_FALSE(std::filesystem::exists(dir + "/out/lf"));  // no unpriced search was needed
+  {  // Beside lf_curriculum, the priced search takes the unpriced one's nodes (here all three)
+     // and finds what it found alone.
+    std::ifstream c(config);
+    std::string text((std::istreambuf_iterator<char>(c)), std::istreambuf_iterator<char>());
+    text.replace(text.find("[scratch, lf_priced]"), 20, "[lf_curriculum, lf_priced]");
+    std::ofstream(dir + "/both.yaml") << text;
+    const auto b =
+        run_cli("experiment " + dir + "/both.yaml --quiet --no-plot --out " + dir + "/both");
+    ASSERT_EQ(b.status, 0) << b.err;
+    auto read = [](const std::string& path) {
+      std::ifstream f(path);
+      return nlohmann::json::parse(f);
+    };
+    EXPECT_EQ(read(dir + "/both/lf_priced/seed_0/curriculum.json"),
+              read(dir + "/out/lf_priced/seed_0/curriculum.json"));
+    const auto cost = read(dir + "/both/lf_priced/seed_0/cost.json");
+    EXPECT_EQ(cost.at("shared_nodes"), 3);
+    EXPECT_EQ(cost.at("shared_lf_steps"), cost.at("lf_steps"));
+    EXPECT_FALSE(read(dir + "/both/lf/seed_0/cost.json").contains("shared_nodes"));
+    EXPECT_FALSE(read(dir + "/out/lf_priced/seed_0/cost.json").contains("shared_nodes"));
+  }
   // lf_priced without a cost model, or with one that is not there: refused before any work.
   std::ofstream(dir + "/bad.yaml")
       << "spec: " << source_dir() << "/src/domains/crafter/crafter.yaml\nconditions: [lf_priced]\n";
