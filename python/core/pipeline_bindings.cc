@@ -125,7 +125,8 @@ py::object optimize(const std::string& spec_path, const std::string& out, std::u
                     std::optional<int> depth, std::optional<long long> source_steps,
                     std::optional<long long> target_steps, bool baselines,
                     const std::string& handcrafted, const std::string& cost_model,
-                    std::optional<long long> hf_source_steps, const py::object& log) {
+                    std::optional<long long> hf_source_steps, const std::string& share_nodes,
+                    const py::object& log) {
   experiment::SpecOptimizeRequest r;
   r.spec_path = spec_path;
   r.out = out;
@@ -142,6 +143,7 @@ py::object optimize(const std::string& spec_path, const std::string& out, std::u
   r.handcrafted = handcrafted;
   r.cost_model = cost_model;
   r.hf_source_steps = hf_source_steps;
+  r.share_nodes = share_nodes;
   r.log = log_sink(log);
   Json doc;
   {
@@ -251,7 +253,8 @@ The GIL is released while training; Ctrl-C (on the main thread) stops the run wi
         py::arg("depth") = py::none(), py::arg("source_steps") = py::none(),
         py::arg("target_steps") = py::none(), py::arg("baselines") = false,
         py::arg("handcrafted") = "", py::arg("cost_model") = "",
-        py::arg("hf_source_steps") = py::none(), py::arg("log") = false,
+        py::arg("hf_source_steps") = py::none(), py::arg("share_nodes") = "",
+        py::arg("log") = false,
         R"(The LF curriculum search (ACuTE beam search) as `lfgen optimize` runs it.
 
 Writes out/curriculum.json and out/search.log and returns curriculum.json's document (the best
@@ -262,6 +265,8 @@ handcrafted, a curriculum file) handcrafted curricula. cost_model: an HF cost mo
 cost_model.json that `lfgen fidelity` writes), as --cost-model: the priced search, whose answer
 may be no curriculum (curriculum.json's "no_curriculum"); hf_source_steps: the HF budget per
 source task that caps a source's predicted HF steps (needs cost_model), as --hf-source-steps.
+share_nodes: an earlier search's out of the same settings and seed (priced or not), as
+--share-nodes: its trained nodes are taken instead of trained again, with the same result.
 log: False, True (stderr) or a callable
 taking each line. The GIL is released while the search runs.)");
   m.def("experiment", &run_experiment, py::arg("config"), py::arg("out"), py::kw_only(),

@@ -18,7 +18,7 @@ def optimize(spec: str, out: str, *, seed: int = 0, jobs: int = 1, config: str =
              depth: Optional[int] = None, source_steps: Optional[int] = None,
              target_steps: Optional[int] = None, baselines: bool = False,
              handcrafted: str = "", cost_model: str = "",
-             hf_source_steps: Optional[int] = None,
+             hf_source_steps: Optional[int] = None, share_nodes: str = "",
              log: Union[bool, Callable[[str], Any]] = False) -> dict: ...
 def experiment(config: str, out: str, *, jobs: int = 1, quiet: bool = True) -> dict: ...
 def fidelity(spec: str, out: str, *, config: str = "", jobs: int = 1,

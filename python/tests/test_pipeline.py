@@ -149,6 +149,18 @@ def test_a_priced_search_equals_the_cli_one_and_can_answer_no_curriculum(tmp_pat
     # The unpriced search of the same settings has no price on any node.
     plain = lfgen.optimize(CRAFTER, str(tmp_path / "plain"), **args)
     assert "hf_cost" not in plain and all("hf_cost" not in n for n in plain["search"]["nodes"])
+    # The priced search taking the unpriced one's nodes (share_nodes, --share-nodes) finds what it
+    # found alone; a search of another seed is refused, naming the difference.
+    shared = lfgen.optimize(CRAFTER, str(tmp_path / "shared"), cost_model=str(model),
+                            hf_source_steps=5000, share_nodes=str(tmp_path / "plain"), **args)
+    assert without_wall(shared) == without_wall(doc)
+    log = (tmp_path / "shared" / "search.log").read_text()
+    assert log.count(" (shared)\n") == 3
+    assert "(3 nodes, " in log.splitlines()[-1] and "taken from" in log.splitlines()[-1]
+    with pytest.raises(lfgen.Error, match="other settings.*seed"):
+        lfgen.optimize(CRAFTER, str(tmp_path / "bad"), seed=1, share_nodes=str(tmp_path / "plain"),
+                       **args)
+    assert not (tmp_path / "bad").exists()
     with pytest.raises(lfgen.Error, match="give the cost model too"):
         lfgen.optimize(CRAFTER, str(tmp_path / "bad"), hf_source_steps=100, **args)
     assert not (tmp_path / "bad").exists()

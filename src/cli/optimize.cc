@@ -1,10 +1,13 @@
 // lfgen optimize --spec SPEC --out DIR [--seed S] [--jobs J] [--config AGENT.yaml] [--algo A]
 //                [--candidates N] [--width W] [--depth D] [--source-steps N] [--target-steps N]
 //                [--baselines] [--cost-model COST_MODEL.json [--hf-source-steps N]]
+//                [--share-nodes OTHER_DIR]
 // ACuTE beam search for an LF curriculum. Writes DIR/curriculum.json (the LF tasks in order,
 // their steps, the score, and every node of the search with its parent and score), DIR/search.log,
 // and with --baselines the scores of the none, random and handcrafted curricula. With
 // --cost-model, the priced search (curriculum/beam_search.h): nodes ranked by predicted HF steps.
+// With --share-nodes, the nodes an earlier search of the same settings and seed trained (priced
+// or not) are taken instead of trained again; the result is the same.
 #include <iostream>
 #include <optional>
 
@@ -19,7 +22,7 @@ namespace lfgen::cli {
 namespace {
 
 struct OptimizeArgs {
-  std::string spec, out, config, algo = "ppo", handcrafted, cost_model;
+  std::string spec, out, config, algo = "ppo", handcrafted, cost_model, share_nodes;
   std::uint64_t seed = 0;
   int jobs = 1;
   std::optional<int> candidates, width, depth;
@@ -44,6 +47,7 @@ void run_optimize(const OptimizeArgs& a) {
   r.handcrafted = a.handcrafted;
   r.cost_model = a.cost_model;
   r.hf_source_steps = a.hf_source_steps;
+  r.share_nodes = a.share_nodes;
   r.log = [](const std::string& line) { std::cerr << line << "\n"; };
   std::cout << experiment::optimize_on_spec(oomdp::load_spec(a.spec), r).report;
 }
@@ -75,6 +79,9 @@ void setup_optimize(CLI::App& app) {
   cmd->add_option("--hf-source-steps", a->hf_source_steps,
                   "HF budget per source task, capping its predicted HF steps (with --cost-model)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--share-nodes", a->share_nodes,
+                  "an earlier optimize --out folder of the same settings and seed (priced or "
+                  "not): take the nodes it trained instead of training them again");
   cmd->callback([a] { run_optimize(*a); });
 }
 

@@ -223,16 +223,8 @@ class NodeStore {
 // search would train it (the same seeds, from the same policy), and is taken instead.
 class SharedNodes {
  public:
-  explicit SharedNodes(const BeamSearchConfig& cfg) : dir_(cfg.shared_dir) {
-    if (dir_.empty()) return;
-    const fs::path p = dir_ / "search.json";
-    try {
-      active_ = fs::exists(p) &&
-                parse_json(read_file(p.string()), quote(p.string())) == search_id(cfg, false);
-    } catch (const Error&) {
-      active_ = false;  // a damaged search.json: nothing is shared
-    }
-  }
+  explicit SharedNodes(const BeamSearchConfig& cfg)
+      : dir_(cfg.shared_dir), active_(!dir_.empty() && !why_not_shared(cfg)) {}
 
   bool active() const { return active_; }
 
@@ -262,6 +254,24 @@ class SharedNodes {
 };
 
 }  // namespace
+
+std::optional<std::string> why_not_shared(const BeamSearchConfig& cfg) {
+  const fs::path p = fs::path(cfg.shared_dir) / "search.json";
+  if (!fs::exists(p)) return "holds no search (no " + quote(p.string()) + ")";
+  Json other;
+  try {
+    other = parse_json(read_file(p.string()), quote(p.string()));
+  } catch (const Error& e) {
+    return std::string("holds a damaged search.json (") + e.what() + ")";
+  }
+  Json mine = search_id(cfg, false);
+  other.erase("cost_model");  // the pricing aside
+  other.erase("hf_source_budget");
+  if (other != mine) {
+    return "holds a search made with other settings (" + describe_differences(other, mine) + ")";
+  }
+  return std::nullopt;
+}
 
 SearchResult beam_search(const TaskSpace& space, const Trainer& train,
                          const BeamSearchConfig& cfg) {

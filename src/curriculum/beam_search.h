@@ -155,6 +155,11 @@ SearchNode score_curriculum(const TaskSpace& space, const Trainer& train,
                             const std::vector<oomdp::Task>& sources, const BeamSearchConfig& config,
                             std::uint64_t seed);
 
+// Whether the nodes of config.shared_dir can be taken by a search of `config` (Shared nodes,
+// above): nullopt if so, else why not (no search there, a damaged one, or other settings, each
+// difference named). beam_search itself takes none from such a folder.
+std::optional<std::string> why_not_shared(const BeamSearchConfig& config);
+
 // Whether node `a` ranks before `b` in the search (reached first; among the unreached the higher
 // target success; then the lower score; then the earlier node): the order that picks the beam
 // and the result, and the HF race's order of LF candidates (experiment/race.h). Two nodes of a

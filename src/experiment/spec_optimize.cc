@@ -10,6 +10,7 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "base/folder_lock.h"
+#include "base/quote.h"
 #include "base/random.h"
 #include "base/run_folder.h"
 #include "curriculum/baselines.h"
@@ -82,9 +83,19 @@ SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeR
     cfg.cost_model = std::move(model);
     cfg.hf_source_budget = a.hf_source_steps.value_or(0);
   }
+  cfg.seed = a.seed;
+  cfg.fingerprint = search_fingerprint(agent, a.spec_path);
+  if (!a.share_nodes.empty()) {
+    cfg.shared_dir = (fs::path(a.share_nodes) / "nodes").string();
+    if (const auto why = curriculum::why_not_shared(cfg)) {
+      throw Error(fmt::format(
+          "the search to share nodes with, {}, {}: give the folder of an lfgen optimize of the "
+          "same spec, agent, budgets and seed (the cost model aside), or leave it out",
+          quote(a.share_nodes), *why));
+    }
+  }
   const auto trainer = make_curriculum_trainer(
       curriculum_trainer_config(spec, oomdp::Fidelity::kLow, agent.agent, agent.stop));
-  cfg.seed = a.seed;
   std::string log;
   std::mutex mu;
   cfg.log = [&](const std::string& line) {
@@ -101,15 +112,19 @@ SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeR
   if (folder_writable(a.out)) lock.emplace(a.out);
   check_inputs(a.out, search_inputs(spec, agent), "a search");
   cfg.dir = (out / "nodes").string();
-  cfg.fingerprint = search_fingerprint(agent, a.spec_path);
   if (a.log) {
     a.log(fmt::format("lfgen optimize: {} candidates per node, width {}, depth {}, {} jobs",
                       cfg.candidates, cfg.beam_width, cfg.depth, cfg.jobs));
   }
   const auto result = curriculum::beam_search(space, trainer, cfg);
   Json doc = curriculum::search_json(result, lf.lf_target);
-  log += fmt::format("search: {} nodes, {} LF steps, {:.1f} s wall\n", result.history.size(),
-                     result.total_steps, result.wall_seconds);
+  const std::string shared =
+      cfg.shared_dir.empty()
+          ? std::string()
+          : fmt::format(" ({} nodes, {} LF steps, taken from {})", result.shared_nodes,
+                        result.shared_steps, quote(a.share_nodes));
+  log += fmt::format("search: {} nodes, {} LF steps{}, {:.1f} s wall\n", result.history.size(),
+                     result.total_steps, shared, result.wall_seconds);
 
   if (a.baselines) {
     Json b = Json::object();
@@ -145,8 +160,8 @@ SpecOptimizeResult optimize_on_spec(const oomdp::Spec& spec, const SpecOptimizeR
   for (const auto& t : result.best.sources) r.report += "  " + t.describe() + "\n";
   r.report += "  " + lf.lf_target.describe() + "  (target)\n";
   r.report +=
-      fmt::format("search: {} nodes, {} LF steps, {:.1f} s; wrote {}\n", result.history.size(),
-                  result.total_steps, result.wall_seconds, r.written);
+      fmt::format("search: {} nodes, {} LF steps{}, {:.1f} s; wrote {}\n", result.history.size(),
+                  result.total_steps, shared, result.wall_seconds, r.written);
   r.document = std::move(doc);
   return r;
 }

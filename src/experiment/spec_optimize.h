@@ -37,6 +37,10 @@ struct SpecOptimizeRequest {
   // source's predicted HF steps (nullopt: uncapped).
   std::string cost_model;
   std::optional<long long> hf_source_steps;
+  // Another search's output folder (an earlier optimize of the same spec, agent, settings and
+  // seed, priced or not) whose trained nodes this search takes instead of training them again
+  // (curriculum/beam_search.h, "Shared nodes"); the result is the same. Empty: none.
+  std::string share_nodes;
   // Progress lines (the search's log); called from worker threads, one call at a time. Empty:
   // none.
   std::function<void(const std::string&)> log;

@@ -1167,6 +1167,20 @@ TEST(CliOptimizeTest, APricedSearchCanAnswerNoCurriculum) {
   EXPECT_EQ(doc.at("tasks").size(), 1U);
   EXPECT_NEAR(doc.at("hf_cost").get<double>(), 8192.0, 1e-6);
   for (const auto& n : doc.at("search").at("nodes")) EXPECT_TRUE(n.contains("hf_cost"));
+  // Taking the unpriced search's nodes (--share-nodes), it writes the same curriculum.json; a
+  // folder that holds no search is refused before any work.
+  r = run_cli(optimize + dir + "/plain");
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = run_cli(optimize + dir + "/shared --cost-model " + model +
+              " --hf-source-steps 5000 --share-nodes " + dir + "/plain");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("(3 nodes, "), std::string::npos) << r.out;
+  std::ifstream shared_in(dir + "/shared/curriculum.json");
+  EXPECT_EQ(nlohmann::json::parse(shared_in), doc);
+  r = run_cli(optimize + dir + "/d --share-nodes " + dir + "/nothing");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("holds no search"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/d"));
   // A model without a goal of the spec, and an HF source budget without a model: refused before
   // the search, nothing written.
   const std::string partial = write_cost_model(dir, R"({"navigate": 0, "break": 0})");
