@@ -226,8 +226,6 @@ class SharedNodes {
   explicit SharedNodes(const BeamSearchConfig& cfg)
       : dir_(cfg.shared_dir), active_(!dir_.empty() && !why_not_shared(cfg)) {}
 
-  bool active() const { return active_; }
-
   // The other search's node that `pending` would be (its policy may be missing).
   std::optional<Evaluated> take(const SearchNode& pending) const {
     if (!active_) return std::nullopt;
@@ -264,7 +262,8 @@ std::optional<std::string> why_not_shared(const BeamSearchConfig& cfg) {
   } catch (const Error& e) {
     return std::string("holds a damaged search.json (") + e.what() + ")";
   }
-  Json mine = search_id(cfg, false);
+  if (!other.is_object()) return std::string("holds a damaged search.json (not an object)");
+  const Json mine = search_id(cfg, false);
   other.erase("cost_model");  // the pricing aside
   other.erase("hf_source_budget");
   if (other != mine) {

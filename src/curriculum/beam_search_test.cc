@@ -7,6 +7,7 @@
 #include <unistd.h>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -509,6 +510,20 @@ TEST(BeamSearchTest, APricedSearchTakesTheUnpricedSearchsNodesAndEndsAsAlone) {
   }());
   const auto o_with = beam_search(space, o2.trainer(), other);
   EXPECT_EQ(o_with.shared_nodes, 0);
+  ASSERT_TRUE(why_not_shared(other).has_value());
+  EXPECT_NE(why_not_shared(other)->find("target_budget"), std::string::npos)
+      << *why_not_shared(other);
+  EXPECT_FALSE(why_not_shared(c).has_value());
+  const auto junk = fresh_dir("shared_junk");
+  fs::create_directories(junk);
+  std::ofstream(junk / "search.json") << "[1]\n";
+  auto j = c;
+  j.shared_dir = junk.string();
+  ASSERT_TRUE(why_not_shared(j).has_value());
+  EXPECT_NE(why_not_shared(j)->find("damaged"), std::string::npos) << *why_not_shared(j);
+  j.shared_dir = (junk / "none").string();
+  EXPECT_NE(why_not_shared(j).value_or("").find("holds no search"), std::string::npos);
+  fs::remove_all(junk);
   EXPECT_EQ(o2.calls, o1.calls);
   EXPECT_EQ(search_json(o_with, space.lf_target()).dump(),
             search_json(o_alone, space.lf_target()).dump());
