@@ -8,9 +8,11 @@
 #                    rungs of 100k, 200k, 400k, ... HF steps (scratch needs ~500k)
 #   teacher_lf/_uniform  one HF run drawing its tasks by learning progress (rl/teacher.h), each
 #                    source capped at the experiment's HF source budget (400k)
-# Seeds 0-2 of scratch, handcrafted and random are configs/pick_place.yaml's runs (same HF stage,
-# same seeds): copy them from results/pick_place/runs/ into the output folder before the first
-# start, and they are read back, not retrained (docs/results.md shows a rerun equals them).
+# Seeds 0-2 of scratch and handcrafted are configs/pick_place.yaml's runs (same HF stage, same
+# seeds): copy them from results/pick_place/runs/ into the output folder before the first start,
+# and they are read back, not retrained (docs/results.md shows a rerun equals them). So is a
+# random run of those seeds, but only where the seed's own search chose 2 sources, as
+# pick_place.yaml's did (random draws as many as the search chose): seeds 0 and 2, not 1.
 #   lfgen experiment configs/pick_place_hf_aware.yaml --out runs/pick_place_hf_aware --jobs 2
 spec: ../src/domains/pick_place/pick_place.yaml
 seeds: 6
