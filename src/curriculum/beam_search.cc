@@ -46,6 +46,11 @@ double hf_cost(const TaskSpace& space, const BeamSearchConfig& cfg, const Search
          model.predict(space.lf_target(), lf, {n.target_steps, !n.reached, !n.sources.empty()});
 }
 
+// The seed a node of seed `node` trains its last source task with (the target's: derive 1).
+std::uint64_t source_seed(std::uint64_t node) {
+  return derive_seed(node, 0);
+}
+
 // Trains `sources.back()` from `start`, then the target; fills steps, reached and score (and,
 // priced, hf_cost).
 Evaluated evaluate(const TaskSpace& space, const Trainer& train, const BeamSearchConfig& cfg,
@@ -54,7 +59,7 @@ Evaluated evaluate(const TaskSpace& space, const Trainer& train, const BeamSearc
   Evaluated e;
   e.policy = start;
   if (!node.sources.empty()) {
-    TrainOutcome src = train(start, node.sources.back(), cfg.source_budget, derive_seed(seed, 0));
+    TrainOutcome src = train(start, node.sources.back(), cfg.source_budget, source_seed(seed));
     e.policy = std::move(src.policy);
     node.source_steps.push_back(src.steps);
   }
@@ -291,10 +296,17 @@ SearchResult beam_search(const TaskSpace& space, const Trainer& train,
                         n.parent, n.score, hf, n.reached ? "reached" : "NOT reached", tasks,
                         from_shared ? " (shared)" : ""));
   };
-  // A node taken from the shared search, counted and priced as this search prices its own.
+  // A node of the shared search's, counted.
   auto count_shared = [&](const SearchNode& n) {
     ++result.shared_nodes;
     result.shared_steps += n.target_steps + (n.source_steps.empty() ? 0 : n.source_steps.back());
+  };
+
+  // The shared search's node that `pending` would be, priced as this search prices its own.
+  auto take = [&](const SearchNode& pending) {
+    auto e = shared.take(pending);
+    if (e && cfg.cost_model) e->node.hf_cost = hf_cost(space, cfg, e->node);
+    return e;
   };
 
   // Depth 0: the target alone, from a fresh policy.
@@ -303,9 +315,8 @@ SearchResult beam_search(const TaskSpace& space, const Trainer& train,
   Evaluated root_eval;
   if (auto loaded = store.load(0)) {
     root_eval = std::move(*loaded);
-  } else if (auto taken = shared.take(root)) {
+  } else if (auto taken = take(root)) {
     root_eval = std::move(*taken);
-    if (cfg.cost_model) root_eval.node.hf_cost = hf_cost(space, cfg, root_eval.node);
     store.store(root_eval);
   } else {
     root_eval = evaluate(space, train, cfg, {}, 0, root, node_seed(cfg.seed, 0));
@@ -358,9 +369,8 @@ SearchResult beam_search(const TaskSpace& space, const Trainer& train,
       if (auto loaded = store.load(pending[i].id)) {
         done[i] = std::move(*loaded);
         from_shared[i] = parent.shared && shared.same(done[i].node);
-      } else if (auto t = parent.shared ? shared.take(pending[i]) : std::nullopt) {
+      } else if (auto t = parent.shared ? take(pending[i]) : std::nullopt) {
         done[i] = std::move(*t);
-        if (cfg.cost_model) done[i].node.hf_cost = hf_cost(space, cfg, done[i].node);
         from_shared[i] = taken[i] = 1;
       } else {
         if (parent.policy_missing) {
@@ -397,7 +407,7 @@ SearchResult beam_search(const TaskSpace& space, const Trainer& train,
       Evaluated& e = done[retrain[k]];
       const BeamEntry& parent = beam[parent_index[retrain[k]]];
       TrainOutcome src = train(parent.policy, e.node.sources.back(), cfg.source_budget,
-                               derive_seed(node_seed(cfg.seed, e.node.id), 0));
+                               source_seed(node_seed(cfg.seed, e.node.id)));
       if (src.steps != e.node.source_steps.back()) {
         throw Error(fmt::format(
             "shared search folder '{}': node {}'s source task took {} steps again where it "
@@ -457,7 +467,7 @@ SearchNode score_curriculum(const TaskSpace& space, const Trainer& train,
   const auto n = static_cast<int>(sources.size());
   for (int i = 0; i + 1 < n; ++i) {
     TrainOutcome o =
-        train(policy, sources[i], cfg.source_budget, derive_seed(node_seed(seed, i + 1), 0));
+        train(policy, sources[i], cfg.source_budget, source_seed(node_seed(seed, i + 1)));
     policy = std::move(o.policy);
     node.sources.push_back(sources[i]);
     node.source_steps.push_back(o.steps);
